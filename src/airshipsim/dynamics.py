@@ -35,6 +35,7 @@ from .frames import matvec, quat_rate, quat_to_dcm, skew
 __all__ = [
     "derivatives",
     "wrenches",
+    "mass_state",
     "flight_state",
     "coriolis_matrix",
     "coriolis_force",
@@ -91,6 +92,8 @@ def flight_state(t, x, u, model, env):
     lay = model.layout
     if model.actuators is not None:
         u = model.actuators.effective_inputs(u, x[lay.slice("actuators")])
+    if model.variable_mass is not None:
+        u = model.variable_mass.effective_inputs(u, x)
     p_n = x[lay.slice("p_n")]
     q_nb = x[lay.slice("q_nb")]
     nu = x[lay.slice("nu")]
@@ -118,6 +121,38 @@ def flight_state(t, x, u, model, env):
     return state, nu_c_dot, a_wind_b
 
 
+def _evaluate(t, x, u, model, env):
+    """Every wrench of the momentum equation and, with varying mass, the ``MassState``."""
+    s, nu_c_dot, a_wind_b = flight_state(t, x, u, model, env)
+    vm = model.variable_mass
+    if vm is None:
+        ms = None
+        mass, r_g, M_RB = model.mass, model.r_g, model.M_RB
+    else:
+        ms = vm.evaluate(x, s.u, model, s.air, s.nu, s.nu[:3] - s.nu_r[:3])
+        mass, r_g, M_RB = ms.mass, ms.r_g, ms.M_RB
+    tau = {
+        "gravity": gravity_wrench(mass, r_g, s.g, s.R_nb),
+        "buoyancy": buoyancy_wrench(s.air.density, model.volume, model.r_b, s.g, s.R_nb),
+    }
+    if model.options.fluid_acceleration:
+        tau["fluid_acceleration"] = fluid_acceleration_wrench(
+            s.air.density, model.volume, model.r_b, a_wind_b
+        ) + matvec(model.M_A, nu_c_dot)
+    for force in model.forces:
+        tau[force.name] = force(s)
+    tau["coriolis_rigid_body"] = -coriolis_force(M_RB, s.nu)
+    coriolis_A = -coriolis_force(model.M_A, s.nu_r)
+    if not model.options.munk_moment:
+        v_r = s.nu_r[:3]
+        munk = jnp.cross(matvec(model.M_A[:3, :3], v_r), v_r)  # (M_A11 v_r) x v_r
+        coriolis_A = coriolis_A - jnp.concatenate([jnp.zeros(3), munk])
+    tau["coriolis_added_mass"] = coriolis_A
+    if ms is not None:
+        tau.update(ms.tau)
+    return tau, ms
+
+
 def wrenches(t, x, u, model, env):
     """Every contribution to the right-hand side of the momentum equation [N, N m].
 
@@ -128,27 +163,18 @@ def wrenches(t, x, u, model, env):
         ``fluid_acceleration`` (Froude-Krylov + added-mass reaction to the air's
         acceleration), one per force model, and the inertial terms ``coriolis_rigid_body``
         (``-C_RB(nu) nu``) and ``coriolis_added_mass`` (``-C_A(nu_r) nu_r``, Munk moment
-        included unless ``options.munk_moment`` is off).
+        included unless ``options.munk_moment`` is off). With varying mass also
+        ``mass_rate`` (``-M_RB_dot nu``), ``momentum_flux`` and ``moving_masses``
+        (``variable_mass.py``).
     """
-    s, nu_c_dot, a_wind_b = flight_state(t, x, u, model, env)
-    tau = {
-        "gravity": gravity_wrench(model.mass, model.r_g, s.g, s.R_nb),
-        "buoyancy": buoyancy_wrench(s.air.density, model.volume, model.r_b, s.g, s.R_nb),
-    }
-    if model.options.fluid_acceleration:
-        tau["fluid_acceleration"] = fluid_acceleration_wrench(
-            s.air.density, model.volume, model.r_b, a_wind_b
-        ) + matvec(model.M_A, nu_c_dot)
-    for force in model.forces:
-        tau[force.name] = force(s)
-    tau["coriolis_rigid_body"] = -coriolis_force(model.M_RB, s.nu)
-    coriolis_A = -coriolis_force(model.M_A, s.nu_r)
-    if not model.options.munk_moment:
-        v_r = s.nu_r[:3]
-        munk = jnp.cross(matvec(model.M_A[:3, :3], v_r), v_r)  # (M_A11 v_r) x v_r
-        coriolis_A = coriolis_A - jnp.concatenate([jnp.zeros(3), munk])
-    tau["coriolis_added_mass"] = coriolis_A
-    return tau
+    return _evaluate(t, x, u, model, env)[0]
+
+
+def mass_state(t, x, u, model, env):
+    """The ``MassState`` (mass, CG, ``M_RB``, superpressure ...) of a varying-mass vehicle."""
+    if model.variable_mass is None:
+        raise ValueError(f"vehicle {model.name!r} has no varying mass")
+    return _evaluate(t, x, u, model, env)[1]
 
 
 def derivatives(t, x, u, model, env):
@@ -177,14 +203,19 @@ def derivatives(t, x, u, model, env):
     Pure: no mutation, no randomness, no I/O, no value-dependent Python branching. The
     quaternion is not renormalized here; the integrators do it after each step.
     """
-    tau = wrenches(t, x, u, model, env)
+    tau, ms = _evaluate(t, x, u, model, env)
     total = jax.tree_util.tree_reduce(jnp.add, list(tau.values()))
     lay = model.layout
     q_nb = x[lay.slice("q_nb")]
     nu = x[lay.slice("nu")]
-    nu_dot = matvec(model.M_inv, total)
+    if ms is None:
+        nu_dot = matvec(model.M_inv, total)
+    else:  # the mass matrix changes: solved at every call
+        nu_dot = jnp.linalg.solve(ms.M_RB + model.M_A, total)
     R_nb = quat_to_dcm(q_nb)
     parts = [matvec(R_nb, nu[:3]), quat_rate(q_nb, nu[3:]), nu_dot]
     if model.actuators is not None:
         parts.append(model.actuators.rates(u, x[lay.slice("actuators")]))
+    if ms is not None:
+        parts.append(ms.x_dot)
     return jnp.concatenate(parts)

@@ -26,6 +26,10 @@ class InitialState:
     velocity_b : (3,) body velocity of the origin relative to the earth [m/s].
     rates_b : (3,) body angular rates p, q, r [rad/s].
     quaternion : (4,) optional attitude ``q_nb`` (scalar first), normalized on use.
+    extra : dict, optional
+        Values of states after the rigid-body ones by name (``model.layout.names``), e.g.
+        ``{"mass_fuel": 12.0, "actuator_thrust_port": 1.5}``; the others take the model's
+        defaults (``model.initial_extra``: actuators 0, masses as in the vehicle file).
     """
 
     position_n: tuple = (0.0, 0.0, 0.0)
@@ -33,6 +37,7 @@ class InitialState:
     velocity_b: tuple = (0.0, 0.0, 0.0)
     rates_b: tuple = (0.0, 0.0, 0.0)
     quaternion: tuple | None = None
+    extra: dict | None = None
 
     def __post_init__(self):
         for name, n in (("position_n", 3), ("euler", 3), ("velocity_b", 3), ("rates_b", 3)):
@@ -58,8 +63,18 @@ class InitialState:
                 jnp.asarray(self.rates_b, dtype=float),
             ]
         )
-        extra = jnp.zeros(model.n_states - rigid.shape[0])
-        return jnp.concatenate([rigid, extra])
+        n_rigid = rigid.shape[0]
+        extra = np.zeros(model.n_states - n_rigid)
+        defaults = np.asarray(model.initial_extra, dtype=float)
+        extra[: defaults.shape[0]] = defaults
+        names = model.layout.names[n_rigid:]
+        for name, value in (self.extra or {}).items():
+            if name not in names:
+                raise ValueError(
+                    f"InitialState.extra: no state {name!r}; the extra states are {list(names)}"
+                )
+            extra[names.index(name)] = float(value)
+        return jnp.concatenate([rigid, jnp.asarray(extra)])
 
 
 class InputSchedule(eqx.Module):

@@ -21,6 +21,8 @@ from .forces.aerodynamics import aerodynamic_modules
 from .forces.propulsion_build import propulsion_modules
 from .frames import transport_mass_matrix
 from .state import RIGID_BODY_LAYOUT, StateLayout
+from .variable_mass import VariableMass
+from .variable_mass_build import variable_mass_module
 from .vehicle.added_mass_spec import added_mass_matrix
 from .vehicle.mass import origin_in_datum, rigid_body_properties
 from .vehicle.spec import VehicleSpec
@@ -94,7 +96,7 @@ class Lags(eqx.Module):
 def _actuator_lags(spec, input_names):
     table = spec.actuators
     if table is None:
-        return None, RIGID_BODY_LAYOUT
+        return None, ()
     for name in table.time_constants:
         if name not in input_names:
             raise SpecError(
@@ -108,13 +110,7 @@ def _actuator_lags(spec, input_names):
         rate=jnp.asarray([table.rate_limits.get(n, np.inf) for n in names]),
         input_index=tuple(input_names.index(n) for n in names),
     )
-    layout = StateLayout(
-        (
-            *RIGID_BODY_LAYOUT.blocks,
-            ("actuators", len(names), tuple(f"actuator_{n}" for n in names)),
-        )
-    )
-    return lags, layout
+    return lags, (("actuators", len(names), tuple(f"actuator_{n}" for n in names)),)
 
 
 class Model(eqx.Module):
@@ -152,6 +148,12 @@ class Model(eqx.Module):
         Names of the input vector components.
     actuators : Lags or None
         First-order lags of some inputs, whose positions are extra states.
+    variable_mass : VariableMass or None
+        Tanks, payloads, ballonets and moving masses; ``mass``, ``r_g``, ``inertia_g`` and
+        ``M_RB`` are then those at the initial values of the ``mass`` state block.
+    initial_extra : jax.Array
+        Default values of the states after the rigid-body ones (actuators start at 0, the
+        mass block at the vehicle file's values).
     """
 
     mass: jax.Array
@@ -169,6 +171,8 @@ class Model(eqx.Module):
     layout: StateLayout = eqx.field(static=True, default=RIGID_BODY_LAYOUT)
     input_names: tuple = eqx.field(static=True, default=())
     actuators: Lags | None = None
+    variable_mass: VariableMass | None = None
+    initial_extra: jax.Array = eqx.field(default_factory=lambda: jnp.zeros(0))
 
     @property
     def mass_matrix(self):
@@ -248,6 +252,12 @@ def build_model(
     thrusters, thrust_inputs = propulsion_modules(spec, origin, len(vehicle_inputs))
     forces = forces + thrusters
     vehicle_inputs = tuple(vehicle_inputs) + thrust_inputs
+    n_rigid = RIGID_BODY_LAYOUT.size
+    n_lagged = len(spec.actuators.time_constants) if spec.actuators is not None else 0
+    variable_mass, mass_inputs, mass_states, mass_x0 = variable_mass_module(
+        spec, origin, r_b, forces, len(vehicle_inputs), n_rigid + n_lagged
+    )
+    vehicle_inputs = vehicle_inputs + mass_inputs
     forces.extend(extra_forces)
     names = [getattr(f, "name", type(f).__name__) for f in forces]
     if len(set(names)) != len(names):
@@ -258,7 +268,10 @@ def build_model(
     except np.linalg.LinAlgError:
         raise SpecError("added_mass", "matrix", "M_RB + M_A is not positive definite") from None
     all_inputs = tuple(vehicle_inputs) + tuple(input_names)
-    lags, layout = _actuator_lags(spec, all_inputs)
+    lags, lag_blocks = _actuator_lags(spec, all_inputs)
+    mass_blocks = (("mass", len(mass_states), mass_states),) if mass_states else ()
+    layout = StateLayout((*RIGID_BODY_LAYOUT.blocks, *lag_blocks, *mass_blocks))
+    initial_extra = np.concatenate([np.zeros(n_lagged), np.asarray(mass_x0, dtype=float)])
     return Model(
         mass=jnp.asarray(mass),
         r_g=jnp.asarray(cg - origin),
@@ -275,4 +288,6 @@ def build_model(
         input_names=all_inputs,
         layout=layout,
         actuators=lags,
+        variable_mass=variable_mass,
+        initial_extra=jnp.asarray(initial_extra),
     )

@@ -5,8 +5,9 @@ Channels (SI, radians): ``time``; ``north``, ``east``, ``down`` [m] of the body 
 ``u, v, w`` [m/s], ``p, q, r`` [rad/s]; ``airspeed`` [m/s], ``dynamic_pressure`` [Pa],
 ``alpha``, ``beta`` [rad];
 ``input_<name>`` per input; and, per force contribution, ``<name>_X, _Y, _Z`` [N] and
-``<name>_L, _M, _N`` [N m] in body axes about the body origin. All come from the same
-``dynamics.wrenches`` the integrator used.
+``<name>_L, _M, _N`` [N m] in body axes about the body origin. With varying mass also
+``mass`` [kg], ``cg_x, cg_y, cg_z`` [m] (body axes, from the origin) and, with a pressure
+system, ``superpressure`` [Pa]. All come from the same ``dynamics`` the integrator used.
 """
 
 from __future__ import annotations
@@ -19,13 +20,14 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from .dynamics import flight_state, wrenches
+from .dynamics import flight_state, mass_state, wrenches
 from .frames import quat_to_euler
 from .io.atomic import atomic_path, write_text_atomic
 
 __all__ = ["SimulationStatus", "Trajectory", "output_channels", "WRENCH_AXES"]
 
 WRENCH_AXES = ("X", "Y", "Z", "L", "M", "N")
+MASS_CHANNELS = ("mass", "cg_x", "cg_y", "cg_z", "superpressure")
 
 
 @dataclass(frozen=True)
@@ -66,6 +68,12 @@ def output_channels(t, x, u, model, env):
     out["beta"] = jnp.where(airspeed > 0, jnp.arcsin(v_r[1] / jnp.maximum(airspeed, 1e-300)), 0.0)
     for i, name in enumerate(model.input_names):
         out[f"input_{name}"] = u[i]
+    if model.variable_mass is not None:
+        ms = mass_state(t, x, u, model, env)
+        out["mass"] = ms.mass
+        out.update(cg_x=ms.r_g[0], cg_y=ms.r_g[1], cg_z=ms.r_g[2])
+        if model.variable_mass.pressure is not None:
+            out["superpressure"] = ms.superpressure
     for name, tau in wrenches(t, x, u, model, env).items():
         for axis, value in zip(WRENCH_AXES, tau, strict=True):
             out[f"{name}_{axis}"] = value
@@ -82,6 +90,7 @@ def _ordered(names, model):
     first = [*model.layout.names, "altitude", "phi", "theta", "psi", "airspeed"]
     first += ["dynamic_pressure", "alpha", "beta"]
     first += [f"input_{name}" for name in model.input_names]
+    first += [n for n in MASS_CHANNELS if n in names]
     rest = sorted({n.rsplit("_", 1)[0] for n in names if n not in first})
     return first + [f"{group}_{axis}" for group in rest for axis in WRENCH_AXES]
 

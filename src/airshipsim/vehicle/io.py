@@ -14,6 +14,7 @@ from .spec import (
     Actuators,
     AddedMass,
     Ballast,
+    Ballonet,
     Body,
     ControlSurfaces,
     Envelope,
@@ -22,7 +23,11 @@ from .spec import (
     Gondola,
     MassElement,
     MassProperties,
+    MovingMass,
+    Payload,
+    PressureSystem,
     Rotor,
+    Tank,
     Thruster,
     VehicleSpec,
 )
@@ -41,8 +46,17 @@ _TABLES = {
     "actuators": Actuators,
     "mass_properties": MassProperties,
     "added_mass": AddedMass,
+    "pressure": PressureSystem,
 }
-_ARRAYS = {"masses": MassElement, "thrusters": Thruster, "rotors": Rotor}
+_ARRAYS = {
+    "masses": MassElement,
+    "thrusters": Thruster,
+    "rotors": Rotor,
+    "tanks": Tank,
+    "payloads": Payload,
+    "ballonets": Ballonet,
+    "moving_masses": MovingMass,
+}
 
 
 def preset_names():

@@ -24,6 +24,7 @@ __all__ = [
     "rigid_body_properties",
     "origin_in_datum",
     "neutral_ballast_mass",
+    "ballonet_fill_air_density",
 ]
 
 
@@ -68,6 +69,10 @@ def _fixed_parts(spec):
     env = spec.envelope
     if env is not None:
         gas_mass = env.lifting_gas_mass(spec.gas)
+        if spec.ballonets and env.gas_mass is None:
+            # the gas fills the envelope less the ballonets' air at the fill condition
+            filled = sum(b.fill_volume for b in spec.ballonets)
+            gas_mass *= 1.0 - filled / env.displaced_volume
         if gas_mass > 0.0:
             out.append(
                 _part(
@@ -96,7 +101,35 @@ def _fixed_parts(spec):
     out.extend(_part(f"rotor {r.name}", r.mass, r.position) for r in spec.rotors)
     if spec.ballast is not None and spec.ballast.mass is not None:
         out.append(_part("ballast", spec.ballast.mass, spec.ballast.position))
+    out.extend(_part(f"tank {t.name}", t.mass, t.position) for t in spec.tanks)
+    out.extend(_part(f"payload {p.name}", p.mass, p.position, p.inertia) for p in spec.payloads)
+    if spec.ballonets:
+        rho_air = ballonet_fill_air_density(spec)
+        out.extend(
+            _part(f"ballonet {b.name}", rho_air * b.fill_volume, b.position) for b in spec.ballonets
+        )
+    out.extend(_part(f"moving mass {m.name}", m.mass, m.position) for m in spec.moving_masses)
     return [p for p in out if p.mass > 0.0]
+
+
+def ballonet_fill_air_density(spec):
+    """Density of the ballonets' air at the gas fill condition [kg/m^3].
+
+    The air is at the gas pressure, ambient plus the fill superpressure (``[gas]``, else the
+    ``[pressure]`` set point, else 0), and at the ambient temperature of the fill altitude
+    (``[gas] altitude``, else sea level), US 1976.
+    """
+    from ..environment.atmosphere import isa
+    from .envelope import gas_density
+
+    gas, pressure = spec.gas, spec.pressure
+    altitude = gas.altitude if gas is not None else 0.0
+    if gas is not None:
+        dp = gas.superpressure
+    else:
+        dp = pressure.superpressure if pressure is not None and pressure.superpressure else 0.0
+    air = isa(altitude)
+    return gas_density("air", float(air.pressure) + dp, float(air.temperature))
 
 
 def neutral_ballast_mass(spec, fixed=None):

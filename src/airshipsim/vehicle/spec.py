@@ -25,6 +25,14 @@ from .validation import (
     as_vector3,
     check_inertia,
 )
+from .variable_mass_spec import (
+    Ballonet,
+    MovingMass,
+    Payload,
+    PressureSystem,
+    Tank,
+    check_variable_mass,
+)
 
 __all__ = [
     "Body",
@@ -47,6 +55,11 @@ __all__ = [
     "HullFin",
     "ControlSurfaces",
     "SimpleAero",
+    "Tank",
+    "Payload",
+    "Ballonet",
+    "PressureSystem",
+    "MovingMass",
 ]
 
 ORIGINS = ("centre_of_volume", "cg", "nose", "datum")
@@ -270,6 +283,16 @@ class VehicleSpec:
         Movable fin surfaces and their inputs (with ``hull_fin``).
     actuators : Actuators or None
         First-order lags and rate limits of inputs (extra states).
+    tanks : tuple of Tank
+        Fuel or water drained in flight (states).
+    payloads : tuple of Payload
+        Masses released by an input.
+    ballonets : tuple of Ballonet
+        Air bags inside the envelope (states), with ``pressure`` the pressure system.
+    pressure : PressureSystem or None
+        Envelope superpressure regulator, gas leakage and relief valve.
+    moving_masses : tuple of MovingMass
+        Point masses moving inside the body.
     source : dict
         Provenance: paper, table, what was measured, what was assumed.
     """
@@ -289,12 +312,19 @@ class VehicleSpec:
     aerodynamics: tuple = ()
     control_surfaces: ControlSurfaces | None = None
     actuators: Actuators | None = None
+    tanks: tuple = ()
+    payloads: tuple = ()
+    ballonets: tuple = ()
+    pressure: PressureSystem | None = None
+    moving_masses: tuple = ()
     source: dict = field(default_factory=dict)
 
     def __post_init__(self):
         _set(self, "masses", tuple(self.masses))
         _set(self, "thrusters", tuple(self.thrusters))
         _set(self, "rotors", tuple(self.rotors))
+        for key in ("tanks", "payloads", "ballonets", "moving_masses"):
+            _set(self, key, tuple(getattr(self, key)))
         aero = self.aerodynamics
         _set(
             self,
@@ -303,6 +333,7 @@ class VehicleSpec:
         )
         env = self.envelope
         parts = (self.masses, self.thrusters, self.rotors, self.fins, self.gondola, self.ballast)
+        parts = (*parts, self.tanks, self.payloads, self.moving_masses)
         has_fabric = env is not None and env.fabric() is not None
         if not any(parts) and not has_fabric and self.mass_properties is None:
             raise SpecError("masses", "", "no mass: give [[masses]] or [mass_properties]")
@@ -323,6 +354,7 @@ class VehicleSpec:
         if self.ballast is not None and self.ballast.neutral_altitude is not None and env is None:
             raise SpecError("ballast", "neutral_altitude", "neutral buoyancy needs an [envelope]")
         self._check_aerodynamics()
+        check_variable_mass(self)
         if self.mass_properties is None:
             self.check_total_inertia()
 
