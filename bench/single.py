@@ -5,8 +5,8 @@ What is measured (all rates are MEDIANS over several timed runs made after compi
 1. Single vehicle, RK4, dt = 0.01 s, preset ``spheroid`` from 100 m altitude, pitch 0.17 rad,
    u = 2 m/s: the whole ``asim.simulate(model, duration=60.0, ...)`` call (argument handling,
    the jitted scan, transfer of the history to NumPy, building the ``Trajectory``) ->
-   steps/s and real-time factor (simulated s per wall s). The same for the full model
-   ``bench/uett_like.toml`` (hull_fin + control surfaces + strip-theory added mass, steady
+   steps/s and real-time factor (simulated s per wall s). The same for the full model, the
+   ``uett`` preset (hull_fin + four independent control surfaces + two thrusters, steady
    wind), whose ratio to JSBSim the aerodynamics issue asks to keep at 3x.
 2. Batches of B vehicles with ``asim.simulate_batch`` (one jit + vmap), initial states =
    the single-vehicle state with seeded random attitude perturbations (N(0, 0.05 rad) per
@@ -99,7 +99,7 @@ def kernel_seconds(api, name, call, repeats):
         setattr(lib, name, kernel)
 
 
-FULL_MODEL = Path(__file__).with_name("uett_like.toml")
+FULL_MODEL = "uett"
 FULL_INITIAL = dict(position_n=[0.0, 0.0, -67.0], euler=[0.0, 0.02, 0.0], velocity_b=[8.0, 0, 0])
 
 
@@ -273,7 +273,7 @@ def print_report(r):
         ),
         ("airshipsim / JSBSim", "ratio", f"{r['ratio_vs_jsbsim']:.2f}x", ""),
         (
-            "full model: uett_like.toml, wind",
+            "full model: uett preset, wind",
             "steps/s",
             fmt(r["full"]["steps_per_s"]),
             "hull_fin + surfaces + strip-theory M_A",
