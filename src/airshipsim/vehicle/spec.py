@@ -14,6 +14,7 @@ from dataclasses import dataclass, field, fields
 
 import numpy as np
 
+from .aero_polynomial import PolynomialAerodynamics
 from .aero_spec import SIMPLE_MODELS, ControlSurfaces, HullFin, SimpleAero
 from .components import Actuators, Ballast, Fins, Gondola, Rotor, Thruster
 from .envelope import GASES, SHAPES, Envelope, Gas
@@ -47,6 +48,7 @@ __all__ = [
     "HullFin",
     "ControlSurfaces",
     "SimpleAero",
+    "PolynomialAerodynamics",
 ]
 
 ORIGINS = ("centre_of_volume", "cg", "nose", "datum")
@@ -89,19 +91,30 @@ class MassElement:
     inertia : 3x3 tuple
         Inertia tensor of the part about its own centre of mass, body axes [kg m^2];
         zero for a point mass.
+    effective_inertia : bool
+        ``True``: ``inertia`` is an identified *effective* value that may include the
+        inertia of the air carried along (a model without added mass, e.g. the RGBlimp
+        preset). Only symmetry and positive semi-definiteness are checked, not the
+        triangle inequality ``I1 + I2 >= I3`` that every rigid body obeys; the check of
+        the vehicle's total inertia is relaxed the same way.
     """
 
     name: str
     mass: float
     position: tuple
     inertia: tuple = ZERO3x3
+    effective_inertia: bool = False
 
     def __post_init__(self):
         table = f"masses.{self.name}"
         _set(self, "mass", as_float(table, "mass", self.mass, minimum=0.0, strictly=True))
         _set(self, "position", as_vector3(table, "position", self.position))
         _set(self, "inertia", as_matrix(table, "inertia", self.inertia, (3, 3)))
-        check_inertia(table, "inertia", self.inertia, allow_zero=True)
+        if not isinstance(self.effective_inertia, bool):
+            raise SpecError(table, "effective_inertia", "must be true or false")
+        check_inertia(
+            table, "inertia", self.inertia, allow_zero=True, physical=not self.effective_inertia
+        )
 
 
 @dataclass(frozen=True, slots=True)
@@ -230,7 +243,11 @@ class ConstantDrag:
             _set(self, "point", as_vector3(t, "point", self.point))
 
 
-AERODYNAMIC_MODELS = {"constant_drag": ConstantDrag, "hull_fin": HullFin}
+AERODYNAMIC_MODELS = {
+    "constant_drag": ConstantDrag,
+    "hull_fin": HullFin,
+    "polynomial": PolynomialAerodynamics,
+}
 AERODYNAMIC_MODELS.update(dict.fromkeys(SIMPLE_MODELS, SimpleAero))
 
 
@@ -401,7 +418,8 @@ class VehicleSpec:
         from .mass import rigid_body_properties
 
         _, _, inertia = rigid_body_properties(self)
-        check_inertia("masses", "inertia", inertia)
+        physical = not any(m.effective_inertia for m in self.masses)
+        check_inertia("masses", "inertia", inertia, physical=physical)
 
     @classmethod
     def field_names(cls):

@@ -76,11 +76,12 @@ def as_choice(table, key, value, choices):
     return value
 
 
-def check_inertia(table, key, inertia, *, allow_zero=False):
+def check_inertia(table, key, inertia, *, allow_zero=False, physical=True):
     """A symmetric inertia tensor whose principal moments obey the triangle inequalities.
 
     A real mass distribution has ``I1 + I2 >= I3`` for every permutation of the principal
-    moments; violating it means the tensor belongs to no physical body.
+    moments; violating it means the tensor belongs to no physical body. ``physical=False``
+    skips that test (an identified effective inertia that includes the air's inertia).
     """
     I = np.asarray(inertia, dtype=float)
     scale = max(float(np.max(np.abs(I))), 1e-300)
@@ -96,7 +97,7 @@ def check_inertia(table, key, inertia, *, allow_zero=False):
             f"inertia tensor must be positive definite, principal moments {principal.tolist()}",
         )
     i1, i2, i3 = principal
-    if i1 + i2 < i3 * (1.0 - 1e-9):
+    if physical and i1 + i2 < i3 * (1.0 - 1e-9):
         raise SpecError(
             table,
             key,

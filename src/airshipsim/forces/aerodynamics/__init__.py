@@ -16,6 +16,7 @@ from .coefficients import CoefficientAero
 from .common import air_data
 from .derivatives import DerivativeAero
 from .hull_fin import FinAero, GondolaAero, HullAero, SurfaceAero
+from .polynomial import PolynomialAero
 from .sphere import SphereAero, morrison_sphere_drag, sphere_drag_curve
 from .tables import AeroTableError, TableAero
 
@@ -27,6 +28,7 @@ __all__ = [
     "FinAero",
     "GondolaAero",
     "HullAero",
+    "PolynomialAero",
     "SphereAero",
     "SurfaceAero",
     "TableAero",
@@ -59,6 +61,35 @@ def _simple_module(spec, table, r_ref, names):
     return TableAero.from_csv(path, r_ref=r_ref, **params), names
 
 
+def _polynomial_module(table, r_ref, name):
+    """The force model of one ``model = "polynomial"`` table."""
+    return PolynomialAero(
+        terms=table.coefficients,
+        reference_area=table.reference_area,
+        reference_length=table.reference_length,
+        axes=table.axes,
+        damping=table.damping_matrix(),
+        damping_axes=table.damping_axes,
+        v_min=table.v_min,
+        r_ref=r_ref,
+        name=name,
+    )
+
+
+def _polynomial_names(tables):
+    """Output labels of the polynomial tables: ``aero_<name>``, or numbered defaults."""
+    names, count = [], 0
+    for table in tables:
+        if table.model != "polynomial":
+            continue
+        if table.name is not None:
+            names.append(f"aero_{table.name}")
+        else:
+            count += 1
+            names.append("aero_polynomial" if count == 1 else f"aero_polynomial_{count}")
+    return iter(names)
+
+
 def aerodynamic_modules(spec, origin, centre, M_A):
     """Force modules and input names of every ``[[aerodynamics]]`` table of ``spec``.
 
@@ -75,6 +106,7 @@ def aerodynamic_modules(spec, origin, centre, M_A):
     input_names : tuple of the inputs they read (control surfaces)
     """
     modules, names = [], ()
+    polynomial_names = _polynomial_names(spec.aerodynamics)
     for table in spec.aerodynamics:
         if table.model == "constant_drag":
             point = np.asarray(table.point) if table.point is not None else centre
@@ -84,6 +116,11 @@ def aerodynamic_modules(spec, origin, centre, M_A):
                     drag_coefficient=jnp.asarray(table.drag_coefficient),
                     r_point=jnp.asarray(point - origin),
                 )
+            )
+        elif table.model == "polynomial":
+            point = np.asarray(table.point) if table.point is not None else centre
+            modules.append(
+                _polynomial_module(table, jnp.asarray(point - origin), next(polynomial_names))
             )
         elif table.model == "hull_fin":
             parts, surface_names = hull_fin_modules(spec, table, origin, M_A, len(names))
