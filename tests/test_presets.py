@@ -21,7 +21,7 @@ from airshipsim.frames import transport_wrench
 from airshipsim.vehicle import SpecError, parallel_axis
 from airshipsim.vehicle.validation import check_inertia
 
-SEED_PRESETS = ("micro_sphere", "tri_turbofan", "uett", "mc500")
+SEED_PRESETS = ("micro_sphere", "tri_turbofan", "uett", "mc500", "rgblimp")
 LB = 0.45359237  # [kg] exactly
 LBF = 4.4482216152605  # [N] exactly (lb x 9.80665)
 FT = 0.3048  # [m] exactly
@@ -63,10 +63,15 @@ def test_preset_builds_with_a_positive_definite_mass_matrix_and_sources(name):
     np.testing.assert_allclose(M, M.T, rtol=0.0, atol=1e-12 * np.abs(M).max())
     assert np.linalg.eigvalsh(M)[0] > 0.0
     assert np.linalg.eigvalsh(np.asarray(model.M_A))[0] > -1e-12 * np.abs(M).max()
-    # The inertia about the CG is a physical one (positive definite, triangle inequality).
-    check_inertia("preset", name, np.asarray(model.inertia_g))
+    # The inertia about the CG is a physical one (positive definite, triangle inequality),
+    # except where the file declares an effective inertia (rgblimp: the authors' identified
+    # diag(0.03, 0.015, 0.01) breaks the triangle inequality, docs/rgblimp.md).
+    effective = any(m.effective_inertia for m in spec.masses)
+    if not effective:
+        check_inertia("preset", name, np.asarray(model.inertia_g))
+    assert effective == (name == "rgblimp")
     # Provenance: the paper and the assumptions are recorded; the file round-trips.
-    assert spec.source["paper"].startswith(("Micro-airship", "Frye", "Wasim", "Bestaoui"))
+    assert spec.source["paper"].startswith(("Micro-airship", "Frye", "Wasim", "Bestaoui", "Y. Zhu"))
     assert len(spec.source) >= 8
     assert asim.load_vehicle_text(asim.dump_vehicle(spec)) == spec
 

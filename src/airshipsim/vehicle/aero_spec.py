@@ -10,15 +10,55 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .validation import SpecError, as_choice, as_float
+from .validation import SpecError, as_choice, as_float, as_vector3
 
-__all__ = ["HullFin", "ControlSurfaces", "SimpleAero", "SURFACE_MODES", "SIMPLE_MODELS"]
+__all__ = [
+    "ConstantDrag",
+    "HullFin",
+    "ControlSurfaces",
+    "SimpleAero",
+    "SURFACE_MODES",
+    "SIMPLE_MODELS",
+]
 
 SURFACE_MODES = ("mixed", "individual")
 
 
 def _set(obj, name, value):
     object.__setattr__(obj, name, value)
+
+
+@dataclass(frozen=True, slots=True)
+class ConstantDrag:
+    """``[aerodynamics] model = "constant_drag"``: isotropic quadratic drag.
+
+    ``F = -0.5 rho |v_r| v_r S C_D`` at ``point``, opposite to the air-relative velocity of the
+    point; no lift, side force or moment about that point (NESC check case 4; seed 000 eq. 6-7
+    with ``S = Vol^(2/3)``).
+
+    Attributes
+    ----------
+    reference_area : float
+        Reference area S [m^2].
+    drag_coefficient : float
+        C_D [-].
+    point : tuple of 3 float, optional
+        Where the drag acts, datum frame [m]; default the centre of volume, or the CG
+        without an envelope.
+    """
+
+    reference_area: float
+    drag_coefficient: float
+    model: str = "constant_drag"
+    point: tuple | None = None
+
+    def __post_init__(self):
+        t = "aerodynamics"
+        as_choice(t, "model", self.model, ("constant_drag",))
+        _set(self, "reference_area", as_float(t, "reference_area", self.reference_area, minimum=0))
+        _set(self, "drag_coefficient", as_float(t, "drag_coefficient", self.drag_coefficient))
+        if self.point is not None:
+            _set(self, "point", as_vector3(t, "point", self.point))
 
 
 @dataclass(frozen=True)

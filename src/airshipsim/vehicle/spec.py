@@ -12,10 +12,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, fields
 
-import numpy as np
-
+from .added_mass_spec import AddedMass
 from .aero_polynomial import PolynomialAerodynamics
-from .aero_spec import SIMPLE_MODELS, ControlSurfaces, HullFin, SimpleAero
+from .aero_spec import SIMPLE_MODELS, ConstantDrag, ControlSurfaces, HullFin, SimpleAero
 from .components import Actuators, Ballast, Fins, Gondola, Rotor, Thruster
 from .envelope import GASES, SHAPES, Envelope, Gas
 from .validation import (
@@ -154,106 +153,6 @@ class MassProperties:
         _set(self, "cg", as_vector3(t, "cg", self.cg))
         _set(self, "inertia", as_matrix(t, "inertia", self.inertia, (3, 3)))
         check_inertia(t, "inertia", self.inertia)
-
-
-ADDED_MASS_METHODS = ("explicit", "ellipsoid", "strip_theory")
-
-
-@dataclass(frozen=True, slots=True)
-class AddedMass:
-    """``[added_mass]``: the added-mass matrix ``M_A`` (Fossen sign, positive semi-definite).
-
-    Attributes
-    ----------
-    method : str
-        ``"explicit"``: the 6x6 ``matrix`` as given. ``"ellipsoid"``: Lamb/Tuckerman factors
-        of the envelope (sphere, prolate spheroid or triaxial ellipsoid). ``"strip_theory"``:
-        slices of an axisymmetric envelope plus the fins' cruciform increment (seed 003).
-    matrix : 6x6 tuple, optional
-        ``M_A = -[[X_udot, X_vdot, ...], ...]`` about ``point`` [kg, kg m, kg m^2]; only for
-        ``"explicit"``.
-    point : tuple of 3 float, optional
-        Point about which ``matrix`` is given, datum frame [m]; default the centre of volume.
-    reference_altitude : float
-        The geometric methods scale with the air density, taken from US 1976 at this
-        altitude [m] (a named simplification: ``M_A`` is constant in flight).
-    correction : str
-        Strip theory: ``"lamb"`` (hull terms scaled to Lamb's spheroid factors of the same
-        fineness) or ``"none"`` (slender-body strip theory).
-    n_slices : int
-        Strip theory: number of slices.
-    """
-
-    method: str = "explicit"
-    matrix: tuple | None = None
-    point: tuple | None = None
-    reference_altitude: float = 0.0
-    correction: str = "lamb"
-    n_slices: int = 400
-
-    def __post_init__(self):
-        t = "added_mass"
-        as_choice(t, "method", self.method, ADDED_MASS_METHODS)
-        if (self.method == "explicit") != (self.matrix is not None):
-            raise SpecError(t, "matrix", "is required for method 'explicit' and only for it")
-        as_choice(t, "correction", self.correction, ("lamb", "none"))
-        if not isinstance(self.n_slices, int) or self.n_slices < 10:
-            raise SpecError(t, "n_slices", f"must be an integer >= 10, got {self.n_slices!r}")
-        _set(
-            self,
-            "reference_altitude",
-            as_float(t, "reference_altitude", self.reference_altitude, minimum=-2000.0),
-        )
-        if self.point is not None:
-            _set(self, "point", as_vector3(t, "point", self.point))
-        if self.matrix is None:
-            return
-        _set(self, "matrix", as_matrix(t, "matrix", self.matrix, (6, 6)))
-        M = np.asarray(self.matrix)
-        scale = max(float(np.max(np.abs(M))), 1e-300)
-        if not np.allclose(M, M.T, rtol=0.0, atol=1e-9 * scale):
-            raise SpecError(t, "matrix", "added-mass matrix must be symmetric")
-        smallest = float(np.linalg.eigvalsh(M)[0])
-        if smallest < -1e-9 * scale:
-            raise SpecError(
-                t,
-                "matrix",
-                f"added-mass matrix must be positive semi-definite "
-                f"(smallest eigenvalue {smallest:.6g}; Fossen sign M_A = -[X_udot ...])",
-            )
-
-
-@dataclass(frozen=True, slots=True)
-class ConstantDrag:
-    """``[aerodynamics] model = "constant_drag"``: isotropic quadratic drag.
-
-    ``F = -0.5 rho |v_r| v_r S C_D`` at ``point``, opposite to the air-relative velocity of the
-    point; no lift, side force or moment about that point (NESC check case 4; seed 000 eq. 6-7
-    with ``S = Vol^(2/3)``).
-
-    Attributes
-    ----------
-    reference_area : float
-        Reference area S [m^2].
-    drag_coefficient : float
-        C_D [-].
-    point : tuple of 3 float, optional
-        Where the drag acts, datum frame [m]; default the centre of volume, or the CG
-        without an envelope.
-    """
-
-    reference_area: float
-    drag_coefficient: float
-    model: str = "constant_drag"
-    point: tuple | None = None
-
-    def __post_init__(self):
-        t = "aerodynamics"
-        as_choice(t, "model", self.model, ("constant_drag",))
-        _set(self, "reference_area", as_float(t, "reference_area", self.reference_area, minimum=0))
-        _set(self, "drag_coefficient", as_float(t, "drag_coefficient", self.drag_coefficient))
-        if self.point is not None:
-            _set(self, "point", as_vector3(t, "point", self.point))
 
 
 AERODYNAMIC_MODELS = {
