@@ -14,7 +14,8 @@ import jax
 
 jax.config.update("jax_enable_x64", True)
 
-from . import frames, plotting  # noqa: E402
+from . import analysis, frames, plotting  # noqa: E402
+from .analysis import TrimError, TrimResult, TrimVariable, trim  # noqa: E402
 from .batch import BatchTrajectory, simulate_batch, stack_models  # noqa: E402
 from .dynamics import coriolis_force, coriolis_matrix, derivatives, wrenches  # noqa: E402
 from .environment import (  # noqa: E402
@@ -58,6 +59,11 @@ from .vehicle import (  # noqa: E402
 __version__ = "0.1.0"
 
 __all__ = [
+    "analysis",
+    "trim",
+    "TrimResult",
+    "TrimError",
+    "TrimVariable",
     "CALM",
     "DiscreteGust",
     "DrydenTurbulence",

@@ -120,6 +120,17 @@ class PressureSystem(eqx.Module):
         p = air.pressure + self.superpressure(m_gas, m_air, air)
         return m_air * self.R_air * air.temperature / p
 
+    def equilibrium_air(self, m_gas, air):
+        """Ballonet air [kg] (n,) that holds the set point, shared by capacity, within [0, full].
+
+        ``p = p_amb + dp_set``: the gas takes ``m_gas R_gas T / p``, the air the rest of the
+        envelope, at density ``p / (R_air T)``.
+        """
+        p = air.pressure + self.set_point
+        T = air.temperature
+        v_air = jnp.clip(self.volume - m_gas * self.R_gas * T / p, 0.0, jnp.sum(self.volume_max))
+        return v_air * self.volume_max / jnp.sum(self.volume_max) * p / (self.R_air * T)
+
     def rates(self, m_gas, m_air, u, air):
         """``(mdot_gas, mdot_in (n,), mdot_out (n,), superpressure)`` [kg/s, Pa]."""
         T = air.temperature

@@ -1,0 +1,81 @@
+"""Why a trim failed: the limits reached, the residual left, the largest trimmable airspeed."""
+
+from __future__ import annotations
+
+from .limits import input_limits
+from .trim_variables import ATTITUDE
+
+__all__ = ["failure_message"]
+
+
+def _unit(name):
+    if name.startswith("thrust_"):
+        return "N"
+    if name.startswith("speed_"):
+        return "rad/s"
+    if (
+        name in ATTITUDE
+        or name.startswith(("vector_", "surface_"))
+        or name
+        in (
+            "elevator",
+            "rudder",
+            "aileron",
+        )
+    ):
+        return "rad"
+    return ""
+
+
+def failure_message(result, model, kind, variables, retry, airspeed):
+    """The message of a failed trim: limits reached, residual left, largest airspeed."""
+    condition = f"{kind} flight at {airspeed:g} m/s" if kind != "hover" else "hover"
+    parts = [f"no trim for {condition} (residual {result.residual_norm:.3g})"]
+    limits = input_limits(model)
+    reached = {}
+    for name, side in result.active.items():
+        if name in limits:
+            bound = limits[name][1 if side == "upper" else 0]
+            what = "thrust" if name.startswith("thrust_") else name
+            reached.setdefault((what, bound, _unit(name)), []).append(name)
+        elif name not in model.input_names and not any(name == v.name for v in variables):
+            parts.append(f"{name} at its {side} bound")
+    for (what, bound, unit), members in reached.items():
+        parts.append(
+            f"{what} limit {bound:g} {unit} reached ({', '.join(members)})".replace(" )", ")")
+        )
+    saturated_power = any(
+        side == "upper" and name.startswith(("thrust_", "speed_"))
+        for name, side in result.active.items()
+    )
+    if len(parts) == 1:
+        worst = sorted(result.residual.items(), key=lambda kv: -abs(kv[1]))[:3]
+        shown = ", ".join(f"{k} = {v:.3g}" for k, v in worst if abs(v) > 0)
+        free = ", ".join(v.name for v in variables) or "none"
+        parts.append(f"the free variables ({free}) cannot balance {shown}")
+    message = "; ".join(parts)
+    if saturated_power and kind != "hover":
+        v_max = _largest_airspeed(model, kind, airspeed, retry)
+        if v_max is not None:
+            message += f"; maximum {kind} airspeed is {v_max:.4g} m/s"
+    return message
+
+
+def _largest_airspeed(model, kind, airspeed, retry, iterations=40):
+    """Bisection on the airspeed between a trimmable fraction of it and it [m/s]."""
+
+    from .trim import trim
+
+    def ok(v):
+        return trim(model, kind, airspeed=v, raise_on_failure=False, **retry).success
+
+    low = next((f * airspeed for f in (0.5, 0.2, 0.05, 0.01) if ok(f * airspeed)), None)
+    if low is None:
+        return None
+    high = airspeed
+    for _ in range(iterations):
+        if high - low < 1e-4 * high:
+            break
+        mid = 0.5 * (low + high)
+        low, high = (mid, high) if ok(mid) else (low, mid)
+    return low
