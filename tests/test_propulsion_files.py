@@ -101,3 +101,45 @@ def test_thrusters_and_rotors_add_their_mass(model):
     bad = PROPELLED.replace("k_f = 1e-4", "k_f = -1e-4")
     with pytest.raises(asim.VehicleFileError, match=r"\[rotors.tail\] k_f: must be >= 0"):
         asim.load_vehicle_text(bad)
+
+
+CURVED = """
+name = "curve"
+[body]
+origin = "datum"
+[[masses]]
+name = "body"
+mass = 2.0
+position = [0.0, 0.0, 0.0]
+inertia = [[1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0]]
+[[thrusters]]
+name = "fan"
+position = [-1.0, 0.0, 0.5]
+thrust_curve = [[-1.0, -3.0], [0.0, 0.0], [0.5, 2.0], [1.0, 10.0]]
+"""
+
+
+@pytest.mark.parametrize(
+    ("command", "thrust"),
+    [(0.75, 6.0), (0.25, 1.0), (-0.5, -1.5), (2.0, 10.0), (-4.0, -3.0)],
+)
+def test_thrust_curve_is_interpolated_and_held_at_its_ends(command, thrust):
+    """Piecewise linear by hand: between (0.5, 2) and (1, 10) a command of 0.75 gives 6 N."""
+    model = asim.build_model(asim.load_vehicle_text(CURVED))
+    assert model.input_names == ("thrust_fan",)
+    x0 = asim.InitialState().to_state(model)
+    tau = asim.wrenches(0.0, x0, np.array([command]), model, asim.Environment())["thruster_fan"]
+    # thrust along +x at (-1, 0, 0.5): M = r x F = (0, 0.5 T, 0)
+    np.testing.assert_allclose(tau, [thrust, 0, 0, 0, 0.5 * thrust, 0], atol=1e-12)
+    assert asim.analysis.input_limits(model)["thrust_fan"] == (-1.0, 1.0)
+
+
+def test_thrust_curve_errors_and_round_trip():
+    spec = asim.load_vehicle_text(CURVED)
+    assert spec.thrusters[0].max_thrust == 10.0
+    assert asim.load_vehicle_text(asim.dump_vehicle(spec)) == spec
+    bad = CURVED.replace("[0.5, 2.0], [1.0, 10.0]", "[1.0, 2.0], [0.5, 10.0]")
+    with pytest.raises(asim.VehicleFileError, match="thrust_curve: commands must be"):
+        asim.load_vehicle_text(bad)
+    with pytest.raises(asim.VehicleFileError, match="thrust_curve: must be rows"):
+        asim.load_vehicle_text(CURVED.replace("[[-1.0, -3.0], ", "[[-1.0], "))

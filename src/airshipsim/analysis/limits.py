@@ -10,6 +10,8 @@ __all__ = ["input_limits"]
 
 
 def _thruster_command_limits(f):
+    if f.curve_command is not None:
+        return float(f.curve_command[0]), float(f.curve_command[-1])
     hi = float(f.max_thrust)
     gain = float(f.reverse_gain)
     lo = float(f.min_thrust) / gain if gain > 0 and float(f.min_thrust) < 0 else 0.0

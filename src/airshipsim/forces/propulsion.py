@@ -123,6 +123,9 @@ class Thruster(eqx.Module):
         Vectoring angle limits (min, max) [rad] (default ``(-pi, pi)``).
     torque_ratio : float
         Reaction torque per unit thrust ``k_q`` [N m / N = m] (default 0).
+    curve : ((command, thrust [N]), ...), optional
+        Thrust map: ``T = interp(c, command, thrust)`` (held at the ends) instead of the
+        linear law; ``reverse_gain`` is then unused.
     spin : float
         ``+1`` if the propeller turns right-handed about the thrust direction, ``-1`` if not.
     name : str
@@ -138,6 +141,8 @@ class Thruster(eqx.Module):
     vector_limits: jax.Array
     torque_ratio: jax.Array
     spin: jax.Array
+    curve_command: jax.Array | None
+    curve_thrust: jax.Array | None
     input_index: int = eqx.field(static=True)
     vector_index: int | None = eqx.field(static=True)
     name: str = eqx.field(static=True)
@@ -156,6 +161,7 @@ class Thruster(eqx.Module):
         torque_ratio=0.0,
         spin=1.0,
         name: str = "thruster",
+        curve=None,
     ):
         if (vector_axis is None) != (vector_index is None):
             raise ValueError("Thruster: give both vector_axis and vector_index, or neither")
@@ -173,11 +179,21 @@ class Thruster(eqx.Module):
         self.torque_ratio = jnp.asarray(torque_ratio, dtype=float)
         self.spin = jnp.asarray(spin, dtype=float)
         self.name = name
+        if curve is None:
+            self.curve_command = self.curve_thrust = None
+        else:
+            table = np.asarray(curve, dtype=float)
+            self.curve_command = jnp.asarray(table[:, 0])
+            self.curve_thrust = jnp.asarray(table[:, 1])
 
     def thrust(self, u):
-        """Thrust ``T`` [N] of the input vector ``u`` (saturated, reverse gain applied)."""
+        """Thrust ``T`` [N] of the input vector ``u`` (saturated, reverse gain applied, or
+        interpolated in the thrust curve)."""
         c = u[self.input_index]
-        raw = jnp.where(c >= 0.0, c, self.reverse_gain * c)
+        if self.curve_command is not None:
+            raw = jnp.interp(c, self.curve_command, self.curve_thrust)
+        else:
+            raw = jnp.where(c >= 0.0, c, self.reverse_gain * c)
         return jnp.clip(raw, self.min_thrust, self.max_thrust)
 
     def vector_angle(self, u):

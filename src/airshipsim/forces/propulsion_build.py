@@ -39,7 +39,12 @@ def propulsion_modules(spec, origin, first_input=0):
                 direction=t.direction,
                 input_index=thrust_index,
                 max_thrust=t.max_thrust,
-                min_thrust=-t.reverse_gain * t.max_thrust,
+                min_thrust=(
+                    -t.reverse_gain * t.max_thrust
+                    if t.thrust_curve is None
+                    else min(0.0, min(row[1] for row in t.thrust_curve))
+                ),
+                curve=t.thrust_curve,
                 reverse_gain=t.reverse_gain,
                 vector_axis=t.vector_axis,
                 vector_index=vector_index,

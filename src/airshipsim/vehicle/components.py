@@ -9,6 +9,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from .fins import FIN_LAYOUTS, Fin, FinSet
 from .parts import Box, EllipsoidBody
 from .validation import SpecError, as_choice, as_float, as_vector3
@@ -162,8 +164,12 @@ class Thruster:
         Mass [kg] (motor, propeller, mount), a point mass.
     direction : (3,) thrust direction at zero vectoring (body axes); default forward.
     max_thrust : float, optional
-        Largest forward thrust [N]; without it the thruster is only a mass. Input
-        ``thrust_<name>`` is the thrust command [N].
+        Largest forward thrust [N]; without it (and without ``thrust_curve``) the thruster is
+        only a mass. Input ``thrust_<name>`` is the thrust command [N].
+    thrust_curve : ((command, thrust [N]), ...), optional
+        A measured thrust map, piecewise linear in the command (throttle, PWM, rpm ...), held
+        at its end values outside; the input ``thrust_<name>`` is then the command. Reverse
+        thrust is its negative rows; ``max_thrust`` defaults to its largest thrust.
     reverse_gain : float
         A negative command gives ``reverse_gain * command`` (seed 001's fans are weaker in
         reverse), down to ``-reverse_gain * max_thrust``; 0 for a non-reversible propulsor.
@@ -181,6 +187,7 @@ class Thruster:
     mass: float = 0.0
     direction: tuple = (1.0, 0.0, 0.0)
     max_thrust: float | None = None
+    thrust_curve: tuple | None = None
     reverse_gain: float = 1.0
     vector_axis: tuple | None = None
     vector_limits_deg: tuple = (-90.0, 90.0)
@@ -194,6 +201,17 @@ class Thruster:
         _set(self, "direction", _unit(t, "direction", self.direction))
         if self.max_thrust is not None:
             _set(self, "max_thrust", as_float(t, "max_thrust", self.max_thrust, minimum=0.0))
+        if self.thrust_curve is not None:
+            curve = (
+                np.asarray(self.thrust_curve, dtype=float) if _is_table(self.thrust_curve) else None
+            )
+            if curve is None or curve.ndim != 2 or curve.shape[1] != 2 or curve.shape[0] < 2:
+                raise SpecError(t, "thrust_curve", "must be rows [command, thrust] (at least two)")
+            if not np.all(np.isfinite(curve)) or np.any(np.diff(curve[:, 0]) <= 0):
+                raise SpecError(t, "thrust_curve", "commands must be finite and increasing")
+            _set(self, "thrust_curve", tuple(map(tuple, curve.tolist())))
+            if self.max_thrust is None:
+                _set(self, "max_thrust", float(curve[:, 1].max()))
         _set(self, "reverse_gain", as_float(t, "reverse_gain", self.reverse_gain, minimum=0.0))
         if self.vector_axis is not None:
             _set(self, "vector_axis", _unit(t, "vector_axis", self.vector_axis))
@@ -242,6 +260,14 @@ class Rotor:
         )
         if self.spin not in (1, -1):
             raise SpecError(t, "spin", f"must be 1 or -1, got {self.spin!r}")
+
+
+def _is_table(value):
+    try:
+        np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        return False
+    return True
 
 
 def _unit(table, key, value):
