@@ -155,6 +155,14 @@ def test_divergence_stops_with_a_status_naming_time_and_state():
     assert np.all(np.isfinite(traj.states))
     assert any(issubclass(w.category, asim.SimulationDivergedWarning) for w in caught)
 
+    # Saving every 10th state locates the divergence to its block of 10 steps.
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        sparse = asim.simulate(model, 60.0, 0.01, initial=INIT, save_every=10)
+    t_exact, t_block = traj.status.failed_time, sparse.status.failed_time
+    assert t_block - 10 * 0.01 < t_exact + 1e-9 <= t_block + 2e-9
+    assert sparse.status.failed_state == "r" and np.all(np.isfinite(sparse.states))
+
     # In a batch only the member that diverged gets a failed status.
     def cubic(t, x, u):
         return jnp.array([0.0, 0.0, 0.0, 0.0, 0.0, 5000.0 * x[12] ** 3])

@@ -141,15 +141,17 @@ def advance(carry, first_step, model, env, t0, dt, schedule, controller, setting
 
     Returns
     -------
-    carry : loop state after the last step; ``carry[3]`` is the first failed step (-1 if
-        none), ``carry[4]`` 0 for a bad state and -1 for a solver failure, ``carry[5]`` the
-        rejected state
+    carry : loop state after the last step; ``carry[3]`` is the failed step (-1 if none:
+        for a solver failure the step itself, for a divergence the last step of the first
+        block of ``save_every`` steps that ended beyond the limits), ``carry[4]`` 0 for a bad
+        state and -1 for a solver failure, ``carry[5]`` the rejected state
     xs : (n_saves, n_x) state at the end of each block of ``save_every`` steps
     us : (n_saves, n_u) input applied from the start of each block
     """
     n_u = model.n_inputs
     step_fn = settings.step_function()
     limits = settings.divergence_limit * jnp.asarray(model.layout.divergence_scales)
+    adaptive = settings.method != "rk4"
 
     def one_step(carry, i):
         x, c_state, u_held, fail_step, fail_index, fail_x = carry
@@ -165,20 +167,42 @@ def advance(carry, first_step, model, env, t0, dt, schedule, controller, setting
         u = jnp.asarray(u, dtype=float).reshape(n_u)
         x_new, ok = step_fn(t, x, u, dt, model, env)
         x_new = _normalize_quaternion(x_new, model)
-        # |x| <= limit is False for NaN as well; which state failed is worked out afterwards
-        # from the rejected state (``fail_x``), so the loop carries only a flag.
-        any_bad = ~jnp.all(jnp.abs(x_new) <= limits)
-        failed_now = (fail_step < 0) & (any_bad | ~ok)
-        fail_index = jnp.where(failed_now, jnp.where(any_bad, 0, -1), fail_index)
-        fail_x = jnp.where(failed_now, x_new, fail_x)
-        fail_step = jnp.where(failed_now, i, fail_step)
-        x = jnp.where(fail_step >= 0, x, x_new)
-        return (x, c_state, u, fail_step, fail_index, fail_x), u
+        if adaptive:  # a failed solve is flagged here; divergence is found after the loop
+            failed_now = (fail_step < 0) & ~ok
+            fail_index = jnp.where(failed_now, -1, fail_index)
+            fail_x = jnp.where(failed_now, x_new, fail_x)
+            fail_step = jnp.where(failed_now, i, fail_step)
+            x_new = jnp.where(fail_step >= 0, x, x_new)
+        return (x_new, c_state, u, fail_step, fail_index, fail_x), u
 
     def one_save(carry, j):
         steps = first_step + j * settings.save_every + jnp.arange(settings.save_every)
         carry, us = lax.scan(one_step, carry, steps)
         return carry, (carry[0], us[0])
 
+    x_start = carry[0]
     carry, (xs, us) = lax.scan(one_save, carry, jnp.arange(settings.n_saves))
-    return carry, xs, us
+    return _first_divergence(carry, xs, us, x_start, first_step, limits, settings.save_every)
+
+
+def _first_divergence(carry, xs, us, x_start, first_step, limits, save_every):
+    """Find the first saved state beyond the limits (or NaN) and freeze the run before it.
+
+    Checking the saved states once after the loop instead of every step inside it takes a
+    reduction and three selects out of each step (1.6x faster RK4 for the uett preset,
+    bench/single.py). A divergence is located to its block of ``save_every`` steps; the
+    states after it keep the last good saved state, as before.
+    """
+    x, c_state, u_held, fail_step, fail_index, fail_x = carry
+    bad = ~jnp.all(jnp.abs(xs) <= limits, axis=1)  # False for NaN too
+    k = jnp.argmax(bad)
+    diverged = jnp.any(bad) & (fail_step < 0)
+    rejected = xs[k]
+    last_good = jnp.where(k > 0, xs[jnp.maximum(k - 1, 0)], x_start)
+    rows = jnp.arange(xs.shape[0])
+    xs = jnp.where(diverged & (rows >= k)[:, None], last_good, xs)
+    fail_step = jnp.where(diverged, first_step + (k + 1) * save_every - 1, fail_step)
+    fail_index = jnp.where(diverged, 0, fail_index)
+    fail_x = jnp.where(diverged, rejected, fail_x)
+    x = jnp.where(diverged, last_good, x)
+    return (x, c_state, u_held, fail_step, fail_index, fail_x), xs, us

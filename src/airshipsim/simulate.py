@@ -282,7 +282,20 @@ def simulate(
             progress(done / n_saves)
         if int(carry[3]) >= 0:
             break
+    if int(carry[3]) >= 0 and int(carry[4]) == 0 and save_every > 1 and controller is None:
+        carry = _refine_divergence(model, loop, carry, env, t0_, dt_, schedule, settings)
     return _trajectory(model, env, x0, carry, xs_parts, us_parts, t0, dt, settings)
+
+
+def _refine_divergence(model, loop, carry, env, t0, dt, schedule, settings):
+    """Rerun the block that diverged step by step from its last good state: the exact step
+    and the state that ran away (the loop itself checks only the saved states)."""
+    start = int(carry[3]) - settings.save_every + 1
+    fine = dataclasses.replace(settings, save_every=1, n_saves=settings.save_every)
+    redo, _, _ = loop(
+        initial_carry(model, carry[0], None), jnp.asarray(start), env, t0, dt, schedule, None, fine
+    )
+    return (redo[0], *carry[1:3], *redo[3:])  # the last good step names the runaway state
 
 
 def integrate(
