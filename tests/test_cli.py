@@ -83,3 +83,10 @@ def test_describe_prints_heaviness_added_mass_and_sources():
     assert "heaviness W - B at 0 m" in result.output
     assert "added mass M_A" in result.output
     assert "source.added_mass: Lamb (1932)" in result.output
+
+
+def test_describe_lists_the_varying_mass_states():
+    result = runner.invoke(app, ["describe", "mc500"])
+    assert result.exit_code == 0, result.output
+    assert "extra states (initial): mass_fuel = 30, air_fore = 61.43" in result.output
+    assert "release_pod" in result.output

@@ -157,6 +157,11 @@ def _describe(vehicle, sources):
         typer.echo(f"  added mass M_A [kg, kg m, kg m^2]:\n{np.asarray(model.M_A)}")
     forces = ", ".join(f.name for f in model.forces) or "none"
     typer.echo(f"  force models: {forces}; inputs: {', '.join(model.input_names) or 'none'}")
+    extra = model.layout.names[13:]
+    if extra:
+        values = np.asarray(model.initial_extra)
+        shown = ", ".join(f"{n} = {v:.6g}" for n, v in zip(extra, values, strict=True))
+        typer.echo(f"  extra states (initial): {shown}")
     typer.echo(f"  M_RB + M_A [kg, kg m, kg m^2]:\n{np.asarray(model.mass_matrix)}")
     if sources:
         for key, value in (spec.source or {"source": "none given"}).items():
