@@ -14,7 +14,8 @@ import jax
 
 jax.config.update("jax_enable_x64", True)
 
-from . import frames, plotting  # noqa: E402
+from . import analysis, frames, plotting  # noqa: E402
+from .analysis import LinearModel, Mode, linearize, modes  # noqa: E402
 from .batch import BatchTrajectory, simulate_batch, stack_models  # noqa: E402
 from .dynamics import coriolis_force, coriolis_matrix, derivatives, wrenches  # noqa: E402
 from .environment import (  # noqa: E402
@@ -67,6 +68,7 @@ __all__ = [
     "SumWind",
     "dryden_parameters",
     "added_mass",
+    "analysis",
     "Air",
     "BatchTrajectory",
     "ConstantDensityAtmosphere",
@@ -78,6 +80,8 @@ __all__ = [
     "InitialState",
     "InputSchedule",
     "InverseSquareGravity",
+    "LinearModel",
+    "Mode",
     "Model",
     "ModelOptions",
     "QuadraticDrag",
@@ -102,7 +106,9 @@ __all__ = [
     "integrate",
     "isa",
     "load_vehicle",
+    "linearize",
     "load_vehicle_text",
+    "modes",
     "preset_names",
     "save_vehicle",
     "simulate",

@@ -32,6 +32,8 @@ __all__ = [
     "dcm_to_quat",
     "euler_to_quat",
     "quat_to_euler",
+    "rotation_vector_to_quat",
+    "quat_to_rotation_vector",
     "euler_to_dcm",
     "dcm_to_euler",
     "transport_matrix",
@@ -192,6 +194,67 @@ def quat_to_euler(q_nb):
     phi = jnp.where(gimbal, 0.0, phi_regular)
     psi = jnp.where(gimbal, psi_gimbal, psi_regular)
     return jnp.array([phi, theta, psi])
+
+
+# Below this squared angle [rad^2] the exp and log maps use their Taylor series, which are
+# exact to double precision there (the first omitted terms are below 1e-20) and, unlike the
+# closed forms, have finite derivatives of every order at zero rotation (for ``jax.jacfwd``).
+_SMALL_ANGLE_SQ = 1e-6
+
+
+def rotation_vector_to_quat(delta):
+    """Unit quaternion ``exp(delta / 2)`` of a rotation vector (exponential map).
+
+    ``[cos(|delta|/2), sin(|delta|/2) delta/|delta|]``: the rotation by the angle ``|delta|``
+    about the axis ``delta/|delta|``. Smooth at ``delta = 0`` (series there).
+
+    Parameters
+    ----------
+    delta : array_like, shape (3,)
+        Rotation vector [rad].
+    """
+    delta = jnp.asarray(delta)
+    angle_sq = delta @ delta
+    small = angle_sq < _SMALL_ANGLE_SQ
+    # The closed form is evaluated at a safe angle where the series is used, so that its
+    # derivative never produces NaN (the "double where" idiom).
+    safe_sq = jnp.where(small, 1.0, angle_sq)
+    angle = jnp.sqrt(safe_sq)
+    cos_half = jnp.where(small, 1.0 - angle_sq / 8.0 + angle_sq**2 / 384.0, jnp.cos(angle / 2))
+    sinc_half = jnp.where(
+        small, 0.5 - angle_sq / 48.0 + angle_sq**2 / 3840.0, jnp.sin(angle / 2) / angle
+    )
+    return jnp.concatenate([cos_half[None], sinc_half * delta])
+
+
+def quat_to_rotation_vector(q):
+    """Rotation vector ``delta`` with ``q = exp(delta / 2)`` (logarithmic map), ``|delta| <= pi``.
+
+    ``q`` and ``-q`` give the same rotation vector (the sign with a non-negative scalar part is
+    used). Smooth at the identity (series there); the length of ``q`` does not matter for the
+    closed form, which is homogeneous of degree 0.
+
+    Parameters
+    ----------
+    q : array_like, shape (4,)
+        Quaternion (scalar first), unit length.
+
+    Returns
+    -------
+    jax.Array, shape (3,)
+        Rotation vector [rad].
+    """
+    q = jnp.asarray(q)
+    q = jnp.where(q[0] < 0.0, -q, q)
+    w, v = q[0], q[1:]
+    s_sq = v @ v
+    small = s_sq < _SMALL_ANGLE_SQ
+    safe_sq = jnp.where(small, 1.0, s_sq)
+    s = jnp.sqrt(safe_sq)
+    # atan2(s, w) / s, with atan(x)/x = 1 - x^2/3 + x^4/5 for x = s/w near the identity
+    x_sq = s_sq / (w * w)
+    ratio = jnp.where(small, (1.0 - x_sq / 3.0 + x_sq**2 / 5.0) / w, jnp.arctan2(s, w) / s)
+    return 2.0 * ratio * v
 
 
 def euler_to_dcm(phi, theta, psi):
