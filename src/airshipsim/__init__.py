@@ -15,7 +15,16 @@ import jax
 jax.config.update("jax_enable_x64", True)
 
 from . import analysis, frames, plotting  # noqa: E402
-from .analysis import TrimError, TrimResult, TrimVariable, trim  # noqa: E402
+from .analysis import (  # noqa: E402
+    LinearModel,
+    Mode,
+    TrimError,
+    TrimResult,
+    TrimVariable,
+    linearize,
+    modes,
+    trim,
+)
 from .batch import BatchTrajectory, simulate_batch, stack_models  # noqa: E402
 from .dynamics import coriolis_force, coriolis_matrix, derivatives, wrenches  # noqa: E402
 from .environment import (  # noqa: E402
@@ -73,6 +82,7 @@ __all__ = [
     "SumWind",
     "dryden_parameters",
     "added_mass",
+    "analysis",
     "Air",
     "BatchTrajectory",
     "ConstantDensityAtmosphere",
@@ -84,6 +94,8 @@ __all__ = [
     "InitialState",
     "InputSchedule",
     "InverseSquareGravity",
+    "LinearModel",
+    "Mode",
     "Model",
     "ModelOptions",
     "QuadraticDrag",
@@ -108,7 +120,9 @@ __all__ = [
     "integrate",
     "isa",
     "load_vehicle",
+    "linearize",
     "load_vehicle_text",
+    "modes",
     "preset_names",
     "save_vehicle",
     "simulate",

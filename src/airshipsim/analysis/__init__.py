@@ -1,9 +1,34 @@
-"""Analysis on the one right-hand side: trim (and, with the linear tools, linearization)."""
+"""Analysis on the one right-hand side: trim, exact linearization, modes, sweeps, root loci.
+
+``trim`` solves for steady flight and ``linearize`` differentiates ``derivatives`` (the only
+right-hand side) with JAX; everything else here works on the resulting NumPy ``LinearModel``
+(docs/trim.md, docs/linear.md).
+"""
 
 from .limits import input_limits
+from .linear_model import LATERAL_STATES, LONGITUDINAL_STATES, LinearModel
+from .linearize import FORMS, linearize, operating_point, state_form
+from .modes import INTEGRATOR_SHARE, PENDULUM_SHARE, ZERO_TOL, Mode, modes, modes_table
+from .plots import plot_root_locus
+from .sweep import mode_sweep
 from .trim import TrimError, TrimResult, TrimVariable, default_trim_variables, trim
 
 __all__ = [
+    "FORMS",
+    "INTEGRATOR_SHARE",
+    "LATERAL_STATES",
+    "LONGITUDINAL_STATES",
+    "LinearModel",
+    "Mode",
+    "PENDULUM_SHARE",
+    "ZERO_TOL",
+    "linearize",
+    "mode_sweep",
+    "modes",
+    "modes_table",
+    "operating_point",
+    "plot_root_locus",
+    "state_form",
     "trim",
     "TrimResult",
     "TrimVariable",
