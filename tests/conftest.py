@@ -16,6 +16,12 @@ def spheroid_model():
     return asim.build_model("spheroid")
 
 
+@pytest.fixture(scope="session")
+def micro_sphere_model():
+    """Seed 000's micro airship (``micro_sphere`` preset)."""
+    return asim.build_model("micro_sphere")
+
+
 @pytest.fixture
 def rng():
     """A seeded generator: randomness is always an argument."""

@@ -14,8 +14,20 @@ import jax
 
 jax.config.update("jax_enable_x64", True)
 
-from . import frames, plotting  # noqa: E402
+from . import control, frames, plotting  # noqa: E402
 from .batch import BatchTrajectory, simulate_batch, stack_models  # noqa: E402
+from .control import (  # noqa: E402
+    PID,
+    AltitudeHold,
+    Autopilot,
+    FunctionController,
+    HeadingHold,
+    LQRController,
+    ScheduledLQR,
+    VelocityHold,
+    WaypointPD,
+    lqr_gain,
+)
 from .dynamics import coriolis_force, coriolis_matrix, derivatives, wrenches  # noqa: E402
 from .environment import (  # noqa: E402
     CALM,
@@ -58,6 +70,17 @@ from .vehicle import (  # noqa: E402
 __version__ = "0.1.0"
 
 __all__ = [
+    "PID",
+    "AltitudeHold",
+    "Autopilot",
+    "FunctionController",
+    "HeadingHold",
+    "LQRController",
+    "ScheduledLQR",
+    "VelocityHold",
+    "WaypointPD",
+    "control",
+    "lqr_gain",
     "CALM",
     "DiscreteGust",
     "DrydenTurbulence",

@@ -1,0 +1,296 @@
+"""Linear-quadratic state feedback on the Euler-angle state, fixed or scheduled on airspeed.
+
+The linear models of airshipsim (``linearize``) use the 12-state Euler form
+``z = [north, east, down, phi, theta, psi, u, v, w, p, q, r]`` followed by the extra states of
+the layout (actuators, masses). ``euler_state`` maps the simulation state
+``x = [p_n, q_nb, nu, extra]`` to it; the feedback is
+
+    u = clip(u_op - K (z(x) - z_op)[S], input_min, input_max)
+
+on a chosen subset ``S`` of ``z`` (e.g. attitude and velocities, position excluded). The
+differences of ``phi`` and ``psi`` are wrapped to [-pi, pi], so a yaw near +-180 deg does not
+jump by 2 pi; ``theta`` lies in [-pi/2, pi/2] and needs no wrap.
+"""
+
+from __future__ import annotations
+
+import equinox as eqx
+import jax
+import jax.numpy as jnp
+import numpy as np
+import scipy.linalg
+
+from ..environment.environment import Environment
+from ..inputs import Controller
+from ..state import RIGID_BODY_LAYOUT
+from .common import AirVelocity, rigid_body_parts, wrap_angle
+
+__all__ = [
+    "EULER_STATE_NAMES",
+    "euler_state",
+    "euler_error",
+    "lqr_gain",
+    "LQRController",
+    "ScheduledLQR",
+]
+
+EULER_STATE_NAMES = (
+    "north", "east", "down", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"
+)  # fmt: skip
+_ANGLES = jnp.asarray([3, 5])  # phi, psi: wrapped differences
+
+
+def euler_state(x):
+    """The Euler-form state ``z`` (12 + extra,) of a state vector ``x`` (13 + extra,).
+
+    ``[north, east, down] [m], [phi, theta, psi] [rad] (frames.quat_to_euler), [u, v, w]
+    [m/s], [p, q, r] [rad/s]``, then ``x``'s extra states unchanged.
+    """
+    p_n, euler, nu = rigid_body_parts(x)
+    return jnp.concatenate([p_n, euler, nu, x[RIGID_BODY_LAYOUT.size :]])
+
+
+def euler_error(z, z_op):
+    """``z - z_op`` with the roll and yaw differences wrapped to [-pi, pi] [rad]."""
+    dz = jnp.asarray(z, dtype=float) - jnp.asarray(z_op, dtype=float)
+    return dz.at[_ANGLES].set(wrap_angle(dz[_ANGLES]))
+
+
+def lqr_gain(A, B, Q, R) -> np.ndarray:
+    """Continuous-time LQR gain ``K = R^-1 B^T P`` minimising ``int z'Qz + u'Ru dt``.
+
+    ``P`` solves the algebraic Riccati equation ``A'P + PA - PBR^-1B'P + Q = 0``
+    (``scipy.linalg.solve_continuous_are``); the closed loop is ``z' = (A - B K) z``.
+
+    Parameters
+    ----------
+    A : array_like, shape (n, n)
+    B : array_like, shape (n, m)
+    Q : array_like, shape (n, n), symmetric positive semi-definite
+    R : array_like, shape (m, m), symmetric positive definite
+
+    Returns
+    -------
+    numpy.ndarray, shape (m, n)
+
+    Raises
+    ------
+    ValueError
+        Bad shapes, a non-symmetric or indefinite weight, no stabilizing Riccati solution
+        ((A, B) not stabilizable or (Q, A) with unobservable modes on the imaginary axis),
+        or a closed loop with an eigenvalue whose real part is not negative.
+    """
+    A, B, Q, R = (np.atleast_2d(np.asarray(a, dtype=float)) for a in (A, B, Q, R))
+    n, m = A.shape[0], B.shape[1]
+    for name, mat, shape in (
+        ("A", A, (n, n)),
+        ("B", B, (n, m)),
+        ("Q", Q, (n, n)),
+        ("R", R, (m, m)),
+    ):
+        if mat.shape != shape or not np.all(np.isfinite(mat)):
+            raise ValueError(f"lqr_gain: {name} must be a finite {shape} matrix, got {mat.shape}")
+    for name, mat in (("Q", Q), ("R", R)):
+        if not np.allclose(mat, mat.T, rtol=1e-10, atol=1e-12 * np.abs(mat).max()):
+            raise ValueError(f"lqr_gain: {name} must be symmetric")
+    scale_q = max(np.abs(Q).max(), 1e-300)
+    if np.linalg.eigvalsh(Q).min() < -1e-12 * scale_q:
+        raise ValueError("lqr_gain: Q must be positive semi-definite")
+    if np.linalg.eigvalsh(R).min() <= 0:
+        raise ValueError("lqr_gain: R must be positive definite")
+    try:
+        P = scipy.linalg.solve_continuous_are(A, B, Q, R)
+    except (np.linalg.LinAlgError, ValueError) as err:
+        raise ValueError(
+            "lqr_gain: no stabilizing Riccati solution: (A, B) is not stabilizable or (Q, A) "
+            f"has unobservable modes on the imaginary axis ({err})"
+        ) from None
+    K = np.linalg.solve(R, B.T @ P)
+    poles = np.linalg.eigvals(A - B @ K)
+    margin = 1e-9 * max(1.0, np.abs(A).max())
+    if not np.all(np.isfinite(poles)) or poles.real.max() >= -margin:
+        raise ValueError(
+            "lqr_gain: the closed loop A - B K is not stable; eigenvalues with real part "
+            f">= {-margin:.3g}: {poles[poles.real >= -margin]}"
+        )
+    return K
+
+
+def _indices(state_indices) -> tuple[int, ...]:
+    if state_indices is None:
+        return tuple(range(len(EULER_STATE_NAMES)))
+    out = []
+    for i in state_indices:
+        if isinstance(i, str):
+            if i not in EULER_STATE_NAMES:
+                raise ValueError(f"unknown Euler state {i!r}; names are {EULER_STATE_NAMES}")
+            i = EULER_STATE_NAMES.index(i)
+        if int(i) < 0:
+            raise ValueError(f"state indices must be >= 0, got {i}")
+        out.append(int(i))
+    if len(set(out)) != len(out):
+        raise ValueError(f"state indices listed twice: {list(state_indices)}")
+    return tuple(out)
+
+
+def _limits(input_limits, m):
+    if input_limits is None:
+        return None
+    return jnp.broadcast_to(jnp.asarray(input_limits, dtype=float), (2, m))
+
+
+def _check_z_op(z_op, indices, x0):
+    n_z = euler_state(x0).shape[0]
+    if z_op.shape[-1] != n_z or max(indices) >= n_z:
+        raise ValueError(
+            f"z_op has {z_op.shape[-1]} components and the state indices go to "
+            f"{max(indices)}, but the Euler state of this vehicle has {n_z} (12 + extra)"
+        )
+
+
+def _feedback(K, z_op, u_op, limits, indices, x):
+    dz = euler_error(euler_state(x), z_op)[jnp.asarray(indices)]
+    u = u_op - K @ dz
+    return u if limits is None else jnp.clip(u, limits[0], limits[1])
+
+
+class LQRController(Controller):
+    """``u = clip(u_op - K (z(x) - z_op)[S])`` with a fixed gain (module docstring).
+
+    Parameters
+    ----------
+    K : array_like, shape (m, k)
+        Gain on the ``k`` selected Euler states (``lqr_gain`` of the matching rows and
+        columns of ``A`` and rows of ``B``); ``m = model.n_inputs`` (pad rows with zeros
+        for inputs left out of the design).
+    z_op : array_like, shape (n_z,)
+        Operating point as a full Euler state (``euler_state`` of the trim state).
+    u_op : array_like, shape (m,)
+        Trim inputs.
+    input_limits : (array_like, array_like), optional
+        ``(input_min, input_max)``, each (m,).
+    state_indices : sequence of int or str, optional
+        ``S``: indices into ``z`` or names of ``EULER_STATE_NAMES``; default the 12
+        rigid-body states in order.
+    dt : float
+        Sample period [s].
+    """
+
+    K: jax.Array
+    z_op: jax.Array
+    u_op: jax.Array
+    input_limits: jax.Array | None
+    state_indices: tuple = eqx.field(static=True)
+
+    def __init__(self, K, z_op, u_op, input_limits=None, state_indices=None, *, dt=0.01):
+        self.state_indices = _indices(state_indices)
+        self.K = jnp.atleast_2d(jnp.asarray(K, dtype=float))
+        self.u_op = jnp.asarray(u_op, dtype=float).reshape(-1)
+        self.z_op = jnp.asarray(z_op, dtype=float).reshape(-1)
+        if self.K.shape != (self.u_op.shape[0], len(self.state_indices)):
+            raise ValueError(
+                f"K must have shape (n_inputs, n_states) = ({self.u_op.shape[0]}, "
+                f"{len(self.state_indices)}), got {self.K.shape}"
+            )
+        self.input_limits = _limits(input_limits, self.u_op.shape[0])
+        self.dt = float(dt)
+
+    def init(self, x0):
+        """No state (checks that ``z_op`` fits the vehicle's state)."""
+        _check_z_op(self.z_op, self.state_indices, x0)
+        return ()
+
+    def step(self, state, t, x):
+        """``((), u)``."""
+        return state, _feedback(
+            self.K, self.z_op, self.u_op, self.input_limits, self.state_indices, x
+        )
+
+
+class ScheduledLQR(Controller):
+    """LQR gains scheduled on airspeed: ``K``, ``z_op``, ``u_op`` interpolated linearly.
+
+    Between design airspeeds ``V_0 < V_1 < ...`` the three are interpolated linearly in
+    the airspeed ``V``; below ``V_0`` and above the last point they are held (clamped).
+    ``V = |v_r|``, the air-relative speed of ``AirVelocity`` (wind at the centre of volume,
+    the same as ``traj["airspeed"]``) when ``env`` is given; without it the controller
+    schedules on ground speed ``|nu[:3]|``, which is the airspeed in calm air. Yaw in
+    ``z_ops`` is interpolated as a number: give the design points the same heading.
+
+    Parameters
+    ----------
+    airspeeds : array_like, shape (P,)
+        Design airspeeds, strictly increasing [m/s].
+    gains : array_like, shape (P, m, k)
+    z_ops : array_like, shape (P, n_z)
+    u_ops : array_like, shape (P, m)
+    input_limits, state_indices, dt : as in ``LQRController``
+    model : Model, optional
+        Needed with ``env`` (centre of volume and the dynamics' air data).
+    env : Environment, optional
+        Its wind gives the airspeed.
+    """
+
+    airspeeds: jax.Array
+    gains: jax.Array
+    z_ops: jax.Array
+    u_ops: jax.Array
+    input_limits: jax.Array | None
+    air: AirVelocity | None
+    state_indices: tuple = eqx.field(static=True)
+
+    def __init__(
+        self,
+        airspeeds,
+        gains,
+        z_ops,
+        u_ops,
+        input_limits=None,
+        state_indices=None,
+        *,
+        model=None,
+        env: Environment | None = None,
+        dt=0.01,
+    ):
+        self.state_indices = _indices(state_indices)
+        v = np.asarray(airspeeds, dtype=float).reshape(-1)
+        if v.size == 0 or not np.all(np.isfinite(v)) or np.any(np.diff(v) <= 0):
+            raise ValueError(f"airspeeds must be finite and strictly increasing, got {v}")
+        p = v.size
+        self.airspeeds = jnp.asarray(v)
+        self.gains = jnp.asarray(gains, dtype=float).reshape(p, -1, len(self.state_indices))
+        self.z_ops = jnp.asarray(z_ops, dtype=float).reshape(p, -1)
+        self.u_ops = jnp.asarray(u_ops, dtype=float).reshape(p, -1)
+        if self.u_ops.shape[1] != self.gains.shape[1]:
+            raise ValueError(
+                f"gains have {self.gains.shape[1]} rows but u_ops {self.u_ops.shape[1]} inputs"
+            )
+        if env is not None and model is None:
+            raise ValueError("ScheduledLQR: give the model with env (for the air data)")
+        self.air = None if env is None else AirVelocity(model, env)
+        self.input_limits = _limits(input_limits, self.u_ops.shape[1])
+        self.dt = float(dt)
+
+    def airspeed(self, t, x):
+        """The scheduling speed ``V`` [m/s] (class docstring)."""
+        v = rigid_body_parts(x)[2][:3] if self.air is None else self.air(t, x)
+        return jnp.sqrt(v @ v)
+
+    def schedule(self, airspeed):
+        """``(K, z_op, u_op)`` at ``airspeed`` [m/s]: linear between points, clamped."""
+        v = self.airspeeds
+        if v.shape[0] == 1:
+            return self.gains[0], self.z_ops[0], self.u_ops[0]
+        i = jnp.clip(jnp.searchsorted(v, airspeed, side="right") - 1, 0, v.shape[0] - 2)
+        w = jnp.clip((airspeed - v[i]) / (v[i + 1] - v[i]), 0.0, 1.0)
+        return tuple((1 - w) * a[i] + w * a[i + 1] for a in (self.gains, self.z_ops, self.u_ops))
+
+    def init(self, x0):
+        """No state (checks that ``z_ops`` fit the vehicle's state)."""
+        _check_z_op(self.z_ops, self.state_indices, x0)
+        return ()
+
+    def step(self, state, t, x):
+        """``((), u)`` with the gains at the current airspeed."""
+        K, z_op, u_op = self.schedule(self.airspeed(t, x))
+        return state, _feedback(K, z_op, u_op, self.input_limits, self.state_indices, x)
