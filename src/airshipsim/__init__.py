@@ -14,7 +14,7 @@ import jax
 
 jax.config.update("jax_enable_x64", True)
 
-from . import analysis, frames, plotting  # noqa: E402
+from . import analysis, control, frames, plotting  # noqa: E402
 from .analysis import (  # noqa: E402
     LinearModel,
     Mode,
@@ -26,6 +26,18 @@ from .analysis import (  # noqa: E402
     trim,
 )
 from .batch import BatchTrajectory, simulate_batch, stack_models  # noqa: E402
+from .control import (  # noqa: E402
+    PID,
+    AltitudeHold,
+    Autopilot,
+    FunctionController,
+    HeadingHold,
+    LQRController,
+    ScheduledLQR,
+    VelocityHold,
+    WaypointPD,
+    lqr_gain,
+)
 from .dynamics import coriolis_force, coriolis_matrix, derivatives, wrenches  # noqa: E402
 from .environment import (  # noqa: E402
     CALM,
@@ -73,6 +85,17 @@ __all__ = [
     "TrimResult",
     "TrimError",
     "TrimVariable",
+    "PID",
+    "AltitudeHold",
+    "Autopilot",
+    "FunctionController",
+    "HeadingHold",
+    "LQRController",
+    "ScheduledLQR",
+    "VelocityHold",
+    "WaypointPD",
+    "control",
+    "lqr_gain",
     "CALM",
     "DiscreteGust",
     "DrydenTurbulence",

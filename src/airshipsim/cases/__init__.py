@@ -1,0 +1,1 @@
+"""The papers' case studies, reproduced on the public API (tests, docs and the report)."""

@@ -12,7 +12,12 @@ import math
 
 import numpy as np
 
-__all__ = ["UETT_PAPER_EIGENVALUES", "UETT_ENVIRONMENT", "uett_operating_point", "uett_mode_comparison"]
+__all__ = [
+    "UETT_PAPER_EIGENVALUES",
+    "uett_environment",
+    "uett_operating_point",
+    "uett_mode_comparison",
+]
 
 # EQUATIONS.md 002.3, "UETT linearised model" column (minus signs and +- restored by position).
 UETT_PAPER_EIGENVALUES = {
@@ -24,20 +29,17 @@ UETT_PAPER_EIGENVALUES = {
     "roll pendulum": complex(-0.7400, 4.7032),
 }
 
-# EQUATIONS.md 002.2: the tables use rho = 1.225 kg/m^3 and g = 9.8 m/s^2; at 67 m the paper's
-# ISA symbol list applies, but its mass table balances W = B only with these two values.
-UETT_ALTITUDE = 67.0
+UETT_ALTITUDE = 67.0  # [m], EQUATIONS.md 002.1 "Atmosphere"
 
 
-def _environment():
+def uett_environment():
+    """rho = 1.225 kg/m^3, g = 9.8 m/s^2: the values with which the paper's mass table balances
+    W = B (EQUATIONS.md 002.2)."""
     import airshipsim as asim
 
     return asim.Environment(
         atmosphere=asim.ConstantDensityAtmosphere(1.225), gravity=asim.ConstantGravity(9.8)
     )
-
-
-UETT_ENVIRONMENT = _environment
 
 
 def uett_operating_point(airspeed=8.3, model=None):
@@ -49,7 +51,7 @@ def uett_operating_point(airspeed=8.3, model=None):
     import airshipsim as asim
 
     model = model or asim.build_model("uett")
-    env = _environment()
+    env = uett_environment()
     op = asim.trim(model, "level", airspeed=airspeed, altitude=UETT_ALTITUDE, env=env)
     return model, env, op
 
