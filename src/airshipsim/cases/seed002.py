@@ -78,8 +78,13 @@ def _implied(name, paper, model, op):
     if name == "heave":
         m_z = float(model.mass + model.M_A[2, 2])
         return f"a heave damping Z_w = {-paper.real * m_z:.1f} N s/m"
+    if name == "yaw subsidence":
+        J_z = float(model.inertia_g[2, 2]) + float(model.M_A[5, 5])
+        return (
+            f"a yaw damping N_r = {-paper.real * J_z:.0f} N m s/rad (with J_z + N_r' = {J_z:.0f})"
+        )
     m_y = float(model.mass + model.M_A[1, 1])
-    return f"a sideslip damping of {-paper.real * m_y:.1f} N s/m (with m_y = {m_y:.1f} kg)"
+    return f"a sideslip damping Y_v = {-paper.real * m_y:.1f} N s/m (with m_y = {m_y:.1f} kg)"
 
 
 def uett_mode_comparison(airspeed=8.3):
