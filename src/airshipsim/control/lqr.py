@@ -148,8 +148,11 @@ def _check_z_op(z_op, indices, x0):
         )
 
 
-def _feedback(K, z_op, u_op, limits, indices, x):
-    dz = euler_error(euler_state(x), z_op)[jnp.asarray(indices)]
+def _feedback(K, z_op, u_op, limits, indices, x, v_r=None):
+    z = euler_state(x)
+    if v_r is not None:  # air-relative velocity states: hold airspeed, not ground speed
+        z = z.at[6:9].set(v_r)
+    dz = euler_error(z, z_op)[jnp.asarray(indices)]
     u = u_op - K @ dz
     return u if limits is None else jnp.clip(u, limits[0], limits[1])
 
@@ -172,6 +175,10 @@ class LQRController(Controller):
     state_indices : sequence of int or str, optional
         ``S``: indices into ``z`` or names of ``EULER_STATE_NAMES``; default the 12
         rigid-body states in order.
+    model, env : Model and Environment, optional
+        With both, the velocity states ``u, v, w`` fed back are relative to the air
+        (``AirVelocity``): the autopilot holds airspeed, not ground speed, in wind. A design
+        in calm air, where the two are equal, is consistent with either.
     dt : float
         Sample period [s].
     """
@@ -180,9 +187,15 @@ class LQRController(Controller):
     z_op: jax.Array
     u_op: jax.Array
     input_limits: jax.Array | None
+    air: AirVelocity | None
     state_indices: tuple = eqx.field(static=True)
 
-    def __init__(self, K, z_op, u_op, input_limits=None, state_indices=None, *, dt=0.01):
+    def __init__(
+        self, K, z_op, u_op, input_limits=None, state_indices=None, *, model=None, env=None, dt=0.01
+    ):
+        if (model is None) != (env is None):
+            raise ValueError("LQRController: give both model and env (air data), or neither")
+        self.air = None if env is None else AirVelocity(model, env)
         self.state_indices = _indices(state_indices)
         self.K = jnp.atleast_2d(jnp.asarray(K, dtype=float))
         self.u_op = jnp.asarray(u_op, dtype=float).reshape(-1)
@@ -202,8 +215,9 @@ class LQRController(Controller):
 
     def step(self, state, t, x):
         """``((), u)``."""
+        v_r = None if self.air is None else self.air(t, x)
         return state, _feedback(
-            self.K, self.z_op, self.u_op, self.input_limits, self.state_indices, x
+            self.K, self.z_op, self.u_op, self.input_limits, self.state_indices, x, v_r
         )
 
 
@@ -229,6 +243,11 @@ class ScheduledLQR(Controller):
         Needed with ``env`` (centre of volume and the dynamics' air data).
     env : Environment, optional
         Its wind gives the airspeed.
+    reference_airspeed : float, optional
+        Hold this airspeed [m/s]: the operating point (``z_op``, ``u_op``) is taken there and
+        only the gains follow the measured airspeed. Without it the operating point is
+        scheduled on the measured airspeed too, which tracks, rather than holds, a speed: a
+        disturbance that speeds the airship up moves the reference with it.
     """
 
     airspeeds: jax.Array
@@ -237,6 +256,7 @@ class ScheduledLQR(Controller):
     u_ops: jax.Array
     input_limits: jax.Array | None
     air: AirVelocity | None
+    reference_airspeed: jax.Array | None
     state_indices: tuple = eqx.field(static=True)
 
     def __init__(
@@ -251,6 +271,7 @@ class ScheduledLQR(Controller):
         model=None,
         env: Environment | None = None,
         dt=0.01,
+        reference_airspeed=None,
     ):
         self.state_indices = _indices(state_indices)
         v = np.asarray(airspeeds, dtype=float).reshape(-1)
@@ -270,6 +291,9 @@ class ScheduledLQR(Controller):
         self.air = None if env is None else AirVelocity(model, env)
         self.input_limits = _limits(input_limits, self.u_ops.shape[1])
         self.dt = float(dt)
+        self.reference_airspeed = (
+            None if reference_airspeed is None else jnp.asarray(float(reference_airspeed))
+        )
 
     def airspeed(self, t, x):
         """The scheduling speed ``V`` [m/s] (class docstring)."""
@@ -291,6 +315,11 @@ class ScheduledLQR(Controller):
         return ()
 
     def step(self, state, t, x):
-        """``((), u)`` with the gains at the current airspeed."""
-        K, z_op, u_op = self.schedule(self.airspeed(t, x))
-        return state, _feedback(K, z_op, u_op, self.input_limits, self.state_indices, x)
+        """``((), u)`` with the gains at the current airspeed (air-relative velocity states
+        with ``env``, as ``LQRController``)."""
+        v_r = None if self.air is None else self.air(t, x)
+        V = jnp.sqrt(v_r @ v_r) if v_r is not None else self.airspeed(t, x)
+        K, z_op, u_op = self.schedule(V)
+        if self.reference_airspeed is not None:
+            _, z_op, u_op = self.schedule(self.reference_airspeed)
+        return state, _feedback(K, z_op, u_op, self.input_limits, self.state_indices, x, v_r)
