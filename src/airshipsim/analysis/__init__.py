@@ -1,10 +1,12 @@
-"""Analysis on the one right-hand side: trim, exact linearization, modes, sweeps, root loci.
+"""Analysis on the one right-hand side: trim, linearization, modes, sweeps, root loci, and
+simulation against flight records.
 
 ``trim`` solves for steady flight and ``linearize`` differentiates ``derivatives`` (the only
 right-hand side) with JAX; everything else here works on the resulting NumPy ``LinearModel``
 (docs/trim.md, docs/linear.md).
 """
 
+from .compare import Comparison, compare, plot_comparison
 from .limits import input_limits
 from .linear_model import LATERAL_STATES, LONGITUDINAL_STATES, LinearModel
 from .linearize import FORMS, linearize, operating_point, state_form
@@ -14,6 +16,9 @@ from .sweep import mode_sweep
 from .trim import TrimError, TrimResult, TrimVariable, default_trim_variables, trim
 
 __all__ = [
+    "Comparison",
+    "compare",
+    "plot_comparison",
     "FORMS",
     "INTEGRATOR_SHARE",
     "LATERAL_STATES",

@@ -1,5 +1,13 @@
-"""Input and output: atomic file writing, trajectory export."""
+"""Input and output: atomic file writing, flight records from CSV, the RGBlimp flights."""
 
 from .atomic import write_bytes_atomic, write_text_atomic
+from .records import ColumnMap, FlightRecord, derive_rates, read_record
 
-__all__ = ["write_bytes_atomic", "write_text_atomic"]
+__all__ = [
+    "write_bytes_atomic",
+    "write_text_atomic",
+    "ColumnMap",
+    "FlightRecord",
+    "derive_rates",
+    "read_record",
+]

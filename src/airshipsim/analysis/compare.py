@@ -1,0 +1,125 @@
+"""Simulation against a flight record: replay from its first sample, errors per channel, plots.
+
+``compare(model, record)`` simulates the record open loop from its initial state with its
+inputs (zero-order hold at the samples) and reports, per channel, the RMS and largest error
+and the first time the error passes a threshold (the "time to diverge" of seed 001's
+flight-test comparison, where x and u parted after 4 s, y and v after 3 s, z and w after 1 s).
+Angle errors are wrapped to [-pi, pi].
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+__all__ = ["Comparison", "compare", "plot_comparison", "DEFAULT_THRESHOLDS"]
+
+# Errors beyond which a channel counts as diverged [m, rad, m/s, rad/s].
+DEFAULT_THRESHOLDS = {
+    **dict.fromkeys(("north", "east", "down"), 0.1),
+    **dict.fromkeys(("phi", "theta", "psi"), math.radians(5.0)),
+    **dict.fromkeys(("u", "v", "w"), 0.05),
+    **dict.fromkeys(("p", "q", "r"), math.radians(5.0)),
+}
+_ANGLES = ("phi", "theta", "psi")
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """Result of ``compare``: ``table`` (one row per channel) and the simulated trajectory."""
+
+    table: pd.DataFrame
+    trajectory: object
+    record: object
+
+    def rmse(self, channel) -> float:
+        """RMS error of a channel over the record [SI]."""
+        return float(self.table.loc[channel, "rmse"])
+
+
+def _error(channel, sim, meas):
+    e = sim - meas
+    return (e + np.pi) % (2 * np.pi) - np.pi if channel in _ANGLES else e
+
+
+def compare(model, record, env=None, channels=None, thresholds=None, substeps=1, method="rk4"):
+    """Replay ``record`` with ``model`` and tabulate the errors.
+
+    Parameters
+    ----------
+    model : Model
+    record : FlightRecord (uniformly sampled, with velocities and rates: ``derive_rates``)
+    env : Environment, optional
+    channels : channels to compare; default those of ``DEFAULT_THRESHOLDS`` in the record
+    thresholds : ``{channel: error}`` overriding ``DEFAULT_THRESHOLDS`` [SI]
+    substeps : integration steps per sample
+    method : integrator
+
+    Returns
+    -------
+    Comparison
+        ``table`` indexed by channel: ``rmse``, ``max_error``, ``threshold``,
+        ``time_to_diverge`` [s] (NaN if never).
+    """
+    from ..inputs import InputSchedule
+    from ..simulate import simulate
+
+    t = record.time
+    dt = float(np.median(np.diff(t)))
+    if np.max(np.abs(np.diff(t) - dt)) > 1e-6 * dt:
+        raise ValueError(f"{record.name}: compare needs uniformly sampled time")
+    schedule = InputSchedule(t - t[0], record.inputs(model)) if model.n_inputs else None
+    traj = simulate(
+        model,
+        duration=(len(t) - 1) * dt,
+        dt=dt / substeps,
+        initial=record.initial_state(),
+        inputs=schedule,
+        env=env,
+        method=method,
+        save_every=substeps,
+        t0=0.0,
+    )
+    n = len(traj.time)
+    limits = {**DEFAULT_THRESHOLDS, **(thresholds or {})}
+    names = channels or [c for c in DEFAULT_THRESHOLDS if c in record.data]
+    rows = {}
+    for c in names:
+        e = _error(c, traj[c], record[c][:n])
+        over = np.nonzero(np.abs(e) > limits.get(c, np.inf))[0]
+        rows[c] = {
+            "rmse": float(np.sqrt(np.mean(e**2))),
+            "max_error": float(np.max(np.abs(e))),
+            "threshold": limits.get(c, np.inf),
+            "time_to_diverge": float(traj.time[over[0]]) if over.size else math.nan,
+        }
+    return Comparison(pd.DataFrame.from_dict(rows, orient="index"), traj, record)
+
+
+def plot_comparison(result: Comparison, path, channels=("north", "east", "down", "u", "v", "w")):
+    """Flight against model, one panel per channel (as seed 001's figures 3-5), written
+    atomically to ``path`` (format from the suffix)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ..io.atomic import atomic_path
+
+    traj, record = result.trajectory, result.record
+    fig, axes = plt.subplots(len(channels), 1, figsize=(7, 1.8 * len(channels)), sharex=True)
+    for ax, c in zip(np.atleast_1d(axes), channels, strict=True):
+        ax.plot(record.time - record.time[0], record[c], "k.", ms=2, label="flight")
+        ax.plot(traj.time, traj[c], "C0-", label="model")
+        ax.set_ylabel(c)
+        ax.grid(alpha=0.3)
+    np.atleast_1d(axes)[0].legend(loc="best")
+    np.atleast_1d(axes)[-1].set_xlabel("time [s]")
+    fig.tight_layout()
+    suffix = str(path).rsplit(".", 1)[-1]
+    out = atomic_path(path, lambda tmp: fig.savefig(tmp, format=suffix, dpi=110))
+    plt.close(fig)
+    return out
