@@ -177,3 +177,40 @@ def test_rgblimp_through_the_general_importer_replays_as_its_own_reader(tmp_path
     assert e_north[traj.time < t_div].max() <= 0.02 < e_north[traj.time == t_div][0]
     out = plot_comparison(result, tmp_path / "overlay.png")
     assert Path(out).stat().st_size > 10_000
+
+
+def test_c3d_markers_with_noise_and_a_dropped_marker_import_back(tumbling, tmp_path):
+    """A 5-marker constellation on the tumbling spheroid, written as C3D (NWU, mm) with 0.5 mm
+    seeded noise and one marker lost for a second: the Kabsch poses are within the noise
+    (position < 1 mm, attitude < 2e-3 rad: 0.5 mm over a 1.5 m constellation, with margin)."""
+    from scipy.spatial.transform import Rotation
+
+    from airshipsim.io.c3d import MarkerSet, read_c3d, write_c3d_markers
+
+    body = np.array([[2.0, 0, 0], [-2.0, 0, 0], [0, 1.2, 0], [0, -1.2, 0.3], [0.5, 0, -1.2]])
+    R = Rotation.from_euler(
+        "ZYX", np.column_stack([tumbling["psi"], tumbling["theta"], tumbling["phi"]])
+    ).as_matrix()
+    p = np.column_stack([tumbling["north"], tumbling["east"], tumbling["down"]])
+    markers = p[:, None, :] + np.einsum("fij,kj->fki", R, body)
+    rng = np.random.default_rng(7)
+    markers = markers + rng.normal(0.0, 0.5e-3, markers.shape)
+    markers[300:400, 2] = np.nan  # marker "c" occluded for a second
+    labels = ("a", "b", "c", "d", "e")
+    write_c3d_markers(tmp_path / "flight.c3d", labels, markers, rate=100.0, frame="nwu")
+    record = read_c3d(tmp_path / "flight.c3d", MarkerSet(labels, body), frame="nwu")
+    assert len(record.data) == len(tumbling.time)
+    np.testing.assert_allclose(record.time, tumbling.time, atol=1e-9)
+    for c in ("north", "east", "down"):
+        np.testing.assert_allclose(record[c], tumbling[c], atol=1e-3, err_msg=c)
+    for c in ("phi", "theta"):
+        np.testing.assert_allclose(record[c], tumbling[c], atol=2e-3, err_msg=c)
+    dpsi = np.angle(np.exp(1j * (record["psi"] - tumbling["psi"])))
+    assert np.abs(dpsi).max() < 2e-3
+    markers[500:510, :3] = np.nan  # three lost: those frames cannot be fitted
+    write_c3d_markers(tmp_path / "gap.c3d", labels, markers, rate=100.0, frame="nwu")
+    with pytest.warns(UserWarning, match="dropped 10 of 1001 frames"):
+        gap = read_c3d(tmp_path / "gap.c3d", MarkerSet(labels, body), frame="nwu")
+    assert len(gap.data) == 991
+    with pytest.raises(ValueError, match=r"markers \['z'\] are not in the file"):
+        read_c3d(tmp_path / "gap.c3d", MarkerSet(("a", "b", "z"), body[:3]), frame="nwu")
