@@ -7,12 +7,15 @@ the internal masses moving relative to the body. Kirchhoff's equations for it gi
 
     (M_RB(x) + M_A) nu_dot = tau - C_RB(nu; M_RB(x)) nu - C_A(nu_r) nu_r
                              - M_RB_dot nu                       ("mass_rate", the paper's m')
-                             + sum_k mdot_k [v_k; r_k x v_k]      ("momentum_flux")
+                             + sum_k mdot_in_k [v_a; r_k x v_a]
+                             - sum_k mdot_out_k (U_k nu + [v_e; r_k x v_e])   ("momentum_flux")
                              - sum_j m_j [a_j; r_j x a_j]         ("moving_masses")
 
-``v_k`` is the velocity of the mass crossing the boundary at ``r_k`` (body axes): the local
-body velocity for fuel, vented air and leaking gas (plus a tank's ``exit_velocity``), the
-ambient air's velocity for the air a blower draws in. Without the flux term the paper's
+``U_k`` is the mass matrix per kilogram of element ``k`` (tank, ballonet, gas with its
+inertia) about the origin, so ``M_RB_dot nu = sum_k mdot_k U_k nu``: mass leaving carries the
+momentum it had in the element (for fuel, vented air and leaking gas), plus a tank's jet
+``v_e`` (``exit_velocity``); air a blower draws in arrives with the ambient air's velocity
+``v_a`` (a ram drag). Without the flux term the paper's
 ``m' V`` terms would mean that the mass leaving stops dead in the earth frame; with it, mass
 leaving with the local body velocity exerts no force at all, and the whole system's momentum
 balance holds (tested). ``a_j = 2 omega x r_j' + r_j''`` is the Coriolis plus relative
