@@ -7,6 +7,7 @@ right-hand side) with JAX; everything else here works on the resulting NumPy ``L
 """
 
 from .compare import Comparison, compare, plot_comparison
+from .estimation import FitResult, Parameter, fit, grid_search
 from .limits import input_limits
 from .linear_model import LATERAL_STATES, LONGITUDINAL_STATES, LinearModel
 from .linearize import FORMS, linearize, operating_point, state_form
@@ -16,6 +17,10 @@ from .sweep import mode_sweep
 from .trim import TrimError, TrimResult, TrimVariable, default_trim_variables, trim
 
 __all__ = [
+    "FitResult",
+    "Parameter",
+    "fit",
+    "grid_search",
     "Comparison",
     "compare",
     "plot_comparison",

@@ -1,0 +1,90 @@
+"""Parameter estimation by output error (analysis/estimation.py)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import airshipsim as asim
+from airshipsim.analysis.estimation import Parameter, fit, get_path, grid_search, set_path
+from airshipsim.io.records import FlightRecord
+
+PLANAR = asim.Environment(
+    atmosphere=asim.ConstantDensityAtmosphere(1.225), gravity=asim.ConstantGravity(0.0)
+)
+CD = "aerodynamics[0].parameters.drag_coefficient"
+CNR = "aerodynamics[0].parameters.yaw_damping_coefficient"
+NOISE = {"north": 0.002, "east": 0.002, "psi": 0.01}  # [m, m, rad]
+
+
+def _record(spec, seed, inputs=None, duration=6.0, spin=1.5):
+    """Seed 000's push-and-spin: 0.77 m/s and 1.5 rad/s, sampled at 20 Hz with seeded noise."""
+    init = asim.InitialState(velocity_b=(0.77, 0.0, 0.0), rates_b=(0.0, 0.0, spin))
+    model = asim.build_model(spec)
+    traj = asim.simulate(
+        model, duration, 0.01, initial=init, env=PLANAR, save_every=5, inputs=inputs
+    )
+    rng = np.random.default_rng(seed)
+    df = pd.DataFrame({"time": traj.time})
+    for c in ("north", "east", "down", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"):
+        noise = rng.normal(0.0, NOISE[c], len(df)) if c in NOISE else np.zeros(len(df))
+        noise[0] = 0.0  # the replay starts from the first sample: a known initial state
+        df[c] = traj[c] + noise
+    for i, name in enumerate(model.input_names):
+        df[f"input_{name}"] = traj.inputs[:, i]
+    return FlightRecord(f"synthetic-{seed}", df)
+
+
+def test_paths_get_and_set():
+    spec = asim.load_vehicle("micro_sphere")
+    assert get_path(spec, CD) == 0.125
+    changed = set_path(spec, "thrusters[1].max_thrust", 0.05)
+    assert changed.thrusters[1].max_thrust == 0.05 and spec.thrusters[1].max_thrust == 0.045
+    assert get_path(set_path(spec, CNR, 0.2), CNR) == 0.2
+    with pytest.raises(ValueError, match="no 'drag' in"):
+        get_path(spec, "aerodynamics[0].drag")
+    with pytest.raises(ValueError, match="bad parameter path"):
+        get_path(spec, "thrusters[x]")
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_drag_and_yaw_damping_are_recovered_within_their_intervals(seed):
+    """Truth C_D = 0.125, C_nr = 0.023 (seed 000); start 0.3 and 0.1. The 95 % intervals from
+    s^2 (J^T J)^-1 contain the truth (three seeded records; the coverage over many records is
+    the statistical test still to come)."""
+    spec = asim.load_vehicle("micro_sphere")
+    record = _record(spec, seed)
+    pars = [Parameter(CD, 0.01, 1.0, start=0.3), Parameter(CNR, 0.001, 0.5, start=0.1)]
+    result = fit(spec, record, pars, env=PLANAR, channels=tuple(NOISE), sigma=NOISE, substeps=5)
+    assert result.success
+    lo, hi = result.interval.T
+    assert np.all((lo <= [0.125, 0.023]) & ([0.125, 0.023] <= hi)), result.as_dict()
+    # sigma is the true noise: the reduced chi-square is about 1 (n = 363 residuals)
+    assert 0.7 < result.cost / (result.n_residuals - 2) < 1.4
+
+
+def test_grid_search_finds_the_grid_point_nearest_the_truth():
+    spec = asim.load_vehicle("micro_sphere")
+    record = _record(spec, 4)
+    pars = [Parameter(CD), Parameter(CNR)]
+    best, cost = grid_search(
+        spec, record, pars, [np.arange(0.10, 0.151, 0.005), np.arange(0.015, 0.0301, 0.0025)],
+        env=PLANAR, channels=tuple(NOISE), sigma=NOISE, substeps=5,
+    )  # fmt: skip
+    np.testing.assert_allclose(best, [0.125, 0.0225], atol=1e-12)  # 0.023 lies nearest 0.0225
+    assert cost.shape == (11, 7) and np.argmin(cost) == np.ravel_multi_index((5, 3), cost.shape)
+
+
+def test_parameters_the_data_cannot_separate_are_reported():
+    """Both thrusters at their limit in a straight run, only the distance along it measured:
+    it sees the sum of the limits (their difference only in second order, through the yaw)."""
+    spec = asim.load_vehicle("micro_sphere")
+    record = _record(spec, 5, inputs=np.array([1.0, 1.0]), duration=4.0, spin=0.0)
+    pars = [
+        Parameter("thrusters[0].max_thrust", 0.01, 0.1),
+        Parameter("thrusters[1].max_thrust", 0.01, 0.1),
+    ]
+    with pytest.warns(UserWarning, match="correlated"):
+        result = fit(spec, record, pars, env=PLANAR, channels=("north",), sigma=NOISE, substeps=5)
+    assert any("hardly separate" in w for w in result.warnings)
