@@ -88,3 +88,25 @@ def test_parameters_the_data_cannot_separate_are_reported():
     with pytest.warns(UserWarning, match="correlated"):
         result = fit(spec, record, pars, env=PLANAR, channels=("north",), sigma=NOISE, substeps=5)
     assert any("hardly separate" in w for w in result.warnings)
+
+
+def test_seed000_push_test_from_its_video_data():
+    """EQUATIONS.md 000.1 Drag.m: 21 marker times, initial speed from the quadratic fit
+    (0.774 m/s, 000.3 R0-3). The least-squares C_D is 0.136 with a 95 % interval of about
+    0.105-0.167 that contains the paper's 0.125; at 0.125 the model overshoots the last
+    marker by 2.8 cm (R0-3: 1.552 m against 1.524 m), which is why the data prefer more drag.
+    The grid search at 0.005 steps agrees with the gradient fit to its step."""
+    from airshipsim.cases.seed000 import PLANAR as planar
+    from airshipsim.cases.seed000 import fit_push, push_record
+
+    record = push_record()
+    np.testing.assert_allclose(record["u"][0], 0.7741, atol=1e-4)
+    result = fit_push()
+    lo, hi = result.interval[0]
+    assert lo < 0.125 < hi
+    assert abs(result.estimate[0] - 0.125) < 0.015
+    best, _ = grid_search(
+        asim.load_vehicle("micro_sphere"), record, [Parameter(CD)], [np.arange(0.10, 0.16, 0.005)],
+        env=planar(), channels=("north",), dt=0.01,
+    )  # fmt: skip
+    assert abs(best[0] - result.estimate[0]) <= 0.0025 + 1e-12

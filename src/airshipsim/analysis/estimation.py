@@ -136,14 +136,14 @@ class FitResult:
 class _Problem:
     """Residuals and Jacobians of the output error (see the module docstring)."""
 
-    def __init__(self, spec, records, parameters, env, channels, sigma, substeps):
+    def __init__(self, spec, records, parameters, env, channels, sigma, substeps, dt=None):
         from ..environment.environment import Environment
 
         self.spec, self.records, self.parameters = spec, records, parameters
         self.env = env or Environment()
         self.channels = tuple(channels)
         self.sigma = np.array([sigma.get(c, 1.0) for c in self.channels])
-        self.substeps = substeps
+        self.substeps, self.dt = substeps, dt
         self.measured = [np.column_stack([r[c] for c in self.channels]) for r in records]
         self._run = {}
 
@@ -155,30 +155,36 @@ class _Problem:
             spec = set_path(spec, par.path, float(value))
         return build_model(spec)
 
+    def _grid(self, record):
+        """Simulation step and the step index of each sample (samples may be irregular)."""
+        t = record.time - record.time[0]
+        step = self.dt if self.dt is not None else float(np.median(np.diff(t))) / self.substeps
+        index = np.rint(t / step).astype(int)
+        if np.max(np.abs(index * step - t)) > 1e-6 * step:
+            raise ValueError(
+                f"{record.name}: the sample times are not on a grid of {step:g} s; pass dt= a "
+                "step that divides every sample time"
+            )
+        return step, index
+
     def _simulate(self, model, record):
         from ..inputs import InputSchedule
         from ..simulate import integrate
 
-        t = record.time
-        dt = float(np.median(np.diff(t)))
-        n = len(t) - 1
+        step, index = self._grid(record)
         x0 = record.initial_state().to_state(model)
-        sched = InputSchedule(t - t[0], record.inputs(model)) if model.n_inputs else None
-        key = (len(t), dt)
+        t = record.time - record.time[0]
+        sched = InputSchedule(t, record.inputs(model)) if model.n_inputs else None
+        key = (tuple(index), step)
         if key not in self._run:
+            rows = jnp.asarray(index)
 
             @eqx.filter_jit
             def run(m, x0, sched):
                 xs, _, _ = integrate(
-                    m,
-                    x0,
-                    n * self.substeps,
-                    dt / self.substeps,
-                    env=self.env,
-                    inputs=sched,
-                    save_every=self.substeps,
+                    m, x0, int(index[-1]), step, env=self.env, inputs=sched, save_every=1
                 )
-                return _channels(xs, m.layout, self.channels)
+                return _channels(xs[rows], m.layout, self.channels)
 
             self._run[key] = run
         return self._run[key], x0, sched
@@ -265,6 +271,7 @@ def fit(
     starts=1,
     seed=0,
     substeps=1,
+    dt=None,
 ):
     """Estimate ``parameters`` of ``spec`` from ``records`` by output error.
 
@@ -278,7 +285,8 @@ def fit(
     sigma : ``{channel: measurement standard deviation}`` weights [SI]; default 1
     starts : number of starting points: the spec's values (or ``Parameter.start``), then
         uniform draws within finite bounds from ``numpy.random.default_rng(seed)``
-    substeps : RK4 steps per sample
+    substeps : RK4 steps per sample of a uniformly sampled record
+    dt : simulation step [s] instead: must divide every sample time (irregular records)
 
     Returns
     -------
@@ -288,7 +296,7 @@ def fit(
     unknown = [c for c in channels if c not in STATE_CHANNELS]
     if unknown:
         raise ValueError(f"fit: channels {unknown} are not states ({STATE_CHANNELS})")
-    problem = _Problem(spec, records, tuple(parameters), env, channels, sigma or {}, substeps)
+    problem = _Problem(spec, records, tuple(parameters), env, channels, sigma or {}, substeps, dt)
     names = tuple(p.path for p in parameters)
     lo = np.array([p.lower for p in parameters], dtype=float)
     hi = np.array([p.upper for p in parameters], dtype=float)
@@ -325,11 +333,12 @@ def grid_search(
     channels=("north", "east", "down"),
     sigma=None,
     substeps=1,
+    dt=None,
 ):
     """Cost ``sum r^2`` on the Cartesian grid of ``grids`` (one 1-D array per parameter), as
     seed 000's calibrations. Returns ``(best values, cost array of the grid's shape)``."""
     records = [records] if not isinstance(records, list | tuple) else list(records)
-    problem = _Problem(spec, records, tuple(parameters), env, channels, sigma or {}, substeps)
+    problem = _Problem(spec, records, tuple(parameters), env, channels, sigma or {}, substeps, dt)
     mesh = np.meshgrid(*[np.asarray(g, dtype=float) for g in grids], indexing="ij")
     cost = np.empty(mesh[0].shape)
     for index in np.ndindex(cost.shape):
