@@ -110,3 +110,23 @@ def test_seed000_push_test_from_its_video_data():
         env=planar(), channels=("north",), dt=0.01,
     )  # fmt: skip
     assert abs(best[0] - result.estimate[0]) <= 0.0025 + 1e-12
+
+
+def test_seed000_spin_test_gives_t_max_and_c_nr_and_rejects_0_23():
+    """Rotation.m's video (9 quarter turns, thruster on for 7.94 s): T_max = 0.041 N (95 %
+    0.036-0.045: contains the paper's 0.045) and C_nr = 0.019 (95 % about 0.015-0.023: near
+    EQUATIONS.md 000.3 R0-2's grid optimum 0.020, far from the printed 0.23). With C_nr = 0.23
+    the damping stops the spin: the cost is hundreds of times larger (R0-2: 219 vs 0.75)."""
+    from airshipsim.cases.seed000 import PLANAR as planar
+    from airshipsim.cases.seed000 import fit_spin, spin_record
+
+    result = fit_spin()
+    (t_lo, t_hi), (c_lo, c_hi) = result.interval
+    assert t_lo < 0.045 < t_hi and 0.035 < result.estimate[0] < 0.05
+    assert c_lo < 0.020 < c_hi and 0.015 < result.estimate[1] < 0.025
+    pars = [Parameter("thrusters[0].max_thrust"), Parameter(CNR)]
+    _, cost = grid_search(
+        asim.load_vehicle("micro_sphere"), spin_record(), pars, [[0.045], [0.023, 0.23]],
+        env=planar(), channels=("psi",), dt=0.01,
+    )  # fmt: skip
+    assert cost[0, 1] > 100 * cost[0, 0]

@@ -88,12 +88,15 @@ def set_path(obj, path, value):
 
 
 def _channels(xs, lay, names):
-    """Channels of saved states (states only: position, Euler angles, velocities, rates)."""
+    """Channels of saved states (states only: position, Euler angles, velocities, rates).
+
+    The heading is unwrapped (a spin compares turn by turn), as is the measured one.
+    """
     from ..frames import quat_to_euler
 
     euler = jax.vmap(quat_to_euler)(xs[:, lay.slice("q_nb")])
     cols = {"north": xs[:, 0], "east": xs[:, 1], "down": xs[:, 2]}
-    cols.update(phi=euler[:, 0], theta=euler[:, 1], psi=euler[:, 2])
+    cols.update(phi=euler[:, 0], theta=euler[:, 1], psi=jnp.unwrap(euler[:, 2]))
     nu = xs[:, lay.slice("nu")]
     cols.update(dict(zip(("u", "v", "w", "p", "q", "r"), nu.T, strict=True)))
     return jnp.stack([cols[n] for n in names], axis=1)
@@ -144,7 +147,10 @@ class _Problem:
         self.channels = tuple(channels)
         self.sigma = np.array([sigma.get(c, 1.0) for c in self.channels])
         self.substeps, self.dt = substeps, dt
-        self.measured = [np.column_stack([r[c] for c in self.channels]) for r in records]
+        self.measured = [
+            np.column_stack([np.unwrap(r[c]) if c == "psi" else r[c] for c in self.channels])
+            for r in records
+        ]
         self._run = {}
 
     def model(self, theta):
@@ -197,7 +203,7 @@ class _Problem:
             y = np.asarray(run(model, x0, sched))
             e = y - meas
             for k, c in enumerate(self.channels):
-                if c in ("phi", "psi"):
+                if c == "phi":
                     e[:, k] = (e[:, k] + np.pi) % (2 * np.pi) - np.pi
             out.append((e / self.sigma).ravel())
         return np.concatenate(out)

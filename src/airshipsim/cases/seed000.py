@@ -11,7 +11,15 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-__all__ = ["PUSH_TIMES", "PLANAR", "push_record", "fit_push"]
+__all__ = [
+    "PUSH_TIMES",
+    "SPIN_TIMES",
+    "PLANAR",
+    "push_record",
+    "fit_push",
+    "spin_record",
+    "fit_spin",
+]
 
 FT = 0.3048  # [m]
 PUSH_TIMES = (
@@ -37,6 +45,12 @@ PUSH_TIMES = (
     6.37,
     6.53,
 )  # fmt: skip  [s], one per marker x = 0, 0.25, ..., 5 ft (Drag.m)
+
+
+# Spin test (Rotation.m): the left thruster at T_max from the first mark for 7.94 s, then off;
+# the heading passes a quarter turn at each time (0, pi/2, ... 4 pi: 720 deg in all).
+SPIN_TIMES = (8.43, 11.17, 13.17, 14.90, 16.37, 18.0, 20.0, 22.7, 25.73)  # [s]
+SPIN_ON = 7.94  # [s] thruster on from the first mark
 
 
 def PLANAR():
@@ -76,3 +90,30 @@ def fit_push(spec=None, start=0.3):
     spec = spec or asim.load_vehicle("micro_sphere")
     par = Parameter("aerodynamics[0].parameters.drag_coefficient", 0.01, 2.0, start=start)
     return fit(spec, push_record(), [par], env=PLANAR(), channels=("north",), dt=0.01)
+
+
+def spin_record():
+    """The spin test as a record: psi [rad] at the video times (0 at the first mark), the
+    left thruster commanded above its limit (so it gives ``T_max``) until 7.94 s, then off."""
+    from ..io.records import FlightRecord
+
+    t = np.asarray(SPIN_TIMES) - SPIN_TIMES[0]
+    data = pd.DataFrame({"time": t, "psi": np.arange(len(t)) * np.pi / 2})
+    for c in ("north", "east", "down", "phi", "theta", "u", "v", "w", "p", "q", "r"):
+        data[c] = 0.0
+    data["input_thrust_left"] = np.where(t < SPIN_ON - 1e-9, 1.0, 0.0)
+    return FlightRecord("seed000-spin", data, "EQUATIONS.md 000.1, Rotation.m")
+
+
+def fit_spin(spec=None, start=(0.03, 0.1)):
+    """``T_max`` (both thrusters, equal) and ``C_nr`` of ``micro_sphere`` from the spin test."""
+    import airshipsim as asim
+
+    from ..analysis.estimation import Parameter, fit
+
+    spec = spec or asim.load_vehicle("micro_sphere")
+    pars = [
+        Parameter("thrusters[0].max_thrust", 0.005, 0.2, start=start[0]),
+        Parameter("aerodynamics[0].parameters.yaw_damping_coefficient", 0.001, 1.0, start=start[1]),
+    ]
+    return fit(spec, spin_record(), pars, env=PLANAR(), channels=("psi",), dt=0.01)
