@@ -1,0 +1,245 @@
+"""Contact wrenches of sphere-shaped vehicles against each other and against walls.
+
+Pure JAX: ``contact_wrenches`` maps positions, attitudes and body velocities of N vehicles to
+N body-axis wrenches about each body origin, with no Python loop over vehicles; it can be
+jitted, vmapped and differentiated. Geometry is in ``contact_geometry``, the pair search in
+``broad_phase``; docs/contact.md gives the equations.
+
+Contact laws (``ContactParameters.law``), as functions of the penetration depth ``d >= 0``
+[m], its rate ``d_dot`` [m/s] (positive while compressing) and the tangential velocity
+``v_t`` [m/s] of the body's contact point relative to the other body:
+
+``"kelvin_voigt"`` (default, clean)
+    ``F_n = max(0, k d + c d_dot)`` along the normal (never pulls: no sticking), with Coulomb
+    friction regularized by a linear saturation of the slip velocity,
+    ``F_t = -mu F_n v_t / max(|v_t|, v_eps)``.
+``"seed000"``
+    The fleet law of seed 000 exactly as coded in ``BLIMPAGE.m`` (Derivatives, EQUATIONS.md
+    000.1 eqs 10-11): ``F_n = k d + c |d_dot|`` and ``F_t = -c v_t``. Its quirks, kept:
+
+    1. ``c |d_dot|`` is repulsive in both phases: it dissipates while compressing and pushes
+       while separating, returning about as much energy as it took; the collision is nearly
+       elastic (R0-4 wall hit: rebound at about 2.1 m/s from 2.2 m/s, where the video shows
+       about 0.5 m/s), and it contradicts the calibration law the paper fitted k, c with.
+    2. The normal force is never negative (no sticking), but it jumps to ``c |d_dot|`` at
+       first touch.
+    3. Friction is viscous with the damper ``c`` itself, unbounded by ``F_n`` (no Coulomb
+       limit, no ``mu``); ``mu`` and ``v_eps`` are ignored.
+    4. Airship-airship: the depth is each body's share of the overlap,
+       ``delta = (2 R_s - rho) / 2``, but the rate is the full approach speed ``dv . e_p``
+       (not ``delta_dot``, half of it), and the contact point is midway between the centres.
+       Here the same: ``d = overlap / 2`` for pairs under both seed laws, ``d_dot`` the full
+       overlap rate; the contact point is the middle of the overlap (midway between the
+       centres for equal radii, as in the code).
+    5. Airship-wall: ``d = R_s - dist`` (the full overlap), lever arm ``R_s - delta``. The
+       code's contact-point vector points away from the wall ("Possible error"), but with the
+       minus sign in its ``v_p`` the contact velocity comes out as ``v + omega x r`` at the
+       true point, which is what is used here.
+    6. Not reproduced: the index bug in the contact-point velocity of the *other* airship
+       (``[-r_y r, +r_y r]`` for ``[-r_y r, +r_x r]``), a kinematics error of the planar code
+       that only matters when that airship spins; here every contact point moves rigidly.
+``"seed000_calibration"``
+    The 1-D wall law of ``Contact.m`` that produced k = 5.95, c = 5.90 (000.1, R0-4):
+    ``F_n = k d + c max(d_dot, 0)``: damping only while compressing, none while separating
+    (the force at separation is ``k d >= 0``). It has no tangential part in the paper; here
+    the tangential term is seed 000's viscous ``-c v_t``. Compression is identical to
+    ``"seed000"``, so contact time and maximum penetration agree; the rebound differs.
+
+Pairs: under ``"kelvin_voigt"`` ``d`` is the whole overlap ``r_i + r_j - |c_i - c_j|`` and
+``k`` the pair stiffness; two bodies each of stiffness k in series are ``k/2`` on the overlap,
+which is what seed 000's half-overlap does.
+"""
+
+from __future__ import annotations
+
+import equinox as eqx
+import jax
+import jax.numpy as jnp
+
+from .broad_phase import SpherePairs, all_pairs
+from .contact_geometry import (
+    CollisionShapes,
+    Walls,
+    as_dcm,
+    box_contact,
+    plane_contact,
+    safe_norm,
+    segment_contact,
+    unit_or,
+    world_centres,
+)
+
+__all__ = ["LAWS", "ContactParameters", "contact_law", "contact_wrenches"]
+
+LAWS = ("kelvin_voigt", "seed000", "seed000_calibration")
+_SEED_LAWS = ("seed000", "seed000_calibration")
+_PAIR_FALLBACK_NORMAL = jnp.array([1.0, 0.0, 0.0])  # normal of two coincident centres
+
+
+class ContactParameters(eqx.Module):
+    """Contact law and its coefficients (numbers are pytree leaves: ``jax.grad`` sees them).
+
+    Attributes
+    ----------
+    k : stiffness [N/m]; default 5.95, seed 000's wall-collision fit (EQUATIONS.md 000.2)
+    c : damping [N s/m]; default 5.90, same fit
+    mu : Coulomb friction coefficient [-] (``"kelvin_voigt"`` only); default 0, seed 000 has
+        none (its tangential force is viscous)
+    v_eps : slip velocity below which friction is linear in ``v_t`` [m/s]
+    law : one of ``LAWS`` (static)
+    """
+
+    k: jax.Array = eqx.field(default=5.95, converter=jnp.asarray)
+    c: jax.Array = eqx.field(default=5.90, converter=jnp.asarray)
+    mu: jax.Array = eqx.field(default=0.0, converter=jnp.asarray)
+    v_eps: jax.Array = eqx.field(default=1e-3, converter=jnp.asarray)
+    law: str = eqx.field(default="kelvin_voigt", static=True)
+
+    def __check_init__(self):
+        if self.law not in LAWS:
+            raise ValueError(f"ContactParameters.law: {self.law!r} is not one of {LAWS}")
+        for name in ("k", "c", "mu", "v_eps"):
+            value = getattr(self, name)
+            if not isinstance(value, jax.core.Tracer) and bool(jnp.any(value < 0.0)):
+                raise ValueError(f"ContactParameters.{name}: must be >= 0, got {value}")
+        if not isinstance(self.v_eps, jax.core.Tracer) and bool(self.v_eps <= 0.0):
+            raise ValueError(f"ContactParameters.v_eps: must be > 0 [m/s], got {self.v_eps}")
+
+
+def contact_law(params: ContactParameters, d, d_dot, v_t, n):
+    """Normal and tangential contact forces on a body [N].
+
+    Parameters
+    ----------
+    params : ContactParameters
+    d : penetration depth [m]; no force where ``d <= 0``
+    d_dot : its rate [m/s], positive while compressing
+    v_t : (3,) tangential velocity of the body's contact point relative to the other body [m/s]
+    n : (3,) unit normal pointing into the body (the direction of the push)
+
+    Returns
+    -------
+    (F_n (3,), F_t (3,)) forces on the body [N], in the frame of ``v_t`` and ``n``.
+    """
+    touching = d > 0.0
+    d = jnp.maximum(d, 0.0)
+    if params.law == "kelvin_voigt":
+        f_n = jnp.maximum(params.k * d + params.c * d_dot, 0.0)
+        f_t = -params.mu * f_n * v_t / jnp.maximum(safe_norm(v_t), params.v_eps)
+    else:
+        rate = jnp.abs(d_dot) if params.law == "seed000" else jnp.maximum(d_dot, 0.0)
+        f_n = params.k * d + params.c * rate
+        f_t = -params.c * v_t
+    return jnp.where(touching, f_n, 0.0) * n, jnp.where(touching, f_t, jnp.zeros(3))
+
+
+def _point_velocity(x, p_n, R_nb, nu):
+    """NED velocity [m/s] of the material point at NED ``x`` of a body at ``p_n``."""
+    r_b = R_nb.T @ (x - p_n)
+    return R_nb @ (nu[:3] + jnp.cross(nu[3:], r_b))
+
+
+def _body_wrench(F, x, p_n, R_nb):
+    """Body-axis wrench about the origin [N, N m] of NED force ``F`` at NED point ``x``."""
+    F_b = R_nb.T @ F
+    return jnp.concatenate([F_b, jnp.cross(R_nb.T @ (x - p_n), F_b)])
+
+
+def _contact_force(params, depth, n, v_rel):
+    """NED contact force on a body [N] from depth, normal into it and relative velocity."""
+    v_n = v_rel @ n
+    F_n, F_t = contact_law(params, depth, -v_n, v_rel - v_n * n, n)
+    return F_n + F_t
+
+
+def _pair_wrenches(params, i, j, centres, radii, veh, p_n, R_nb, nu):
+    """Wrenches on the vehicles of spheres i and j from their contact (i gets +F, j -F)."""
+    vi, vj = veh[i], veh[j]
+    delta = centres[i] - centres[j]
+    dist = safe_norm(delta)
+    n = unit_or(delta, _PAIR_FALLBACK_NORMAL)  # from j into i
+    overlap = radii[i] + radii[j] - dist
+    x = centres[j] + (radii[j] - 0.5 * overlap) * n
+    v_rel = _point_velocity(x, p_n[vi], R_nb[vi], nu[vi]) - _point_velocity(
+        x, p_n[vj], R_nb[vj], nu[vj]
+    )
+    depth = 0.5 * overlap if params.law in _SEED_LAWS else overlap
+    F = _contact_force(params, depth, n, v_rel)
+    return _body_wrench(F, x, p_n[vi], R_nb[vi]), _body_wrench(-F, x, p_n[vj], R_nb[vj])
+
+
+def _wall_wrenches(params, geometry, primitives, centres, radii, veh, p_n, R_nb, nu):
+    """(M, 6) wrenches of every sphere against every primitive of one wall kind, summed."""
+
+    def one(c, r, v):
+        def against(*prim):
+            depth, n, x = geometry(c, r, *prim)
+            F = _contact_force(params, depth, n, _point_velocity(x, p_n[v], R_nb[v], nu[v]))
+            return _body_wrench(F, x, p_n[v], R_nb[v])
+
+        return jnp.sum(jax.vmap(against)(*primitives), axis=0)
+
+    if primitives[0].shape[0] == 0:
+        return jnp.zeros((centres.shape[0], 6))
+    return jax.vmap(one)(centres, radii, veh)
+
+
+def contact_wrenches(
+    p_n,
+    R_nb,
+    nu,
+    shapes: CollisionShapes,
+    walls: Walls | None,
+    params: ContactParameters,
+    pairs: SpherePairs | None = None,
+):
+    """Total contact wrench on each of N vehicles, body axes, about each body origin.
+
+    Parameters
+    ----------
+    p_n : (N, 3) NED positions of the body origins [m]
+    R_nb : (N, 3, 3) rotations body to NED, or (N, 4) quaternions ``q_nb`` [-]
+    nu : (N, 6) body velocities ``[u, v, w, p, q, r]`` of the origins [m/s, rad/s]
+    shapes : CollisionShapes, (N, S) spheres in body axes
+    walls : Walls or None (no walls)
+    params : ContactParameters
+    pairs : SpherePairs, optional
+        Candidate sphere pairs; default ``all_pairs(shapes)``. From ``grid_pairs`` for large
+        fleets (check its overflow flag).
+
+    Returns
+    -------
+    jax.Array, shape (N, 6)
+        ``[X, Y, Z, L, M, N]`` per vehicle [N, N m]. Pair forces are equal and opposite at
+        the contact point; wall forces act at the wall surface point nearest each centre.
+    """
+    p_n = jnp.asarray(p_n, dtype=float)
+    nu = jnp.asarray(nu, dtype=float)
+    R = as_dcm(R_nb)
+    n_veh, s = shapes.radii.shape
+    centres = world_centres(p_n, R, shapes)
+    radii = shapes.radii.reshape(-1)
+    veh = jnp.repeat(jnp.arange(n_veh), s)
+    pairs = all_pairs(shapes) if pairs is None else pairs
+
+    w_i, w_j = jax.vmap(lambda i, j: _pair_wrenches(params, i, j, centres, radii, veh, p_n, R, nu))(
+        pairs.i, pairs.j
+    )
+    keep = pairs.valid[:, None]
+    out = jnp.zeros((n_veh, 6))
+    out = out.at[veh[pairs.i]].add(jnp.where(keep, w_i, 0.0))
+    out = out.at[veh[pairs.j]].add(jnp.where(keep, w_j, 0.0))
+    if walls is None:
+        return out
+
+    kinds = (
+        (plane_contact, (walls.plane_points, walls.plane_normals)),
+        (segment_contact, (walls.seg_a, walls.seg_b, walls.seg_two_sided)),
+        (box_contact, (walls.box_lo, walls.box_hi)),
+    )
+    per_sphere = sum(
+        _wall_wrenches(params, geometry, prims, centres, radii, veh, p_n, R, nu)
+        for geometry, prims in kinds
+    )
+    per_sphere = jnp.where((radii > 0.0)[:, None], per_sphere, 0.0)
+    return out + per_sphere.reshape(n_veh, s, 6).sum(axis=1)
