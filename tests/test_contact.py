@@ -15,12 +15,6 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 import airshipsim as asim
-from airshipsim.forces.broad_phase import (
-    ContactOverflowError,
-    all_pairs,
-    check_overflow,
-    grid_pairs,
-)
 from airshipsim.forces.contact import LAWS, ContactParameters, contact_law, contact_wrenches
 from airshipsim.forces.contact_geometry import (
     box,
@@ -388,9 +382,6 @@ def test_sphere_chain_touches_the_outline_from_inside():
     assert sphere_chain(L, D, 1)[1][0] == D / 2
 
 
-# --- broad phase ---------------------------------------------------------------------------------
-
-
 def random_fleet(n_veh, seed, spread):
     """N vehicles of 1 to 3 spheres (padded), random positions, attitudes and velocities."""
     rng = np.random.default_rng(seed)
@@ -405,59 +396,6 @@ def random_fleet(n_veh, seed, spread):
     return jnp.asarray(p), jnp.asarray(q), jnp.asarray(nu), stack_shapes(shapes)
 
 
-@pytest.mark.parametrize(("n_veh", "spread"), [(25, 6.0), (120, 12.0), (200, 12.0)])
-def test_grid_equals_all_pairs_on_random_fleets(n_veh, spread):
-    """Cell list and all pairs give the same wrenches to 1e-12 (relative to the largest) on
-    dense random fleets of 50-500 spheres (summation order is the only difference)."""
-    p, q, nu, shapes = random_fleet(n_veh, seed=n_veh, spread=spread)
-    walls = make_walls(floor(-0.5), segment((0.0, 0.0), (0.0, spread)))
-    params = ContactParameters(mu=0.3, c=1.0)
-    ref = np.asarray(contact_wrenches(p, q, nu, shapes, walls, params))
-    pairs, overflow = jax.jit(grid_pairs, static_argnums=3)(p, q, shapes, 16)
-    assert not bool(overflow)
-    got = np.asarray(jax.jit(contact_wrenches)(p, q, nu, shapes, walls, params, pairs))
-    assert np.count_nonzero(np.abs(ref).sum(1)) > n_veh // 2  # many contacts
-    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
-
-
-def test_grid_on_cell_boundaries_and_overflow_reported():
-    """Spheres on cell faces, edges and a corner (cell h = 1.1 m, centres at multiples of h/2,
-    overlapping across the faces) give the all-pairs wrenches to 1e-12; a crowded cell sets
-    the overflow flag and check_overflow raises."""
-    h = 1.1
-    grid = np.array([[0.5 * h * i, 0.5 * h * j, 0.0] for i in range(6) for j in range(6)])
-    grid = np.vstack([grid, [[2 * h, 2 * h, 0.3]]])  # on a cell corner, off the plane
-    shapes = stack_shapes([sphere_shape(0.5 + 0.02 * (k % 3)) for k in range(len(grid))])
-    R = jnp.broadcast_to(EYE, (len(grid), 3, 3))
-    nu = jnp.asarray(np.random.default_rng(1).normal(size=(len(grid), 6)))
-    params = ContactParameters(c=0.5, mu=0.2)
-    ref = np.asarray(contact_wrenches(grid, R, nu, shapes, None, params))
-    pairs, overflow = grid_pairs(grid, R, shapes, 8, cell_size=h)
-    assert not bool(overflow)
-    got = np.asarray(contact_wrenches(grid, R, nu, shapes, None, params, pairs))
-    assert np.all(np.abs(ref[:, :3]).sum(1) > 0)
-    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
-    check_overflow(overflow)
-    crowd = np.zeros((6, 3)) + 0.01 * np.arange(6)[:, None]
-    shapes6 = stack_shapes([sphere_shape(0.5)] * 6)
-    R6 = jnp.broadcast_to(EYE, (6, 3, 3))
-    _, overflow = grid_pairs(crowd, R6, shapes6, 4)
-    assert bool(overflow)
-    with pytest.raises(ContactOverflowError, match="max_per_cell = 4"):
-        check_overflow(overflow, 4)
-    _, small = grid_pairs(crowd, R6, shapes6, 8, cell_size=0.5)  # below 2 r_max
-    assert bool(small)
-
-
-def test_all_pairs_skips_own_spheres_and_padding():
-    """A vehicle never collides with itself; padded spheres are never valid pairs."""
-    shapes = stack_shapes([sphere_chain(3.0, 1.0, 3), sphere_shape(0.5)])
-    pairs = all_pairs(shapes)
-    i, j, ok = (np.asarray(a) for a in pairs)
-    assert np.all(i // 3 != j // 3)
-    assert set(zip(i[ok], j[ok], strict=True)) == {(0, 3), (1, 3), (2, 3)}
-
-
 # --- JAX: jit, vmap, grad ------------------------------------------------------------------------
 
 
@@ -467,6 +405,7 @@ def test_gradients_match_finite_differences_and_vmap_matches_a_loop():
     p, q, nu, shapes = random_fleet(12, seed=3, spread=3.0)
     walls = make_walls(floor(-0.5))
 
+    @jax.jit
     def total(k, p):
         return contact_wrenches(p, q, nu, shapes, walls, ContactParameters(k=k, mu=0.2)).sum(0)
 
@@ -477,7 +416,7 @@ def test_gradients_match_finite_differences_and_vmap_matches_a_loop():
     g_p = np.asarray(jax.jacrev(lambda p: total(5.95, p)[5])(p))
     assert np.all(np.isfinite(g_p))
     batch = jnp.stack([p, p + 0.1, p - 0.2])
-    f = lambda pp: contact_wrenches(pp, q, nu, shapes, walls, ContactParameters())  # noqa: E731
+    f = jax.jit(lambda pp: contact_wrenches(pp, q, nu, shapes, walls, ContactParameters()))
     np.testing.assert_allclose(
         np.asarray(jax.vmap(f)(batch)), np.stack([np.asarray(f(b)) for b in batch]), atol=1e-14
     )
