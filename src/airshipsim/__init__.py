@@ -61,6 +61,7 @@ from .environment import (  # noqa: E402
     isa,
 )
 from .forces import ExternalWrench, QuadraticDrag, heaviness  # noqa: E402
+from .forces.contact import ContactParameters, contact_wrenches  # noqa: E402
 from .inputs import Controller, InitialState, InputSchedule  # noqa: E402
 from .model import Model, ModelOptions, build_model  # noqa: E402
 from .simulate import SimulationDivergedWarning, integrate, simulate  # noqa: E402
@@ -152,4 +153,6 @@ __all__ = [
     "simulate_batch",
     "stack_models",
     "wrenches",
+    "ContactParameters",
+    "contact_wrenches",
 ]

@@ -2,6 +2,22 @@
 [N, N m] about the body origin."""
 
 from .aerostatics import buoyancy_wrench, fluid_acceleration_wrench, gravity_wrench, heaviness
+from .broad_phase import ContactOverflowError, SpherePairs, all_pairs, check_overflow, grid_pairs
+from .contact import ContactParameters, contact_law, contact_wrenches
+from .contact_geometry import (
+    CollisionShapes,
+    Walls,
+    box,
+    ceiling,
+    floor,
+    make_walls,
+    plane,
+    room,
+    segment,
+    sphere_chain,
+    sphere_shape,
+    stack_shapes,
+)
 from .context import FlightState, air_velocity_at
 from .drag import QuadraticDrag
 from .external import ExternalWrench
@@ -19,4 +35,24 @@ __all__ = [
     "fluid_acceleration_wrench",
     "gravity_wrench",
     "heaviness",
+    "CollisionShapes",
+    "ContactOverflowError",
+    "ContactParameters",
+    "SpherePairs",
+    "Walls",
+    "all_pairs",
+    "box",
+    "ceiling",
+    "check_overflow",
+    "contact_law",
+    "contact_wrenches",
+    "floor",
+    "grid_pairs",
+    "make_walls",
+    "plane",
+    "room",
+    "segment",
+    "sphere_chain",
+    "sphere_shape",
+    "stack_shapes",
 ]
