@@ -239,7 +239,7 @@ def test_kelvin_voigt_head_on_momentum_and_restitution():
     the error), and exceeds the unclamped exp(-z pi / sqrt(1 - z^2)), as the clamp cuts off
     the pull that would slow the separation."""
     m1, m2, v_rel = 0.47, 0.95, 1.3
-    params = ContactParameters(k=K_000, c=1.0)  # zeta = 0.16 for mu = 0.314 kg
+    params = ContactParameters(k=K_000, c=1.0)  # zeta = 0.37 for the reduced mass 0.314 kg
     hist = head_on(m1, m2, v_rel, params)
     v1, v2 = hist[:, 6], hist[:, 9]
     momentum = m1 * v1 + m2 * v2
