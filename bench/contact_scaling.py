@@ -52,6 +52,22 @@ def median_time(f, repeats):
     return float(np.median(times))
 
 
+def time_size(m, walls, params, cap, repeats):
+    """(all pairs, grid) median times [s] of one evaluation for M spheres."""
+    p, R, nu, shapes = fleet(m)
+    brute = jax.jit(lambda p, R, nu: contact_wrenches(p, R, nu, shapes, walls, params))
+
+    @jax.jit
+    def grid(p, R, nu):
+        pairs, overflow = grid_pairs(p, R, shapes, cap)
+        return contact_wrenches(p, R, nu, shapes, walls, params, pairs), overflow
+
+    check_overflow(grid(p, R, nu)[1], cap)
+    return median_time(lambda: brute(p, R, nu), repeats), median_time(
+        lambda: grid(p, R, nu), repeats
+    )
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", type=int, nargs="+", default=[100, 400, 1600])
@@ -60,21 +76,9 @@ def main():
     args = parser.parse_args()
     walls = make_walls(floor(0.0))
     params = ContactParameters(mu=0.3)
-    cap = args.max_per_cell
     print(f"{'spheres':>8} {'all pairs [ms]':>15} {'grid [ms]':>10} {'grid/all':>9}")
     for m in args.sizes:
-        p, R, nu, shapes = fleet(m)
-        brute = jax.jit(lambda p, R, nu: contact_wrenches(p, R, nu, shapes, walls, params))
-
-        @jax.jit
-        def grid(p, R, nu):
-            pairs, overflow = grid_pairs(p, R, shapes, cap)
-            return contact_wrenches(p, R, nu, shapes, walls, params, pairs), overflow
-
-        _, overflow = grid(p, R, nu)
-        check_overflow(overflow, cap)
-        t_all = median_time(lambda: brute(p, R, nu), args.repeats)
-        t_grid = median_time(lambda: grid(p, R, nu), args.repeats)
+        t_all, t_grid = time_size(m, walls, params, args.max_per_cell, args.repeats)
         print(f"{m:>8} {1e3 * t_all:>15.2f} {1e3 * t_grid:>10.2f} {t_grid / t_all:>9.2f}")
 
 

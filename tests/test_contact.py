@@ -15,7 +15,13 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 import airshipsim as asim
-from airshipsim.forces.contact import LAWS, ContactParameters, contact_law, contact_wrenches
+from airshipsim.forces.contact import (
+    LAWS,
+    ContactParameters,
+    WallContact,
+    contact_law,
+    contact_wrenches,
+)
 from airshipsim.forces.contact_geometry import (
     box,
     ceiling,
@@ -152,11 +158,11 @@ def reference_1d(law_rate, m_total, t_end):
 def test_r04_through_simulate_and_an_external_wrench():
     """The micro_sphere preset (m = 0.18481 kg, A = rho V / 2, C_D 0.125; planar, no gravity)
     driven at 2.268 m/s into the R0-4 wall by ``simulate`` + ``ExternalWrench`` calling
-    ``contact_wrenches``: contact time within one step (1 ms), maximum penetration within
-    0.2 mm and exit speed within 3e-3 relative of the SciPy reference (RK4 at 1 ms; measured
-    1.4e-3, from the force jump c v0 at first touch inside one step). Exact dynamics give
-    0.361 s and 14.3 cm, not the paper's 0.37 s and 16.6 cm, which are Euler-step and
-    apparent-mass artefacts (previous test)."""
+    ``contact_wrenches`` (and ``WallContact``, the same to 1e-12 m): contact time within one
+    step (1 ms), maximum penetration within 0.2 mm and exit speed within 3e-3 relative of the
+    SciPy reference (RK4 at 1 ms; measured 1.4e-3, from the force jump c v0 at first touch
+    inside one step). Exact dynamics give 0.361 s and 14.3 cm, not the paper's 0.37 s and
+    16.6 cm, which are Euler-step and apparent-mass artefacts (previous test)."""
     params = ContactParameters(k=K_000, c=C_000, law="seed000_calibration")
 
     def contact(t, x, u):
@@ -189,6 +195,15 @@ def test_r04_through_simulate_and_an_external_wrench():
     v_sep = np.asarray(traj["u"])[np.argmax((pen < 0) & (np.arange(pen.size) > np.argmax(pen)))]
     assert v_sep == pytest.approx(v_exit, rel=3e-3)
     assert np.all(np.abs(np.asarray(traj["east"])) < 1e-12)  # head-on: no side force
+    wall_model = asim.build_model(spec, extra_forces=[WallContact(ONE_SPHERE, WALL_000, params)])
+    same = asim.simulate(
+        wall_model,
+        duration=2.0,
+        dt=dt,
+        env=ENV_000,
+        initial=asim.InitialState(velocity_b=(V0_000, 0.0, 0.0)),
+    )
+    np.testing.assert_allclose(np.asarray(same["north"]), north, rtol=0, atol=1e-12)
 
 
 # --- clean law: momentum and restitution --------------------------------------------------------

@@ -3,7 +3,7 @@
 
 from .aerostatics import buoyancy_wrench, fluid_acceleration_wrench, gravity_wrench, heaviness
 from .broad_phase import ContactOverflowError, SpherePairs, all_pairs, check_overflow, grid_pairs
-from .contact import ContactParameters, contact_law, contact_wrenches
+from .contact import ContactParameters, WallContact, contact_law, contact_wrenches
 from .contact_geometry import (
     CollisionShapes,
     Walls,
@@ -39,6 +39,7 @@ __all__ = [
     "ContactOverflowError",
     "ContactParameters",
     "SpherePairs",
+    "WallContact",
     "Walls",
     "all_pairs",
     "box",

@@ -68,8 +68,9 @@ from .contact_geometry import (
     unit_or,
     world_centres,
 )
+from .context import FlightState
 
-__all__ = ["LAWS", "ContactParameters", "contact_law", "contact_wrenches"]
+__all__ = ["LAWS", "ContactParameters", "WallContact", "contact_law", "contact_wrenches"]
 
 LAWS = ("kelvin_voigt", "seed000", "seed000_calibration")
 _SEED_LAWS = ("seed000", "seed000_calibration")
@@ -243,3 +244,25 @@ def contact_wrenches(
     )
     per_sphere = jnp.where((radii > 0.0)[:, None], per_sphere, 0.0)
     return out + per_sphere.reshape(n_veh, s, 6).sum(axis=1)
+
+
+class WallContact(eqx.Module):
+    """Force model of one vehicle against walls, for ``build_model(extra_forces=[...])``.
+
+    Attributes
+    ----------
+    shapes : CollisionShapes of the one vehicle, radii of shape (1, S)
+    walls : Walls
+    params : ContactParameters
+    """
+
+    shapes: CollisionShapes
+    walls: Walls
+    params: ContactParameters
+    name: str = eqx.field(static=True, default="contact")
+
+    def __call__(self, s: FlightState):
+        """Contact wrench about the origin, body axes [N, N m]."""
+        return contact_wrenches(
+            s.p_n[None], s.R_nb[None], s.nu[None], self.shapes, self.walls, self.params
+        )[0]
