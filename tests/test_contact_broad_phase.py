@@ -73,6 +73,22 @@ def test_grid_on_cell_boundaries_and_overflow_reported():
     assert bool(small)
 
 
+def test_grid_pairs_vmaps_over_fleets():
+    """vmap of the cell list over three fleets equals one call per fleet (1e-12 relative)."""
+    p, q, nu, shapes = random_fleet(30, seed=7, spread=5.0)
+    params = ContactParameters(c=1.0)
+
+    def f(pp):
+        pairs, overflow = grid_pairs(pp, q, shapes, 16)
+        return contact_wrenches(pp, q, nu, shapes, None, params, pairs), overflow
+
+    batch = jnp.stack([p, p * 0.9, p * 1.1])
+    W, overflow = jax.jit(jax.vmap(f))(batch)
+    assert not bool(jnp.any(overflow))
+    ref = np.stack([np.asarray(contact_wrenches(b, q, nu, shapes, None, params)) for b in batch])
+    np.testing.assert_allclose(np.asarray(W), ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+
+
 def test_all_pairs_skips_own_spheres_and_padding():
     """A vehicle never collides with itself; padded spheres are never valid pairs."""
     shapes = stack_shapes([sphere_chain(3.0, 1.0, 3), sphere_shape(0.5)])
