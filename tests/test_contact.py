@@ -116,7 +116,7 @@ def test_r04_paper_figures_with_the_code_integrator():
     assert fleet[:, 3].max() == pytest.approx(calib[:, 3].max(), abs=1e-12)
     v_sep_calib, v_sep_fleet = separation_speed(calib), separation_speed(fleet)
     assert -0.7 < v_sep_calib < -0.4  # video return: 1.07 m in 2.0 s, about -0.53 m/s
-    assert v_sep_fleet < -2.0  # nearly elastic: 2.18 m/s in (docs/contact.md)
+    assert v_sep_fleet < -2.0  # hits at 2.10 m/s: nearly elastic (docs/contact.md)
 
 
 def separation_speed(hist):

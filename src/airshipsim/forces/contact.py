@@ -19,7 +19,7 @@ Contact laws (``ContactParameters.law``), as functions of the penetration depth 
 
     1. ``c |d_dot|`` is repulsive in both phases: it dissipates while compressing and pushes
        while separating, returning about as much energy as it took; the collision is nearly
-       elastic (R0-4 wall hit: rebound at about 2.1 m/s from 2.2 m/s, where the video shows
+       elastic (R0-4 wall hit: out at 2.07 m/s after hitting at 2.10 m/s; the video shows
        about 0.5 m/s), and it contradicts the calibration law the paper fitted k, c with.
     2. The normal force is never negative (no sticking), but it jumps to ``c |d_dot|`` at
        first touch.
