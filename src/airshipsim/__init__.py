@@ -60,6 +60,7 @@ from .environment import (  # noqa: E402
     dryden_parameters,
     isa,
 )
+from .fleet import FleetTrajectory, fleet_derivatives, simulate_fleet  # noqa: E402
 from .forces import ExternalWrench, QuadraticDrag, heaviness  # noqa: E402
 from .inputs import Controller, InitialState, InputSchedule  # noqa: E402
 from .model import Model, ModelOptions, build_model  # noqa: E402
@@ -152,4 +153,7 @@ __all__ = [
     "simulate_batch",
     "stack_models",
     "wrenches",
+    "FleetTrajectory",
+    "fleet_derivatives",
+    "simulate_fleet",
 ]

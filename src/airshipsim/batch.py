@@ -28,7 +28,7 @@ from .simulate import (
 )
 from .trajectory import SimulationStatus, Trajectory
 
-__all__ = ["simulate_batch", "BatchTrajectory", "stack_models"]
+__all__ = ["simulate_batch", "BatchTrajectory", "stack_models", "stack_trees"]
 
 
 def stack_models(models: Sequence[Model]) -> Model:
@@ -40,14 +40,27 @@ def stack_models(models: Sequence[Model]) -> Model:
         The models differ in structure (force models, options, inputs, layout): a batch
         varies numbers, not the make-up of the vehicle.
     """
-    structures = [jax.tree_util.tree_structure(m) for m in models]
+    return stack_trees(models, "models", "force models, options, inputs or layout differ")
+
+
+def stack_trees(trees: Sequence, what: str = "pytrees", differ: str = "static fields differ"):
+    """Stack pytrees of one structure leaf by leaf along a new leading axis (for ``vmap``).
+
+    Raises
+    ------
+    ValueError
+        Two of them differ in structure or in a leaf's shape; the message names ``what``
+        and ``differ``.
+    """
+    structures = [jax.tree_util.tree_structure(t) for t in trees]
+    shapes = [[jnp.shape(leaf) for leaf in jax.tree_util.tree_leaves(t)] for t in trees]
     for i, structure in enumerate(structures[1:], start=1):
-        if structure != structures[0]:
+        if structure != structures[0] or shapes[i] != shapes[0]:
             raise ValueError(
-                f"models 0 and {i} do not have the same structure (force models, options, "
-                "inputs or layout differ); a batch can only vary their numbers"
+                f"{what} 0 and {i} do not have the same structure ({differ}); a batch can "
+                "only vary their numbers"
             )
-    return jax.tree_util.tree_map(lambda *leaves: jnp.stack(leaves), *models)
+    return jax.tree_util.tree_map(lambda *leaves: jnp.stack(leaves), *trees)
 
 
 @eqx.filter_jit

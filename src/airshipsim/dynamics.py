@@ -17,6 +17,20 @@ is therefore moved to the right-hand side together with the Froude-Krylov force
 body with the density and mass distribution of air then moves exactly with any uniform,
 time-varying wind.
 
+Planar restriction (``ModelOptions(planar=True)``, seed 000's 3-DOF model): the same wrenches,
+with the motion constrained to the horizontal plane. ``w = p = q = 0`` and the attitude stays
+level; the constraint forces (``Z, L, M``: the vertical force balance and the roll/pitch
+moments) do no work, so the planar accelerations solve the reduced system
+``M_PP [u, v, r]_dot = tau_P`` on the rows and columns ``(u, v, r)`` of ``M_RB + M_A``
+(d'Alembert), and ``w_dot = p_dot = q_dot = 0``. When ``M`` does not couple the plane to the
+other axes (CG and centre of added mass on the body z axis at the origin's height), this is
+the 6-DOF solution with the ``w, p, q`` rows zeroed. A planar state must be level and have
+``w = p = q = 0`` (``require_planar``); it then stays so exactly.
+
+Extra wrench: ``derivatives(..., tau_extra)`` adds a body wrench about the origin to the sum,
+labelled ``interaction`` in ``wrenches``: the hook through which a fleet feeds inter-vehicle
+forces (contacts) computed from all vehicles' states into every RK4 stage (``fleet.py``).
+
 Assumptions: flat, non-rotating earth (NED is inertial); rigid body; the air is an ideal fluid
 for the added-mass terms; air data, gravity and wind are uniform over the vehicle and sampled at
 the centre of volume (the CG for a vehicle without envelope).
@@ -26,11 +40,13 @@ from __future__ import annotations
 
 import jax
 import jax.numpy as jnp
+import numpy as np
 
 from .environment.wind import SteadyWind
 from .forces.aerostatics import buoyancy_wrench, fluid_acceleration_wrench, gravity_wrench
 from .forces.context import FlightState
 from .frames import matvec, quat_rate, quat_to_dcm, skew
+from .state import RIGID_BODY_LAYOUT
 
 __all__ = [
     "derivatives",
@@ -39,7 +55,12 @@ __all__ = [
     "flight_state",
     "coriolis_matrix",
     "coriolis_force",
+    "planar_accelerations",
+    "require_planar",
+    "PLANAR_DOF",
 ]
+
+PLANAR_DOF = (0, 1, 5)  # u, v, r: the velocities of the planar 3-DOF model (seed 000)
 
 
 def coriolis_matrix(M, nu):
@@ -121,7 +142,40 @@ def flight_state(t, x, u, model, env):
     return state, nu_c_dot, a_wind_b
 
 
-def _evaluate(t, x, u, model, env):
+def planar_accelerations(M, tau):
+    """``nu_dot`` of the planar restriction: ``M_PP [u, v, r]_dot = tau_P``, the rest zero.
+
+    Parameters
+    ----------
+    M : (6, 6) mass matrix ``M_RB + M_A`` about the origin [kg, kg m, kg m^2]
+    tau : (6,) total body wrench about the origin [N, N m]
+
+    Returns
+    -------
+    jax.Array, shape (6,)
+        ``[u_dot, v_dot, 0, 0, 0, r_dot]`` [m/s^2, rad/s^2].
+    """
+    P = np.asarray(PLANAR_DOF)
+    a = jnp.linalg.solve(M[np.ix_(P, P)], tau[P])
+    return jnp.zeros(6, dtype=a.dtype).at[P].set(a)
+
+
+def require_planar(x, where: str = "initial state") -> None:
+    """Raise ``ValueError`` unless ``x`` is a planar state: level (roll = pitch = 0, i.e.
+    ``q1 = q2 = 0``) with ``w = p = q = 0`` (to 1e-12)."""
+    x = np.asarray(x, dtype=float)
+    q0, nu0 = RIGID_BODY_LAYOUT.slice("q_nb").start, RIGID_BODY_LAYOUT.slice("nu").start
+    names = ("q1", "q2", "w", "p", "q")
+    values = x[[q0 + 1, q0 + 2, nu0 + 2, nu0 + 3, nu0 + 4]]
+    bad = [f"{n} = {v:.3g}" for n, v in zip(names, values, strict=True) if abs(v) > 1e-12]
+    if bad:
+        raise ValueError(
+            f"{where}: a planar model needs a level attitude and w = p = q = 0, got "
+            + ", ".join(bad)
+        )
+
+
+def _evaluate(t, x, u, model, env, tau_extra=None):
     """Every wrench of the momentum equation and, with varying mass, the ``MassState``."""
     s, nu_c_dot, a_wind_b = flight_state(t, x, u, model, env)
     vm = model.variable_mass
@@ -150,10 +204,12 @@ def _evaluate(t, x, u, model, env):
     tau["coriolis_added_mass"] = coriolis_A
     if ms is not None:
         tau.update(ms.tau)
+    if tau_extra is not None:
+        tau["interaction"] = jnp.asarray(tau_extra, dtype=float).reshape(6)
     return tau, ms
 
 
-def wrenches(t, x, u, model, env):
+def wrenches(t, x, u, model, env, tau_extra=None):
     """Every contribution to the right-hand side of the momentum equation [N, N m].
 
     Returns
@@ -165,9 +221,9 @@ def wrenches(t, x, u, model, env):
         (``-C_RB(nu) nu``) and ``coriolis_added_mass`` (``-C_A(nu_r) nu_r``, Munk moment
         included unless ``options.munk_moment`` is off). With varying mass also
         ``mass_rate`` (``-M_RB_dot nu``), ``momentum_flux`` and ``moving_masses``
-        (``variable_mass.py``).
+        (``variable_mass.py``). With ``tau_extra`` also ``interaction``.
     """
-    return _evaluate(t, x, u, model, env)[0]
+    return _evaluate(t, x, u, model, env, tau_extra)[0]
 
 
 def mass_state(t, x, u, model, env):
@@ -177,7 +233,7 @@ def mass_state(t, x, u, model, env):
     return _evaluate(t, x, u, model, env)[1]
 
 
-def derivatives(t, x, u, model, env):
+def derivatives(t, x, u, model, env, tau_extra=None):
     """State derivative ``x_dot`` of the vehicle: the only right-hand side in airshipsim.
 
     Parameters
@@ -192,6 +248,9 @@ def derivatives(t, x, u, model, env):
         The vehicle (``build_model``).
     env : Environment
         Atmosphere, gravity and wind.
+    tau_extra : jax.Array, shape (6,), optional
+        Additional body wrench about the origin [N, N m], e.g. a fleet's contact forces on
+        this vehicle; ``None`` adds nothing.
 
     Returns
     -------
@@ -201,14 +260,19 @@ def derivatives(t, x, u, model, env):
     Notes
     -----
     Pure: no mutation, no randomness, no I/O, no value-dependent Python branching. The
-    quaternion is not renormalized here; the integrators do it after each step.
+    quaternion is not renormalized here; the integrators do it after each step. With
+    ``model.options.planar`` the accelerations are those of the planar restriction
+    (``planar_accelerations``, module docstring).
     """
-    tau, ms = _evaluate(t, x, u, model, env)
+    tau, ms = _evaluate(t, x, u, model, env, tau_extra)
     total = jax.tree_util.tree_reduce(jnp.add, list(tau.values()))
     lay = model.layout
     q_nb = x[lay.slice("q_nb")]
     nu = x[lay.slice("nu")]
-    if ms is None:
+    if model.options.planar:
+        M = model.mass_matrix if ms is None else ms.M_RB + model.M_A
+        nu_dot = planar_accelerations(M, total)
+    elif ms is None:
         nu_dot = matvec(model.M_inv, total)
     else:  # the mass matrix changes: solved at every call
         nu_dot = jnp.linalg.solve(ms.M_RB + model.M_A, total)

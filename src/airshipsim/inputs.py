@@ -10,6 +10,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from .dynamics import require_planar
 from .frames import euler_to_quat, quat_normalize
 
 __all__ = ["InitialState", "InputSchedule", "Controller"]
@@ -74,7 +75,10 @@ class InitialState:
                     f"InitialState.extra: no state {name!r}; the extra states are {list(names)}"
                 )
             extra[names.index(name)] = float(value)
-        return jnp.concatenate([rigid, jnp.asarray(extra)])
+        x0 = jnp.concatenate([rigid, jnp.asarray(extra)])
+        if model.options.planar:
+            require_planar(x0, "InitialState")
+        return x0
 
 
 class InputSchedule(eqx.Module):

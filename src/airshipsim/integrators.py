@@ -21,8 +21,10 @@ from jax import lax
 from .dynamics import derivatives
 
 __all__ = [
+    "rk4",
     "rk4_step",
     "adaptive_step",
+    "normalize_quaternion",
     "initial_carry",
     "advance",
     "RunSettings",
@@ -37,19 +39,30 @@ ADAPTIVE_SOLVERS = {
 }
 
 
-def _normalize_quaternion(x, model):
+def normalize_quaternion(x, model):
+    """``x`` with its attitude quaternion scaled to unit norm (after every step)."""
     sl = model.layout.slice("q_nb")
     q = x[sl]
     return x.at[sl].set(q / jnp.linalg.norm(q))
 
 
+def rk4(f, t, x, dt):
+    """One classical fourth-order Runge-Kutta step of ``x_dot = f(t, x)`` [state at t + dt].
+
+    ``x`` may be one vehicle's state or a whole fleet's ``(N, n_x)``: every stage then
+    evaluates all vehicles together (a synchronous update, ``fleet.py``).
+    """
+    k1 = f(t, x)
+    k2 = f(t + 0.5 * dt, x + 0.5 * dt * k1)
+    k3 = f(t + 0.5 * dt, x + 0.5 * dt * k2)
+    k4 = f(t + dt, x + dt * k3)
+    return x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+
+
 def rk4_step(t, x, u, dt, model, env):
     """One classical fourth-order Runge-Kutta step of ``derivatives`` [state at t + dt]."""
-    k1 = derivatives(t, x, u, model, env)
-    k2 = derivatives(t + 0.5 * dt, x + 0.5 * dt * k1, u, model, env)
-    k3 = derivatives(t + 0.5 * dt, x + 0.5 * dt * k2, u, model, env)
-    k4 = derivatives(t + dt, x + dt * k3, u, model, env)
-    return x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4), jnp.asarray(True)
+    x_new = rk4(lambda tt, xx: derivatives(tt, xx, u, model, env), t, x, dt)
+    return x_new, jnp.asarray(True)
 
 
 def adaptive_step(
@@ -166,7 +179,7 @@ def advance(carry, first_step, model, env, t0, dt, schedule, controller, setting
             )
         u = jnp.asarray(u, dtype=float).reshape(n_u)
         x_new, ok = step_fn(t, x, u, dt, model, env)
-        x_new = _normalize_quaternion(x_new, model)
+        x_new = normalize_quaternion(x_new, model)
         if adaptive:  # a failed solve is flagged here; divergence is found after the loop
             failed_now = (fail_step < 0) & ~ok
             fail_index = jnp.where(failed_now, -1, fail_index)

@@ -42,10 +42,16 @@ class ModelOptions(eqx.Module):
     fluid_acceleration : bool
         Keep the Froude-Krylov force ``rho V a_wind`` and the added-mass reaction to the
         acceleration of the air in unsteady wind.
+    planar : bool
+        Restrict the motion to the horizontal plane (seed 000's 3-DOF model ``x, y, psi;
+        u, v, r``): the same wrenches, ``w = p = q = 0`` and a level attitude, the vertical
+        force balance and the roll/pitch moments taken by the constraint
+        (``dynamics.planar_accelerations``). Off by default.
     """
 
     munk_moment: bool = eqx.field(static=True, default=True)
     fluid_acceleration: bool = eqx.field(static=True, default=True)
+    planar: bool = eqx.field(static=True, default=False)
 
 
 def rigid_body_mass_matrix(mass, r_g, inertia_g):
@@ -188,6 +194,10 @@ class Model(eqx.Module):
     def n_inputs(self) -> int:
         """Length of the input vector."""
         return len(self.input_names)
+
+    def with_options(self, **changes) -> Model:
+        """A copy with changed ``ModelOptions`` fields, e.g. ``model.with_options(planar=True)``."""
+        return dataclasses.replace(self, options=dataclasses.replace(self.options, **changes))
 
     def replace(self, **changes) -> Model:
         """A copy with changed fields (mass, r_g, inertia_g, volume, r_b, M_A, forces...).
