@@ -167,6 +167,8 @@ def _initial(initial_states, models, template, count):
         states = list(initial_states)
         if not all(isinstance(s, InitialState) for s in states):
             raise TypeError("initial_states must be InitialState objects or an (N, n_x) array")
+        if count and len(states) != count:
+            raise ValueError(f"{count} models but {len(states)} initial states")
         X0 = np.stack(
             [
                 np.asarray(s.to_state(models[i] if models else template))
