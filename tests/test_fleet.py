@@ -263,3 +263,23 @@ def test_dataframe_and_parquet_export(sphere, tmp_path):
     back = pd.read_parquet(path)
     pd.testing.assert_frame_equal(back, frame)
     assert not list(tmp_path.glob(".*.tmp"))  # atomic: no temporary file left
+
+
+def test_each_vehicle_meets_the_wind_at_its_own_position(planar):
+    # A horizontal shear (east wind growing 0.05 1/s with north): the shared environment is
+    # sampled by each vehicle at its own centre, so the fleet equals single runs in the same
+    # environment (atol 1e-12), and vehicles 10 m apart drift at different speeds.
+    gradient = np.zeros((3, 3))
+    gradient[1, 0] = 0.05
+    env = asim.Environment(
+        gravity=asim.ConstantGravity(0.0),
+        atmosphere=asim.ConstantDensityAtmosphere(1.225),
+        wind=asim.LinearShear([0.0, 0.2, 0.0], gradient),
+    )
+    inits = [asim.InitialState(position_n=[n, 0.0, 0.0]) for n in (0.0, 10.0)]
+    fleet = asim.simulate_fleet(planar, 20.0, 0.01, inits, env=env)
+    for i, init in enumerate(inits):
+        single = asim.simulate(planar, 20.0, 0.01, initial=init, env=env)
+        np.testing.assert_allclose(fleet.states[:, i], single.states, rtol=0, atol=1e-12)
+    east = fleet["east"][-1]
+    assert east[1] > 2.0 * east[0] > 0.0
