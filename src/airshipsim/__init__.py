@@ -60,6 +60,7 @@ from .environment import (  # noqa: E402
     dryden_parameters,
     isa,
 )
+from .fleet import FleetTrajectory, fleet_derivatives, simulate_fleet  # noqa: E402
 from .forces import ExternalWrench, QuadraticDrag, heaviness  # noqa: E402
 from .forces.contact import ContactParameters, contact_wrenches  # noqa: E402
 from .inputs import Controller, InitialState, InputSchedule  # noqa: E402
@@ -155,4 +156,7 @@ __all__ = [
     "wrenches",
     "ContactParameters",
     "contact_wrenches",
+    "FleetTrajectory",
+    "fleet_derivatives",
+    "simulate_fleet",
 ]
