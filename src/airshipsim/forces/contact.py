@@ -70,7 +70,14 @@ from .contact_geometry import (
 )
 from .context import FlightState
 
-__all__ = ["LAWS", "ContactParameters", "WallContact", "contact_law", "contact_wrenches"]
+__all__ = [
+    "LAWS",
+    "ContactParameters",
+    "FleetContacts",
+    "WallContact",
+    "contact_law",
+    "contact_wrenches",
+]
 
 LAWS = ("kelvin_voigt", "seed000", "seed000_calibration")
 _SEED_LAWS = ("seed000", "seed000_calibration")
@@ -266,3 +273,31 @@ class WallContact(eqx.Module):
         return contact_wrenches(
             s.p_n[None], s.R_nb[None], s.nu[None], self.shapes, self.walls, self.params
         )[0]
+
+
+class FleetContacts(eqx.Module):
+    """The fleet's ``interaction``: contacts between all vehicles and with the walls.
+
+    ``FleetContacts(shapes, walls, params)(t, X) -> (N, 6)`` for ``simulate_fleet``: body
+    wrenches about each origin from the states ``X`` (N, n_x) (position, quaternion and body
+    velocity blocks of the rigid-body layout). Candidate pairs: every pair of spheres of
+    different vehicles (``all_pairs``), fixed at construction; exact, and the reference for a
+    grid broad phase in the loop.
+    """
+
+    shapes: CollisionShapes
+    walls: Walls | None
+    params: ContactParameters
+    pairs: SpherePairs
+
+    def __init__(self, shapes, walls=None, params=None):
+        self.shapes = shapes
+        self.walls = walls
+        self.params = params if params is not None else ContactParameters()
+        self.pairs = all_pairs(shapes)
+
+    def __call__(self, t, X):
+        """``(N, 6)`` contact wrenches [N, N m]."""
+        return contact_wrenches(
+            X[:, 0:3], X[:, 3:7], X[:, 7:13], self.shapes, self.walls, self.params, self.pairs
+        )
