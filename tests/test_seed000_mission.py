@@ -1,0 +1,35 @@
+"""Seed 000 mission 1: five airships, one waypoint, a 5 m hallway, contacts (issue [F])."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from airshipsim.cases.seed000 import HALLWAY_WIDTH, mission1, mission_summary
+
+
+@pytest.fixture(scope="module")
+def run():
+    fleet, contacts = mission1()
+    return fleet, mission_summary(fleet, contacts)
+
+
+def test_mission1_matches_the_papers_timeline(run):
+    """EQUATIONS.md 000.3 R0-8: first contact at 18.3 +- 2 s with the airships near x = -5 m;
+    first arrivals within 1 m between 50 and 60 s (port of the code: 53.1-57.1 s)."""
+    fleet, summary = run
+    assert fleet.status.ok
+    assert abs(summary["first_contact_time"] - 18.3) < 2.0
+    assert abs(summary["first_contact_x"] - (-5.0)) < 1.0
+    arrivals = [t for t in summary["arrival_times"] if t is not None]
+    assert 50.0 <= min(arrivals) <= 60.0
+    assert summary["contacts"] > 5  # they jostle on the way
+
+
+def test_walls_hold(run):
+    """Every centre stays inside the hallway; the spring walls let a sphere in by at most a
+    few cm (measured 1 cm at the closing speeds of the mission)."""
+    fleet, summary = run
+    y = -fleet["east"]
+    assert np.all((y > 0.0) & (y < HALLWAY_WIDTH))
+    assert summary["min_wall_clearance"] > -0.05
