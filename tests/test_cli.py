@@ -90,3 +90,19 @@ def test_describe_lists_the_varying_mass_states():
     assert result.exit_code == 0, result.output
     assert "extra states (initial): mass_fuel = 30, air_fore = 61.43" in result.output
     assert "release_pod" in result.output
+
+
+def test_fleet_scenario_writes_trajectories_and_summary(tmp_path):
+    import json
+
+    result = runner.invoke(
+        app, ["fleet", "seed000-mission1", "--out", str(tmp_path), "--duration", "25"]
+    )
+    assert result.exit_code == 0, result.output
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["first_contact_time"] == pytest.approx(18.13, abs=0.05)  # mission 1, R0-8
+    assert summary["arrival_times"] == [None] * 5  # nobody arrives in 25 s
+    frame = pd.read_parquet(tmp_path / "airship_3.parquet")
+    assert len(frame) == 2501 and {"north", "east", "psi"} <= set(frame.columns)
+    bad = runner.invoke(app, ["fleet", "seed000-mission9", "--out", str(tmp_path)])
+    assert bad.exit_code == 2 and "no fleet scenario 'seed000-mission9'" in bad.output

@@ -33,3 +33,15 @@ def test_walls_hold(run):
     y = -fleet["east"]
     assert np.all((y > 0.0) & (y < HALLWAY_WIDTH))
     assert summary["min_wall_clearance"] > -0.05
+
+
+def test_mission1_in_full_6dof_gives_the_same_story():
+    """The same mission on the 6-DOF model (gravity off): contact near 18 s at x ~ -5 m,
+    arrivals in the same window, the same walls."""
+    fleet, contacts = mission1(planar=False)
+    summary = mission_summary(fleet, contacts)
+    assert fleet.status.ok
+    assert abs(summary["first_contact_time"] - 18.3) < 2.0
+    arrivals = [t for t in summary["arrival_times"] if t is not None]
+    assert 50.0 <= min(arrivals) <= 60.0
+    assert summary["min_wall_clearance"] > -0.05

@@ -127,8 +127,11 @@ MISSION1_WAYPOINT = (11.0, 2.5)  # (x, y) [m]
 HALLWAY_WIDTH = 5.0  # [m]
 
 
-def mission1(duration=100.0, dt=0.01, law="seed000", coupling="frozen"):
-    """Seed 000's mission 1 on the planar ``micro_sphere``: ``(FleetTrajectory, contacts)``.
+def mission1(duration=100.0, dt=0.01, law="seed000", coupling="frozen", planar=True):
+    """Seed 000's mission 1 on the ``micro_sphere``: ``(FleetTrajectory, contacts)``.
+
+    ``planar=False`` flies the full 6-DOF model (gravity off, as the planar air: the preset's
+    free lift has no counterpart in the paper's planar model).
 
     Contacts between the airships and with the two walls with ``law`` (k = 5.95, c = 5.90);
     each airship flies seed 000's PD waypoint law; ``coupling="frozen"`` is the paper's update
@@ -140,7 +143,7 @@ def mission1(duration=100.0, dt=0.01, law="seed000", coupling="frozen"):
     from ..forces.contact import ContactParameters, FleetContacts
     from ..forces.contact_geometry import make_walls, plane, sphere_shape, stack_shapes
 
-    model = asim.build_model("micro_sphere", options=asim.ModelOptions(planar=True))
+    model = asim.build_model("micro_sphere", options=asim.ModelOptions(planar=planar))
     radius = 0.5 * 0.96545  # b/2 [m], 000.2
     walls = make_walls(
         plane((0.0, 0.0, 0.0), (0.0, -1.0, 0.0)),  # y = 0 (east = 0): free side east < 0
