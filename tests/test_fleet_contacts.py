@@ -60,3 +60,27 @@ def test_one_vehicle_fleet_against_a_wall_equals_the_wall_force_model():
     np.testing.assert_allclose(fleet["north"][:, 0], single["north"], atol=1e-12)
     assert single["north"].max() > 2.0 - RADIUS  # it reached the wall
     assert single["u"][-1] < 0.0  # and rebounded
+
+
+def test_grid_overflow_stops_the_run_and_is_named():
+    """Capacity 1 with two spheres in one cell: the wrenches turn NaN (the run stops as
+    diverged instead of losing the contact) and check() names the time."""
+    import warnings
+
+    import pytest
+
+    from airshipsim.forces.broad_phase import ContactOverflowError
+
+    model = _planar_sphere()
+    shapes = stack_shapes([sphere_shape(RADIUS), sphere_shape(RADIUS)])
+    contacts = FleetContacts(shapes, None, ContactParameters(), broad_phase="grid", max_per_cell=1)
+    initial = [
+        asim.InitialState(position_n=(0.0, 0.0, 0.0)),
+        asim.InitialState(position_n=(0.3, 0.0, 0.0)),
+    ]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        fleet = asim.simulate_fleet(model, 1.0, 0.01, initial, env=PLANAR, interaction=contacts)
+    assert not fleet.status.ok
+    with pytest.raises(ContactOverflowError, match=r"more than 1 spheres at t = 0 s"):
+        contacts.check(fleet)

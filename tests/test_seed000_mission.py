@@ -45,3 +45,11 @@ def test_mission1_in_full_6dof_gives_the_same_story():
     arrivals = [t for t in summary["arrival_times"] if t is not None]
     assert 50.0 <= min(arrivals) <= 60.0
     assert summary["min_wall_clearance"] > -0.05
+
+
+def test_grid_broad_phase_flies_the_mission_like_all_pairs():
+    """The cell list in the loop gives the all-pairs run to 1e-12 over the first contacts."""
+    exact, _ = mission1(duration=30.0)
+    grid, contacts = mission1(duration=30.0, broad_phase="grid")
+    contacts.check(grid)  # no cell overflowed
+    np.testing.assert_allclose(grid.states, exact.states, atol=1e-12)

@@ -127,7 +127,9 @@ MISSION1_WAYPOINT = (11.0, 2.5)  # (x, y) [m]
 HALLWAY_WIDTH = 5.0  # [m]
 
 
-def mission1(duration=100.0, dt=0.01, law="seed000", coupling="frozen", planar=True):
+def mission1(
+    duration=100.0, dt=0.01, law="seed000", coupling="frozen", planar=True, broad_phase="all_pairs"
+):
     """Seed 000's mission 1 on the ``micro_sphere``: ``(FleetTrajectory, contacts)``.
 
     ``planar=False`` flies the full 6-DOF model (gravity off, as the planar air: the preset's
@@ -153,6 +155,7 @@ def mission1(duration=100.0, dt=0.01, law="seed000", coupling="frozen", planar=T
         stack_shapes([sphere_shape(radius)] * len(MISSION1_START)),
         walls,
         ContactParameters(k=5.95, c=5.90, law=law),
+        broad_phase=broad_phase,
     )
     waypoint = (MISSION1_WAYPOINT[0], -MISSION1_WAYPOINT[1])
     controllers = [WaypointPD(model, waypoint, dt=dt) for _ in MISSION1_START]

@@ -55,8 +55,9 @@ from __future__ import annotations
 import equinox as eqx
 import jax
 import jax.numpy as jnp
+import numpy as np
 
-from .broad_phase import SpherePairs, all_pairs
+from .broad_phase import ContactOverflowError, SpherePairs, all_pairs, grid_pairs
 from .contact_geometry import (
     CollisionShapes,
     Walls,
@@ -280,24 +281,51 @@ class FleetContacts(eqx.Module):
 
     ``FleetContacts(shapes, walls, params)(t, X) -> (N, 6)`` for ``simulate_fleet``: body
     wrenches about each origin from the states ``X`` (N, n_x) (position, quaternion and body
-    velocity blocks of the rigid-body layout). Candidate pairs: every pair of spheres of
-    different vehicles (``all_pairs``), fixed at construction; exact, and the reference for a
-    grid broad phase in the loop.
+    velocity blocks of the rigid-body layout).
+
+    Candidate pairs: ``broad_phase="all_pairs"`` (default) every pair of spheres of different
+    vehicles, fixed at construction (exact; cost N^2); ``"grid"`` a cell list rebuilt at every
+    evaluation (``grid_pairs``, cost about N). If a grid cell overflows its ``max_per_cell``
+    the wrenches are NaN, so the run stops as diverged instead of losing contacts silently, and
+    ``check(fleet)`` names the first saved time at which a cell overflowed.
     """
 
     shapes: CollisionShapes
     walls: Walls | None
     params: ContactParameters
-    pairs: SpherePairs
+    pairs: SpherePairs | None
+    broad_phase: str = eqx.field(static=True)
+    max_per_cell: int = eqx.field(static=True)
 
-    def __init__(self, shapes, walls=None, params=None):
+    def __init__(self, shapes, walls=None, params=None, broad_phase="all_pairs", max_per_cell=8):
+        if broad_phase not in ("all_pairs", "grid"):
+            raise ValueError(f"broad_phase must be 'all_pairs' or 'grid', got {broad_phase!r}")
         self.shapes = shapes
         self.walls = walls
         self.params = params if params is not None else ContactParameters()
-        self.pairs = all_pairs(shapes)
+        self.broad_phase = broad_phase
+        self.max_per_cell = int(max_per_cell)
+        self.pairs = all_pairs(shapes) if broad_phase == "all_pairs" else None
 
     def __call__(self, t, X):
         """``(N, 6)`` contact wrenches [N, N m]."""
-        return contact_wrenches(
-            X[:, 0:3], X[:, 3:7], X[:, 7:13], self.shapes, self.walls, self.params, self.pairs
-        )
+        p_n, q_nb, nu = X[:, 0:3], X[:, 3:7], X[:, 7:13]
+        if self.pairs is not None:
+            return contact_wrenches(p_n, q_nb, nu, self.shapes, self.walls, self.params, self.pairs)
+        pairs, overflow = grid_pairs(p_n, q_nb, self.shapes, self.max_per_cell)
+        tau = contact_wrenches(p_n, q_nb, nu, self.shapes, self.walls, self.params, pairs)
+        return jnp.where(overflow, jnp.nan, tau)
+
+    def check(self, fleet):
+        """Raise ``ContactOverflowError`` naming the first saved time a grid cell overflowed."""
+        if self.pairs is not None:
+            return
+        flags = jax.vmap(
+            lambda X: grid_pairs(X[:, 0:3], X[:, 3:7], self.shapes, self.max_per_cell)[1]
+        )(jnp.asarray(fleet.states))
+        bad = np.flatnonzero(np.asarray(flags))
+        if bad.size:
+            raise ContactOverflowError(
+                f"a contact grid cell held more than {self.max_per_cell} spheres at "
+                f"t = {float(fleet.time[bad[0]]):.6g} s; raise max_per_cell"
+            )
