@@ -214,3 +214,30 @@ def test_c3d_markers_with_noise_and_a_dropped_marker_import_back(tumbling, tmp_p
     assert len(gap.data) == 991
     with pytest.raises(ValueError, match=r"markers \['z'\] are not in the file"):
         read_c3d(tmp_path / "gap.c3d", MarkerSet(("a", "b", "z"), body[:3]), frame="nwu")
+
+
+def test_resample_interpolates_wraps_and_holds_inputs():
+    """Linear in position (exact for a line), heading across +-pi without a 2 pi jump, inputs
+    held from the sample before."""
+    from airshipsim.io.records import FlightRecord, resample
+
+    t = np.array([0.0, 0.3, 1.0, 1.2, 2.0])
+    data = pd.DataFrame(
+        {
+            "time": t,
+            "north": 2.0 * t + 1.0,
+            "psi": np.angle(np.exp(1j * (3.0 + 0.5 * t))),  # passes pi at t = 0.28 s
+            "input_thrust_left": [0.0, 1.0, 2.0, 3.0, 4.0],
+        }
+    )
+    out = resample(FlightRecord("r", data), 0.1)
+    grid = np.arange(21) * 0.1
+    np.testing.assert_allclose(out.time, grid, atol=1e-12)
+    np.testing.assert_allclose(out["north"], 2.0 * grid + 1.0, atol=1e-12)
+    np.testing.assert_allclose(np.unwrap(out["psi"]), 3.0 + 0.5 * grid, atol=1e-12)
+    assert np.all(np.abs(out["psi"]) <= np.pi)
+    np.testing.assert_array_equal(
+        out["input_thrust_left"][[0, 2, 3, 9, 10, 12, 20]], [0, 0, 1, 1, 2, 3, 4]
+    )
+    with pytest.raises(ValueError, match="dt must be > 0"):
+        resample(FlightRecord("r", data), 0.0)

@@ -24,7 +24,15 @@ import numpy as np
 import pandas as pd
 from scipy.spatial.transform import Rotation
 
-__all__ = ["ColumnMap", "FlightRecord", "read_record", "derive_rates", "UNITS", "FRAMES"]
+__all__ = [
+    "ColumnMap",
+    "FlightRecord",
+    "read_record",
+    "derive_rates",
+    "resample",
+    "UNITS",
+    "FRAMES",
+]
 
 UNITS = {
     "m": 1.0, "cm": 0.01, "mm": 0.001, "in": 0.0254, "ft": 0.3048,
@@ -250,4 +258,32 @@ def derive_rates(record: FlightRecord, window: float = 0.25, polyorder: int = 3)
     out = d.copy()
     out[list(VELOCITY)] = v_b
     out["p"], out["q"], out["r"] = p, q, r
+    return dataclasses.replace(record, data=out)
+
+
+def resample(record: FlightRecord, dt: float, t0: float | None = None) -> FlightRecord:
+    """The record on a uniform time grid of step ``dt`` [s] by linear interpolation.
+
+    Angles are unwrapped before and wrapped after (``psi`` and ``phi`` in (-pi, pi]); inputs
+    are held (zero-order), as the simulation applies them. The grid runs from ``t0`` (default
+    the first sample) to the last sample.
+    """
+    if not dt > 0:
+        raise ValueError(f"resample: dt must be > 0, got {dt}")
+    t = record.time
+    start = t[0] if t0 is None else float(t0)
+    grid = start + dt * np.arange(int(np.floor((t[-1] - start) / dt + 1e-9)) + 1)
+    out = pd.DataFrame({"time": grid})
+    for c in record.data.columns:
+        if c == "time":
+            continue
+        y = record.data[c].to_numpy(dtype=float)
+        if c.startswith("input_"):
+            k = np.clip(np.searchsorted(t, grid, side="right") - 1, 0, len(t) - 1)
+            out[c] = y[k]
+        elif c in ("phi", "psi"):
+            z = np.interp(grid, t, np.unwrap(y))
+            out[c] = np.angle(np.exp(1j * z))
+        else:
+            out[c] = np.interp(grid, t, y)
     return dataclasses.replace(record, data=out)
