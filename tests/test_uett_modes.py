@@ -44,3 +44,18 @@ def test_the_paper_roll_frequency_is_its_impossible_roll_inertia(table):
     text = table.set_index("mode").loc["roll pendulum", "paper_implies"]
     implied = float(text.split("=")[1].split()[0])
     np.testing.assert_allclose(implied, 11.65, rtol=0.015)
+
+
+def test_zero_modes_name_each_integrator_once():
+    """In forward flight heading and cross-track position form a Jordan chain; the four zero
+    modes are still named north, east, down and heading, once each."""
+    model, env, op = uett_operating_point(8.3)
+    zero = [m.name for m in asim.modes(asim.linearize(model, op, env=env)) if m.zero]
+    assert sorted(zero) == sorted(
+        [
+            "position integrator (north)",
+            "position integrator (east)",
+            "position integrator (down)",
+            "heading integrator (psi)",
+        ]
+    )

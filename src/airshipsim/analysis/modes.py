@@ -279,7 +279,33 @@ def modes(linear_model, zero_tol: float = ZERO_TOL) -> list[Mode]:
             )
         )
     found = _sway_yaw_names(found, groups)
+    found = _distinct_integrators(found, names)
     return sorted(found, key=lambda m: (m.zero, m.natural_frequency))
+
+
+def _distinct_integrators(found, state_names):
+    """Name repeated zero modes after the integrators not yet named, in state order.
+
+    A repeated zero eigenvalue has no unique eigenvectors, and in forward flight heading and
+    cross-track position form a Jordan chain (``east_dot = V psi``): the eigenvectors then
+    show only the position, twice. Each integrator state is named once instead.
+    """
+    zero = [m for m in found if m.zero]
+    taken = [m.dominant for m in zero]
+    if len(set(taken)) == len(taken):
+        return found
+    integrators = [n for n in state_names if _role(n) in _INTEGRATOR_LABELS]
+    spare = [n for n in integrators if n not in taken]
+    seen, renamed = set(), {}
+    for m in zero:
+        if m.dominant in seen and spare:
+            state = spare.pop(0)
+            kind = "heading" if _INTEGRATOR_LABELS[_role(state)] == "heading" else "position"
+            renamed[id(m)] = dataclasses.replace(
+                m, name=f"{kind} integrator ({state})", dominant=state
+            )
+        seen.add(m.dominant)
+    return [renamed.get(id(m), m) for m in found]
 
 
 def modes_table(mode_list: Sequence[Mode], participation: bool = True):
