@@ -61,6 +61,8 @@ def test_uett_climb_and_turn_are_steady(uett):
     rate = np.gradient(traj["altitude"], traj.time)
     np.testing.assert_allclose(rate, 8.0 * np.sin(0.05), rtol=1e-9)
     turn = trim(uett, "turn", airspeed=8.0, turn_rate=0.05, altitude=67.0, env=UETT_ENV)
+    # An airship heels outward in a turn: the side force that turns it acts at the hull, above
+    # the CG, so the gondola swings out (to port in a right turn: phi > 0).
     assert turn.success and turn.variables["phi"] > 0 and turn.variables["rudder"] != 0
     traj, drift = _drift(uett, turn, UETT_ENV, 30.0)
     assert drift < 1e-8

@@ -31,8 +31,8 @@ def test_lqr_holds_heading_and_airspeed_through_the_gust(flights):
     assert np.abs(dpsi_free).max() > 10.0 and abs(dpsi_free[-1]) > 2.0
     assert np.abs(dpsi).max() < 2.5
     assert abs(dpsi[-1]) < 0.05
-    # Thrust works against the gust: the airspeed swing is halved (measured 0.49 against
-    # 1.07 m/s) and the airspeed is back on the trim within 1 cm/s (measured ~1e-4). Had the
+    # Thrust works against the gust: the airspeed swing is halved (measured 0.48 against
+    # 1.07 m/s) and the airspeed is back on the trim within 1 cm/s (measured 7e-14 at 60 s). Had the
     # operating point followed the measured airspeed (no reference_airspeed), the speed-up
     # would have moved the reference with it and the airspeed would drift up instead.
     assert np.abs(dV).max() < 0.6 * np.abs(dV_free).max()

@@ -12,7 +12,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from airshipsim.cases.uett_lqr import fly_uett_gust  # noqa: E402
-from airshipsim.io.atomic import atomic_path  # noqa: E402
+from airshipsim.plotting import save_figure  # noqa: E402
 
 
 def main(path):
@@ -38,7 +38,7 @@ def main(path):
     for ax in axes:
         ax.grid(alpha=0.3)
     fig.tight_layout()
-    atomic_path(path, lambda tmp: fig.savefig(tmp, dpi=110, format="png"))
+    save_figure(fig, path, dpi=110)
 
 
 if __name__ == "__main__":

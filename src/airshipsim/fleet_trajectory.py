@@ -14,7 +14,14 @@ import jax.numpy as jnp
 import numpy as np
 
 from .io.atomic import atomic_path
-from .trajectory import WRENCH_AXES, SimulationStatus, Trajectory, _ordered, output_channels
+from .trajectory import (
+    WRENCH_AXES,
+    ChannelAccess,
+    SimulationStatus,
+    Trajectory,
+    _ordered,
+    output_channels,
+)
 
 __all__ = ["FleetTrajectory"]
 
@@ -46,7 +53,7 @@ def _with_interaction(t, x, u, model, env, tau):
     return out
 
 
-class FleetTrajectory:
+class FleetTrajectory(ChannelAccess):
     """A fleet's time history: ``fleet["north"]`` is ``(T, N)``, ``fleet.vehicle(i)`` one.
 
     Attributes
@@ -118,18 +125,6 @@ class FleetTrajectory:
             for name in _ordered(values, self.model_of(0)):
                 self._channels[name] = np.asarray(values[name])
         return self._channels
-
-    @property
-    def names(self) -> list[str]:
-        """Names of all channels."""
-        return list(self._all())
-
-    def __getitem__(self, name: str) -> np.ndarray:
-        """Channel ``name`` of every vehicle, shape (T, N) (``time``: (T,))."""
-        channels = self._all()
-        if name not in channels:
-            raise KeyError(f"no channel {name!r}; channels are {list(channels)}")
-        return channels[name]
 
     def to_dataframe(self, vehicle: int | None = None):
         """Channels as a pandas DataFrame: of one vehicle, or of all stacked with a

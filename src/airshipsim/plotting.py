@@ -6,7 +6,7 @@ import numpy as np
 
 from .io.atomic import atomic_path
 
-__all__ = ["plot_trajectory", "DEFAULT_PANELS"]
+__all__ = ["plot_trajectory", "save_figure", "DEFAULT_PANELS"]
 
 # (title, channels, unit, scale) per panel; angles and rates are shown in degrees.
 DEFAULT_PANELS = (
@@ -56,7 +56,15 @@ def plot_trajectory(traj, path=None, panels=DEFAULT_PANELS, title=None):
     fig.suptitle(title or f"{traj.model.name}: {traj.status.message}")
     fig.tight_layout()
     if path is not None:
-        suffix = str(path).rsplit(".", 1)[-1]
-        atomic_path(path, lambda p: fig.savefig(p, dpi=120, format=suffix))
-        plt.close(fig)
+        save_figure(fig, path)
     return fig
+
+
+def save_figure(fig, path, dpi=120):
+    """Write a matplotlib figure atomically (format from the suffix) and close it."""
+    import matplotlib.pyplot as plt
+
+    suffix = str(path).rsplit(".", 1)[-1]
+    out = atomic_path(path, lambda p: fig.savefig(p, dpi=dpi, format=suffix))
+    plt.close(fig)
+    return out

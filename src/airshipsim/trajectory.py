@@ -95,7 +95,22 @@ def _ordered(names, model):
     return first + [f"{group}_{axis}" for group in rest for axis in WRENCH_AXES]
 
 
-class Trajectory:
+class ChannelAccess:
+    """Named channels from ``self._all()`` (a dict computed once): ``names`` and ``[name]``."""
+
+    @property
+    def names(self) -> list[str]:
+        """Names of all channels."""
+        return list(self._all())
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        channels = self._all()
+        if name not in channels:
+            raise KeyError(f"no channel {name!r}; channels are {list(channels)}")
+        return channels[name]
+
+
+class Trajectory(ChannelAccess):
     """A simulated time history with named channels: ``traj["altitude"]``, ``traj.time``.
 
     Attributes
@@ -134,17 +149,6 @@ class Trajectory:
             for name in _ordered(values, self.model):
                 self._channels[name] = np.asarray(values[name])
         return self._channels
-
-    @property
-    def names(self) -> list[str]:
-        """Names of all channels."""
-        return list(self._all())
-
-    def __getitem__(self, name: str) -> np.ndarray:
-        channels = self._all()
-        if name not in channels:
-            raise KeyError(f"no channel {name!r}; channels are {list(channels)}")
-        return channels[name]
 
     def __len__(self) -> int:
         return len(self.time)

@@ -107,7 +107,7 @@ def plot_comparison(result: Comparison, path, channels=("north", "east", "down",
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ..io.atomic import atomic_path
+    from ..plotting import save_figure
 
     traj, record = result.trajectory, result.record
     fig, axes = plt.subplots(len(channels), 1, figsize=(7, 1.8 * len(channels)), sharex=True)
@@ -119,7 +119,4 @@ def plot_comparison(result: Comparison, path, channels=("north", "east", "down",
     np.atleast_1d(axes)[0].legend(loc="best")
     np.atleast_1d(axes)[-1].set_xlabel("time [s]")
     fig.tight_layout()
-    suffix = str(path).rsplit(".", 1)[-1]
-    out = atomic_path(path, lambda tmp: fig.savefig(tmp, format=suffix, dpi=110))
-    plt.close(fig)
-    return out
+    return save_figure(fig, path, dpi=110)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ..io.atomic import atomic_path
+from ..plotting import save_figure
 
 __all__ = ["plot_root_locus"]
 
@@ -86,7 +86,5 @@ def plot_root_locus(sweep, path=None, title=None, include_zero: bool = False):
     ax.set_title(title or "Root locus over airspeed")
     fig.tight_layout()
     if path is not None:
-        suffix = str(path).rsplit(".", 1)[-1]
-        atomic_path(path, lambda p: fig.savefig(p, dpi=120, format=suffix))
-        plt.close(fig)
+        save_figure(fig, path)
     return fig
