@@ -1,0 +1,16 @@
+"""The ``airshipsim`` command (typer). One module per command group; each registers its
+commands on the shared ``app`` when imported here.
+
+Exit codes: 0 success; 1 the run diverged (what was computed is still written); 2 bad arguments
+or a bad input file (the message names file, table and key).
+"""
+
+from . import describe, fleet, simulate  # noqa: F401  (registers the commands)
+from .common import app
+
+__all__ = ["app", "main"]
+
+
+def main():
+    """Entry point of the ``airshipsim`` console script."""
+    app()

@@ -1,0 +1,38 @@
+"""Shared pieces of the ``airshipsim`` command: the typer app, error exit, compilation cache.
+
+Exit codes of every command: 0 success; 1 the run diverged or failed its own check (what was
+computed is still written); 2 bad arguments or a bad input file (the message names file, table
+and key).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import typer
+
+app = typer.Typer(
+    add_completion=False,
+    no_args_is_help=True,
+    help="airshipsim: flight dynamics of airships and blimps.",
+)
+
+
+def enable_compilation_cache():
+    """Persistent JAX compilation cache, so repeated CLI runs skip compilation."""
+    import jax
+
+    cache = Path(os.environ.get("AIRSHIPSIM_CACHE", Path.home() / ".cache" / "airshipsim" / "jax"))
+    try:
+        cache.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return
+    jax.config.update("jax_compilation_cache_dir", str(cache))
+    jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.5)
+
+
+def fail(message: str, code: int = 2):
+    """Print ``airshipsim: error: MESSAGE`` on stderr and exit with ``code``."""
+    typer.echo(f"airshipsim: error: {message}", err=True)
+    raise typer.Exit(code)

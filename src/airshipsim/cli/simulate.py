@@ -1,0 +1,84 @@
+"""``airshipsim simulate``: simulate a vehicle file and write its trajectory."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from .common import app, enable_compilation_cache, fail
+
+OUTPUT_SUFFIXES = (".parquet", ".csv")
+
+
+@app.command()
+def simulate(
+    vehicle: str = typer.Argument(..., help="Vehicle TOML file or bundled preset name."),
+    duration: float = typer.Option(60.0, help="Simulated time [s]."),
+    dt: float = typer.Option(0.01, help="Time step [s] (output interval for adaptive methods)."),
+    out: Path = typer.Option(Path("run.parquet"), help="Output file: .parquet or .csv."),
+    method: str = typer.Option("rk4", help="rk4, dopri5 (adaptive), dopri8 or tsit5."),
+    altitude: float = typer.Option(100.0, help="Initial altitude of the body origin [m]."),
+    speed: float = typer.Option(0.0, help="Initial forward body speed u [m/s]."),
+    roll_deg: float = typer.Option(0.0, help="Initial roll [deg]."),
+    pitch_deg: float = typer.Option(0.0, help="Initial pitch [deg]."),
+    heading_deg: float = typer.Option(0.0, help="Initial heading [deg]."),
+    wind: tuple[float, float, float] = typer.Option(
+        (0.0, 0.0, 0.0), help="Steady wind the air moves with, north east down [m/s]."
+    ),
+    save_every: int = typer.Option(1, help="Save one sample every N steps."),
+    progress: bool = typer.Option(True, help="Show a progress bar."),
+):
+    """Simulate VEHICLE and write the trajectory (all channels) to OUT."""
+    import numpy as np
+
+    import airshipsim as asim
+
+    if out.suffix not in OUTPUT_SUFFIXES:
+        fail(f"--out {out}: the suffix must be one of {', '.join(OUTPUT_SUFFIXES)}")
+    if not out.parent.exists():
+        fail(f"--out {out}: folder {out.parent} does not exist")
+    if not (np.isfinite(duration) and duration > 0):
+        fail(f"--duration {duration}: must be a positive number of seconds")
+    if not (np.isfinite(dt) and 0 < dt <= duration):
+        fail(f"--dt {dt}: must be positive and at most the duration")
+    from airshipsim.simulate import METHODS
+
+    if method not in METHODS:
+        fail(f"--method {method}: choose one of {', '.join(METHODS)}")
+    enable_compilation_cache()
+    try:
+        model = asim.build_model(asim.load_vehicle(vehicle))
+    except (asim.VehicleFileError, asim.SpecError) as exc:
+        fail(str(exc))
+    initial = asim.InitialState(
+        position_n=[0.0, 0.0, -altitude],
+        euler=list(np.deg2rad([roll_deg, pitch_deg, heading_deg])),
+        velocity_b=[speed, 0.0, 0.0],
+    )
+    env = asim.Environment(wind=asim.SteadyWind(list(wind)))
+    try:
+        traj = _run(asim, model, duration, dt, initial, env, method, save_every, progress)
+    except ValueError as exc:
+        fail(str(exc))
+    (traj.to_parquet if out.suffix == ".parquet" else traj.to_csv)(out)
+    typer.echo(f"{model.name}: {traj.status.message}; {len(traj)} samples written to {out}")
+    if not traj.status.ok:
+        raise typer.Exit(1)
+
+
+def _run(asim, model, duration, dt, initial, env, method, save_every, progress):
+    import warnings
+
+    kwargs = dict(initial=initial, env=env, method=method, save_every=save_every)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", asim.SimulationDivergedWarning)
+        if not progress:
+            return asim.simulate(model, duration, dt, **kwargs)
+        from rich.progress import Progress
+
+        with Progress(transient=True) as bar:
+            task = bar.add_task(f"simulating {duration:g} s", total=1.0)
+            return asim.simulate(
+                model, duration, dt, progress=lambda f: bar.update(task, completed=f), **kwargs
+            )
