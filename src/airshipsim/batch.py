@@ -60,7 +60,14 @@ def stack_trees(trees: Sequence, what: str = "pytrees", differ: str = "static fi
                 f"{what} 0 and {i} do not have the same structure ({differ}); a batch can "
                 "only vary their numbers"
             )
-    return jax.tree_util.tree_map(lambda *leaves: jnp.stack(leaves), *trees)
+    return jax.tree_util.tree_map(_stack, *trees)
+
+
+def _stack(*leaves):
+    """Concrete leaves are stacked by NumPy: ``jnp.stack`` of B arrays compiles once per B."""
+    if any(isinstance(leaf, jax.core.Tracer) for leaf in leaves):
+        return jnp.stack(leaves)
+    return jnp.asarray(np.stack([np.asarray(leaf) for leaf in leaves]))
 
 
 @eqx.filter_jit

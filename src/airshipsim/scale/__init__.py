@@ -1,0 +1,36 @@
+"""Batched Monte Carlo and parameter sweeps, in this process or on a Dask cluster.
+
+``Sweep(scenario, plan, metrics)`` defines the runs; ``run_sweep(sweep, out, backend)`` runs
+them chunk by chunk (vmapped JAX), streams each chunk to Parquet and returns the per-run
+table and its statistics. See docs/scale.md.
+"""
+
+from .backends import DaskBackend, LocalBackend
+from .distributions import Choice, Dispersion, Grid, Integers, LogNormal, Normal, RunPlan, Uniform
+from .metrics import Metric, parse_metric
+from .runner import SweepResult, read_results, run_sweep, statistics
+from .scenario import EnvironmentSetup, Scenario, TurbulenceSetup
+from .sweep import Sweep
+
+__all__ = [
+    "Choice",
+    "DaskBackend",
+    "Dispersion",
+    "EnvironmentSetup",
+    "Grid",
+    "Integers",
+    "LocalBackend",
+    "LogNormal",
+    "Metric",
+    "Normal",
+    "RunPlan",
+    "Scenario",
+    "Sweep",
+    "SweepResult",
+    "TurbulenceSetup",
+    "Uniform",
+    "parse_metric",
+    "read_results",
+    "run_sweep",
+    "statistics",
+]

@@ -1,0 +1,94 @@
+"""What a sweep keeps of every run: statistics of channels and user functions, in JAX.
+
+Metrics are computed inside the compiled, vmapped run from the saved samples, so a chunk
+returns a few numbers per run instead of its trajectories. Channels: the states
+(``analysis.estimation.STATE_CHANNELS``: north, east, down [m], phi, theta, psi [rad],
+u, v, w [m/s], p, q, r [rad/s]), ``altitude`` [m] and the inputs by name.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import jax.numpy as jnp
+
+from ..analysis.estimation import STATE_CHANNELS, _channels
+
+__all__ = ["Metric", "STATISTICS", "channel_table", "parse_metric"]
+
+STATISTICS = {
+    "final": lambda y: y[-1],
+    "initial": lambda y: y[0],
+    "max": jnp.max,
+    "min": jnp.min,
+    "mean": jnp.mean,
+    "max_abs": lambda y: jnp.max(jnp.abs(y)),
+    "rms": lambda y: jnp.sqrt(jnp.mean(y**2)),
+}
+
+
+@dataclass(frozen=True)
+class Metric:
+    """One number per run.
+
+    Either ``statistic`` of ``channel`` (``STATISTICS``: final, initial, max, min, mean,
+    max_abs, rms over the saved samples), or ``function(time, channels) -> scalar``, a
+    JAX-traceable function of the sample times (N,) [s] and a dict of channels (N,) each.
+    Functions must be importable (module level) for a process pool; Dask pickles closures too.
+    """
+
+    name: str
+    channel: str | None = None
+    statistic: str = "final"
+    function: Callable | None = None
+
+    def __post_init__(self):
+        if self.function is None:
+            if self.statistic not in STATISTICS:
+                raise ValueError(
+                    f"metric {self.name!r}: statistic {self.statistic!r} not in {tuple(STATISTICS)}"
+                )
+            if self.channel is None:
+                raise ValueError(f"metric {self.name!r}: give a channel or a function")
+
+    def evaluate(self, time, channels):
+        if self.function is not None:
+            return jnp.asarray(self.function(time, channels), dtype=float).reshape(())
+        if self.channel not in channels:
+            raise ValueError(
+                f"metric {self.name!r}: no channel {self.channel!r}; have {sorted(channels)}"
+            )
+        return STATISTICS[self.statistic](channels[self.channel])
+
+    def fingerprint(self) -> str:
+        """Identifies the metric across processes (a function by its name and code)."""
+        f = self.function
+        code = "" if f is None else f"{f.__module__}.{f.__qualname__}:{_code_hash(f)}"
+        return f"{self.name}|{self.channel}|{self.statistic}|{code}"
+
+
+def _code_hash(f):
+    code = getattr(f, "__code__", None)
+    data = repr(f) if code is None else code.co_code + repr(code.co_consts).encode()
+    data = data if isinstance(data, bytes) else data.encode()
+    return hashlib.sha256(data).hexdigest()[:16]
+
+
+def parse_metric(text: str) -> Metric:
+    """``"max:altitude"`` -> ``Metric("max_altitude", "altitude", "max")``."""
+    statistic, _, channel = text.partition(":")
+    if not channel:
+        raise ValueError(f"metric {text!r}: write STATISTIC:CHANNEL, e.g. 'max:altitude'")
+    return Metric(f"{statistic}_{channel}", channel, statistic)
+
+
+def channel_table(xs, us, model):
+    """``{channel: (N,) array}`` of saved states ``xs`` (N, n_x) and inputs ``us`` (N, n_u)."""
+    columns = _channels(xs, model.layout, STATE_CHANNELS)
+    table = {name: columns[:, k] for k, name in enumerate(STATE_CHANNELS)}
+    table["altitude"] = -table["down"]
+    for k, name in enumerate(model.input_names):
+        table[name] = us[:, k]
+    return table

@@ -1,0 +1,297 @@
+"""The base scenario of a sweep, and the batched inputs of a chunk of its runs.
+
+A dispersed or swept parameter is named by its path in the ``Scenario``, with the spec-path
+syntax of ``analysis.estimation`` (``get_path`` / ``set_path``, reused here):
+
+* ``vehicle.<spec path>``: the vehicle description, e.g. ``vehicle.masses[0].mass`` or
+  ``vehicle.aerodynamics[0].parameters.drag_coefficient``; the model is rebuilt per run;
+* ``initial.<field>[i]``: the ``InitialState``, e.g. ``initial.velocity_b[0]`` [m/s];
+* ``inputs[i]``: the constant open-loop input ``i`` (``model.input_names``);
+* ``environment.<field>``: the ``EnvironmentSetup``, e.g. ``environment.wind_n[1]`` [m/s] or
+  ``environment.turbulence.seed``.
+
+Runs of one chunk are stacked leaf by leaf (``batch.stack_models`` / ``stack_trees``) and
+integrated by one compiled function: a dispersion changes numbers, never the compiled code.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+from dataclasses import dataclass
+
+import equinox as eqx
+import numpy as np
+
+from ..analysis.estimation import get_path, set_path
+from ..batch import stack_models, stack_trees
+from ..environment import (
+    ConstantDensityAtmosphere,
+    ConstantGravity,
+    DrydenTurbulence,
+    Environment,
+    StandardAtmosphere,
+    SteadyWind,
+    SumWind,
+)
+from ..frames import euler_to_quat
+from ..inputs import Controller, InitialState, InputSchedule
+from ..model import build_model
+from ..simulate import METHODS, _steps
+from ..vehicle import VehicleSpec
+
+__all__ = ["Scenario", "EnvironmentSetup", "TurbulenceSetup", "ChunkInputs", "NAMESPACES"]
+
+NAMESPACES = ("vehicle", "initial", "inputs", "environment")
+
+
+@dataclass(frozen=True)
+class TurbulenceSetup:
+    """Dryden turbulence sampled from ``seed`` (``DrydenTurbulence.sample``).
+
+    Attributes
+    ----------
+    seed : int
+        Seed of the realization (disperse it with ``Integers`` for one field per run).
+    altitude : float
+        Height above ground for the MIL-F-8785C intensities and scale lengths [m].
+    severity : str
+        ``"light"``, ``"moderate"`` or ``"severe"``.
+    length : float
+        Distance the field covers without repeating [m].
+    heading_deg : float
+        Direction of the field's u axis, clockwise from north [deg].
+    offset : float
+        Where along the field the run starts [m] (``xi`` at the NED origin): dispersing it
+        flies each run through another stretch of one sampled field, without re-sampling
+        (about 5 ms a field for the default length).
+    """
+
+    seed: int = 0
+    altitude: float = 67.0
+    severity: str = "moderate"
+    length: float = 2000.0
+    heading_deg: float = 0.0
+    offset: float = 0.0
+
+    def build(self) -> DrydenTurbulence:
+        field = _sampled(int(self.seed), self.length, self.altitude, self.severity)
+        psi = np.deg2rad(self.heading_deg)
+        origin = -self.offset * np.array([np.cos(psi), np.sin(psi), 0.0])
+        return DrydenTurbulence(
+            field.components,
+            field.spacing,
+            self.heading_deg,
+            origin,
+            0.0,
+            field.intensities,
+            field.scale_lengths,
+        )
+
+
+@functools.lru_cache(maxsize=64)
+def _sampled(seed, length, altitude, severity):
+    """One sampled field per (seed, length, altitude, severity), reused across offsets."""
+    return DrydenTurbulence.sample(seed, length, altitude, severity=severity)
+
+
+@dataclass(frozen=True)
+class EnvironmentSetup:
+    """The environment as numbers a path can reach.
+
+    Attributes
+    ----------
+    density : float or None
+        Constant air density [kg/m^3] (``ConstantDensityAtmosphere``); None: US 1976.
+    gravity : float
+        Constant gravity [m/s^2].
+    wind_n : (3,) steady wind the air moves with, NED [m/s].
+    turbulence : TurbulenceSetup or None
+        Dryden turbulence added to the steady wind.
+    """
+
+    density: float | None = None
+    gravity: float = 9.80665
+    wind_n: tuple = (0.0, 0.0, 0.0)
+    turbulence: TurbulenceSetup | None = None
+
+    def build(self) -> Environment:
+        atmosphere = (
+            StandardAtmosphere()
+            if self.density is None
+            else ConstantDensityAtmosphere(self.density)
+        )
+        wind = SteadyWind(list(self.wind_n))
+        if self.turbulence is not None:
+            wind = SumWind((wind, self.turbulence.build()))
+        return Environment(atmosphere=atmosphere, gravity=ConstantGravity(self.gravity), wind=wind)
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One run of a sweep before dispersion.
+
+    Attributes
+    ----------
+    vehicle : VehicleSpec or str
+        Description or bundled preset name / TOML path (loaded on creation).
+    duration : float
+        Simulated time [s]; a whole number of steps.
+    dt : float
+        Integration step [s].
+    initial : InitialState
+    inputs : tuple of float, optional
+        Constant open-loop inputs (default zeros); ignored with a controller.
+    environment : EnvironmentSetup
+    controller : Controller, optional
+        The same controller for every run (designed on the nominal vehicle).
+    save_every : int
+        Steps between the samples the metrics see.
+    method : str
+        Integrator (``simulate.METHODS``).
+    """
+
+    vehicle: VehicleSpec | str
+    duration: float
+    dt: float = 0.05
+    initial: InitialState = dataclasses.field(default_factory=InitialState)
+    inputs: tuple | None = None
+    environment: EnvironmentSetup = dataclasses.field(default_factory=EnvironmentSetup)
+    controller: Controller | None = None
+    save_every: int = 1
+    method: str = "rk4"
+
+    def __post_init__(self):
+        if not isinstance(self.vehicle, VehicleSpec):
+            from ..vehicle import load_vehicle
+
+            object.__setattr__(self, "vehicle", load_vehicle(self.vehicle))
+        if self.method not in METHODS:
+            raise ValueError(f"Scenario.method must be one of {METHODS}, got {self.method!r}")
+        _steps(self.duration, self.dt, self.save_every, self.controller)
+        n_u = self.nominal_model().n_inputs
+        inputs = (0.0,) * n_u if self.inputs is None else tuple(map(float, self.inputs))
+        if len(inputs) != n_u:
+            raise ValueError(f"Scenario.inputs: {len(inputs)} values for {n_u} model inputs")
+        object.__setattr__(self, "inputs", inputs)
+
+    def nominal_model(self):
+        """The undispersed model (built once per process and scenario object)."""
+        model = self.__dict__.get("_model")
+        if model is None:
+            model = build_model(self.vehicle)
+            object.__setattr__(self, "_model", model)
+        return model
+
+    def __getstate__(self):
+        return {k: v for k, v in self.__dict__.items() if k != "_model"}
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+
+    @property
+    def n_saves(self) -> int:
+        return int(round(self.duration / self.dt)) // self.save_every
+
+    def check_path(self, path):
+        """Raise ``ValueError`` naming ``path`` if it does not reach a number or choice here."""
+        head, _ = _split(path)
+        if head not in NAMESPACES:
+            raise ValueError(f"parameter path {path!r}: must start with one of {NAMESPACES}")
+        value = get_path(self, path)
+        if not isinstance(value, int | float | str) or isinstance(value, bool):
+            raise ValueError(
+                f"parameter path {path!r} reaches a {type(value).__name__}, not a number"
+            )
+
+
+def _split(path):
+    """``"vehicle.masses[0].mass"`` -> ``("vehicle", "masses[0].mass")``; ``"inputs[4]"`` ->
+    ``("inputs", "[4]")``."""
+    head = path.split(".")[0].split("[")[0]
+    return head, path[len(head) :].lstrip(".")
+
+
+class _Run:
+    """The four parts of one run's scenario, set path by path (no ``Scenario`` rebuild)."""
+
+    def __init__(self, scenario):
+        self.vehicle, self.initial = scenario.vehicle, scenario.initial
+        self.inputs, self.environment = scenario.inputs, scenario.environment
+
+
+class ChunkInputs:
+    """The stacked inputs of a chunk: which parts vary per run, and their leaves.
+
+    ``model``, ``env`` and ``schedule`` are stacked along a leading axis when ``batched``
+    names them, else shared; ``x0`` is always (B, n_x).
+    """
+
+    def __init__(self, scenario: Scenario, values: dict, n_runs: int):
+        heads = {_split(p)[0] for p in values}
+        nominal = scenario.nominal_model()
+        runs = [_Run(scenario) for _ in range(n_runs)]
+        for path, column in values.items():
+            head, rest = _split(path)
+            for run, value in zip(runs, column, strict=True):
+                setattr(run, head, set_path(getattr(run, head), rest, value))
+        self.batched = frozenset(h for h in heads if h != "initial")
+        if "vehicle" in heads:
+            built = {}  # runs with the same drawn vehicle (choices) share one build
+            models = []
+            for s in runs:
+                key = repr(s.vehicle)
+                if key not in built:
+                    built[key] = build_model(s.vehicle)
+                models.append(built[key])
+            self.model = stack_models(models)
+        else:
+            models = [nominal] * n_runs
+            self.model = nominal
+        self.env = (
+            stack_trees([s.environment.build() for s in runs], "environments")
+            if "environment" in heads
+            else scenario.environment.build()
+        )
+        n_u = len(scenario.inputs)
+        if scenario.controller is not None:
+            self.schedule = None
+        elif "inputs" in heads:
+            rows = np.array([s.inputs for s in runs], dtype=float).reshape(n_runs, 1, n_u)
+            if not np.all(np.isfinite(rows)):
+                raise ValueError("dispersed inputs: a drawn value is not finite")
+            base = InputSchedule([0.0], np.reshape(scenario.inputs, (1, n_u)))
+            self.schedule = eqx.tree_at(  # the stack of B one-row schedules, built at once
+                lambda sc: (sc.times, sc.values), base, (np.zeros((n_runs, 1)), rows)
+            )
+        else:
+            self.schedule = InputSchedule([0.0], np.reshape(scenario.inputs, (1, n_u)))
+        self.x0 = _initial_states([r.initial for r in runs], models, scenario)
+
+
+def _initial_states(initials, models, scenario):
+    """(B, n_x) initial states, ``InitialState.to_state`` of each run.
+
+    Runs that share the nominal model and differ from the base initial state only in
+    position, Euler angles, velocity or rates take a vectorized path (one ``euler_to_quat``
+    over the batch instead of B calls, 3 ms each); the rest call ``to_state`` one by one.
+    """
+    nominal = scenario.nominal_model()
+    base = scenario.initial
+    x_base = np.asarray(base.to_state(nominal))
+    if all(i is base for i in initials) and all(m is nominal for m in models):
+        return np.tile(x_base, (len(initials), 1))
+    simple = all(
+        m is nominal and i.quaternion is None and i.extra == base.extra
+        for i, m in zip(initials, models, strict=True)
+    )
+    if not simple or nominal.options.planar:
+        return np.stack([np.asarray(i.to_state(m)) for i, m in zip(initials, models, strict=True)])
+    lay = nominal.layout
+    x0 = np.tile(x_base, (len(initials), 1))
+    field = {k: np.array([getattr(i, k) for i in initials], dtype=float) for k in
+             ("position_n", "euler", "velocity_b", "rates_b")}  # fmt: skip
+    x0[:, lay.slice("p_n")] = field["position_n"]
+    x0[:, lay.slice("q_nb")] = np.asarray(euler_to_quat(*field["euler"].T)).T
+    x0[:, lay.slice("nu")] = np.hstack([field["velocity_b"], field["rates_b"]])
+    return x0

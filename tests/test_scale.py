@@ -1,0 +1,292 @@
+"""Monte Carlo sweeps (airshipsim.scale): draws, backends, files, resume, statistics.
+
+Independent answers: per-run results of the local backend against a real
+``dask.distributed.LocalCluster`` (bitwise), against a run that was killed or interrupted
+(bitwise), and a Monte Carlo mean against its closed form (within 3 standard errors).
+"""
+
+import os
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import airshipsim as asim
+from airshipsim import scale as sc
+from airshipsim.scale.scenario import ChunkInputs
+from vehicles import vehicle
+
+TRIM_U = (0.0, 0.091, 0.0, -0.091, 5.43, 5.43)  # UETT near-trim inputs at 8.3 m/s (seed002)
+
+
+def uett_sweep(runs=10_000, chunk_size=2000, **kwargs):
+    """Short (2 s at dt 0.1) dispersed UETT runs in one turbulence field: speed, heading
+    (the field varies along north: each heading sees it differently) and thrust."""
+    scenario = sc.Scenario(
+        "uett",
+        duration=2.0,
+        dt=0.1,
+        initial=asim.InitialState(position_n=(0.0, 0.0, -67.0), velocity_b=(8.3, 0.0, 0.0)),
+        inputs=TRIM_U,
+        environment=sc.EnvironmentSetup(
+            density=1.225, gravity=9.8, turbulence=sc.TurbulenceSetup(seed=3)
+        ),
+    )
+    plan = sc.RunPlan(
+        dispersions=(
+            sc.Dispersion("initial.velocity_b[0]", sc.Normal(8.3, 0.3)),
+            sc.Dispersion("inputs[4]", sc.Uniform(4.5, 6.5)),
+            sc.Dispersion("initial.euler[2]", sc.Uniform(-np.pi, np.pi)),
+        ),
+        runs=runs,
+        seed=2026,
+    )
+    metrics = (
+        sc.parse_metric("final:altitude"),
+        sc.parse_metric("max_abs:phi"),
+        sc.parse_metric("mean:u"),
+        sc.Metric("path_length", function=_path_length),
+    )
+    return sc.Sweep(scenario, plan, metrics, chunk_size=chunk_size, **kwargs)
+
+
+def _path_length(time, ch):
+    """A user metric: horizontal distance flown [m]."""
+    import jax.numpy as jnp
+
+    return jnp.sum(jnp.hypot(jnp.diff(ch["north"]), jnp.diff(ch["east"])))
+
+
+def assert_same_runs(a, b):
+    """Bitwise equality of two result tables (same runs, same columns, same bits)."""
+    assert list(a.columns) == list(b.columns)
+    assert np.array_equal(a["run"], b["run"])
+    for c in a.columns:
+        x, y = np.asarray(a[c]), np.asarray(b[c])
+        assert np.array_equal(x, y, equal_nan=x.dtype.kind == "f"), c
+
+
+@pytest.fixture(scope="module")
+def local_10k(tmp_path_factory):
+    sweep = uett_sweep()
+    result = sc.run_sweep(sweep, tmp_path_factory.mktemp("local"))
+    assert result.ok and len(result.table) == 10_000 and result.table["ok"].all()
+    return sweep, result
+
+
+def test_draws_depend_only_on_seed_and_run_index():
+    plan = uett_sweep().plan
+    whole = plan.values(range(50))
+    part = plan.values([17, 3])
+    for path in plan.paths:
+        assert part[path] == [whole[path][17], whole[path][3]]
+    other = sc.RunPlan(plan.dispersions, runs=plan.runs, seed=plan.seed + 1).values([3])
+    assert other[plan.paths[0]] != [whole[plan.paths[0]][3]]
+
+
+def test_vectorized_initial_states_match_to_state():
+    sweep = uett_sweep(runs=5)
+    values = sweep.plan.values(range(5))
+    values["initial.euler[0]"] = [0.1, -0.2, 0.3, 0.0, 1.0]
+    chunk = ChunkInputs(sweep.scenario, values, 5)
+    model = sweep.scenario.nominal_model()
+    for k in range(5):
+        initial = asim.InitialState(
+            position_n=(0.0, 0.0, -67.0),
+            euler=(values["initial.euler[0]"][k], 0.0, 0.0),
+            velocity_b=(values["initial.velocity_b[0]"][k], 0.0, 0.0),
+        )  # tolerance: 1 ulp-level differences of vectorized cos/sin
+        np.testing.assert_allclose(chunk.x0[k], initial.to_state(model), rtol=0, atol=1e-15)
+
+
+def test_dask_local_cluster_gives_bitwise_identical_runs(local_10k, tmp_path):
+    distributed = pytest.importorskip("dask.distributed")
+    sweep, local = local_10k
+    with (
+        distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        remote = sc.run_sweep(sweep, tmp_path, backend=client)
+    assert remote.ok and remote.completed == list(range(sweep.n_chunks))
+    assert_same_runs(local.table, remote.table)
+    pd.testing.assert_frame_equal(local.statistics, remote.statistics, check_exact=True)
+
+
+def test_chunk_size_does_not_change_results(local_10k, tmp_path):
+    sweep, local = local_10k
+    small = uett_sweep(runs=300, chunk_size=70)
+    result = sc.run_sweep(small, tmp_path)
+    assert small.n_chunks == 5
+    expected = local.table.iloc[:300].reset_index(drop=True)
+    assert_same_runs(expected, result.table)
+
+
+def mixed_sweep():
+    """Vehicle, wind and turbulence dispersions (per-run models and environments)."""
+    base = uett_sweep(runs=1)
+    plan = sc.RunPlan(
+        dispersions=(
+            sc.Dispersion("vehicle.aerodynamics[0].cd_hull_cross", sc.Uniform(0.4, 0.6)),
+            sc.Dispersion("environment.wind_n[1]", sc.Normal(0.0, 1.0)),
+            sc.Dispersion("environment.turbulence.seed", sc.Choice((1, 2, 3))),
+            sc.Dispersion("environment.turbulence.offset", sc.Uniform(0.0, 1500.0)),
+        ),
+        runs=120,
+        seed=5,
+    )
+    return sc.Sweep(base.scenario, plan, base.metrics, chunk_size=20, vmap_size=20)
+
+
+@pytest.fixture
+def shared_compilation_cache(tmp_path, monkeypatch):
+    """Worker processes load the kernels this process compiled (JAX's persistent cache)."""
+    import jax
+
+    cache = tmp_path / "jax-cache"
+    monkeypatch.setenv("JAX_COMPILATION_CACHE_DIR", str(cache))
+    monkeypatch.setenv("JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS", "0")
+    old = (
+        jax.config.jax_compilation_cache_dir,
+        jax.config.jax_persistent_cache_min_compile_time_secs,
+    )
+    jax.config.update("jax_compilation_cache_dir", str(cache))
+    jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.0)
+    yield
+    jax.config.update("jax_compilation_cache_dir", old[0])
+    jax.config.update("jax_persistent_cache_min_compile_time_secs", old[1])
+
+
+def test_killing_a_worker_loses_no_result(tmp_path, shared_compilation_cache):
+    """Worker processes; one is killed (SIGKILL) after two chunks are written."""
+    import signal
+
+    distributed = pytest.importorskip("dask.distributed")
+    sweep = mixed_sweep()
+    local = sc.run_sweep(sweep, tmp_path / "local")
+    state = {"killed": None}
+    with (
+        distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+
+        def kill_one(done, total):
+            if done >= 40 and state["killed"] is None:
+                victim = sorted(client.scheduler_info()["workers"])[0]
+                state["killed"] = client.run(os.getpid, workers=[victim])[victim]
+                os.kill(state["killed"], signal.SIGKILL)
+
+        result = sc.run_sweep(sweep, tmp_path / "dask", backend=client, progress=kill_one)
+    assert state["killed"] is not None
+    assert result.ok and len(result.table) == 120 and result.table["run"].is_unique
+    assert_same_runs(local.table, result.table)
+
+
+class _Interrupt(Exception):
+    pass
+
+
+def test_resume_after_interrupt_has_no_duplicates(local_10k, tmp_path):
+    _, local = local_10k
+    sweep = uett_sweep(runs=500, chunk_size=100)
+
+    def stop_after_two(done, total):
+        if done >= 200:
+            raise _Interrupt
+
+    with pytest.raises(_Interrupt):
+        sc.run_sweep(sweep, tmp_path, progress=stop_after_two)
+    assert len(list(tmp_path.glob("chunk-*.parquet"))) == 2
+    result = sc.run_sweep(sweep, tmp_path)
+    assert result.resumed == [0, 1] and result.completed == [2, 3, 4]
+    assert result.table["run"].is_unique and len(result.table) == 500
+    assert_same_runs(local.table.iloc[:500].reset_index(drop=True), result.table)
+    with pytest.raises(ValueError, match="another sweep"):
+        sc.run_sweep(uett_sweep(runs=400, chunk_size=100), tmp_path)
+
+
+class _Flaky(sc.LocalBackend):
+    """Fails chunk 1 on its first ``failures`` tries."""
+
+    def __init__(self, failures):
+        super().__init__()
+        self.failures = failures
+
+    def map(self, sweep, chunks):
+        for k, result in super().map(sweep, chunks):
+            if k == 1 and self.failures > 0:
+                self.failures -= 1
+                yield k, RuntimeError("worker lost")
+            else:
+                yield k, result
+
+
+def test_failed_chunks_are_retried_and_reported(tmp_path):
+    sweep = uett_sweep(runs=300, chunk_size=100)
+    retried = sc.run_sweep(sweep, tmp_path / "a", backend=_Flaky(1), retries=2)
+    assert retried.ok and retried.retried == 1 and len(retried.table) == 300
+    broken = sc.run_sweep(sweep, tmp_path / "b", backend=_Flaky(5), retries=1)
+    assert broken.failed == {1: "RuntimeError: worker lost"} and len(broken.table) == 200
+    again = sc.run_sweep(sweep, tmp_path / "b")
+    assert again.completed == [1] and len(again.table) == 300
+    assert_same_runs(retried.table, again.table)
+
+
+def _apex(time, ch):
+    return jnp_max(ch["altitude"]) - ch["altitude"][0]
+
+
+def jnp_max(y):
+    import jax.numpy as jnp
+
+    return jnp.max(y)
+
+
+def test_monte_carlo_mean_converges_to_closed_form(tmp_path):
+    """A rigid body without envelope (no buoyancy, no aerodynamics) thrown up with
+    w0 ~ U(-12, -8) m/s: apex height w0^2 / (2 g), mean (a^2 + a b + b^2) / (6 g)."""
+    g, a, b = 9.80665, 8.0, 12.0
+    scenario = sc.Scenario(
+        vehicle(volume=0.0, origin="cg"),
+        duration=1.5,
+        dt=0.02,
+        environment=sc.EnvironmentSetup(gravity=g),
+    )
+    plan = sc.RunPlan(
+        (
+            sc.Dispersion("initial.velocity_b[2]", sc.Uniform(-b, -a)),
+            sc.Dispersion("vehicle.mass_properties.mass", sc.LogNormal(2.0, 0.25)),
+        ),
+        runs=400,
+        seed=11,
+    )
+    metrics = (sc.Metric("apex", function=_apex),)
+    result = sc.run_sweep(sc.Sweep(scenario, plan, metrics, chunk_size=200), tmp_path)
+    stats = sc.statistics(result.table, ["apex", "vehicle.mass_properties.mass"])
+    expected = (a * a + a * b + b * b) / (6.0 * g)
+    # tolerance: 3 standard errors of the sample mean (the apex time w0/g is between samples
+    # of 0.02 s: a bias below g (0.01 s)^2 / 2 = 5e-4 m, far inside 3 SE ~ 0.1 m)
+    assert abs(stats.loc["apex", "mean"] - expected) < 3 * stats.loc["apex", "sem"]
+    mass_mean = np.exp(2.0 + 0.25**2 / 2)  # lognormal mean exp(mu + sigma^2 / 2)
+    mass = stats.loc["vehicle.mass_properties.mass"]
+    assert abs(mass["mean"] - mass_mean) < 3 * mass["sem"]
+    assert np.all(np.isfinite(result.table["apex"]))
+
+
+def test_bad_paths_and_metrics_are_named():
+    sweep = uett_sweep(runs=2)
+    with pytest.raises(ValueError, match="must start with one of"):
+        sc.Sweep(
+            sweep.scenario, sc.RunPlan((sc.Dispersion("mass", sc.Normal(1, 0)),)), sweep.metrics
+        )
+    with pytest.raises(ValueError, match="no 'nope'"):
+        sc.Sweep(
+            sweep.scenario,
+            sc.RunPlan((sc.Dispersion("vehicle.nope", sc.Normal(1, 0)),)),
+            sweep.metrics,
+        )
+    with pytest.raises(ValueError, match="statistic"):
+        sc.parse_metric("median:altitude")
