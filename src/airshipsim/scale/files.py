@@ -1,0 +1,265 @@
+"""Sweep files (TOML): a scenario, dispersions, grids, metrics; bundled examples by name.
+
+Tables and keys (docs/scale.md has a full example)::
+
+    [scenario]      vehicle, duration, dt, save_every, method, inputs, trim = {airspeed, altitude}
+    [scenario.initial]      position_n, euler_deg, velocity_b, rates_b
+    [scenario.environment]  density, gravity, wind_n
+    [scenario.environment.turbulence]  seed, altitude, severity, length, heading_deg, offset
+    [sweep]         name, runs, seed, chunk_size, vmap_size, metrics = ["max:altitude", ...]
+    [[dispersion]]  path, distribution (normal | uniform | lognormal | choice | integers), its
+                    parameters (mean, std | low, high | mu, sigma | values, weights | low, high)
+    [[grid]]        path, values
+
+``trim`` replaces the initial state and inputs by a level trim (``asim.trim``) at that
+airspeed [m/s] and altitude [m] in the scenario's atmosphere and gravity, in calm air. Every error names the file,
+the table and the key.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import tomllib
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from ..inputs import InitialState
+from .distributions import DISTRIBUTIONS, Dispersion, Grid, RunPlan
+from .metrics import Metric, parse_metric
+from .scenario import EnvironmentSetup, Scenario, TurbulenceSetup
+from .sweep import Sweep
+
+__all__ = ["SweepFileError", "load_sweep", "bundled_sweeps"]
+
+_KEYS = {
+    "": {"scenario", "sweep", "dispersion", "grid"},
+    "scenario": {"vehicle", "duration", "dt", "save_every", "method", "inputs", "trim",
+                 "initial", "environment"},
+    "scenario.trim": {"airspeed", "altitude"},
+    "scenario.initial": {"position_n", "euler_deg", "velocity_b", "rates_b"},
+    "scenario.environment": {"density", "gravity", "wind_n", "turbulence"},
+    "scenario.environment.turbulence": {f.name for f in dataclasses.fields(TurbulenceSetup)},
+    "sweep": {"name", "runs", "seed", "chunk_size", "vmap_size", "metrics"},
+}  # fmt: skip
+
+
+class SweepFileError(ValueError):
+    """A bad sweep file: the message starts with the file, then ``[table] key``."""
+
+    def __init__(self, source, table, key, message):
+        self.source, self.table, self.key = source, table, key
+        where = f"[{table}]" + (f" {key}" if key else "")
+        super().__init__(f"{source}: {where}: {message}")
+
+
+def bundled_sweeps() -> dict:
+    """``{name: path}`` of the sweep files shipped with the package."""
+    folder = resources.files("airshipsim.scale") / "examples"
+    return {Path(p.name).stem: Path(str(p)) for p in folder.iterdir() if p.name.endswith(".toml")}
+
+
+def load_sweep(source, runs: int | None = None) -> Sweep:
+    """A ``Sweep`` from a sweep file path or a bundled name; ``runs`` overrides ``[sweep] runs``.
+
+    Raises
+    ------
+    SweepFileError
+        The file is missing, is not TOML, or a table or key is unknown, missing or invalid.
+    """
+    bundled = bundled_sweeps()
+    path = bundled.get(str(source), Path(source))
+    if not path.exists():
+        raise SweepFileError(
+            source, "", "", f"no such file, nor a bundled sweep ({', '.join(sorted(bundled))})"
+        )
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise SweepFileError(path, "", "", f"not valid TOML: {exc}") from None
+    return _Reader(path).sweep(data, runs)
+
+
+class _Reader:
+    def __init__(self, path):
+        self.path = path
+
+    def error(self, table, key, message):
+        return SweepFileError(self.path, table, key, message)
+
+    def table(self, data, name, required=False):
+        value = data.get(name.rsplit(".", 1)[-1], None)
+        if value is None:
+            if required:
+                raise self.error(name, "", "missing table")
+            return {}
+        if not isinstance(value, dict):
+            raise self.error(name, "", "must be a table")
+        unknown = sorted(set(value) - _KEYS[name])
+        if unknown:
+            raise self.error(name, unknown[0], f"unknown key (allowed: {sorted(_KEYS[name])})")
+        return value
+
+    def get(self, table, name, key, kind, default=None, required=False):
+        if key not in table:
+            if required:
+                raise self.error(name, key, "missing")
+            return default
+        value = table[key]
+        ok = {
+            "number": isinstance(value, int | float) and not isinstance(value, bool),
+            "int": isinstance(value, int) and not isinstance(value, bool),
+            "str": isinstance(value, str),
+            "vector": isinstance(value, list)
+            and all(isinstance(v, int | float) and not isinstance(v, bool) for v in value),
+            "list": isinstance(value, list),
+        }[kind]
+        if not ok:
+            raise self.error(name, key, f"must be a {kind}, got {value!r}")
+        return value
+
+    def sweep(self, data, runs):
+        unknown = sorted(set(data) - _KEYS[""])
+        if unknown:
+            raise self.error(unknown[0], "", f"unknown table (allowed: {sorted(_KEYS[''])})")
+        meta = self.table(data, "sweep", required=True)
+        scenario = self.scenario(self.table(data, "scenario", required=True))
+        plan_kwargs = dict(
+            dispersions=tuple(self.dispersion(d, k) for k, d in enumerate(self.rows(data, "dispersion"))),
+            grids=tuple(self.grid(g, k) for k, g in enumerate(self.rows(data, "grid"))),
+            runs=runs if runs is not None else self.get(meta, "sweep", "runs", "int", 1),
+            seed=self.get(meta, "sweep", "seed", "int", 0),
+        )  # fmt: skip
+        try:
+            plan = RunPlan(**plan_kwargs)
+        except ValueError as exc:
+            raise self.error("sweep", "", str(exc)) from None
+        texts = self.get(meta, "sweep", "metrics", "list", required=True)
+        metrics = []
+        for text in texts:
+            try:
+                metric = parse_metric(str(text))
+                Metric(metric.name, metric.channel, metric.statistic)
+            except ValueError as exc:
+                raise self.error("sweep", "metrics", str(exc)) from None
+            metrics.append(metric)
+        try:
+            return Sweep(
+                scenario,
+                plan,
+                tuple(metrics),
+                chunk_size=self.get(meta, "sweep", "chunk_size", "int"),
+                vmap_size=self.get(meta, "sweep", "vmap_size", "int", 100),
+                name=self.get(meta, "sweep", "name", "str", self.path.stem),
+            )
+        except ValueError as exc:
+            raise self.error("dispersion/grid", "path", str(exc)) from None
+
+    def rows(self, data, name):
+        rows = data.get(name, [])
+        if not isinstance(rows, list) or not all(isinstance(r, dict) for r in rows):
+            raise self.error(name, "", f"write [[{name}]] tables")
+        return rows
+
+    def dispersion(self, row, k):
+        name = f"dispersion {k}"
+        path = self.get(row, name, "path", "str", required=True)
+        law = self.get(row, name, "distribution", "str", required=True)
+        if law not in DISTRIBUTIONS:
+            raise self.error(name, "distribution", f"{law!r} not in {sorted(DISTRIBUTIONS)}")
+        cls = DISTRIBUTIONS[law]
+        fields = {f.name for f in dataclasses.fields(cls)}
+        given = {key: v for key, v in row.items() if key not in ("path", "distribution")}
+        unknown = sorted(set(given) - fields)
+        if unknown:
+            raise self.error(name, unknown[0], f"not a parameter of {law} ({sorted(fields)})")
+        if "values" in given:
+            given["values"] = tuple(given["values"])
+        if "weights" in given:
+            given["weights"] = tuple(given["weights"])
+        try:
+            return Dispersion(path, cls(**given))
+        except (TypeError, ValueError) as exc:
+            raise self.error(name, "", f"{law}: {exc}") from None
+
+    def grid(self, row, k):
+        name = f"grid {k}"
+        unknown = sorted(set(row) - {"path", "values"})
+        if unknown:
+            raise self.error(name, unknown[0], "unknown key (allowed: path, values)")
+        values = self.get(row, name, "values", "list", required=True)
+        try:
+            return Grid(self.get(row, name, "path", "str", required=True), tuple(values))
+        except ValueError as exc:
+            raise self.error(name, "values", str(exc)) from None
+
+    def scenario(self, s):
+        env = self.environment(self.table(s, "scenario.environment"))
+        initial = self.table(s, "scenario.initial")
+        vec = {}
+        for key in ("position_n", "euler_deg", "velocity_b", "rates_b"):
+            v = self.get(initial, "scenario.initial", key, "vector", [0.0, 0.0, 0.0])
+            if len(v) != 3:
+                raise self.error("scenario.initial", key, f"must have 3 numbers, got {len(v)}")
+            vec[key] = tuple(map(float, v))
+        state = InitialState(
+            position_n=vec["position_n"],
+            euler=tuple(np.deg2rad(vec["euler_deg"])),
+            velocity_b=vec["velocity_b"],
+            rates_b=vec["rates_b"],
+        )
+        vehicle = self.get(s, "scenario", "vehicle", "str", required=True)
+        inputs = self.get(s, "scenario", "inputs", "vector")
+        trim = self.table(s, "scenario.trim")
+        kwargs = dict(
+            duration=self.get(s, "scenario", "duration", "number", required=True),
+            dt=self.get(s, "scenario", "dt", "number", 0.05),
+            save_every=self.get(s, "scenario", "save_every", "int", 1),
+            method=self.get(s, "scenario", "method", "str", "rk4"),
+            environment=env,
+        )
+        try:
+            from ..vehicle import load_vehicle
+
+            spec = load_vehicle(
+                vehicle if Path(vehicle).suffix != ".toml" else self.path.parent / vehicle
+            )
+        except (ValueError, OSError) as exc:
+            raise self.error("scenario", "vehicle", str(exc)) from None
+        if trim:
+            state, inputs = self.trim(spec, env, trim)
+        try:
+            return Scenario(spec, initial=state, inputs=inputs, **kwargs)
+        except ValueError as exc:
+            raise self.error("scenario", "", str(exc)) from None
+
+    def trim(self, spec, env, trim):
+        from ..analysis import trim as trim_level
+        from ..model import build_model
+
+        airspeed = self.get(trim, "scenario.trim", "airspeed", "number", required=True)
+        altitude = self.get(trim, "scenario.trim", "altitude", "number", required=True)
+        model = build_model(spec)
+        try:
+            calm = dataclasses.replace(env, wind_n=(0.0, 0.0, 0.0), turbulence=None).build()
+            op = trim_level(model, "level", airspeed=airspeed, altitude=altitude, env=calm)
+        except Exception as exc:  # TrimError and bad conditions: name the table
+            raise self.error("scenario.trim", "", f"level trim failed: {exc}") from None
+        return op.initial_state(model), tuple(map(float, np.asarray(op.u)))
+
+    def environment(self, e):
+        name = "scenario.environment"
+        turbulence = self.table(e, f"{name}.turbulence")
+        wind = self.get(e, name, "wind_n", "vector", [0.0, 0.0, 0.0])
+        if len(wind) != 3:
+            raise self.error(name, "wind_n", "must have 3 numbers")
+        try:
+            return EnvironmentSetup(
+                density=self.get(e, name, "density", "number"),
+                gravity=self.get(e, name, "gravity", "number", 9.80665),
+                wind_n=tuple(map(float, wind)),
+                turbulence=TurbulenceSetup(**turbulence) if turbulence else None,
+            )
+        except (TypeError, ValueError) as exc:
+            raise self.error(name, "", str(exc)) from None

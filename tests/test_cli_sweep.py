@@ -1,0 +1,82 @@
+"""``airshipsim sweep``: the bundled example by name, JSON output, resume, bad files exit 2
+with a message naming the file, the table and the key."""
+
+import json
+
+import pandas as pd
+import pytest
+from typer.testing import CliRunner
+
+from airshipsim.cli import app
+
+runner = CliRunner()
+
+SMALL = """
+[scenario]
+vehicle = "spheroid"
+duration = 1.0
+dt = 0.1
+[scenario.initial]
+position_n = [0.0, 0.0, -100.0]
+[sweep]
+runs = 6
+seed = 3
+chunk_size = 4
+metrics = ["final:altitude", "max:u"]
+[[dispersion]]
+path = "initial.velocity_b[0]"
+distribution = "uniform"
+low = 1.0
+high = 2.0
+"""
+
+
+def test_bundled_example_by_name_prints_json(tmp_path):
+    out = tmp_path / "mc"
+    args = ["sweep", "uett-dispersion", "--runs", "4", "--json", "--out", str(out)]
+    result = runner.invoke(app, [*args, "--no-progress"])
+    assert result.exit_code == 0, result.output
+    summary = json.loads(result.stdout)
+    assert summary["out"] == str(out) and summary["runs"] == 4
+    stats = summary["statistics"]["final_altitude"]
+    assert stats["count"] == 4 and stats["q05"] <= stats["q50"] <= stats["q95"]
+    table = pd.read_parquet(out / "chunk-00000.parquet")
+    assert "vehicle.envelope.gas_mass" in table and table["run"].tolist() == [0, 1, 2, 3]
+
+
+def test_sweep_file_resumes(tmp_path):
+    path = tmp_path / "small.toml"
+    path.write_text(SMALL)
+    out = tmp_path / "res"
+    first = runner.invoke(app, ["sweep", str(path), "--out", str(out), "--json"])
+    assert first.exit_code == 0, first.output
+    (out / "chunk-00001.parquet").unlink()
+    again = runner.invoke(app, ["sweep", str(path), "--out", str(out), "--json"])
+    summary = json.loads(again.stdout)
+    assert summary["chunks_resumed"] == 1 and summary["chunks_completed"] == 1
+    assert summary["runs"] == 6
+
+
+@pytest.mark.parametrize(
+    "edit, where",
+    [
+        (("[sweep]", "[sweep]\nbogus = 1"), "[sweep] bogus: unknown key"),
+        (('distribution = "uniform"', 'distribution = "cauchy"'), "[dispersion 0] distribution"),
+        (("low = 1.0", "low = 3.0"), "[dispersion 0]: uniform: Uniform: high 2.0 must exceed"),
+        (('path = "initial.velocity_b[0]"', 'path = "vehicle.nope"'), "no 'nope'"),
+        (('metrics = ["final:altitude", "max:u"]', 'metrics = ["max"]'), "[sweep] metrics"),
+        (("duration = 1.0", "duration = -1.0"), "[scenario]: duration must be"),
+        (("[scenario.initial]", "[scenario.inital]"), "[scenario] inital: unknown key"),
+    ],
+)
+def test_bad_sweep_files_exit_2_naming_table_and_key(tmp_path, edit, where):
+    path = tmp_path / "bad.toml"
+    path.write_text(SMALL.replace(*edit))
+    result = runner.invoke(app, ["sweep", str(path), "--out", str(tmp_path / "o")])
+    assert result.exit_code == 2, result.output
+    assert str(path) in result.output and where in result.output, result.output
+
+
+def test_unknown_sweep_name_exits_2(tmp_path):
+    result = runner.invoke(app, ["sweep", "no-such-sweep"])
+    assert result.exit_code == 2 and "uett-dispersion" in result.output
