@@ -12,8 +12,8 @@ Tables and keys (docs/scale.md has a full example)::
     [[grid]]        path, values
 
 ``trim`` replaces the initial state and inputs by a level trim (``asim.trim``) at that
-airspeed [m/s] and altitude [m] in the scenario's atmosphere and gravity, in calm air. Every error names the file,
-the table and the key.
+airspeed [m/s] and altitude [m] in the scenario's atmosphere and gravity, in calm air.
+Every error names the file, the table and the key.
 """
 
 from __future__ import annotations
@@ -125,8 +125,9 @@ class _Reader:
             raise self.error(unknown[0], "", f"unknown table (allowed: {sorted(_KEYS[''])})")
         meta = self.table(data, "sweep", required=True)
         scenario = self.scenario(self.table(data, "scenario", required=True))
+        dispersions = self.rows(data, "dispersion")
         plan_kwargs = dict(
-            dispersions=tuple(self.dispersion(d, k) for k, d in enumerate(self.rows(data, "dispersion"))),
+            dispersions=tuple(self.dispersion(d, k) for k, d in enumerate(dispersions)),
             grids=tuple(self.grid(g, k) for k, g in enumerate(self.rows(data, "grid"))),
             runs=runs if runs is not None else self.get(meta, "sweep", "runs", "int", 1),
             seed=self.get(meta, "sweep", "seed", "int", 0),
