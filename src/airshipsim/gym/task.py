@@ -127,7 +127,9 @@ class TaskDynamics(eqx.Module):
         task = self.task
         a = jnp.clip(jnp.asarray(action, dtype=float), -1.0, 1.0)
         u = self.u_low + 0.5 * (a + 1.0) * (self.u_high - self.u_low)
-        env = eqx.tree_at(lambda e: e.wind.winds[1].origin, self.env, origin)
+        env = self.env
+        if task.turbulence is not None:
+            env = eqx.tree_at(lambda e: e.wind.winds[1].origin, env, origin)
         dt = task.control_dt / task.substeps
         settings = RunSettings(1, task.substeps)
         carry = initial_carry(self.model, x, None)
@@ -188,14 +190,14 @@ def task_dynamics(task: Task) -> TaskDynamics:
         wind_n = (-task.airspeed, 0.0, 0.0) if task.mode == "station_keeping" else (0.0, 0.0, 0.0)
     R_nb = np.asarray(quat_to_dcm(jnp.asarray(x[3:7])))
     x[7:10] += R_nb.T @ np.asarray(wind_n, dtype=float)  # same airspeed, ground speed shifted
-    if task.turbulence is None:
-        field = asim.DrydenTurbulence(np.zeros((3, 4)), 1.0)
-    else:
-        length = 4000.0
+    wind = asim.SteadyWind(list(wind_n))
+    period = 1.0
+    if task.turbulence is not None:  # 4 km of field: 8 min of flight at 8.3 m/s
         field = asim.DrydenTurbulence.sample(
-            task.turbulence_seed, length, task.altitude, severity=task.turbulence
+            task.turbulence_seed, 4000.0, task.altitude, severity=task.turbulence
         )
-    env = asim.Environment(wind=asim.SumWind((asim.SteadyWind(list(wind_n)), field)))
+        wind, period = asim.SumWind((wind, field)), float(field.period)
+    env = asim.Environment(wind=wind)
     limits = asim.analysis.input_limits(model)
     low = np.array([limits[n][0] for n in model.input_names])
     high = np.array([limits[n][1] for n in model.input_names])
@@ -213,6 +215,6 @@ def task_dynamics(task: Task) -> TaskDynamics:
         jnp.asarray(low),
         jnp.asarray(high),
         jnp.asarray(targets),
-        float(field.period),
+        period,
         task,
     )

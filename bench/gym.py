@@ -1,0 +1,66 @@
+"""Gymnasium environments: one vectorized step of N airships against N single steps.
+
+``AirshipVectorEnv(N).step`` (one ``jit(vmap)`` call) against N calls of
+``AirshipEnv.step`` (one jitted call each, the interactive path), station keeping in light
+turbulence (``--turbulence none``: calm), UETT. Prints the time per environment-step of
+each and their ratio (the issue asks for >= 100x at N = 1000). Medians of ``--repeats``; the machine is shared.
+
+Run::
+
+    python bench/gym.py [--envs 1000] [--repeats 5]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from single import timed  # noqa: E402
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--envs", type=int, default=1000)
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument(
+        "--turbulence", default="light", help="Dryden severity, or 'none' for calm air"
+    )
+    args = parser.parse_args(argv)
+    from airshipsim.gym import AirshipEnv, AirshipVectorEnv, Task
+
+    task = Task(turbulence=None if args.turbulence == "none" else args.turbulence)
+
+    n = args.envs
+    actions = np.random.default_rng(0).uniform(-0.2, 0.2, (n, 6)).astype(np.float32)
+    single = AirshipEnv(task)
+    single.reset(seed=0)
+    single.step(actions[0])  # compile
+
+    def singles():
+        for a in actions:
+            single.step(a)
+
+    vector = AirshipVectorEnv(n, task)
+    vector.reset(seed=0)
+    vector.step(actions)  # compile
+
+    t_single = statistics.median(timed(singles, args.repeats)) / n
+    t_vector = statistics.median(timed(lambda: vector.step(actions), args.repeats)) / n
+    print(f"single AirshipEnv.step      {t_single * 1e6:10.1f} us per env-step")
+    print(f"AirshipVectorEnv({n}).step  {t_vector * 1e6:10.2f} us per env-step")
+    print(f"ratio                       {t_single / t_vector:10.0f}x  (target >= 100x)")
+    print(
+        time.strftime("%Y-%m-%d %H:%M:%S"),
+        f"turbulence {args.turbulence}, control_dt 0.1 s, 2 RK4 substeps",
+    )
+
+
+if __name__ == "__main__":
+    main()
