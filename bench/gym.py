@@ -3,7 +3,8 @@
 ``AirshipVectorEnv(N).step`` (one ``jit(vmap)`` call) against N calls of
 ``AirshipEnv.step`` (one jitted call each, the interactive path), station keeping in light
 turbulence (``--turbulence none``: calm), UETT. Prints the time per environment-step of
-each and their ratio (the issue asks for >= 100x at N = 1000). Medians of ``--repeats``; the machine is shared.
+each and their ratio (the issue asks for >= 100x at N = 1000). Medians of ``--repeats``;
+the machine is shared.
 
 Run::
 
