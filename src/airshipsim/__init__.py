@@ -160,3 +160,7 @@ __all__ = [
     "fleet_derivatives",
     "simulate_fleet",
 ]
+
+from . import scale  # noqa: E402  (Monte Carlo and sweeps; airshipsim.gym needs gymnasium)
+
+__all__ += ["scale"]
