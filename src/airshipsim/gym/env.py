@@ -136,19 +136,31 @@ def _kernel_task(task):
 
 
 def _vector_step(dyn):
-    """``(state, actions) -> (state, obs, reward, terminated, truncated)`` for the batch;
-    sub-environments whose episode ended at the previous step start a new one instead."""
+    """``(state, actions, max_steps) -> (state, obs, reward, terminated, truncated)`` for the
+    batch; sub-environments whose episode ended at the previous step start a new one
+    instead (the new episodes are drawn only on steps where some are due: ``lax.cond``)."""
+    step_all = jax.vmap(dyn.step)
 
-    def one(x, target, t, origin, steps, key, done, action, max_steps):
-        x1, target1, t1, obs1, reward1, term1 = dyn.step(x, target, t, action, origin)
+    def fresh_all(keys, x, origin, target):
+        x0, origin0, target0 = jax.vmap(dyn.initial)(keys)
+        return x0, origin0, target0, jax.vmap(dyn.observe)(x0, target0)
+
+    def keep(keys, x, origin, target):
+        return x, origin, target, jnp.zeros((x.shape[0], N_OBS), jnp.float32)
+
+    def step(state, actions, max_steps):
+        x, target, t, origin, steps, key, done = state
+        x1, target1, t1, obs1, reward1, term1 = step_all(x, target, t, actions, origin)
         steps1 = steps + 1
         trunc1 = steps1 >= max_steps
-        key_next = jax.random.split(key)[1]  # as after reset: the key of the next episode
-        x0, origin0, target0 = dyn.initial(key)
-        obs0 = dyn.observe(x0, target0)
+        x0, origin0, target0, obs0 = jax.lax.cond(
+            jnp.any(done), fresh_all, keep, key, x, origin, target
+        )
+        key_next = jax.vmap(lambda k: jax.random.split(k)[1])(key)  # as after reset
 
         def pick(fresh, stepped):
-            return jnp.where(done, fresh, stepped)
+            mask = done.reshape(done.shape + (1,) * (jnp.ndim(stepped) - 1))
+            return jnp.where(mask, fresh, stepped)
 
         new = (
             pick(x0, x1),
@@ -156,19 +168,15 @@ def _vector_step(dyn):
             pick(0.0, t1),
             pick(origin0, origin),
             pick(0, steps1),
-            jnp.where(done, key_next, key),
-            jnp.where(done, False, term1 | trunc1),
+            pick(key_next, key),
+            ~done & (term1 | trunc1),
         )
-        out = (
+        return (
+            new,
             pick(obs0, obs1),
             pick(jnp.float32(0.0), reward1),
-            jnp.where(done, False, term1),
-            jnp.where(done, False, trunc1 & ~term1),
+            ~done & term1,
+            ~done & trunc1 & ~term1,
         )
-        return new, out
-
-    def step(state, actions, max_steps):
-        new, out = jax.vmap(one, in_axes=(0,) * 8 + (None,))(*state, actions, max_steps)
-        return (new, *out)
 
     return step
