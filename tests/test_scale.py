@@ -93,7 +93,7 @@ def test_vectorized_initial_states_match_to_state():
     for k in range(5):
         initial = asim.InitialState(
             position_n=(0.0, 0.0, -67.0),
-            euler=(values["initial.euler[0]"][k], 0.0, 0.0),
+            euler=(values["initial.euler[0]"][k], 0.0, values["initial.euler[2]"][k]),
             velocity_b=(values["initial.velocity_b[0]"][k], 0.0, 0.0),
         )  # tolerance: 1 ulp-level differences of vectorized cos/sin
         np.testing.assert_allclose(chunk.x0[k], initial.to_state(model), rtol=0, atol=1e-15)
