@@ -290,3 +290,15 @@ def test_bad_paths_and_metrics_are_named():
         )
     with pytest.raises(ValueError, match="statistic"):
         sc.parse_metric("median:altitude")
+
+
+def test_process_pool_gives_the_same_runs(tmp_path):
+    scenario = sc.Scenario(
+        "spheroid", duration=1.0, dt=0.1, initial=asim.InitialState(position_n=(0, 0, -100.0))
+    )
+    plan = sc.RunPlan((sc.Dispersion("initial.velocity_b[0]", sc.Uniform(1.0, 2.0)),), runs=300)
+    sweep = sc.Sweep(scenario, plan, (sc.parse_metric("final:north"),), chunk_size=100)
+    local = sc.run_sweep(sweep, tmp_path / "local")
+    pool = sc.run_sweep(sweep, tmp_path / "pool", backend=sc.LocalBackend(processes=2))
+    assert pool.ok and pool.completed == [0, 1, 2]
+    assert_same_runs(local.table, pool.table)
