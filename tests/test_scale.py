@@ -108,7 +108,11 @@ def test_dask_local_cluster_gives_bitwise_identical_runs(local_10k, tmp_path):
         ) as cluster,
         distributed.Client(cluster) as client,
     ):
-        remote = sc.run_sweep(sweep, tmp_path, backend=client)
+        remote = sc.run_sweep(sweep, tmp_path / "client", backend=client)
+        small = uett_sweep(runs=300, chunk_size=100)  # by scheduler address, own client
+        by_address = sc.run_sweep(small, tmp_path / "address", cluster.scheduler_address)
+    assert by_address.ok
+    assert_same_runs(local.table.iloc[:300].reset_index(drop=True), by_address.table)
     assert remote.ok and remote.completed == list(range(sweep.n_chunks))
     assert_same_runs(local.table, remote.table)
     pd.testing.assert_frame_equal(local.statistics, remote.statistics, check_exact=True)
