@@ -45,6 +45,33 @@ def test_input_schedule_is_zero_order_hold(pushed):
     assert traj["north"][-1] > still["north"][-1]
 
 
+def test_saved_samples_are_the_step_by_step_states(pushed):
+    """The loop writes samples in packs (``integrators._saves_per_pack``: 4 states of 13 per
+    outer iteration) and the rest one by one: 23 steps are 5 packs and 3 single saves. Each
+    sample must be the state after exactly its number of steps, with the input held over
+    that step, as a plain Python loop over ``rk4_step`` gives it (the same arithmetic in
+    another compilation: 1e-12 relative, rounding only)."""
+    from airshipsim.integrators import normalize_quaternion, rk4_step
+
+    schedule = asim.InputSchedule([0.0, 0.05, 0.13], [[0.0, 0.0], [5.0, 0.0], [0.0, 1.0]])
+    traj = asim.simulate(pushed, 0.23, 0.01, initial=INIT, inputs=schedule)
+    assert len(traj) == 24
+    step = jax.jit(
+        lambda t, x, u: normalize_quaternion(
+            rk4_step(t, x, u, 0.01, pushed, asim.Environment())[0], pushed
+        )
+    )
+    x = INIT.to_state(pushed)
+    for k in range(23):
+        u = schedule(0.01 * k)
+        np.testing.assert_array_equal(traj.inputs[k], u)
+        x = step(0.01 * k, x, u)
+        np.testing.assert_allclose(traj.states[k + 1], x, rtol=1e-12, atol=1e-14)
+    every3 = asim.simulate(pushed, 0.24, 0.01, initial=INIT, inputs=schedule, save_every=3)
+    full = asim.simulate(pushed, 0.24, 0.01, initial=INIT, inputs=schedule)
+    np.testing.assert_allclose(every3.states, full.states[::3], rtol=1e-12, atol=1e-14)
+
+
 def test_input_shape_errors(pushed):
     with pytest.raises(ValueError, match="2 inputs"):
         asim.simulate(pushed, 1.0, 0.01, inputs=[1.0, 2.0, 3.0])

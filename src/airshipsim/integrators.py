@@ -193,9 +193,39 @@ def advance(carry, first_step, model, env, t0, dt, schedule, controller, setting
         carry, us = lax.scan(one_step, carry, steps)
         return carry, (carry[0], us[0])
 
+    def save_pack(carry, saves):
+        return lax.scan(one_save, carry, saves)
+
     x_start = carry[0]
-    carry, (xs, us) = lax.scan(one_save, carry, jnp.arange(settings.n_saves))
+    pack = _saves_per_pack(carry[0].shape[-1], n_u, settings.n_saves)
+    n_packed = settings.n_saves // pack * pack
+    carry, (xs, us) = lax.scan(save_pack, carry, jnp.arange(n_packed).reshape(-1, pack))
+    xs, us = xs.reshape(n_packed, *xs.shape[2:]), us.reshape(n_packed, *us.shape[2:])
+    if n_packed < settings.n_saves:
+        carry, (xs_rest, us_rest) = lax.scan(
+            one_save, carry, jnp.arange(n_packed, settings.n_saves)
+        )
+        xs, us = jnp.concatenate([xs, xs_rest]), jnp.concatenate([us, us_rest])
     return _first_divergence(carry, xs, us, x_start, first_step, limits, settings.save_every)
+
+
+SEQUENTIAL_BUFFER_BYTES = 512
+
+
+def _saves_per_pack(n_x, n_u, n_saves):
+    """Saved samples written per iteration of the outer loop.
+
+    XLA's CPU runtime runs a loop body thunk by thunk in order only if every buffer it
+    touches is at most 512 bytes (``ThunkExecutor``'s sequential threshold); otherwise it
+    schedules the ~100 small kernels of an RK4 step as a task graph, which costs about 1.5 us
+    a step. Writing each step into the whole output array made every step pay that; the
+    samples are therefore collected in packs of at most 512 bytes (4 states of the 13-state
+    rigid body) by an inner loop, and the outer loop, which runs once per pack, copies each
+    pack into the output: 1.4x the steps/s of the full uett model saving every step
+    (``bench/single.py``), bit for bit the same states.
+    """
+    per_sample = 8 * max(n_x, n_u, 1)
+    return int(max(1, min(SEQUENTIAL_BUFFER_BYTES // per_sample, n_saves)))
 
 
 def _first_divergence(carry, xs, us, x_start, first_step, limits, save_every):
