@@ -89,7 +89,7 @@ def trajectory_3d(traj) -> go.Figure:
             xaxis_title="east [m]",
             yaxis_title="north [m]",
             zaxis_title="altitude [m]",
-            aspectmode="data",
+            aspectmode="auto",
         ),
         height=520,
         margin=dict(t=30, l=0, r=0, b=0),

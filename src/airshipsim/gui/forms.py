@@ -156,16 +156,16 @@ def parse_environment(f: dict, *, altitude: float, duration: float):
         winds.append(
             asim.DiscreteGust(
                 number(f.get("gust_amplitude"), "gust amplitude [m/s]"),
-                number(f.get("gust_length"), "gust length [m]", low=0.0, low_open=True),
+                number(f.get("gust_length"), "gust build-up length [m]", low=0.0, low_open=True),
                 direction,
-                start=(number(f.get("gust_start_n"), "gust start north [m]"), 0.0, 0.0),
+                start=(number(f.get("gust_start_n"), "gust front at north [m]"), 0.0, 0.0),
             )
         )
     if f.get("dryden"):
         seed = number(f.get("dryden_seed"), "turbulence seed", low=0)
         if seed != int(seed):
             raise FormError(f"turbulence seed: {seed:g} is not a whole number")
-        speed = number(f.get("dryden_speed"), "turbulence speed [m/s]", low=0.0)
+        speed = number(f.get("dryden_speed"), "flight speed through the field [m/s]", low=0.0)
         try:
             winds.append(
                 asim.DrydenTurbulence.sample(
