@@ -1,9 +1,9 @@
 """The browser GUI in a real browser: Playwright driving Debian's Chromium.
 
 The suite starts ``airshipsim gui`` on a free localhost port (a subprocess, its log kept) and
-drives the page: pick a preset, run and read the plotted data back from the figure, trim and
-read the modes table, upload an RGBlimp flight and see the comparison, type a bad value and see
-the message. No server error in any of it: the server log must hold no traceback and the page
+drives the page: pick a preset, run and read the plotted data back from the figure, cancel a
+long run, trim and read the modes table, upload an RGBlimp flight and see the comparison, type
+a bad value and see the message. No server error in any of it: the server log must hold no traceback and the page
 no Dash error overlay. Chromium is a requirement, not an option: CI installs it (``.ci/run``);
 a missing browser fails the suite.
 
@@ -141,6 +141,20 @@ def test_pick_preset_and_run_shows_the_expected_samples(page, server):
     # a residual g * 1e-6 that moves it by at most 0.5 * 1e-5 * 10^2 = 0.5 mm in 10 s.
     assert max(abs(h) for h in traces["altitude"]["y"]) < 1e-3
     assert page.locator("#run-3d .js-plotly-plot").count() == 1
+    _no_server_error(page, server)
+
+
+def test_cancel_stops_a_long_run(page, server):
+    _set(page, "run-duration", "1000")
+    page.click("#run-button")
+    page.wait_for_selector("#run-status:has-text('running')")
+    page.click("#run-cancel")
+    # The job's process is killed: the buttons come back and the last result stays shown.
+    page.wait_for_selector("#run-button:not([disabled])", timeout=10_000)
+    assert page.locator("#run-cancel").is_disabled()
+    assert page.locator("#run-status").inner_text() == ""
+    assert page.locator("#run-summary").inner_text() == "201 samples, final time 10.000 s"
+    _set(page, "run-duration", "10")
     _no_server_error(page, server)
 
 

@@ -92,6 +92,7 @@ def trajectory_3d(traj) -> go.Figure:
             aspectmode="auto",
         ),
         height=520,
+        showlegend=False,
         margin=dict(t=30, l=0, r=0, b=0),
     )
     return fig
@@ -222,7 +223,7 @@ def modes_rows(mode_list) -> list[dict]:
             "damping [-]": shown(m.damping_ratio),
             "omega_n [rad/s]": shown(m.natural_frequency),
             "period [s]": shown(m.period),
-            "time constant [s]": shown(m.time_constant),
+            "time constant [s]": None if m.zero else shown(m.time_constant),
             "dominant": m.dominant,
         }
         for m in mode_list
