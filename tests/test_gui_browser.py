@@ -3,9 +3,9 @@
 The suite starts ``airshipsim gui`` on a free localhost port (a subprocess, its log kept) and
 drives the page: pick a preset, run and read the plotted data back from the figure, cancel a
 long run, trim and read the modes table, upload an RGBlimp flight and see the comparison, type
-a bad value and see the message. No server error in any of it: the server log must hold no traceback and the page
-no Dash error overlay. Chromium is a requirement, not an option: CI installs it (``.ci/run``);
-a missing browser fails the suite.
+a bad value and see the message. No server error in any of it: the server log must hold no
+traceback and the page no Dash error overlay. Chromium is a requirement, not an option: CI
+installs it (``.ci/run``); a missing browser fails the suite.
 
 Independent answers checked here: the number of samples and the final time follow from the
 duration and step alone (``duration / dt + 1``); a calm-air run of the neutrally buoyant
@@ -27,6 +27,7 @@ import socket
 import subprocess
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pytest
@@ -179,30 +180,47 @@ def test_bad_value_shows_the_message(page, server):
     _no_server_error(page, server)
 
 
-def test_trim_shows_the_modes_table(page, server):
+def _direct_modes():
     import airshipsim as asim
 
-    _tab(page, "Trim & modes")
-    _set(page, "trim-airspeed", "2")
-    _set(page, "trim-altitude", "100")
-    page.click("#trim-button")
-    page.wait_for_selector("#trim-message .ok")
     model = asim.build_model("tri_turbofan")
     op = asim.trim(model, airspeed=2.0, altitude=100.0)
-    expected = [m.name for m in asim.modes(asim.linearize(model, op))]
-    cells = page.locator("#modes-table td[data-dash-column=mode]")
-    assert cells.all_inner_texts() == expected
-    assert "trimmed" in page.locator("#trim-summary").inner_text()
-    _no_server_error(page, server)
+    return [m.name for m in asim.modes(asim.linearize(model, op))]
 
 
-def test_upload_record_shows_the_comparison(page, server):
+def _direct_comparison():
     import airshipsim as asim
     from airshipsim.analysis.compare import compare
     from airshipsim.gui import forms
     from airshipsim.gui.layout import RGBLIMP_COLUMNS
     from airshipsim.io.records import read_record
 
+    record = read_record(RECORD, forms.parse_column_map(RGBLIMP_COLUMNS, "", "ned", "", "60"))
+    return compare(asim.build_model("rgblimp"), record, env=asim.Environment())
+
+
+@pytest.fixture(scope="module")
+def background():
+    """A thread for the direct API answers, computed while the page's job runs."""
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        yield pool
+
+
+def test_trim_shows_the_modes_table(page, server, background):
+    expected = background.submit(_direct_modes)
+    _tab(page, "Trim & modes")
+    _set(page, "trim-airspeed", "2")
+    _set(page, "trim-altitude", "100")
+    page.click("#trim-button")
+    page.wait_for_selector("#trim-message .ok")
+    cells = page.locator("#modes-table td[data-dash-column=mode]")
+    assert cells.all_inner_texts() == expected.result()
+    assert "trimmed" in page.locator("#trim-summary").inner_text()
+    _no_server_error(page, server)
+
+
+def test_upload_record_shows_the_comparison(page, server, background):
+    direct = background.submit(_direct_comparison)
     _tab(page, "Vehicle")
     _choose(page, "vehicle-preset", "rgblimp")
     page.wait_for_selector("#vehicle-message .ok:has-text('rgblimp: valid')")
@@ -216,12 +234,7 @@ def test_upload_record_shows_the_comparison(page, server):
     for r in rows.all()[1:]:
         cells = r.locator("td").all_inner_texts()
         table[cells[0]] = float(cells[1])
-    cmap = forms.parse_column_map(RGBLIMP_COLUMNS, "", "ned", "", "60")
-    record = read_record(RECORD, cmap)
-    model = asim.build_model("rgblimp")
-    env = asim.Environment()
-    direct = compare(model, record, env=env)
     for channel in ("north", "east", "down", "u"):
-        assert table[channel] == pytest.approx(direct.rmse(channel), rel=1e-3)
+        assert table[channel] == pytest.approx(direct.result().rmse(channel), rel=1e-3)
     assert len(_figure(page, "compare-figure")) >= 2
     _no_server_error(page, server)
