@@ -7,6 +7,7 @@ degrees to radians) and that every bad value gives a message naming its field.
 
 from __future__ import annotations
 
+import base64
 import logging
 import math
 
@@ -65,7 +66,7 @@ def test_edited_spec_applies_a_valid_edit_and_rejects_a_bad_one():
 def test_vehicle_text_needs_a_choice_and_rejects_a_bad_upload():
     with pytest.raises(forms.FormError, match="choose a preset or upload"):
         forms.vehicle_text(None, None, None)
-    bad = "data:text/plain;base64," + __import__("base64").b64encode(b"name = [").decode()
+    bad = _upload(b"name = [")
     text = forms.vehicle_text(None, bad, "broken.toml")
     with pytest.raises(forms.FormError, match="broken.toml"):
         forms.load_spec(text, source="broken.toml")
@@ -189,3 +190,39 @@ def test_guarded_turns_errors_into_messages(caplog):
         out = bug()
     assert out[0].children.startswith("internal error (KeyError")
     assert "unexpected error in bug" in caplog.text
+
+
+def _upload(data: bytes) -> str:
+    return "data:application/octet-stream;base64," + base64.b64encode(data).decode()
+
+
+def test_uploaded_vehicle_file_round_trips():
+    text = asim.dump_vehicle(asim.load_vehicle("micro_sphere"))
+    uploaded = forms.vehicle_text("spheroid", _upload(text.encode()), "mine.toml")
+    assert uploaded == text  # the upload wins over the preset
+    assert forms.load_spec(uploaded, source="mine.toml") == asim.load_vehicle("micro_sphere")
+
+
+def test_uploaded_c3d_gives_the_poses_and_their_rates(tmp_path):
+    """A marker constellation translating at 0.5 m/s north and turning at 0.2 rad/s: the
+    record read from the upload has those poses (to 1e-6 m: C3D stores float32 millimetres,
+    2.4e-7 m at 2 m) and the derived yaw rate (to 1e-4 rad/s: that rounding differentiated
+    by the Savitzky-Golay filter)."""
+    from airshipsim.gui.cb_record import read_upload
+    from airshipsim.io.c3d import write_c3d_markers
+
+    body = np.array([[1.0, 0, 0], [-1.0, 0, 0], [0, 0.6, 0], [0, -0.6, 0.2]])
+    t = np.arange(301) / 100.0
+    psi = 0.2 * t
+    c, s = np.cos(psi), np.sin(psi)
+    R = np.zeros((len(t), 3, 3))
+    R[:, 0, 0], R[:, 0, 1], R[:, 1, 0], R[:, 1, 1], R[:, 2, 2] = c, -s, s, c, 1.0
+    p = np.column_stack([0.5 * t, np.zeros_like(t), np.full_like(t, -2.0)])
+    markers = p[:, None, :] + np.einsum("fij,kj->fki", R, body)
+    write_c3d_markers(tmp_path / "turn.c3d", "abcd", markers, rate=100.0, frame="nwu")
+    form = {"markers": "a 1 0 0\nb -1 0 0\nc 0 0.6 0\nd 0 -0.6 0.2", "frame": "nwu"}
+    record = read_upload(_upload((tmp_path / "turn.c3d").read_bytes()), "turn.c3d", form)
+    np.testing.assert_allclose(record["north"], p[:, 0], atol=1e-6)
+    np.testing.assert_allclose(record["r"], 0.2, atol=1e-4)
+    with pytest.raises(forms.FormError, match="must end in .csv or .c3d"):
+        read_upload(_upload(b"x"), "flight.txt", form)
