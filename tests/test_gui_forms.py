@@ -10,6 +10,7 @@ from __future__ import annotations
 import base64
 import logging
 import math
+import socket
 
 import numpy as np
 import pytest
@@ -226,3 +227,21 @@ def test_uploaded_c3d_gives_the_poses_and_their_rates(tmp_path):
     np.testing.assert_allclose(record["r"], 0.2, atol=1e-4)
     with pytest.raises(forms.FormError, match="must end in .csv or .c3d"):
         read_upload(_upload(b"x"), "flight.txt", form)
+
+
+def test_gui_command_refuses_a_bad_or_busy_port():
+    from typer.testing import CliRunner
+
+    from airshipsim.cli import app
+
+    runner = CliRunner()
+    result = runner.invoke(app, ["gui", "--port", "70000"])
+    assert result.exit_code == 2
+    assert "--port 70000: must be in 1..65535" in result.output
+    with socket.socket() as busy:
+        busy.bind(("127.0.0.1", 0))
+        busy.listen()
+        port = busy.getsockname()[1]
+        result = runner.invoke(app, ["gui", "--port", str(port)])
+    assert result.exit_code == 2
+    assert f"cannot serve on 127.0.0.1:{port}: Address already in use" in result.output

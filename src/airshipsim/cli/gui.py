@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import socket
+
 import typer
 
 from .common import app, enable_compilation_cache, fail
@@ -19,11 +21,13 @@ def gui(
     """
     if not 0 < port < 65536:
         fail(f"--port {port}: must be in 1..65535")
+    try:
+        with socket.socket() as probe:
+            probe.bind((host, port))
+    except OSError as exc:
+        fail(f"cannot serve on {host}:{port}: {exc.strerror or exc}")
     enable_compilation_cache()
     from airshipsim.gui import create_app
 
     typer.echo(f"airshipsim gui: serving on http://{host}:{port}", err=True)
-    try:
-        create_app().run(host=host, port=port, debug=debug, use_reloader=False)
-    except OSError as exc:
-        fail(f"cannot serve on {host}:{port}: {exc}")
+    create_app().run(host=host, port=port, debug=debug, use_reloader=False)
