@@ -13,8 +13,9 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e ".[dev]"
 	touch $(STAMP)
 
+# demo: rerun every case study of the seed papers into one self-contained HTML file.
 demo: $(STAMP)
-	$(BIN)/python examples/demo.py out
+	$(BIN)/airshipsim report --out out/report.html
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests bench examples

@@ -1,7 +1,6 @@
 """modes, mode_sweep and the root locus: published eigenvalues, analytic pendulum frequencies,
 the PI velocity hold of seed 001, and the naming rules on the UETT and spheroid."""
 
-import control
 import jax
 import numpy as np
 import pytest
@@ -9,24 +8,25 @@ import pytest
 import airshipsim as asim
 from airshipsim.analysis import LinearModel, linearize, mode_sweep, modes, modes_table
 from airshipsim.analysis.plots import plot_root_locus
+from airshipsim.cases.seed001 import (
+    FIG7_READINGS,
+    PAPER_A,
+    PAPER_B,
+    PAPER_B_U_ONLY,
+    paper_linear_model,
+    pi_velocity_hold,
+)
 from steady_states import UETT_ENV, neutral_air, uett_steady
 
 STILL_AIR = neutral_air(asim.build_model("spheroid"))
 
-# Seed 001 (Frye et al. 2007), EQUATIONS.md 001.3 R1-1: longitudinal A (states u, w, q,
-# theta) and B (thrust), as printed.
-SEED_A = [
-    [-0.0409, 0.0, 0.0, -9.8693],
-    [0.0, -36.8383, -0.8930, 0.0],
-    [0.0, 126.5885, -2.8317, -10.5885],
-    [0.0, 0.0, 1.0, 0.0],
-]
-SEED_B = [0.016, 0.0099, 0.017, 0.0]
-SEED_B_U_ONLY = [0.016, 0.0, 0.0, 0.0]
+# Seed 001 (Frye et al. 2007), EQUATIONS.md 001.3 R1-1: the printed longitudinal A (states u,
+# w, q, theta) and B (thrust), from airshipsim.cases.seed001 (the report shows the same).
+SEED_A = PAPER_A
 
 
-def _seed_model(B=SEED_B):
-    return LinearModel(SEED_A, B, state_names=["u", "w", "q", "theta"], input_names=["thrust"])
+def _seed_model(B=PAPER_B):
+    return paper_linear_model(B)
 
 
 def test_seed001_eigenvalues_and_names():
@@ -69,38 +69,22 @@ def test_seed001_eigenvalues_and_names():
     ]
 
 
-def _pi_velocity_hold(B):
-    """Closed loop r -> u of seed 001's PI hold (Fig. 6: gains 10 and 0.75)."""
-    plant = LinearModel(
-        SEED_A,
-        B,
-        C=[[1.0, 0.0, 0.0, 0.0]],
-        state_names=["u", "w", "q", "theta"],
-        input_names=["thrust"],
-        output_names=["u"],
-    ).to_control()
-    pi = control.tf([10.0, 0.75], [1.0, 0.0])
-    return control.feedback(pi * plant, 1), plant
-
-
 def test_seed001_pi_velocity_hold():
     """R1-3: with thrust entering only the u equation, V_ref = 3 gives u(5) = 1.76,
     u(10) = 2.64, u(15) = 3.03, u(30) = 3.16 (EQUATIONS.md, read from Fig. 7 to +-0.05).
     With the full B the loop is unstable, pole +0.275 (printed to 3 decimals: 5e-4),
     because the steady-state gain from thrust to u is negative (docs/linear.md)."""
-    closed, _ = _pi_velocity_hold(SEED_B_U_ONLY)
-    t = np.linspace(0.0, 30.0, 3001)
-    u = control.forced_response(closed, t, np.full_like(t, 3.0)).outputs
-    for time, value in ((5.0, 1.76), (10.0, 2.64), (15.0, 3.03), (30.0, 3.16)):
+    t, u, poles, gain = pi_velocity_hold(PAPER_B_U_ONLY)
+    for time, value in FIG7_READINGS.items():
         assert np.interp(time, t, u) == pytest.approx(value, abs=0.05)
-    assert np.all(closed.poles().real < 0)
+    assert np.all(poles.real < 0)
+    assert gain == pytest.approx(0.016 / 0.0409)
 
-    closed, plant = _pi_velocity_hold(SEED_B)
-    unstable = closed.poles()[closed.poles().real > 0]
+    _, _, poles, gain = pi_velocity_hold(PAPER_B)
+    unstable = poles[poles.real > 0]
     assert unstable.size == 1 and unstable[0] == pytest.approx(0.275, abs=5e-4)
     # DC gain: thrust pitches the nose up until -g theta in the u equation outweighs it
-    assert control.dcgain(plant) == pytest.approx(-0.7715, abs=5e-5)
-    assert control.dcgain(_pi_velocity_hold(SEED_B_U_ONLY)[1]) == pytest.approx(0.016 / 0.0409)
+    assert gain == pytest.approx(-0.7715, abs=5e-5)
 
 
 def _hover(model, env=STILL_AIR, form="euler"):

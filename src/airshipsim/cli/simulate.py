@@ -1,4 +1,9 @@
-"""``airshipsim simulate``: simulate a vehicle file and write its trajectory."""
+"""``airshipsim simulate``: simulate a vehicle file or a scenario file and write its trajectory.
+
+``VEHICLE`` is a preset name, a vehicle file, or a scenario file (TOML with a top-level
+``vehicle`` key: ``airshipsim.scenario``), whose own duration, environment, initial state,
+inputs or controller and outputs then apply.
+"""
 
 from __future__ import annotations
 
@@ -13,10 +18,14 @@ OUTPUT_SUFFIXES = (".parquet", ".csv")
 
 @app.command()
 def simulate(
-    vehicle: str = typer.Argument(..., help="Vehicle TOML file or bundled preset name."),
+    vehicle: str = typer.Argument(
+        ..., help="Vehicle TOML file, bundled preset name, or scenario TOML file."
+    ),
     duration: float = typer.Option(60.0, help="Simulated time [s]."),
     dt: float = typer.Option(0.01, help="Time step [s] (output interval for adaptive methods)."),
-    out: Path = typer.Option(Path("run.parquet"), help="Output file: .parquet or .csv."),
+    out: Path = typer.Option(
+        None, help="Output file: .parquet or .csv (default run.parquet, or the scenario's)."
+    ),
     method: str = typer.Option("rk4", help="rk4, dopri5 (adaptive), dopri8 or tsit5."),
     altitude: float = typer.Option(100.0, help="Initial altitude of the body origin [m]."),
     speed: float = typer.Option(0.0, help="Initial forward body speed u [m/s]."),
@@ -29,11 +38,24 @@ def simulate(
     save_every: int = typer.Option(1, help="Save one sample every N steps."),
     progress: bool = typer.Option(True, help="Show a progress bar."),
 ):
-    """Simulate VEHICLE and write the trajectory (all channels) to OUT."""
+    """Simulate VEHICLE and write the trajectory (all channels) to OUT.
+
+    Examples:
+
+      airshipsim simulate spheroid --duration 60 --pitch-deg 10 --out run.parquet
+
+      airshipsim simulate examples/uett_gust.toml
+    """
     import numpy as np
 
     import airshipsim as asim
 
+    from .scenario import is_scenario, simulate_scenario
+
+    if is_scenario(vehicle):
+        simulate_scenario(Path(vehicle), out, progress)
+        return
+    out = out or Path("run.parquet")
     if out.suffix not in OUTPUT_SUFFIXES:
         fail(f"--out {out}: the suffix must be one of {', '.join(OUTPUT_SUFFIXES)}")
     if not out.parent.exists():
@@ -58,7 +80,12 @@ def simulate(
     )
     env = asim.Environment(wind=asim.SteadyWind(list(wind)))
     try:
-        traj = _run(asim, model, duration, dt, initial, env, method, save_every, progress)
+        kwargs = dict(initial=initial, env=env, method=method, save_every=save_every)
+        traj = run_with_progress(
+            lambda bar: asim.simulate(model, duration, dt, progress=bar, **kwargs),
+            duration,
+            progress,
+        )
     except ValueError as exc:
         fail(str(exc))
     (traj.to_parquet if out.suffix == ".parquet" else traj.to_csv)(out)
@@ -67,18 +94,19 @@ def simulate(
         raise typer.Exit(1)
 
 
-def _run(asim, model, duration, dt, initial, env, method, save_every, progress):
+def run_with_progress(run, duration, progress):
+    """``run(callback)`` with a rich progress bar (or ``run(None)``), divergence warnings
+    silenced: the status says it."""
     import warnings
 
-    kwargs = dict(initial=initial, env=env, method=method, save_every=save_every)
+    import airshipsim as asim
+
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", asim.SimulationDivergedWarning)
         if not progress:
-            return asim.simulate(model, duration, dt, **kwargs)
+            return run(None)
         from rich.progress import Progress
 
         with Progress(transient=True) as bar:
             task = bar.add_task(f"simulating {duration:g} s", total=1.0)
-            return asim.simulate(
-                model, duration, dt, progress=lambda f: bar.update(task, completed=f), **kwargs
-            )
+            return run(lambda f: bar.update(task, completed=f))

@@ -1,0 +1,85 @@
+"""``airshipsim bench``: a short built-in speed check (single vehicle, RK4), steps/s.
+
+The project's performance figures come from ``bench/single.py`` (medians, baselines,
+JSBSim); this command is a quick look at one machine: after one run that compiles, it times
+``--repeats`` runs of ``simulate`` and prints the median rate.
+"""
+
+from __future__ import annotations
+
+import json
+import statistics
+import time
+from pathlib import Path
+
+import typer
+
+from .common import app, fail
+
+
+@app.command()
+def bench(
+    vehicle: str = typer.Argument("spheroid", help="Vehicle TOML file or preset name."),
+    duration: float = typer.Option(20.0, help="Simulated time per run \\[s]."),
+    dt: float = typer.Option(0.01, help="Time step \\[s]."),
+    repeats: int = typer.Option(5, help="Timed runs after the compiling one."),
+    out: Path = typer.Option(None, help="Write the timings as JSON."),
+):
+    """Time RK4 runs of VEHICLE and print the median steps/s and real-time factor.
+
+    Examples:
+
+      airshipsim bench
+
+      airshipsim bench uett --duration 60 --repeats 3 --out bench.json
+    """
+    import numpy as np
+
+    import airshipsim as asim
+
+    if not (duration > 0 and 0 < dt <= duration):
+        fail(f"--duration {duration} / --dt {dt}: need 0 < dt <= duration")
+    if repeats < 1:
+        fail(f"--repeats {repeats}: must be at least 1")
+    if out is not None and not out.parent.exists():
+        fail(f"--out {out}: folder {out.parent} does not exist")
+    try:
+        model = asim.build_model(asim.load_vehicle(vehicle))
+    except (asim.VehicleFileError, asim.SpecError) as exc:
+        fail(str(exc))
+    initial = asim.InitialState(
+        position_n=[0.0, 0.0, -100.0], euler=[0.0, 0.17, 0.0], velocity_b=[2.0, 0.0, 0.0]
+    )
+    from rich.progress import Progress
+
+    walls = []
+    with Progress(transient=True) as bar:
+        task = bar.add_task(f"benchmark {model.name}", total=repeats + 1)
+        for k in range(repeats + 1):
+            start = time.perf_counter()
+            traj = asim.simulate(model, duration, dt, initial=initial, save_every=10)
+            np.asarray(traj.states)
+            if k:  # the first run compiles
+                walls.append(time.perf_counter() - start)
+            bar.advance(task)
+    steps = round(duration / dt)
+    median = statistics.median(walls)
+    result = {
+        "vehicle": model.name,
+        "steps": steps,
+        "repeats": repeats,
+        "median_wall_s": median,
+        "steps_per_s": steps / median,
+        "real_time_factor": duration / median,
+        "status": traj.status.message,
+    }
+    typer.echo(
+        f"{model.name}: {steps} RK4 steps, median of {repeats}: {median * 1e3:.1f} ms = "
+        f"{result['steps_per_s']:.4g} steps/s ({result['real_time_factor']:.4g} x real time)"
+    )
+    if out is not None:
+        from ..io.atomic import write_text_atomic
+
+        write_text_atomic(out, json.dumps(result, indent=2) + "\n")
+    if not traj.status.ok:
+        raise typer.Exit(1)

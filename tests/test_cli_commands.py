@@ -1,0 +1,164 @@
+"""Every ``airshipsim`` command end to end in a subprocess on a preset, and a clean failure
+(exit code != 0, one readable ``airshipsim: error:`` line, no traceback) on bad input."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+UETT = ["--airspeed", "8.3", "--altitude", "67", "--density", "1.225", "--gravity", "9.8"]
+
+
+def airshipsim(*args, cwd=None, timeout=600):
+    """Run ``python -m airshipsim.cli ARGS``; returns the CompletedProcess."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    code = "from airshipsim.cli import main; main()"
+    return subprocess.run(
+        [sys.executable, "-c", code, *map(str, args)],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        env=env,
+        timeout=timeout,
+    )
+
+
+def clean_failure(result, message):
+    """Exit != 0, the message on stderr as one error line, no traceback."""
+    assert result.returncode != 0, result.stdout
+    errors = [line for line in result.stderr.splitlines() if line.startswith("airshipsim: error:")]
+    assert len(errors) == 1, result.stderr
+    assert message in errors[0], errors[0]
+    assert "Traceback" not in result.stderr
+
+
+def test_trim_linearize_and_modes_on_the_uett(tmp_path):
+    """The CLI prints what the library computes: the same trim as cases.seed002 (8.3 m/s,
+    seed 002's air) to the solver tolerance, A of the right size, and the modes table with
+    every mode of the paper named (tests/test_uett_modes.py)."""
+    from airshipsim.cases.seed002 import uett_operating_point
+
+    out = tmp_path / "trim.json"
+    result = airshipsim("trim", "uett", *UETT, "--out", out, "--no-progress")
+    assert result.returncode == 0, result.stderr
+    _, _, op = uett_operating_point()
+    data = json.loads(out.read_text())
+    assert data["variables"]["theta"] == pytest.approx(op.variables["theta"], abs=1e-9)
+    assert data["residual_norm"] < 1e-9
+    lin = tmp_path / "lin.json"
+    result = airshipsim(
+        "linearize", "uett", *UETT, "--subsystem", "longitudinal", "--out", lin, "--no-progress"
+    )
+    assert result.returncode == 0, result.stderr
+    lm = json.loads(lin.read_text())
+    n = len(lm["state_names"])
+    assert np.asarray(lm["A"]).shape == (n, n) and "theta" in lm["state_names"]
+    csv, png = tmp_path / "modes.csv", tmp_path / "modes.png"
+    result = airshipsim("modes", "uett", *UETT, "--out", csv, "--plot", png, "--no-progress")
+    assert result.returncode == 0, result.stderr
+    names = set(pd.read_csv(csv)["name"])
+    assert {"surge", "heave", "pitch pendulum", "roll pendulum", "yaw subsidence"} <= names
+    assert png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_impossible_trim_fails_with_the_trim_error():
+    """50 m/s is beyond the UETT's two 15 N thrusters: the TrimError names the limit."""
+    result = airshipsim("trim", "uett", "--airspeed", "50", "--density", "1.225", "--no-progress")
+    clean_failure(result, "no trim for level flight at 50 m/s")
+    assert result.returncode == 1
+
+
+def test_scenario_file_and_compare_round_trip(tmp_path):
+    """A scenario (trim start, input schedule, outputs) runs and writes what it declares; its
+    CSV compared with the same vehicle replays to rounding (the same model and inputs:
+    errors at the level of the record's 1e-15 m/rad, far below the 0.1 m / 5 deg
+    thresholds)."""
+    scenario = tmp_path / "s.toml"
+    scenario.write_text(
+        'vehicle = "spheroid"\nduration = 3.0\ndt = 0.01\n'
+        "[environment]\nwind = [0.5, 0.0, 0.0]\n"
+        "[initial]\naltitude = 50.0\neuler_deg = [3.0, 5.0, 0.0]\nvelocity_b = [1.0, 0.0, 0.0]\n"
+        '[output]\npath = "run.csv"\nplot = "run.png"\nview = "view.png"\ngif = "run.gif"\n'
+        'html = "run.html"\n'
+    )
+    result = airshipsim("simulate", scenario, "--no-progress")
+    assert result.returncode == 0, result.stderr
+    for name in ("run.csv", "run.png", "view.png", "run.gif", "run.html"):
+        assert (tmp_path / name).stat().st_size > 0, name
+    df = pd.read_csv(tmp_path / "run.csv")
+    assert len(df) == 301 and df["altitude"].iloc[0] == pytest.approx(50.0)
+    assert df["theta"].iloc[0] == pytest.approx(np.radians(5.0), rel=1e-12)
+    assert (tmp_path / "run.gif").read_bytes()[:3] == b"GIF"
+    metrics = tmp_path / "m.json"
+    # the record was flown in a 0.5 m/s wind: replay it in calm air and the tracks part
+    result = airshipsim(
+        "compare",
+        tmp_path / "run.csv",
+        "spheroid",
+        "--out",
+        metrics,
+        "--plot",
+        tmp_path / "overlay.png",
+        "--no-progress",
+    )
+    assert result.returncode == 0, result.stderr
+    channels = json.loads(metrics.read_text())["channels"]
+    assert channels["theta"]["rmse"] < 1e-6  # the attitude pendulum does not feel the wind
+    assert channels["north"]["max_error"] > 0.1  # the drift with the wind does
+    assert (tmp_path / "overlay.png").stat().st_size > 0
+
+
+def test_vehicle_form_of_simulate_still_works(tmp_path):
+    out = tmp_path / "run.parquet"
+    result = airshipsim("simulate", "spheroid", "--duration", "1", "--out", out, "--no-progress")
+    assert result.returncode == 0, result.stderr
+    assert len(pd.read_parquet(out)) == 101
+
+
+def test_bench_prints_steps_per_second(tmp_path):
+    out = tmp_path / "bench.json"
+    result = airshipsim("bench", "spheroid", "--duration", "2", "--repeats", "2", "--out", out)
+    assert result.returncode == 0, result.stderr
+    data = json.loads(out.read_text())
+    assert data["steps"] == 200 and data["steps_per_s"] > 0
+    assert "steps/s" in result.stdout
+
+
+def test_report_single_section_and_list(tmp_path):
+    out = tmp_path / "r" / "report.html"
+    result = airshipsim("report", "--only", "seed001-velocity-hold", "--out", out)
+    assert result.returncode == 0, result.stderr
+    assert 'id="seed001-velocity-hold"' in out.read_text()
+    listing = airshipsim("report", "--list")
+    assert "seed003-manoeuvre" in listing.stdout
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["trim", "no_such_preset"], "no_such_preset"),
+        (["modes", "uett", "--kind", "sideways", "--airspeed", "8"], "kind must be one of"),
+        (["simulate", "missing.toml"], "missing.toml: no such file"),
+        (["simulate", "bad.toml"], "bad.toml: invalid TOML"),
+        (["simulate", "unknown.toml"], "[environment]: unknown keys ['windd']"),
+        (["compare", "missing.csv", "spheroid"], "missing.csv: no such file"),
+        (["report", "--only", "seed999"], "--only seed999: no such section"),
+        (["bench", "spheroid", "--repeats", "0"], "--repeats 0: must be at least 1"),
+        (["linearize", "uett", "--airspeed", "8", "--subsystem", "x"], "--subsystem x"),
+    ],
+)
+def test_bad_input_fails_cleanly(args, message, tmp_path):
+    (tmp_path / "bad.toml").write_text('vehicle = "uett"\nduration = [\n')
+    (tmp_path / "unknown.toml").write_text(
+        'vehicle = "spheroid"\nduration = 1.0\n[environment]\nwindd = [1.0, 0.0, 0.0]\n'
+    )
+    quiet = ["--no-progress"] if args[0] in ("trim", "modes", "linearize", "simulate") else []
+    clean_failure(airshipsim(*args, *quiet, cwd=tmp_path), message)
