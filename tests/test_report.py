@@ -38,7 +38,7 @@ def test_row_difference_by_hand():
 
 def test_registering_a_key_twice_is_refused():
     with pytest.raises(ValueError, match="registered twice"):
-        section("seed000-push", "000", "again", "none")(lambda fast: SectionResult())
+        section("seed000-push", "000", "again", "none")(lambda fast, shared: SectionResult())
 
 
 def test_fast_report_has_every_case_study(tmp_path):

@@ -6,13 +6,29 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from airshipsim.cases.seed002_responses import RESPONSES, response_metrics, uett_input_response
+from airshipsim.cases.seed002 import uett_operating_point
+from airshipsim.cases.seed002_responses import (
+    RESPONSES,
+    linear_response,
+    response_metrics,
+    uett_input_response,
+)
 
 
-@pytest.fixture(scope="module", params=list(RESPONSES))
-def response(request):
-    traj, op, spec = uett_input_response(request.param)
-    return request.param, traj, response_metrics(request.param, traj, op, spec)
+@pytest.fixture(scope="module")
+def point():
+    return uett_operating_point()
+
+
+@pytest.fixture(scope="module")
+def runs(point):
+    return {name: uett_input_response(name, point)[0] for name in RESPONSES}
+
+
+@pytest.fixture(params=list(RESPONSES))
+def response(request, runs, point):
+    name = request.param
+    return name, runs[name], response_metrics(name, runs[name], point, RESPONSES[name])
 
 
 def test_facts_of_the_paper(response):
@@ -20,9 +36,10 @@ def test_facts_of_the_paper(response):
     the slowest longitudinal mode, surge -0.086 1/s, has decayed by e^-3);
     3./4. rudder: psi constant (0.01 deg over the last 5 s) and r = 0 (0.01 deg/s) after the
     input, a constant bank during it (spread under 10 % of the bank over its last 3 s);
-    6. thrust step: the pitch overshoots its final change by more than 20 % (a pendulum, CG
-    below CB); peak and peak time within 5 % of the linearization (3 N on 5.4 N trim thrust:
-    measured 1 % and 0 %)."""
+    6. thrust step: a pitch swing (the thrusters 1.4 m below the CB pitch the nose up), which
+    decays by over half (measured 0.60 deg at the peak, -0.3 deg at the end as the faster
+    flight trims differently); peak and peak time within 5 % of the linearization (3 N on
+    5.4 N trim thrust: measured 1 % and 0 %)."""
     name, traj, m = response
     assert traj.status.ok
     if name == "elevator pulse":
@@ -35,19 +52,19 @@ def test_facts_of_the_paper(response):
         bank = abs(m["bank angle late in the input [deg]"])
         assert bank > 1.0 and m["bank angle spread late in the input [deg]"] < 0.1 * bank
     else:
-        assert m["overshoot of the final pitch change [%]"] > 20.0
-        for key in ("peak pitch change [deg]", "time of the pitch peak [s]"):
+        peak = m["transient pitch peak [deg]"]
+        assert peak > 0.1
+        assert abs(m["pitch change at the end [deg]"] - peak) > 0.5 * peak
+        for key in ("transient pitch peak [deg]", "time of the pitch peak [s]"):
             np.testing.assert_allclose(m[key], m[f"linear model: {key}"], rtol=0.05)
 
 
-def test_rudder_turns_the_way_the_linear_model_does():
+def test_rudder_turns_the_way_the_linear_model_does(runs, point):
     """Second method: the heading change of the nonlinear run and of the linearization have
     the same sign, and the linear one is within 30 % (10 deg of rudder is not small: the
     paper's fact 5, nonlinear growth of psi for large deflection)."""
-    from airshipsim.cases.seed002_responses import linear_response
-
-    traj, op, _ = uett_input_response("rudder input")
-    linear = np.degrees(linear_response("rudder input", op, traj.time)["psi"][-1])
+    traj = runs["rudder input"]
+    linear = np.degrees(linear_response("rudder input", point, traj.time)["psi"][-1])
     ours = np.degrees(traj["psi"][-1] - traj["psi"][0])
     assert np.sign(linear) == np.sign(ours)
     assert linear == pytest.approx(ours, rel=0.3)

@@ -8,6 +8,8 @@ glyphs are not distorted.
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 
 from .io.atomic import atomic_path, write_text_atomic
@@ -162,7 +164,16 @@ def animate_gif(traj, path, frames=60, fps=15, size=None, glyph="axes"):
         return [line, *bodies, label]
 
     anim = FuncAnimation(fig, draw, frames=samples, blit=False)
-    atomic_path(path, lambda p: anim.save(p, writer=PillowWriter(fps=fps), dpi=80))
+
+    def write(p):  # Pillow picks the format from the suffix: save as .gif, then move
+        gif = p.with_name(p.name + ".gif")
+        try:
+            anim.save(gif, writer=PillowWriter(fps=fps), dpi=80)
+            os.replace(gif, p)
+        finally:
+            gif.unlink(missing_ok=True)
+
+    atomic_path(path, write)
     plt.close(fig)
     return path
 

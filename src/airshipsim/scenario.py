@@ -21,7 +21,8 @@ Example::
     euler_deg = [0.0, 0.0, 0.0]
     velocity_b = [8.3, 0.0, 0.0]
     rates_b = [0.0, 0.0, 0.0]
-    # ... or a trim: trim = { kind = "level", airspeed = 8.3 }
+    # ... or a trim in the steady air (no gust, no turbulence):
+    # trim = { kind = "level", airspeed = 8.3 }
 
     [inputs]                    # zero-order-hold schedule, one list per input named
     times = [0.0, 1.0, 3.0]
@@ -121,6 +122,8 @@ def _table(data, key, where):
 
 
 def _environment(data, where):
+    """``(environment, steady environment)``: the second without gust and turbulence, for a
+    trimmed start (the trim flies the steady air; the run then meets the gusts)."""
     import airshipsim as asim
 
     t = _table(data, "environment", where)
@@ -142,16 +145,14 @@ def _environment(data, where):
             winds.append(asim.DrydenTurbulence.sample(**_table(t, "turbulence", w)))
     except (TypeError, ValueError) as exc:
         raise ScenarioError(f"{w}: {exc}") from None
-    kwargs = {
-        "atmosphere": atmosphere,
-        "wind": winds[0] if len(winds) == 1 else asim.SumWind(winds),
-    }
+    kwargs = {"atmosphere": atmosphere}
     if gravity is not None:
         kwargs["gravity"] = gravity
-    return asim.Environment(**kwargs)
+    wind = winds[0] if len(winds) == 1 else asim.SumWind(winds)
+    return asim.Environment(wind=wind, **kwargs), asim.Environment(wind=winds[0], **kwargs)
 
 
-def _initial(data, model, env, where):
+def _initial(data, model, steady_env, where):
     import airshipsim as asim
 
     t = _table(data, "initial", where)
@@ -161,7 +162,7 @@ def _initial(data, model, env, where):
         if spec is None:
             raise ScenarioError(f"{w}.trim: must be a table, e.g. {{ kind = 'level' }}")
         kind = spec.pop("kind", "level")
-        op = asim.trim(model, kind, env=env, **spec)  # TrimError / ValueError: the caller
+        op = asim.trim(model, kind, env=steady_env, **spec)  # TrimError, ValueError: caller
         return op.initial_state(model), np.asarray(op.u)
     unknown = set(t) - {"altitude", "position_n", "euler_deg", "velocity_b", "rates_b"}
     if unknown:
@@ -257,8 +258,8 @@ def load_scenario(path) -> Scenario:
     model = asim.build_model(asim.load_vehicle(local if local.is_file() else vehicle))
     duration = _number(data, "duration", where, positive=True)
     dt = _number(data, "dt", where, 0.01, positive=True)
-    env = _environment(data, where)
-    initial, u0 = _initial(data, model, env, where)
+    env, steady_env = _environment(data, where)
+    initial, u0 = _initial(data, model, steady_env, where)
     inputs = _schedule(data, model, u0, where)
     controller = _controller(data, model, env, u0, dt, where)
     if controller is not None and "inputs" in data:

@@ -87,17 +87,18 @@ def _implied(name, paper, model, op):
     return f"a sideslip damping Y_v = {-paper.real * m_y:.1f} N s/m (with m_y = {m_y:.1f} kg)"
 
 
-def uett_mode_comparison(airspeed=8.3):
+def uett_mode_comparison(airspeed=8.3, point=None):
     """A DataFrame: mode, paper eigenvalue, ours, differences [%], implied parameter.
 
     Differences are in the real part and, for oscillatory modes, in the natural frequency,
-    ``100 (ours - paper) / |paper|``.
+    ``100 (ours - paper) / |paper|``. ``point``: ``uett_operating_point(airspeed)`` if
+    already computed.
     """
     import pandas as pd
 
     import airshipsim as asim
 
-    model, env, op = uett_operating_point(airspeed)
+    model, env, op = point or uett_operating_point(airspeed)
     found = {}
     for mode in asim.modes(asim.linearize(model, op, env=env)):
         if mode.name in UETT_PAPER_EIGENVALUES and mode.name not in found:

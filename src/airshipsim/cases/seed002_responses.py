@@ -10,9 +10,11 @@ checked (and shown by the report):
 1. elevator pulse: theta returns to its initial value once the input is removed;
 2. rudder: psi stays at a new constant value and r returns to 0 after the input; the airship
    banks to a constant roll angle during it;
-3. thrust step: a pitch pendulum oscillation (CG below CB): the pitch overshoots its final
-   change; the peak and its time are compared with the linearization at the same trim (a
-   second method, ``linear_response``).
+3. thrust step: a pitch pendulum swing (thrust line below the CB, CG below the CB): the nose
+   pitches up in a transient peak that decays (the pendulum is well damped, zeta 0.56, so
+   there is no visible second swing) while the faster flight settles to a new trim pitch;
+   the peak and its time are compared with the linearization at the same trim (a second
+   method, ``linear_response``).
 """
 
 from __future__ import annotations
@@ -48,7 +50,7 @@ class Response:
 RESPONSES = {
     "elevator pulse": Response("elevator", math.radians(5.0), 1.0, 2.0, 40.0),
     "rudder input": Response("rudder", math.radians(10.0), 1.0, 10.0, 40.0),
-    "thrust step": Response("thrust", 3.0, 1.0, math.inf, 30.0),
+    "thrust step": Response("thrust", 3.0, 1.0, math.inf, 40.0),
 }
 
 
@@ -61,28 +63,29 @@ def _gains(model, group):
     raise ValueError(f"uett: no input group {group!r}")
 
 
-def uett_input_response(name, dt=0.01):
-    """``(trajectory, operating point, Response)`` of the UETT for the input ``name`` of
-    ``RESPONSES``."""
+def uett_input_response(name, point=None, dt=0.01):
+    """``(trajectory, point, Response)`` of the UETT for the input ``name`` of ``RESPONSES``;
+    ``point`` is ``uett_operating_point()`` (computed if not given: pass it on to share one
+    trim between the responses)."""
     import airshipsim as asim
 
     spec = RESPONSES[name]
-    model, env, op = uett_operating_point()
+    point = point or uett_operating_point()
+    model, env, op = point
     u0 = np.asarray(op.u)
     step = spec.amount * _gains(model, spec.group)
-    times = [0.0, spec.start]
-    values = [u0, u0 + step]
-    if math.isfinite(spec.length):
-        times.append(spec.start + spec.length)
-        values.append(u0)
-    schedule = asim.InputSchedule(times, np.stack(values))
+    end = spec.start + spec.length if math.isfinite(spec.length) else spec.duration
+    # three rows for every input (one compiled kernel for the three runs)
+    schedule = asim.InputSchedule(
+        [0.0, spec.start, end], np.stack([u0, u0 + step, u0 if end < spec.duration else u0 + step])
+    )
     traj = asim.simulate(
         model, spec.duration, dt, initial=op.initial_state(model), inputs=schedule, env=env
     )
-    return traj, op, spec
+    return traj, point, spec
 
 
-def response_metrics(name, traj, op, spec):
+def response_metrics(name, traj, point, spec):
     """The numbers that carry each fact (angles in deg, rates in deg/s, times in s)."""
     t = traj.time
     theta, psi, phi, r = (np.degrees(traj[c]) for c in ("theta", "psi", "phi", "r"))
@@ -103,25 +106,25 @@ def response_metrics(name, traj, op, spec):
             "bank angle late in the input [deg]": float(np.mean(phi[during])),
             "bank angle spread late in the input [deg]": float(np.ptp(phi[during])),
         }
-    linear = np.degrees(linear_response(name, op, t)["theta"])
-    after = t > spec.start
+    linear = np.degrees(linear_response(name, point, t)["theta"])
+    early = np.nonzero((t > spec.start) & (t < spec.start + 10.0))[0]  # the first swing
+    k = early[np.argmax(np.abs(theta[early] - theta0))]
+    k_lin = early[np.argmax(np.abs(linear[early]))]
     return {
-        "peak pitch change [deg]": float(np.max(np.abs(theta - theta0))),
-        "linear model: peak pitch change [deg]": float(np.max(np.abs(linear))),
-        "time of the pitch peak [s]": float(t[np.argmax(np.abs(theta - theta0))]),
-        "linear model: time of the pitch peak [s]": float(t[np.argmax(np.abs(linear))]),
-        "overshoot of the final pitch change [%]": float(
-            100.0 * (np.max(np.abs(theta[after] - theta0)) / abs(theta[-1] - theta0) - 1.0)
-        ),
+        "transient pitch peak [deg]": float(theta[k] - theta0),
+        "linear model: transient pitch peak [deg]": float(linear[k_lin]),
+        "time of the pitch peak [s]": float(t[k]),
+        "linear model: time of the pitch peak [s]": float(t[k_lin]),
+        "pitch change at the end [deg]": float(theta[-1] - theta0),
     }
 
 
-def linear_response(name, op, t):
-    """The same input through the Euler-form linearization at the trim: ``{state: deviation}``
-    [SI] at the times ``t`` (a second method for the small-input responses)."""
+def linear_response(name, point, t):
+    """The same input through the Euler-form linearization at the trim ``point``:
+    ``{state: deviation}`` [SI] at the times ``t`` (a second method for small inputs)."""
     import airshipsim as asim
 
-    model, env, _ = uett_operating_point()
+    model, env, op = point
     spec = RESPONSES[name]
     lin = asim.linearize(model, op, env=env)
     on = (t >= spec.start) & (t < spec.start + spec.length)

@@ -44,7 +44,7 @@ def build_report(path, fast=False, only=None, progress=None):
     unknown = [k for k in keys if k not in SECTIONS]
     if unknown:
         raise KeyError(f"no report section {unknown}; the sections are {list(SECTIONS)}")
-    done = []
+    done, shared = [], {}
     for i, key in enumerate(keys):
         if progress is not None:
             progress(key, i, len(keys))
@@ -53,7 +53,7 @@ def build_report(path, fast=False, only=None, progress=None):
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", asim.SimulationDivergedWarning)
-                result = SECTIONS[key].run(fast=fast)
+                result = SECTIONS[key].run(fast=fast, shared=shared)
         except Exception as exc:  # a failing case study is shown in the report
             error = f"{type(exc).__name__}: {exc}"
             traceback.print_exc()

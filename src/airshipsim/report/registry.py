@@ -11,7 +11,16 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-__all__ = ["Row", "SectionResult", "Section", "SECTIONS", "section", "png", "subplots"]
+__all__ = [
+    "Row",
+    "SectionResult",
+    "Section",
+    "SECTIONS",
+    "section",
+    "shared_value",
+    "png",
+    "subplots",
+]
 
 
 def _text(value, digits=4):
@@ -83,7 +92,11 @@ class SectionResult:
 @dataclass(frozen=True)
 class Section:
     """A case study: ``key``, ``seed`` (000-003), ``title``, ``tests`` (the test files that
-    check the same numbers) and ``run(fast) -> SectionResult``."""
+    check the same numbers) and ``run(fast, shared) -> SectionResult``.
+
+    ``shared`` is a dict that lives for one report run: sections that start from the same
+    operating point get it with ``shared_value`` instead of trimming again.
+    """
 
     key: str
     seed: str
@@ -96,7 +109,7 @@ SECTIONS: dict = {}
 
 
 def section(key, seed, title, tests):
-    """Register ``run(fast) -> SectionResult`` as the case study ``key``."""
+    """Register ``run(fast, shared) -> SectionResult`` as the case study ``key``."""
 
     def register(run):
         if key in SECTIONS:
@@ -105,6 +118,13 @@ def section(key, seed, title, tests):
         return run
 
     return register
+
+
+def shared_value(shared, key, make):
+    """``shared[key]``, made by ``make()`` the first time in this report run."""
+    if key not in shared:
+        shared[key] = make()
+    return shared[key]
 
 
 def png(fig, dpi=110) -> bytes:

@@ -46,7 +46,7 @@ def _overlay(record, traj, channel, scale, label, title):
     "Push test: drag coefficient C_D from the coasting sphere",
     "tests/test_estimation.py",
 )
-def push_test(fast=False):
+def push_test(fast=False, shared=None):
     from ..cases.seed000 import fit_push, push_record
 
     record, result, traj = _fitted(push_record, fit_push)
@@ -78,7 +78,7 @@ def push_test(fast=False):
     "Spin test: thrust T_max and yaw damping C_nr from the spinning sphere",
     "tests/test_estimation.py",
 )
-def spin_test(fast=False):
+def spin_test(fast=False, shared=None):
     from ..cases.seed000 import fit_spin, spin_record
 
     record, result, traj = _fitted(spin_record, fit_spin)
@@ -137,7 +137,7 @@ def _mission_figure(fleet, waypoint, radius):
     "Mission 1: five airships to one waypoint in a 5 m hallway, with contacts",
     "tests/test_seed000_mission.py",
 )
-def mission_1(fast=False):
+def mission_1(fast=False, shared=None):
     from ..cases.seed000 import MISSION1_WAYPOINT, mission1, mission_summary
 
     fleet, contacts = mission1(duration=60.0 if fast else 100.0)

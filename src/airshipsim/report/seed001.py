@@ -10,7 +10,7 @@ from .registry import Row, SectionResult, png, section, subplots
 
 def _eigen_figure(pairs, title):
     """Paper (crosses) and ours (circles) in the complex plane."""
-    fig, ax = subplots(figsize=(6.0, 4.0))
+    fig, ax = subplots(figsize=(7.5, 4.0))
     for k, (name, paper, ours) in enumerate(pairs):
         colour = f"C{k % 10}"
         for z, marker, who in ((paper, "x", "paper"), (ours, "o", "airshipsim")):
@@ -33,7 +33,8 @@ def _eigen_figure(pairs, title):
     ax.set_ylabel("imaginary part [rad/s]")
     ax.set_title(title)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize="x-small", ncol=2)
+    ax.margins(x=0.15, y=0.15)
+    ax.legend(fontsize="x-small", loc="upper left", bbox_to_anchor=(1.02, 1.0))
     return png(fig)
 
 
@@ -43,7 +44,7 @@ def _eigen_figure(pairs, title):
     "Linear longitudinal model: the printed A and the tri_turbofan preset",
     "tests/test_modes.py, tests/test_seed001_preset.py",
 )
-def linear_model(fast=False):
+def linear_model(fast=False, shared=None):
     import airshipsim as asim
 
     from ..cases.seed001 import PAPER_EIGENVALUES, paper_linear_model, preset_longitudinal_modes
@@ -88,7 +89,7 @@ def linear_model(fast=False):
     "PI velocity hold (Fig. 6-7)",
     "tests/test_modes.py",
 )
-def velocity_hold(fast=False):
+def velocity_hold(fast=False, shared=None):
     from ..cases.seed001 import FIG7_READINGS, PAPER_B, pi_velocity_hold
 
     t, u, _, _ = pi_velocity_hold()

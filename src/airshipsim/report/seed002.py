@@ -5,15 +5,19 @@ from __future__ import annotations
 
 import numpy as np
 
-from .registry import Row, SectionResult, png, section, subplots
+from .registry import Row, SectionResult, png, section, shared_value, subplots
 from .seed001 import _eigen_figure
 
 
-@section("seed002-trim", "002", "UETT level trim at 67 m", "tests/test_uett_modes.py")
-def uett_trim(fast=False):
+def _point(shared):
     from ..cases.seed002 import uett_operating_point
 
-    model, env, op = uett_operating_point()
+    return shared_value({} if shared is None else shared, "uett 8.3", uett_operating_point)
+
+
+@section("seed002-trim", "002", "UETT level trim at 67 m", "tests/test_uett_modes.py")
+def uett_trim(fast=False, shared=None):
+    model, env, op = _point(shared)
     v = op.variables
     rows = [
         Row("weight W = m g", 273.81, float(model.mass) * 9.8, "N", tolerance="Table 1"),
@@ -47,10 +51,10 @@ def uett_trim(fast=False):
     "UETT modes beside the paper's eigenvalue table",
     "tests/test_uett_modes.py",
 )
-def uett_modes(fast=False):
+def uett_modes(fast=False, shared=None):
     from ..cases.seed002 import uett_mode_comparison
 
-    table = uett_mode_comparison()
+    table = uett_mode_comparison(point=_point(shared))
     rows = [
         Row(r.mode, complex(r.paper), complex(r.ours), "1/s", note=r.paper_implies)
         for r in table.itertuples()
@@ -80,7 +84,11 @@ _FACTS = {
         ),
     ],
     "thrust step": [
-        ("overshoot of the final pitch change [%]", "a pitch pendulum oscillation", "> 20 %"),
+        (
+            "transient pitch peak [deg]",
+            "a pitch (pendulum) swing",
+            "nose up, then decays by over half",
+        ),
     ],
 }
 
@@ -106,7 +114,7 @@ def _response_figure(traj, linear, title):
     "UETT responses to an elevator pulse, a rudder input and a thrust step",
     "tests/test_seed002_responses.py",
 )
-def uett_responses(fast=False):
+def uett_responses(fast=False, shared=None):
     from ..cases.seed002_responses import (
         RESPONSES,
         linear_response,
@@ -115,13 +123,21 @@ def uett_responses(fast=False):
     )
 
     rows, figures, notes = [], [], []
-    for name, spec in RESPONSES.items():
-        traj, op, spec = uett_input_response(name)
-        metrics = response_metrics(name, traj, op, spec)
+    point = _point(shared)
+    for name in RESPONSES:
+        traj, point, spec = uett_input_response(name, point)
+        metrics = response_metrics(name, traj, point, spec)
         for key, fact, tolerance in _FACTS[name]:
             rows.append(Row(f"{name}: {key}", fact, metrics[key], tolerance=tolerance))
         if name == "thrust step":
-            for key in ("peak pitch change [deg]", "time of the pitch peak [s]"):
+            rows.append(
+                Row(
+                    f"{name}: pitch change at the end [deg]",
+                    None,
+                    metrics["pitch change at the end [deg]"],
+                )
+            )
+            for key in ("transient pitch peak [deg]", "time of the pitch peak [s]"):
                 rows.append(
                     Row(
                         f"{name}: {key}",
@@ -135,7 +151,7 @@ def uett_responses(fast=False):
         amount = spec.amount if spec.group == "thrust" else np.degrees(spec.amount)
         unit = "N per thruster" if spec.group == "thrust" else "deg"
         notes.append(f"{name}: {spec.group} +{amount:g} {unit} from {spec.start:g} s, {length}.")
-        linear = linear_response(name, op, traj.time)
+        linear = linear_response(name, point, traj.time)
         figures.append((name, _response_figure(traj, linear, f"UETT: {name}")))
     notes.append(
         "The paper's input amplitudes and durations were lost (002.3): these are assumed, and "

@@ -4,14 +4,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from .registry import Row, SectionResult, png, section, subplots
+from .registry import Row, SectionResult, png, section, shared_value, subplots
+
+
+def _hover(shared):
+    from ..cases.seed003 import mc500_hover
+
+    return shared_value({} if shared is None else shared, "mc500 hover", mc500_hover)
 
 
 @section("seed003-hover", "003", "MC500 hover at 1000 m on four rotors", "tests/test_seed003.py")
-def hover(fast=False):
-    from ..cases.seed003 import mc500_hover
-
-    _, op, n = mc500_hover()
+def hover(fast=False, shared=None):
+    _, op, n = _hover(shared)
     rows = [
         Row(
             "total rotor thrust",
@@ -51,12 +55,12 @@ def hover(fast=False):
     "MC500 rotor yaw manoeuvre from the hover",
     "tests/test_seed003.py",
 )
-def manoeuvre(fast=False):
+def manoeuvre(fast=False, shared=None):
     from ..animation import plot_trajectory_3d
     from ..cases.seed003 import mc500_yaw_manoeuvre
     from ..plotting import plot_trajectory
 
-    traj, n = mc500_yaw_manoeuvre(duration=30.0 if fast else 60.0)
+    traj, n = mc500_yaw_manoeuvre(duration=30.0 if fast else 60.0, hover=_hover(shared))
     rows = [
         Row(
             "heading change",
