@@ -40,10 +40,10 @@ def clean_failure(result, message):
     assert "Traceback" not in result.stderr
 
 
-def test_trim_linearize_and_modes_on_the_uett(tmp_path):
-    """The CLI prints what the library computes: the same trim as cases.seed002 (8.3 m/s,
-    seed 002's air) to the solver tolerance, A of the right size, and the modes table with
-    every mode of the paper named (tests/test_uett_modes.py)."""
+def test_trim_linearize_and_modes(tmp_path):
+    """The CLI gives what the library computes: the trim of cases.seed002 (8.3 m/s, seed
+    002's air) to the solver tolerance, and the modes table with every mode of the paper
+    named (tests/test_uett_modes.py); linearize on the sphere at rest."""
     from airshipsim.cases.seed002 import uett_operating_point
 
     out = tmp_path / "trim.json"
@@ -54,13 +54,30 @@ def test_trim_linearize_and_modes_on_the_uett(tmp_path):
     assert data["variables"]["theta"] == pytest.approx(op.variables["theta"], abs=1e-9)
     assert data["residual_norm"] < 1e-9
     lin = tmp_path / "lin.json"
+    # seed 000's sphere at rest in its planar air: hover needs no input; the linearization at
+    # rest has the analytic rows u_dot = w_dot = 0 (no force at zero speed; 1e-12 rounding)
     result = airshipsim(
-        "linearize", "uett", *UETT, "--subsystem", "longitudinal", "--out", lin, "--no-progress"
+        "linearize",
+        "micro_sphere",
+        "--kind",
+        "hover",
+        "--density",
+        "1.225",
+        "--gravity",
+        "0",
+        "--subsystem",
+        "longitudinal",
+        "--out",
+        lin,
+        "--no-progress",
     )
     assert result.returncode == 0, result.stderr
     lm = json.loads(lin.read_text())
+    A = np.asarray(lm["A"])
     n = len(lm["state_names"])
-    assert np.asarray(lm["A"]).shape == (n, n) and "theta" in lm["state_names"]
+    assert A.shape == (n, n) and "theta" in lm["state_names"]
+    for state in ("u", "w"):
+        np.testing.assert_allclose(A[lm["state_names"].index(state)], 0.0, atol=1e-12)
     csv, png = tmp_path / "modes.csv", tmp_path / "modes.png"
     result = airshipsim("modes", "uett", *UETT, "--out", csv, "--plot", png, "--no-progress")
     assert result.returncode == 0, result.stderr
@@ -77,14 +94,14 @@ def test_impossible_trim_fails_with_the_trim_error():
 
 
 def test_scenario_file_and_compare_round_trip(tmp_path):
-    """A scenario (trim start, input schedule, outputs) runs and writes what it declares; its
-    CSV compared with the same vehicle replays to rounding (the same model and inputs:
-    errors at the level of the record's 1e-15 m/rad, far below the 0.1 m / 5 deg
-    thresholds)."""
+    """A scenario (state, air, outputs) runs and writes what it declares; its CSV,
+    replayed by ``compare`` with the same vehicle and air, agrees to the CSV's round trip
+    (1e-9 m, rad: far below the 0.1 m / 5 deg thresholds), and in thinner air the sinking
+    spheroid parts from it (18 % less buoyancy: metres in 3 s)."""
     scenario = tmp_path / "s.toml"
     scenario.write_text(
         'vehicle = "spheroid"\nduration = 3.0\ndt = 0.01\n'
-        "[environment]\nwind = [0.5, 0.0, 0.0]\n"
+        "[environment]\ndensity = 1.225\nwind = [0.0, 0.0, 0.0]\n"
         "[initial]\naltitude = 50.0\neuler_deg = [3.0, 5.0, 0.0]\nvelocity_b = [1.0, 0.0, 0.0]\n"
         '[output]\npath = "run.csv"\nplot = "run.png"\nview = "view.png"\ngif = "run.gif"\n'
         'html = "run.html"\n'
@@ -97,23 +114,35 @@ def test_scenario_file_and_compare_round_trip(tmp_path):
     assert len(df) == 301 and df["altitude"].iloc[0] == pytest.approx(50.0)
     assert df["theta"].iloc[0] == pytest.approx(np.radians(5.0), rel=1e-12)
     assert (tmp_path / "run.gif").read_bytes()[:3] == b"GIF"
-    metrics = tmp_path / "m.json"
-    # the record was flown in a 0.5 m/s wind: replay it in calm air and the tracks part
+    same, thin = tmp_path / "same.json", tmp_path / "thin.json"
     result = airshipsim(
         "compare",
         tmp_path / "run.csv",
         "spheroid",
+        "--density",
+        "1.225",
         "--out",
-        metrics,
+        same,
         "--plot",
         tmp_path / "overlay.png",
         "--no-progress",
     )
     assert result.returncode == 0, result.stderr
-    channels = json.loads(metrics.read_text())["channels"]
-    assert channels["theta"]["rmse"] < 1e-6  # the attitude pendulum does not feel the wind
-    assert channels["north"]["max_error"] > 0.1  # the drift with the wind does
+    channels = json.loads(same.read_text())["channels"]
+    assert max(channels[c]["max_error"] for c in ("north", "down", "theta", "phi")) < 1e-9
     assert (tmp_path / "overlay.png").stat().st_size > 0
+    result = airshipsim(
+        "compare",
+        tmp_path / "run.csv",
+        "spheroid",
+        "--density",
+        "1.0",
+        "--out",
+        thin,
+        "--no-progress",
+    )
+    assert result.returncode == 0, result.stderr
+    assert json.loads(thin.read_text())["channels"]["down"]["max_error"] > 1.0
 
 
 def test_vehicle_form_of_simulate_still_works(tmp_path):
@@ -125,10 +154,10 @@ def test_vehicle_form_of_simulate_still_works(tmp_path):
 
 def test_bench_prints_steps_per_second(tmp_path):
     out = tmp_path / "bench.json"
-    result = airshipsim("bench", "spheroid", "--duration", "2", "--repeats", "2", "--out", out)
+    result = airshipsim("bench", "spheroid", "--duration", "1", "--repeats", "2", "--out", out)
     assert result.returncode == 0, result.stderr
     data = json.loads(out.read_text())
-    assert data["steps"] == 200 and data["steps_per_s"] > 0
+    assert data["steps"] == 100 and data["steps_per_s"] > 0
     assert "steps/s" in result.stdout
 
 
@@ -145,7 +174,7 @@ def test_report_single_section_and_list(tmp_path):
     ("args", "message"),
     [
         (["trim", "no_such_preset"], "no_such_preset"),
-        (["modes", "uett", "--kind", "sideways", "--airspeed", "8"], "kind must be one of"),
+        (["modes", "uett", "--kind", "sideways", "--airspeed", "8"], "--kind sideways"),
         (["simulate", "missing.toml"], "missing.toml: no such file"),
         (["simulate", "bad.toml"], "bad.toml: invalid TOML"),
         (["simulate", "unknown.toml"], "[environment]: unknown keys ['windd']"),

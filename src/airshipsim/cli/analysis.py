@@ -67,6 +67,10 @@ def trimmed(
     """``(model, env, TrimResult)``, or exit with the reason (2: bad input, 1: no trim)."""
     import airshipsim as asim
 
+    from ..analysis.trim import KINDS
+
+    if kind not in KINDS:
+        fail(f"--kind {kind}: trim: kind must be one of {', '.join(KINDS)}")
     enable_compilation_cache()
     env = _environment(density, gravity)
     try:
