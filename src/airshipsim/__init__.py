@@ -160,3 +160,8 @@ __all__ = [
     "fleet_derivatives",
     "simulate_fleet",
 ]
+
+from . import animation  # noqa: E402
+from .scenario import Scenario, ScenarioError, load_scenario, run_scenario  # noqa: E402
+
+__all__ += ["animation", "Scenario", "ScenarioError", "load_scenario", "run_scenario"]
