@@ -109,7 +109,7 @@ def plot_trajectory_3d(traj, path=None, every=None, glyph="axes", size=None, tit
     import matplotlib.pyplot as plt
 
     size = size or _default_size(traj)
-    every = every or max(len(traj) // 12, 1)
+    every = every or max(len(traj.time) // 12, 1)
     points = _display(traj.states[:, 0:3])
     fig = plt.figure(figsize=(7, 6))
     ax = fig.add_subplot(projection="3d")
@@ -143,7 +143,7 @@ def animate_gif(traj, path, frames=60, fps=15, size=None, glyph="axes"):
 
     size = size or _default_size(traj)
     points = _display(traj.states[:, 0:3])
-    samples = _frame_samples(len(traj), frames)
+    samples = _frame_samples(len(traj.time), frames)
     glyphs = attitude_glyphs(traj, 1, size, glyph)
     per_sample = 3 if glyph == "axes" else 2
     fig = plt.figure(figsize=(6, 5))
@@ -186,7 +186,7 @@ def animate_html(traj, path, frames=60, size=None, include_plotlyjs=True):
 
     size = size or _default_size(traj)
     points = _display(traj.states[:, 0:3])
-    samples = _frame_samples(len(traj), frames)
+    samples = _frame_samples(len(traj.time), frames)
     glyphs = attitude_glyphs(traj, 1, size, "axes")
     colours = ("red", "green", "blue")
 
