@@ -99,6 +99,11 @@ pid = { kp = 0.2, ki = 0.05, output_min = 0.0, output_max = 0.09 }
             "[output]: unknown keys ['movie']",
         ),
         ("duration = 1.0\n", "'vehicle' must name a preset"),
+        (
+            'vehicle = "spheroid"\nduration = 1.0\n'
+            '[initial]\ntrim = { kind = "hover", speed = 1 }\n',
+            "[initial].trim: trim() got an unexpected keyword argument 'speed'",
+        ),
     ],
 )
 def test_messages_name_the_table_and_key(tmp_path, text, message):

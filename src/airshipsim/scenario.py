@@ -162,7 +162,10 @@ def _initial(data, model, steady_env, where):
         if spec is None:
             raise ScenarioError(f"{w}.trim: must be a table, e.g. {{ kind = 'level' }}")
         kind = spec.pop("kind", "level")
-        op = asim.trim(model, kind, env=steady_env, **spec)  # TrimError, ValueError: caller
+        try:
+            op = asim.trim(model, kind, env=steady_env, **spec)  # TrimError: the caller's
+        except TypeError as exc:
+            raise ScenarioError(f"{w}.trim: {exc}") from None
         return op.initial_state(model), np.asarray(op.u)
     unknown = set(t) - {"altitude", "position_n", "euler_deg", "velocity_b", "rates_b"}
     if unknown:

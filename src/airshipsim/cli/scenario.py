@@ -76,8 +76,10 @@ def simulate_scenario(path: Path, out, progress):
     for key, target in outputs.items():
         if key == "path" and target.suffix not in OUTPUT_SUFFIXES:
             fail(f"{path}: output path {target}: the suffix must be one of .parquet, .csv")
-        if not target.parent.exists():
-            fail(f"{path}: output {key} {target}: folder {target.parent} does not exist")
+        try:
+            target.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            fail(f"{path}: output {key} {target}: cannot create {target.parent}: {exc.strerror}")
     try:
         traj = run_with_progress(
             lambda bar: run_scenario(scenario, progress=bar), scenario.duration, progress

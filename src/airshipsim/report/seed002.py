@@ -72,9 +72,11 @@ def uett_modes(fast=False, shared=None):
 
 _FACTS = {
     "elevator pulse": [
+        ("peak pitch change [deg]", None, "> 1 deg"),
         ("final pitch change [deg]", "θ returns to its initial value", "|Δθ(end)| < 0.05 deg"),
     ],
     "rudder input": [
+        ("heading change at the end [deg]", None, "|Δψ| > 10 deg"),
         ("heading drift over the last 5 s [deg]", "ψ stays at a new value", "< 0.01 deg"),
         ("final yaw rate [deg/s]", "r returns to 0", "|r| < 0.01 deg/s"),
         (
@@ -82,13 +84,16 @@ _FACTS = {
             "constant bank during the input",
             "spread < 10 % of the bank",
         ),
+        ("bank angle late in the input [deg]", "banks during the input", "|bank| > 1 deg"),
     ],
     "thrust step": [
         (
             "transient pitch peak [deg]",
             "a pitch (pendulum) swing",
-            "nose up, then decays by over half",
+            "nose up, decays by over half; within 5 % of the linearization",
         ),
+        ("time of the pitch peak [s]", None, "within 5 % of the linearization"),
+        ("pitch change at the end [deg]", None, ""),
     ],
 }
 
@@ -128,25 +133,9 @@ def uett_responses(fast=False, shared=None):
         traj, point, spec = uett_input_response(name, point)
         metrics = response_metrics(name, traj, point, spec)
         for key, fact, tolerance in _FACTS[name]:
-            rows.append(Row(f"{name}: {key}", fact, metrics[key], tolerance=tolerance))
-        if name == "thrust step":
-            rows.append(
-                Row(
-                    f"{name}: pitch change at the end [deg]",
-                    None,
-                    metrics["pitch change at the end [deg]"],
-                )
-            )
-            for key in ("transient pitch peak [deg]", "time of the pitch peak [s]"):
-                rows.append(
-                    Row(
-                        f"{name}: {key}",
-                        None,
-                        metrics[key],
-                        tolerance="within 5 % of the linearization",
-                        note=f"linearization: {metrics['linear model: ' + key]:.4g}",
-                    )
-                )
+            linear = metrics.get(f"linear model: {key}")
+            note = "" if linear is None else f"linearization: {linear:.4g}"
+            rows.append(Row(f"{name}: {key}", fact, metrics[key], tolerance=tolerance, note=note))
         length = "held" if not np.isfinite(spec.length) else f"for {spec.length:g} s"
         amount = spec.amount if spec.group == "thrust" else np.degrees(spec.amount)
         unit = "N per thruster" if spec.group == "thrust" else "deg"
