@@ -169,6 +169,13 @@ def mission_1(fast=False, shared=None):
             note="the paper: 'convergence and large collisions around 60 s'",
         ),
         Row(
+            "airships within 1 m of the waypoint by the end",
+            5.0,
+            float(len(arrivals)),
+            note="the paper: 'all eventually reach the waypoint'"
+            + (" (the fast report stops at 60 s)" if fast else ""),
+        ),
+        Row(
             "smallest wall clearance",
             None,
             summary["min_wall_clearance"],
