@@ -1,4 +1,7 @@
-"""Integrators over ``derivatives``: fixed-step RK4 and adaptive Runge-Kutta (diffrax).
+"""Integrators over ``derivatives``: fixed-step RK4, forward Euler and adaptive Runge-Kutta.
+
+Forward Euler (``method="euler"``, first order) is a named simplification kept only to
+reproduce codes that use it (seed 000's ``Drag.m``, ``Rotation.m``, ``Contact.m`` step 0.01 s).
 
 Both advance the state over one simulation step ``dt`` with the input held constant (zero-
 order hold) and renormalize the quaternion afterwards. The whole run is one ``lax.scan``
@@ -23,6 +26,7 @@ from .dynamics import derivatives
 __all__ = [
     "rk4",
     "rk4_step",
+    "euler_step",
     "adaptive_step",
     "normalize_quaternion",
     "initial_carry",
@@ -65,6 +69,11 @@ def rk4_step(t, x, u, dt, model, env):
     return x_new, jnp.asarray(True)
 
 
+def euler_step(t, x, u, dt, model, env):
+    """One forward Euler step ``x + dt f(t, x)`` of ``derivatives`` [state at t + dt]."""
+    return x + dt * derivatives(t, x, u, model, env), jnp.asarray(True)
+
+
 def adaptive_step(
     t, x, u, dt, model, env, *, solver="dopri5", rtol=1e-8, atol=1e-10, max_steps=100_000
 ):
@@ -97,7 +106,7 @@ class RunSettings:
     ----------
     n_saves : number of saved samples after the initial state
     save_every : steps between saved samples
-    method : ``"rk4"`` or a key of ``ADAPTIVE_SOLVERS``
+    method : ``"rk4"``, ``"euler"`` or a key of ``ADAPTIVE_SOLVERS``
     rtol, atol : tolerances of the adaptive methods
     max_steps : step limit of the adaptive solver per interval
     divergence_limit : limit on state magnitudes, times ``layout.divergence_scales``
@@ -114,14 +123,14 @@ class RunSettings:
     control_every: int = 1
 
     def __post_init__(self):
-        if self.method != "rk4" and self.method not in ADAPTIVE_SOLVERS:
-            allowed = ["rk4", *ADAPTIVE_SOLVERS]
+        if self.method not in FIXED_STEP and self.method not in ADAPTIVE_SOLVERS:
+            allowed = [*FIXED_STEP, *ADAPTIVE_SOLVERS]
             raise ValueError(f"method must be one of {allowed}, got {self.method!r}")
 
     def step_function(self):
         """``(t, x, u, dt, model, env) -> (x_next, ok)`` of the method."""
-        if self.method == "rk4":
-            return rk4_step
+        if self.method in FIXED_STEP:
+            return FIXED_STEP[self.method]
         return partial(
             adaptive_step,
             solver=self.method,
@@ -129,6 +138,9 @@ class RunSettings:
             atol=self.atol,
             max_steps=self.max_steps,
         )
+
+
+FIXED_STEP = {"rk4": rk4_step, "euler": euler_step}
 
 
 def initial_carry(model, x0, controller):
@@ -164,7 +176,7 @@ def advance(carry, first_step, model, env, t0, dt, schedule, controller, setting
     n_u = model.n_inputs
     step_fn = settings.step_function()
     limits = settings.divergence_limit * jnp.asarray(model.layout.divergence_scales)
-    adaptive = settings.method != "rk4"
+    adaptive = settings.method not in FIXED_STEP
 
     def one_step(carry, i):
         x, c_state, u_held, fail_step, fail_index, fail_x = carry

@@ -26,7 +26,7 @@ from .trajectory import SimulationStatus, Trajectory
 
 __all__ = ["simulate", "integrate", "METHODS", "SimulationDivergedWarning"]
 
-METHODS = ("rk4", *ADAPTIVE_SOLVERS)  # names accepted by ``method``
+METHODS = ("rk4", "euler", *ADAPTIVE_SOLVERS)  # names accepted by ``method``
 
 
 class SimulationDivergedWarning(RuntimeWarning):
@@ -223,7 +223,8 @@ def simulate(
     env : Environment, optional
         Atmosphere, gravity and wind; default US 1976, 9.80665 m/s^2, calm.
     method : str
-        ``"rk4"`` (fixed step) or ``"dopri5"`` / ``"adaptive"``, ``"dopri8"``, ``"tsit5"``.
+        ``"rk4"`` (fixed step), ``"euler"`` (forward Euler, only to reproduce codes that use
+        it) or ``"dopri5"`` / ``"adaptive"``, ``"dopri8"``, ``"tsit5"``.
     rtol, atol : float
         Tolerances of the adaptive methods.
     save_every : int

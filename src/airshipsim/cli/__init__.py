@@ -5,7 +5,7 @@ Exit codes: 0 success; 1 the run diverged (what was computed is still written); 
 or a bad input file (the message names file, table and key).
 """
 
-from . import describe, fleet, simulate  # noqa: F401  (registers the commands)
+from . import describe, fit, fleet, simulate  # noqa: F401  (registers the commands)
 from .common import app
 
 __all__ = ["app", "main"]

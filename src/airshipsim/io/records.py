@@ -71,6 +71,8 @@ class ColumnMap:
     time : file column of the time, or None with ``sample_rate``
     time_unit : ``"s"`` or ``"ms"``
     sample_rate : [Hz] when there is no time column (``t = row / rate``)
+    constants : ``{channel: value}`` (in ``units``) of channels the file does not hold, held
+        at that value: the zero side position and attitude of a planar test, say
     """
 
     columns: dict
@@ -80,6 +82,7 @@ class ColumnMap:
     time: str | None = "time"
     time_unit: str = "s"
     sample_rate: float | None = None
+    constants: dict = field(default_factory=dict)
 
     def __post_init__(self):
         if self.frame not in FRAMES:
@@ -91,7 +94,10 @@ class ColumnMap:
                 )
         if (self.time is None) == (self.sample_rate is None):
             raise ValueError("ColumnMap: give a time column or a sample_rate, not both")
-        has = set(self.columns)
+        both = sorted(set(self.columns) & set(self.constants))
+        if both:
+            raise ValueError(f"ColumnMap: channels {both} are both columns and constants")
+        has = set(self.columns) | set(self.constants)
         if not set(POSITION) <= has:
             raise ValueError(f"ColumnMap.columns needs the position {POSITION}")
         if not (set(EULER) <= has or set(QUATERNION) <= has):
@@ -180,6 +186,8 @@ def read_record(path, column_map: ColumnMap, name: str | None = None) -> FlightR
         raise ValueError(f"{path}: missing columns {missing} (the file has {list(raw.columns)})")
     table = raw[list(wanted.values())].apply(pd.to_numeric, errors="coerce")
     table.columns = list(wanted)
+    for channel, value in cmap.constants.items():
+        table[channel] = float(value)
     bad = table.isna().any(axis=1)
     if bad.any():
         where = sorted(c for c in table.columns if table[c].isna().any())

@@ -1,0 +1,1 @@
+"""Seed 000's calibration video tables (README.md here)."""
