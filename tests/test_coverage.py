@@ -4,14 +4,13 @@ estimated all at once (analysis/batch_fit.py)."""
 from __future__ import annotations
 
 import numpy as np
-import pandas as pd
 import pytest
 from scipy.stats import binom
 
 import airshipsim as asim
 from airshipsim.analysis.batch_fit import fit_batch
 from airshipsim.analysis.estimation import Parameter, fit
-from airshipsim.io.records import FlightRecord
+from airshipsim.io.records import synthetic_record
 
 PLANAR = asim.Environment(
     atmosphere=asim.ConstantDensityAtmosphere(1.225), gravity=asim.ConstantGravity(0.0)
@@ -44,16 +43,7 @@ def flight():
 
 
 def noisy_record(flight, seed):
-    spec, model, traj, u = flight
-    rng = np.random.default_rng(seed)
-    df = pd.DataFrame({"time": traj.time})
-    for c in ("north", "east", "down", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"):
-        noise = rng.normal(0.0, NOISE[c], len(df)) if c in NOISE else np.zeros(len(df))
-        noise[0] = 0.0  # the replay starts from the first sample: a known initial state
-        df[c] = traj[c] + noise
-    for i, name in enumerate(model.input_names):
-        df[f"input_{name}"] = u[: len(df), i]
-    return FlightRecord(f"coverage-{seed}", df)
+    return synthetic_record(flight[2], NOISE, seed, name=f"coverage-{seed}")
 
 
 @pytest.fixture(scope="module")

@@ -21,18 +21,7 @@ from .seed000_calibration import (  # noqa: F401  (re-exported)
     wall_record,
 )
 
-__all__ = [
-    "PLANAR",
-    "push_record",
-    "fit_push",
-    "spin_record",
-    "fit_spin",
-    "wall_record",
-    "wall_problem",
-    "fit_wall",
-    "mission1",
-    "mission_summary",
-]
+__all__ = ["mission1", "mission_summary"]  # and, re-exported, the calibrations
 
 
 # Mission 1 (BLIMPAGE.m; EQUATIONS.md 000.2): five airships at rest in the 5 m hallway, all to

@@ -30,6 +30,7 @@ __all__ = [
     "read_record",
     "derive_rates",
     "resample",
+    "synthetic_record",
     "UNITS",
     "FRAMES",
 ]
@@ -295,3 +296,23 @@ def resample(record: FlightRecord, dt: float, t0: float | None = None) -> Flight
         else:
             out[c] = np.interp(grid, t, y)
     return dataclasses.replace(record, data=out)
+
+
+def synthetic_record(traj, noise: dict, seed: int, name: str | None = None) -> FlightRecord:
+    """A ``FlightRecord`` of a simulated ``Trajectory`` with seeded white measurement noise.
+
+    ``noise`` ``{channel: standard deviation}`` [SI] is added to those state channels from
+    ``numpy.random.default_rng(seed)`` (channels in the order north ... r, one draw per sample),
+    except at the first sample, which a replay takes as the known initial state. The inputs
+    are the trajectory's (``input_<name>``).
+    """
+    rng = np.random.default_rng(seed)
+    data = pd.DataFrame({"time": np.asarray(traj.time)})
+    for c in (*POSITION, *EULER, *VELOCITY, *RATES):
+        values = np.array(traj[c], dtype=float)
+        if c in noise:
+            values[1:] += rng.normal(0.0, noise[c], len(values) - 1)
+        data[c] = values
+    for i, input_name in enumerate(traj.model.input_names):
+        data[f"input_{input_name}"] = np.asarray(traj.inputs)[: len(data), i]
+    return FlightRecord(name or f"synthetic-{seed}", data, "simulation")
