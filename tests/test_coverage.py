@@ -68,8 +68,9 @@ def test_intervals_cover_the_truth(batch):
     """Each parameter's 95 % interval contains the truth in the 100 seeded trials (seeds
     0-99, fixed before the run). With exact 95 % intervals the count is Binomial(100, 0.95):
     mean 95, and P(count <= 89) = 1.1 %, so >= 90 is asserted; the issue's >= 95 holds with
-    probability 0.62 per parameter and is reported, not asserted (measured here: 96, 96,
-    96; a first design at 0.05 s steps gave 94, 97, 97). The spread of the estimates over
+    probability 0.62 per parameter and is reported, not asserted (measured: 95, 95, 96;
+    earlier noise streams of the same seeds gave 96, 96, 96 and, at 0.05 s steps, 94, 97,
+    97). The spread of the estimates over
     the trials agrees with the mean reported standard error within 20 % (the standard
     deviation of a 100-sample standard deviation is 7 %: 3 sigma), and every fit converged."""
     _, results, _ = batch
