@@ -84,7 +84,8 @@ def test_intervals_cover_the_truth(batch):
     spread = est.std(axis=0, ddof=1)
     mean_se = np.mean([r.std_error for r in results], axis=0)
     np.testing.assert_allclose(spread, mean_se, rtol=0.2)
-    np.testing.assert_allclose(est.mean(axis=0), TRUTH, atol=3 * (mean_se / 10))  # unbiased
+    bias = np.abs(est.mean(axis=0) - TRUTH)
+    assert np.all(bias <= 3 * mean_se / np.sqrt(TRIALS)), bias  # unbiased: 3 sigma of the mean
 
 
 def test_a_parameter_that_is_not_affine_in_the_model_is_refused(flight):

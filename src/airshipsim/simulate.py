@@ -26,7 +26,7 @@ from .trajectory import SimulationStatus, Trajectory
 
 __all__ = ["simulate", "integrate", "METHODS", "SimulationDivergedWarning"]
 
-METHODS = ("rk4", "euler", *ADAPTIVE_SOLVERS)  # names accepted by ``method``
+METHODS = ("rk4", *ADAPTIVE_SOLVERS)  # the general methods; ``"euler"`` only reproduces codes
 
 
 class SimulationDivergedWarning(RuntimeWarning):
