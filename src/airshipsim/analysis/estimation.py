@@ -242,5 +242,6 @@ def grid_search(spec, records, parameters, grids, *, result=False, **options):
     return summarize(problem, grid.best, message=message, method="grid", wall_time=elapsed), grid
 
 
-fit.__doc__ = fit.__doc__.format(doc=_PROBLEM_DOC)
-grid_search.__doc__ = grid_search.__doc__.format(doc=_PROBLEM_DOC)
+if fit.__doc__ is not None:  # python -OO strips docstrings
+    fit.__doc__ = fit.__doc__.format(doc=_PROBLEM_DOC)
+    grid_search.__doc__ = grid_search.__doc__.format(doc=_PROBLEM_DOC)
