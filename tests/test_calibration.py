@@ -181,3 +181,51 @@ def test_report_of_a_fit_without_its_problem_is_refused(tmp_path):
     result = fit_push()
     with pytest.raises(ValueError, match="carries no problem"):
         write_report(dataclasses.replace(result, problem=None), tmp_path)
+
+
+def test_cli_config_with_a_contact_table_fits_contact_k_and_c(tmp_path):
+    """A configuration with ``[contact]`` (sphere, one plane wall, calibration law) on the
+    bundled wall CSV makes ``contact.k``, ``contact.c`` parameters: the same estimate as the
+    Python API's wall problem (library physics: RK4, the preset's added mass) to 1e-9."""
+    from pathlib import Path
+
+    from airshipsim.cases.seed000_calibration import WALL_DISTANCE, wall_record
+
+    csv = Path(__file__).parents[1] / "src" / "airshipsim" / "data" / "seed000" / "wall.csv"
+    config = tmp_path / "wall.toml"
+    config.write_text(
+        f"""vehicle = "micro_sphere"
+channels = ["north"]
+dt = 0.01
+[environment]
+density = 1.225
+gravity = 0.0
+[[records]]
+file = "{csv}"
+time = "video_time_s"
+columns = {{ north = "x_ft" }}
+units = {{ north = "ft" }}
+constants = {{ east = 0.0, down = 0.0, phi = 0.0, theta = 0.0, psi = 0.0 }}
+initial = {{ u = {float(wall_record()["u"][0])!r} }}
+[[parameters]]
+path = "contact.k"
+lower = 5.0
+upper = 7.0
+[[parameters]]
+path = "contact.c"
+lower = 5.0
+upper = 7.0
+[contact]
+k = 6.0
+c = 6.0
+law = "seed000_calibration"
+radius = {0.5 * 0.965447154!r}
+walls = [{{ point = [{WALL_DISTANCE!r}, 0.0, 0.0], normal = [-1.0, 0.0, 0.0] }}]
+"""
+    )
+    out = _cli(str(config), "--json")
+    assert out.exit_code == 0, out.output
+    doc = json.loads(out.output)
+    reference, _ = calibrate("seed000-wall", "gradient", as_coded=False)
+    got = [doc["estimates"]["contact.k"], doc["estimates"]["contact.c"]]
+    np.testing.assert_allclose(got, reference.estimate, rtol=1e-9)
