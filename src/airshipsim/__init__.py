@@ -161,6 +161,11 @@ __all__ = [
     "simulate_fleet",
 ]
 
+from . import animation  # noqa: E402
+from .scenario import Scenario, ScenarioError, load_scenario, run_scenario  # noqa: E402
+
+__all__ += ["animation", "Scenario", "ScenarioError", "load_scenario", "run_scenario"]
+
 from . import scale  # noqa: E402  (Monte Carlo and sweeps; airshipsim.gym needs gymnasium)
 
 __all__ += ["scale"]

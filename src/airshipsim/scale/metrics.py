@@ -2,7 +2,7 @@
 
 Metrics are computed inside the compiled, vmapped run from the saved samples, so a chunk
 returns a few numbers per run instead of its trajectories. Channels: the states
-(``analysis.estimation.STATE_CHANNELS``: north, east, down [m], phi, theta, psi [rad],
+(``analysis.output_error.STATE_CHANNELS``: north, east, down [m], phi, theta, psi [rad],
 u, v, w [m/s], p, q, r [rad/s]), ``altitude`` [m] and the inputs by name.
 """
 
@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import jax.numpy as jnp
 
-from ..analysis.estimation import STATE_CHANNELS, _channels
+from ..analysis.output_error import STATE_CHANNELS, _channels
 
 __all__ = ["Metric", "STATISTICS", "channel_table", "parse_metric"]
 

@@ -1,7 +1,7 @@
 """The base scenario of a sweep, and the batched inputs of a chunk of its runs.
 
 A dispersed or swept parameter is named by its path in the ``Scenario``, with the spec-path
-syntax of ``analysis.estimation`` (``get_path`` / ``set_path``, reused here):
+syntax of ``analysis.output_error`` (``get_path`` / ``set_path``, reused here):
 
 * ``vehicle.<spec path>``: the vehicle description, e.g. ``vehicle.masses[0].mass`` or
   ``vehicle.aerodynamics[0].parameters.drag_coefficient``; the model is rebuilt per run;
@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import equinox as eqx
 import numpy as np
 
-from ..analysis.estimation import get_path, set_path
+from ..analysis.output_error import get_path, set_path
 from ..batch import stack_models, stack_trees
 from ..environment import (
     ConstantDensityAtmosphere,
