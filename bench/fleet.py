@@ -1,60 +1,129 @@
-"""Fleet scaling: vehicle-steps per second of ``simulate_fleet`` against N.
+"""Fleet scaling: planar fleets of 10 to 10,000 airships in a room with contacts.
 
 What is measured
 ----------------
-The planar ``micro_sphere`` (seed 000) under one ``WaypointPD`` per airship, no interaction,
-20 s at dt = 0.01 s (2000 synchronous RK4 steps), for N = 1, 5, 20, 100 airships in a line.
-Each N is compiled once (not timed), then run ``REPEATS`` times; the table gives the median
-wall time and vehicle-steps/s, and, for comparison in the same run, N separate ``simulate``
-calls (each compiled already). The machine is noisy: read the ratios.
+``N`` planar ``micro_sphere`` airships (seed 000), one ``WaypointPD`` each (seed 000's law) to
+a waypoint drawn uniformly in the room (seed 0), start on a 2 m grid in a square room of side
+``2 ceil(sqrt N) + 2`` m (four walls, ``kelvin_voigt`` contacts k = 5.95, c = 5.90), RK4 at
+dt = 0.01 s, one saved sample per run (``save_every`` = all steps). Each configuration runs
+``k`` and ``2 k`` steps, each compiled once (not timed) and then run ``REPEATS`` times; the
+cost per step is the difference of the median times over ``k`` (what a long run pays per
+step, without the fixed per-call set-up). The table gives it, steps/s, the real-time factor
+``steps/s * dt`` and, from N = 1,000 to 10,000, the growth exponent
+``log(t_10000 / t_1000) / log 10`` of the cost per step.
 
-Run: ``PYTHONPATH=src python bench/fleet.py``
+Two contact paths in the same run:
+
+- ``neighbour_list`` (``FleetContacts(..., broad_phase="neighbour_list", planar=True)``): a
+  planar cell list searched only when a sphere has moved a quarter of the 0.2 m skin, and the
+  contact law evaluated on the listed pairs only (the default for big fleets);
+- ``grid`` (the baseline): the 3-D cell list of 27 cells rebuilt in every RK4 stage.
+
+The machine is shared and noisy: read the ratios of one run. The neighbour list runs 1,000 and
+2,000 steps (N <= 1,000; 100 and 200 at 10,000), the slow baseline 10 and 20 (the cost per
+step is what is compared).
+
+Run: ``PYTHONPATH=src python bench/fleet.py [--sizes 10 100 1000 10000] [--baseline-max 1000]``
 """
 
 from __future__ import annotations
 
+import argparse
+import math
 import statistics
 import time
-from functools import partial
+
+import numpy as np
 
 import airshipsim as asim
 from airshipsim.control import WaypointPD
+from airshipsim.forces.contact import ContactParameters, FleetContacts
+from airshipsim.forces.contact_geometry import make_walls, plane, sphere_shape, stack_shapes
 
-REPEATS = 5
-DURATION, DT = 20.0, 0.01
+REPEATS = 3
+DT = 0.01
+RADIUS = 0.5 * 0.96545  # micro_sphere, b / 2 [m]
 ENV = asim.Environment(
     gravity=asim.ConstantGravity(0.0), atmosphere=asim.ConstantDensityAtmosphere(1.225)
 )
 
 
-def median_time(run) -> float:
-    """Median wall time of ``run()`` over ``REPEATS`` calls after one warm-up call [s]."""
-    run()
-    times = []
-    for _ in range(REPEATS):
-        start = time.perf_counter()
-        run()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+def room_fleet(model, n: int, seed: int = 0):
+    """``(X0 (N, 13), controllers, walls, side [m])`` of the benchmark room."""
+    per_row = math.ceil(math.sqrt(n))
+    side = 2.0 * per_row + 2.0
+    k = np.arange(n)
+    X0 = np.tile(np.asarray(asim.InitialState().to_state(model)), (n, 1))
+    X0[:, 0] = 2.0 + 2.0 * (k % per_row)
+    X0[:, 1] = 2.0 + 2.0 * (k // per_row)
+    goals = np.random.default_rng(seed).uniform(1.0, side - 1.0, size=(n, 2))
+    controllers = [WaypointPD(model, g, dt=DT) for g in goals]
+    walls = make_walls(
+        plane((0.0, 0.0, 0.0), (1.0, 0.0, 0.0)),
+        plane((side, 0.0, 0.0), (-1.0, 0.0, 0.0)),
+        plane((0.0, 0.0, 0.0), (0.0, 1.0, 0.0)),
+        plane((0.0, side, 0.0), (0.0, -1.0, 0.0)),
+    )
+    return X0, controllers, walls, side
+
+
+def contacts(path: str, n: int, walls):
+    shapes = stack_shapes([sphere_shape(RADIUS)] * n)
+    params = ContactParameters(k=5.95, c=5.90)
+    if path == "grid":
+        return FleetContacts(shapes, walls, params, broad_phase="grid")
+    return FleetContacts(shapes, walls, params, broad_phase="neighbour_list", planar=True)
+
+
+def time_per_step(model, n: int, path: str, steps: int) -> float:
+    """Wall time of one RK4 step of the whole fleet [s]: the difference of the median run
+    times of ``2 steps`` and ``steps`` steps over ``steps`` (compile and the per-call set-up,
+    which a long run pays once, excluded)."""
+    X0, controllers, walls, _ = room_fleet(model, n)
+    interaction = contacts(path, n, walls)
+
+    def run(k):
+        fleet = asim.simulate_fleet(model, k * DT, DT, X0, controllers, ENV, interaction, k)
+        if not fleet.status.ok:
+            raise RuntimeError(f"N = {n}, {path}: {fleet.status.message}")
+
+    medians = []
+    for k in (steps, 2 * steps):
+        run(k)
+        times = []
+        for _ in range(REPEATS):
+            start = time.perf_counter()
+            run(k)
+            times.append(time.perf_counter() - start)
+        medians.append(statistics.median(times))
+    return (medians[1] - medians[0]) / steps
 
 
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sizes", type=int, nargs="+", default=[10, 100, 1000, 10000])
+    parser.add_argument("--baseline-max", type=int, default=1000, help="largest N for 'grid'")
+    parser.add_argument("--steps", type=int, default=1000, help="steps per run (N <= 1000)")
+    args = parser.parse_args()
     model = asim.build_model("micro_sphere", options=asim.ModelOptions(planar=True))
-    steps = round(DURATION / DT)
-    print(f"{'N':>5} {'fleet [s]':>10} {'veh-steps/s':>12} {'N x simulate [s]':>17} {'ratio':>6}")
-    for n in (1, 5, 20, 100):
-        inits = [asim.InitialState(position_n=[0.0, 2.0 * i, 0.0]) for i in range(n)]
-        pds = [WaypointPD(model, [20.0, 2.0 * i + 1.0]) for i in range(n)]
-        fleet = median_time(partial(asim.simulate_fleet, model, DURATION, DT, inits, pds, ENV))
-        single = median_time(partial(separate_runs, model, inits, pds))
-        rate = n * steps / fleet
-        print(f"{n:>5} {fleet:>10.3f} {rate:>12.3g} {single:>17.3f} {single / fleet:>6.1f}")
-
-
-def separate_runs(model, inits, pds):
-    """One ``simulate`` per airship."""
-    for x0, pd in zip(inits, pds, strict=True):
-        asim.simulate(model, DURATION, DT, initial=x0, controller=pd, env=ENV)
+    print(f"{'N':>6} {'path':>15} {'s/step':>10} {'steps/s':>9} {'x real time':>11}")
+    cost = {}
+    for n in args.sizes:
+        for path in ("neighbour_list", "grid"):
+            if path == "grid" and n > args.baseline_max:
+                continue
+            steps = args.steps if n <= 1000 else max(args.steps // 10, 10)
+            steps = steps if path == "neighbour_list" else max(args.steps // 100, 10)
+            t = time_per_step(model, n, path, steps)
+            cost[n, path] = t
+            print(f"{n:>6} {path:>15} {t:>10.3g} {1 / t:>9.4g} {DT / t:>11.3g}", flush=True)
+    for path in ("neighbour_list", "grid"):
+        if (1000, path) in cost and (10000, path) in cost:
+            slope = math.log(cost[10000, path] / cost[1000, path]) / math.log(10.0)
+            print(f"growth exponent 1,000 -> 10,000 ({path}): {slope:.2f}")
+    for n in args.sizes:
+        if (n, "grid") in cost:
+            print(f"speed-up at N = {n}: {cost[n, 'grid'] / cost[n, 'neighbour_list']:.1f}x")
 
 
 if __name__ == "__main__":

@@ -105,4 +105,4 @@ def test_fleet_scenario_writes_trajectories_and_summary(tmp_path):
     frame = pd.read_parquet(tmp_path / "airship_3.parquet")
     assert len(frame) == 2501 and {"north", "east", "psi"} <= set(frame.columns)
     bad = runner.invoke(app, ["fleet", "seed000-mission9", "--out", str(tmp_path)])
-    assert bad.exit_code == 2 and "no fleet scenario 'seed000-mission9'" in bad.output
+    assert bad.exit_code == 2 and "seed000-mission9: no such file and no bundled" in bad.output

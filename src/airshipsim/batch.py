@@ -60,7 +60,16 @@ def stack_trees(trees: Sequence, what: str = "pytrees", differ: str = "static fi
                 f"{what} 0 and {i} do not have the same structure ({differ}); a batch can "
                 "only vary their numbers"
             )
-    return jax.tree_util.tree_map(lambda *leaves: jnp.stack(leaves), *trees)
+    return jax.tree_util.tree_map(_stack_leaves, *trees)
+
+
+def _stack_leaves(*leaves):
+    """``jnp.stack``; concrete leaves are stacked on the host first (one transfer, not one per
+    tree: 10,000 controllers stack in milliseconds instead of seconds)."""
+    if any(isinstance(leaf, jax.core.Tracer) for leaf in leaves):
+        return jnp.stack(leaves)
+    dtype = jnp.result_type(leaves[0])
+    return jnp.asarray(np.stack([np.asarray(leaf) for leaf in leaves]), dtype=dtype)
 
 
 @eqx.filter_jit

@@ -56,6 +56,7 @@ __all__ = [
     "coriolis_matrix",
     "coriolis_force",
     "planar_accelerations",
+    "solve_3x3",
     "require_planar",
     "PLANAR_DOF",
 ]
@@ -156,8 +157,23 @@ def planar_accelerations(M, tau):
         ``[u_dot, v_dot, 0, 0, 0, r_dot]`` [m/s^2, rad/s^2].
     """
     P = np.asarray(PLANAR_DOF)
-    a = jnp.linalg.solve(M[np.ix_(P, P)], tau[P])
+    a = solve_3x3(M[np.ix_(P, P)], tau[P])
     return jnp.zeros(6, dtype=a.dtype).at[P].set(a)
+
+
+def solve_3x3(A, b):
+    """``A^-1 b`` of a non-singular 3x3 system by Cramer's rule.
+
+    Elementwise arithmetic only, so that under ``vmap`` over thousands of vehicles it fuses
+    into one loop instead of a batched LU factorization (which cost 60x more on a CPU at
+    N = 1000, bench/fleet.py). ``x_k = det(A with column k replaced by b) / det A``, the
+    determinants as triple products of the columns ``c0 . (c1 x c2)``.
+    """
+    c0, c1, c2 = A[:, 0], A[:, 1], A[:, 2]
+    c12 = jnp.cross(c1, c2)
+    det = jnp.sum(c0 * c12)
+    dots = [jnp.sum(b * c12), jnp.sum(c0 * jnp.cross(b, c2)), jnp.sum(c0 * jnp.cross(c1, b))]
+    return jnp.stack(dots) / det
 
 
 def require_planar(x, where: str = "initial state") -> None:

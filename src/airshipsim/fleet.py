@@ -122,8 +122,10 @@ def _fleet_loop(X0, model, env, t0, dt, inputs, controller, interaction, setting
         C0 = None
     normalize = jax.vmap(lambda x: normalize_quaternion(x, model))  # static layout only
 
+    prepare = getattr(interaction, "prepare", None)  # step-start data, e.g. a neighbour list
+
     def one_step(carry, i):
-        X, C, U_held = carry
+        X, C, U_held, P = carry
         t = t0 + i * dt
         if controller is None:
             U = jnp.broadcast_to(jnp.zeros(n_u) if inputs is None else inputs(t), (n, n_u))
@@ -135,17 +137,22 @@ def _fleet_loop(X0, model, env, t0, dt, inputs, controller, interaction, setting
             )
         U = jnp.asarray(U, dtype=float).reshape(n, n_u)
         frozen = X if settings.coupling == "frozen" else None
+        stage_interaction = interaction
+        if prepare is not None:
+            P = prepare(X, P)
+            stage_interaction = lambda tt, XX: interaction(tt, XX, P)
         f = lambda tt, XX: fleet_derivatives(
-            tt, XX, U, model, env, interaction, batched=settings.batched_model, frozen=frozen
-        )
-        return (normalize(rk4(f, t, X, dt)), C, U), U
+            tt, XX, U, model, env, stage_interaction, batched=settings.batched_model,
+            frozen=frozen,
+        )  # fmt: skip
+        return (normalize(rk4(f, t, X, dt)), C, U, P), U
 
     def one_save(carry, j):
         steps = j * settings.save_every + jnp.arange(settings.save_every)
         carry, Us = lax.scan(one_step, carry, steps)
         return carry, (carry[0], Us[0])
 
-    carry = (X0, C0, jnp.zeros((n, n_u)))
+    carry = (X0, C0, jnp.zeros((n, n_u)), None if prepare is None else prepare(X0))
     _, (Xs, Us) = lax.scan(one_save, carry, jnp.arange(settings.n_saves))
     return Xs, Us
 
@@ -247,7 +254,10 @@ def simulate_fleet(
     interaction : callable ``(t, X (N, n_x)) -> (N, 6)``, optional
         Extra body wrenches about the vehicles' origins [N, N m] from all states, evaluated
         in every RK4 stage (contacts plug in here). A plain function is a compile-time
-        constant; an ``equinox.Module`` keeps its arrays traced.
+        constant; an ``equinox.Module`` keeps its arrays traced. If it has a method
+        ``prepare(X, previous)``, that is called at every step start on the states and the
+        last step's result (``previous=None`` before the first), and its result passed to
+        every stage as ``interaction(t, X, prepared)`` (a contact neighbour list).
     save_every : int
         Save one sample every this many steps.
     inputs : array_like (n_u,) or (N, n_u), or callable ``t -> (N, n_u)``, optional

@@ -19,6 +19,9 @@ __all__ = [
     "fit_push",
     "spin_record",
     "fit_spin",
+    "mission1",
+    "mission2",
+    "mission_summary",
 ]
 
 FT = 0.3048  # [m]
@@ -132,6 +135,7 @@ def mission1(
 ):
     """Seed 000's mission 1 on the ``micro_sphere``: ``(FleetTrajectory, contacts)``.
 
+    The bundled scenario ``seed000-mission1`` (``airshipsim/scenarios``) with these settings.
     ``planar=False`` flies the full 6-DOF model (gravity off, as the planar air: the preset's
     free lift has no counterpart in the paper's planar model).
 
@@ -139,65 +143,35 @@ def mission1(
     each airship flies seed 000's PD waypoint law; ``coupling="frozen"`` is the paper's update
     (each airship's RK4 stages see the others at the step start).
     """
-    import airshipsim as asim
-
-    from ..control import WaypointPD
-    from ..forces.contact import ContactParameters, FleetContacts
-    from ..forces.contact_geometry import make_walls, plane, sphere_shape, stack_shapes
-
-    model = asim.build_model("micro_sphere", options=asim.ModelOptions(planar=planar))
-    radius = 0.5 * 0.96545  # b/2 [m], 000.2
-    walls = make_walls(
-        plane((0.0, 0.0, 0.0), (0.0, -1.0, 0.0)),  # y = 0 (east = 0): free side east < 0
-        plane((0.0, -HALLWAY_WIDTH, 0.0), (0.0, 1.0, 0.0)),  # y = 5
-    )
-    contacts = FleetContacts(
-        stack_shapes([sphere_shape(radius)] * len(MISSION1_START)),
-        walls,
-        ContactParameters(k=5.95, c=5.90, law=law),
-        broad_phase=broad_phase,
-    )
-    waypoint = (MISSION1_WAYPOINT[0], -MISSION1_WAYPOINT[1])
-    controllers = [WaypointPD(model, waypoint, dt=dt) for _ in MISSION1_START]
-    initial = [asim.InitialState(position_n=(x, -y, 0.0)) for x, y in MISSION1_START]
-    fleet = asim.simulate_fleet(
-        model,
-        duration,
-        dt,
-        initial,
-        controllers=controllers,
-        env=PLANAR(),
-        interaction=contacts,
-        coupling=coupling,
-    )
-    return fleet, contacts
+    return _mission("seed000-mission1", duration, dt, law, coupling, planar, broad_phase)
 
 
-def mission_summary(fleet, contacts, waypoint=MISSION1_WAYPOINT, radius=0.5 * 0.96545):
-    """``first_contact_time`` [s], ``first_contact_x`` [m] (mean x of the fleet then),
-    ``arrival_times`` [s] (first within 1 m of the waypoint, None if never),
-    ``min_wall_clearance`` [m] and the number of airship-airship contact onsets."""
-    x, y = fleet["north"], -fleet["east"]
-    t = fleet.time
-    n = x.shape[1]
-    gaps = np.stack(
-        [
-            np.hypot(x[:, i] - x[:, j], y[:, i] - y[:, j]) - 2 * radius
-            for i in range(n)
-            for j in range(i)
-        ],
-        axis=1,
+def mission2(
+    duration=100.0, dt=0.01, law="seed000", coupling="frozen", planar=True, broad_phase="all_pairs"
+):
+    """Seed 000's mission 2 (five waypoints from x = -1 to 21 m, y chosen: docs/fleet.md)."""
+    return _mission("seed000-mission2", duration, dt, law, coupling, planar, broad_phase)
+
+
+def _mission(name, duration, dt, law, coupling, planar, broad_phase):
+    import dataclasses
+
+    from ..fleet_scenario import load_scenario, run_scenario
+
+    scenario = load_scenario(name)
+    contact = {**scenario.contact, "law": law, "broad_phase": broad_phase}
+    scenario = dataclasses.replace(
+        scenario, duration=duration, dt=dt, coupling=coupling, planar=planar, contact=contact
     )
-    touching = (gaps < 0).any(axis=1)
-    first = int(np.argmax(touching)) if touching.any() else None
-    onsets = int(np.sum((gaps[1:] < 0) & (gaps[:-1] >= 0)))
-    dist = np.hypot(x - waypoint[0], y - waypoint[1])
-    arrivals = [float(t[np.argmax(d < 1.0)]) if (d < 1.0).any() else None for d in dist.T]
-    clearance = float(min((y - radius).min(), (HALLWAY_WIDTH - y - radius).min()))
-    return {
-        "first_contact_time": None if first is None else float(t[first]),
-        "first_contact_x": None if first is None else float(x[first].mean()),
-        "arrival_times": arrivals,
-        "min_wall_clearance": clearance,
-        "contacts": onsets,
-    }
+    return run_scenario(scenario)
+
+
+def mission_summary(fleet, contacts, waypoint=MISSION1_WAYPOINT):
+    """``fleet_summary`` of a mission run: ``first_contact_time`` [s], ``first_contact_x`` [m]
+    (mean x of the airships in the first contact), ``arrival_times`` [s] (first within 1 m of
+    the waypoint (x, y), None if never), ``min_wall_clearance`` [m], the number of
+    airship-airship contact onsets and each airship's first wall contact."""
+    from ..fleet_summary import fleet_summary
+
+    goal = np.asarray([[waypoint[0], -waypoint[1]]])
+    return fleet_summary(fleet, contacts.shapes, contacts.walls, [goal] * fleet.n_vehicles)

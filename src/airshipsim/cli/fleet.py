@@ -1,4 +1,4 @@
-"""``airshipsim fleet``: bundled fleet scenarios."""
+"""``airshipsim fleet``: run a fleet scenario (bundled name or TOML file)."""
 
 from __future__ import annotations
 
@@ -8,38 +8,56 @@ import typer
 
 from .common import app, enable_compilation_cache, fail
 
-FLEET_SCENARIOS = ("seed000-mission1",)
-
 
 @app.command()
 def fleet(
-    scenario: str = typer.Argument(..., help=f"Bundled scenario: {', '.join(FLEET_SCENARIOS)}."),
+    scenario: str = typer.Argument(
+        ..., help="Bundled scenario (seed000-mission1, seed000-mission2, room-1000) or a TOML file."
+    ),
     out: Path = typer.Option(Path("fleet"), help="Output folder (created)."),
-    duration: float = typer.Option(100.0, help="Simulated time [s]."),
+    duration: float = typer.Option(None, help="Simulated time [s]; default the scenario's."),
+    plots: bool = typer.Option(False, help="Also write top-down and speed plots and a GIF."),
 ):
-    """Run a bundled fleet scenario; write each airship's trajectory and summary.json.
+    """Run a fleet scenario; write each airship's trajectory (Parquet) and summary.json.
 
-    Example: airshipsim fleet seed000-mission1 --out runs/m1
+    Example: airshipsim fleet seed000-mission1 --out runs/m1 --plots
     """
+    import dataclasses
     import json
 
-    if scenario not in FLEET_SCENARIOS:
-        fail(f"no fleet scenario {scenario!r}; the bundled ones are {list(FLEET_SCENARIOS)}")
-    if not duration > 0:
-        fail(f"--duration must be > 0, got {duration}")
-    from ..cases.seed000 import mission1, mission_summary
+    from ..fleet_scenario import ScenarioFileError, load_scenario, run_scenario
+    from ..fleet_summary import fleet_summary
     from ..io.atomic import write_text_atomic
 
+    try:
+        spec = load_scenario(scenario)
+    except ScenarioFileError as exc:
+        fail(str(exc))
+    if duration is not None:
+        steps = round(duration / spec.dt) if duration > 0 else 0
+        if (
+            steps < 1
+            or abs(steps * spec.dt - duration) > 1e-9 * duration
+            or steps % spec.save_every
+        ):
+            fail(f"--duration must be > 0 and a whole number of saved steps, got {duration}")
+        spec = dataclasses.replace(spec, duration=float(duration))
     enable_compilation_cache()
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         fail(f"cannot create {out}: {exc.strerror}")
-    run, contacts = mission1(duration=duration)
-    summary = {"scenario": scenario, "status": run.status.message, **mission_summary(run, contacts)}
+    run, contacts = run_scenario(spec)
+    summary = fleet_summary(run, contacts.shapes, contacts.walls, spec.waypoints)
+    summary = {"scenario": spec.name, "status": run.status.message, **summary}
     for i in range(run.n_vehicles):
         run.to_parquet(out / f"airship_{i + 1}.parquet", vehicle=i)
     write_text_atomic(out / "summary.json", json.dumps(summary, indent=2) + "\n")
-    typer.echo(json.dumps(summary))
+    if plots:
+        from ..fleet_plots import write_fleet_plots
+
+        write_fleet_plots(run, contacts, spec.waypoints, out)
+    brief = {k: v for k, v in summary.items() if k not in ("arrival_times", "wall_contacts")}
+    typer.echo(json.dumps(brief))
     if not run.status.ok:
         raise typer.Exit(1)

@@ -57,7 +57,15 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from .broad_phase import ContactOverflowError, SpherePairs, all_pairs, grid_pairs
+from ..frames import matvec
+from .broad_phase import (
+    ContactOverflowError,
+    SpherePairs,
+    all_pairs,
+    grid_pairs,
+    neighbour_pairs,
+    skin_exceeded,
+)
 from .contact_geometry import (
     CollisionShapes,
     Walls,
@@ -72,6 +80,7 @@ from .contact_geometry import (
 from .context import FlightState
 
 __all__ = [
+    "BROAD_PHASES",
     "LAWS",
     "ContactParameters",
     "FleetContacts",
@@ -144,19 +153,19 @@ def contact_law(params: ContactParameters, d, d_dot, v_t, n):
 
 def _point_velocity(x, p_n, R_nb, nu):
     """NED velocity [m/s] of the material point at NED ``x`` of a body at ``p_n``."""
-    r_b = R_nb.T @ (x - p_n)
-    return R_nb @ (nu[:3] + jnp.cross(nu[3:], r_b))
+    r_b = matvec(R_nb.T, x - p_n)
+    return matvec(R_nb, nu[:3] + jnp.cross(nu[3:], r_b))
 
 
 def _body_wrench(F, x, p_n, R_nb):
     """Body-axis wrench about the origin [N, N m] of NED force ``F`` at NED point ``x``."""
-    F_b = R_nb.T @ F
-    return jnp.concatenate([F_b, jnp.cross(R_nb.T @ (x - p_n), F_b)])
+    F_b = matvec(R_nb.T, F)
+    return jnp.concatenate([F_b, jnp.cross(matvec(R_nb.T, x - p_n), F_b)])
 
 
 def _contact_force(params, depth, n, v_rel):
     """NED contact force on a body [N] from depth, normal into it and relative velocity."""
-    v_n = v_rel @ n
+    v_n = jnp.sum(v_rel * n)
     F_n, F_t = contact_law(params, depth, -v_n, v_rel - v_n * n, n)
     return F_n + F_t
 
@@ -276,6 +285,9 @@ class WallContact(eqx.Module):
         )[0]
 
 
+BROAD_PHASES = ("all_pairs", "grid", "neighbour_list")
+
+
 class FleetContacts(eqx.Module):
     """The fleet's ``interaction``: contacts between all vehicles and with the walls.
 
@@ -283,49 +295,112 @@ class FleetContacts(eqx.Module):
     wrenches about each origin from the states ``X`` (N, n_x) (position, quaternion and body
     velocity blocks of the rigid-body layout).
 
-    Candidate pairs: ``broad_phase="all_pairs"`` (default) every pair of spheres of different
-    vehicles, fixed at construction (exact; cost N^2); ``"grid"`` a cell list rebuilt at every
-    evaluation (``grid_pairs``, cost about N). If a grid cell overflows its ``max_per_cell``
-    the wrenches are NaN, so the run stops as diverged instead of losing contacts silently, and
-    ``check(fleet)`` names the first saved time at which a cell overflowed.
+    Candidate pairs (``broad_phase``):
+
+    - ``"all_pairs"`` (default): every pair of spheres of different vehicles, fixed at
+      construction (exact; cost N^2), the reference;
+    - ``"grid"``: a cell list rebuilt at every evaluation (``grid_pairs``, cost about N);
+    - ``"neighbour_list"``: a Verlet list from a cell list, ``skin`` [m] wide, ``max_pairs``
+      slots (default one per sphere), built at a step start (``prepare``, which
+      ``simulate_fleet`` calls every step) and kept until a sphere has moved by ``skin / 4``;
+      the RK4 stages only evaluate those pairs (cost about N, with the smallest constant).
+
+    ``planar=True`` keys the cells on north and east only (a fleet in one plane). If a cell
+    overflows its ``max_per_cell``, the list its ``max_pairs``, or a sphere moves by ``skin /
+    2`` within a step, the wrenches are NaN, so the run stops as diverged instead of losing
+    contacts silently, and ``check(fleet)`` names the first saved time at which a cell or the
+    list overflowed.
     """
 
     shapes: CollisionShapes
     walls: Walls | None
     params: ContactParameters
     pairs: SpherePairs | None
+    skin: jax.Array
     broad_phase: str = eqx.field(static=True)
     max_per_cell: int = eqx.field(static=True)
+    max_pairs: int = eqx.field(static=True)
+    planar: bool = eqx.field(static=True)
 
-    def __init__(self, shapes, walls=None, params=None, broad_phase="all_pairs", max_per_cell=8):
-        if broad_phase not in ("all_pairs", "grid"):
-            raise ValueError(f"broad_phase must be 'all_pairs' or 'grid', got {broad_phase!r}")
+    def __init__(
+        self,
+        shapes,
+        walls=None,
+        params=None,
+        broad_phase="all_pairs",
+        max_per_cell=8,
+        *,
+        skin=0.2,
+        max_pairs=None,
+        planar=False,
+    ):
+        if broad_phase not in BROAD_PHASES:
+            raise ValueError(f"broad_phase must be one of {BROAD_PHASES}, got {broad_phase!r}")
+        if not skin > 0.0:
+            raise ValueError(f"FleetContacts: skin must be > 0 [m], got {skin}")
         self.shapes = shapes
         self.walls = walls
         self.params = params if params is not None else ContactParameters()
         self.broad_phase = broad_phase
         self.max_per_cell = int(max_per_cell)
         self.pairs = all_pairs(shapes) if broad_phase == "all_pairs" else None
+        self.skin = jnp.asarray(float(skin))
+        n_spheres = int(np.prod(shapes.radii.shape))
+        self.max_pairs = n_spheres if max_pairs is None else int(max_pairs)
+        self.planar = bool(planar)
 
-    def __call__(self, t, X):
-        """``(N, 6)`` contact wrenches [N, N m]."""
+    def _list(self, X):
+        return neighbour_pairs(
+            X[:, 0:3], X[:, 3:7], self.shapes, self.skin, self.max_pairs, self.max_per_cell,
+            self.planar,
+        )  # fmt: skip
+
+    def prepare(self, X, previous=None):
+        """Step-start data of the ``"neighbour_list"`` phase (None for the others).
+
+        The list ``previous`` (from the last step) is kept while no sphere has moved by
+        ``skin / 4`` since it was built, and rebuilt otherwise: the stages of a step that moves
+        every sphere by less than another ``skin / 4`` then never find it incomplete.
+        """
+        if self.broad_phase != "neighbour_list":
+            return None
+        build = lambda: (*self._list(X), X[:, 0:3], X[:, 3:7])
+        if previous is None:
+            return build()
+        stale = skin_exceeded(
+            X[:, 0:3], X[:, 3:7], previous[2], previous[3], self.shapes, self.skin, 0.25
+        )
+        return jax.lax.cond(stale, build, lambda: previous)
+
+    def __call__(self, t, X, prepared=None):
+        """``(N, 6)`` contact wrenches [N, N m]; ``prepared`` from ``prepare`` at step start."""
         p_n, q_nb, nu = X[:, 0:3], X[:, 3:7], X[:, 7:13]
         if self.pairs is not None:
             return contact_wrenches(p_n, q_nb, nu, self.shapes, self.walls, self.params, self.pairs)
-        pairs, overflow = grid_pairs(p_n, q_nb, self.shapes, self.max_per_cell)
+        if self.broad_phase == "grid":
+            pairs, overflow = grid_pairs(
+                p_n, q_nb, self.shapes, self.max_per_cell, None, self.planar
+            )
+        else:
+            pairs, overflow, p_ref, q_ref = self.prepare(X) if prepared is None else prepared
+            overflow = overflow | skin_exceeded(p_n, q_nb, p_ref, q_ref, self.shapes, self.skin)
         tau = contact_wrenches(p_n, q_nb, nu, self.shapes, self.walls, self.params, pairs)
         return jnp.where(overflow, jnp.nan, tau)
 
     def check(self, fleet):
-        """Raise ``ContactOverflowError`` naming the first saved time a grid cell overflowed."""
+        """Raise ``ContactOverflowError`` naming the first saved time a cell or list overflowed."""
         if self.pairs is not None:
             return
-        flags = jax.vmap(
-            lambda X: grid_pairs(X[:, 0:3], X[:, 3:7], self.shapes, self.max_per_cell)[1]
-        )(jnp.asarray(fleet.states))
-        bad = np.flatnonzero(np.asarray(flags))
+        if self.broad_phase == "grid":
+            flag = lambda X: grid_pairs(
+                X[:, 0:3], X[:, 3:7], self.shapes, self.max_per_cell, None, self.planar
+            )[1]
+        else:
+            flag = lambda X: self._list(X)[1]
+        bad = np.flatnonzero(np.asarray(jax.vmap(flag)(jnp.asarray(fleet.states))))
         if bad.size:
             raise ContactOverflowError(
-                f"a contact grid cell held more than {self.max_per_cell} spheres at "
-                f"t = {float(fleet.time[bad[0]]):.6g} s; raise max_per_cell"
+                f"a contact grid cell held more than {self.max_per_cell} spheres, or more than "
+                f"{self.max_pairs} pairs were within the skin, at t = "
+                f"{float(fleet.time[bad[0]]):.6g} s; raise max_per_cell or max_pairs"
             )

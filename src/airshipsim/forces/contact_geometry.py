@@ -210,9 +210,15 @@ def make_walls(*items) -> Walls:
     )
 
 
+def _dot(a, b):
+    """``a . b`` as an elementwise product and sum: under ``vmap`` XLA fuses it with its
+    neighbours, where ``a @ b`` would be one small batched ``dot`` per product (slow on CPU)."""
+    return jnp.sum(a * b, axis=-1)
+
+
 def safe_norm(v):
     """``|v|`` with a zero (not NaN) gradient at ``v = 0``."""
-    vv = v @ v
+    vv = jnp.sum(v * v)
     return jnp.where(vv > 0.0, jnp.sqrt(jnp.where(vv > 0.0, vv, 1.0)), 0.0)
 
 
@@ -224,19 +230,19 @@ def unit_or(v, fallback):
 
 def plane_contact(c, r, point, normal):
     """(depth [m], normal into the sphere, contact point [m]) of a sphere and a half-space."""
-    s = (c - point) @ normal
+    s = _dot(c - point, normal)
     return r - s, normal, c - s * normal
 
 
 def segment_contact(c, r, a, b, two_sided):
     """(depth, normal, contact point) of a sphere and a vertical floor-plan wall."""
     d = b - a
-    t = jnp.clip(((c[:2] - a) @ d) / (d @ d), 0.0, 1.0)
+    t = jnp.clip(_dot(c[:2] - a, d) / _dot(d, d), 0.0, 1.0)
     q = a + t * d
     w = c[:2] - q
-    front = jnp.array([-d[1], d[0]]) / jnp.sqrt(d @ d)
+    front = jnp.array([-d[1], d[0]]) / jnp.sqrt(_dot(d, d))
     n2 = unit_or(w, front)
-    visible = (two_sided > 0.5) | (w @ front >= 0.0)
+    visible = (two_sided > 0.5) | (_dot(w, front) >= 0.0)
     depth = jnp.where(visible, r - safe_norm(w), _INACTIVE)
     return depth, jnp.array([n2[0], n2[1], 0.0]), jnp.array([q[0], q[1], c[2]])
 
@@ -270,5 +276,5 @@ def as_dcm(attitude):
 
 def world_centres(p_n, R_nb, shapes: CollisionShapes):
     """(N*S, 3) NED sphere centres [m] of ``shapes`` at positions ``p_n`` (N, 3) [m]."""
-    c = p_n[:, None, :] + jnp.einsum("nij,nsj->nsi", R_nb, shapes.centres_b)
-    return c.reshape(-1, 3)
+    offsets = jnp.sum(R_nb[:, None, :, :] * shapes.centres_b[:, :, None, :], axis=-1)
+    return (p_n[:, None, :] + offsets).reshape(-1, 3)

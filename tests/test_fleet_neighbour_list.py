@@ -1,0 +1,142 @@
+"""The Verlet neighbour list and the planar half-shell cell list against all pairs.
+
+Tolerances: 1e-12 relative to the largest wrench component, as the paths differ only in the
+order of summation (each pair in contact is found exactly once by each).
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+import airshipsim as asim
+from airshipsim.cases.seed000 import mission1
+from airshipsim.forces.broad_phase import (
+    ContactOverflowError,
+    grid_pairs,
+    neighbour_pairs,
+    skin_exceeded,
+)
+from airshipsim.forces.contact import ContactParameters, FleetContacts, contact_wrenches
+from airshipsim.forces.contact_geometry import make_walls, plane, sphere_shape, stack_shapes
+from test_fleet_contacts import PLANAR, _planar_sphere
+
+RADIUS = 0.4825  # micro_sphere [m]
+PARAMS = ContactParameters(mu=0.3, c=1.0)
+
+
+def planar_fleet(n, seed, spread):
+    """``n`` level vehicles of one sphere in a plane, random headings and velocities."""
+    rng = np.random.default_rng(seed)
+    p = np.c_[rng.uniform(0.0, spread, size=(n, 2)), np.zeros(n)]
+    psi = rng.uniform(-np.pi, np.pi, n)
+    q = np.c_[np.cos(psi / 2), np.zeros((n, 2)), np.sin(psi / 2)]
+    nu = rng.normal(size=(n, 6)) * np.array([1, 1, 0, 0, 0, 1])
+    radii = rng.uniform(0.3, 0.5, n)
+    offsets = rng.uniform(-0.2, 0.2, size=(n, 3)) * np.array([1, 1, 0])
+    shapes = stack_shapes([sphere_shape(r, c) for r, c in zip(radii, offsets, strict=True)])
+    return jnp.asarray(p), jnp.asarray(q), jnp.asarray(nu), shapes
+
+
+@pytest.mark.parametrize(("n", "spread"), [(60, 6.0), (300, 12.0)])
+def test_planar_half_shell_and_neighbour_list_equal_all_pairs(n, spread):
+    """Dense random planar fleets (many contacts): the half-shell cell list and the neighbour
+    list give the all-pairs wrenches to 1e-12, and the list holds only close pairs."""
+    p, q, nu, shapes = planar_fleet(n, n, spread)
+    ref = np.asarray(contact_wrenches(p, q, nu, shapes, None, PARAMS))
+    assert np.count_nonzero(np.abs(ref).sum(1)) > n // 2
+    cells, overflow = grid_pairs(p, q, shapes, 16, planar=True)
+    assert not bool(overflow)
+    got = np.asarray(contact_wrenches(p, q, nu, shapes, None, PARAMS, cells))
+    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+    listed, overflow = neighbour_pairs(p, q, shapes, 0.1, 4 * n, 16, planar=True)
+    assert not bool(overflow)
+    got = np.asarray(contact_wrenches(p, q, nu, shapes, None, PARAMS, listed))
+    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+    assert int(listed.valid.sum()) < int(cells.valid.sum())
+
+
+def test_neighbour_list_on_cell_boundaries_in_3d_and_planar():
+    """Centres on multiples of half the cell edge (2 r + skin), on cell faces and corners, in
+    two layers: both cell keyings give the all-pairs wrenches to 1e-12."""
+    skin, r = 0.2, 0.5
+    h = 2 * r + skin
+    pts = [[0.5 * h * i, 0.5 * h * j, 0.9 * k] for i in range(6) for j in range(6) for k in (0, 1)]
+    p = jnp.asarray(pts)
+    n = len(pts)
+    q = jnp.tile(jnp.array([1.0, 0.0, 0.0, 0.0]), (n, 1))
+    nu = jnp.asarray(np.random.default_rng(2).normal(size=(n, 6)))
+    shapes = stack_shapes([sphere_shape(r)] * n)
+    ref = np.asarray(contact_wrenches(p, q, nu, shapes, None, PARAMS))
+    for planar in (False, True):
+        listed, overflow = neighbour_pairs(p, q, shapes, skin, 20 * n, 24, planar=planar)
+        assert not bool(overflow)
+        got = np.asarray(contact_wrenches(p, q, nu, shapes, None, PARAMS, listed))
+        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+
+
+def test_list_overflow_and_skin_are_reported():
+    """More close pairs than slots sets the overflow flag; moving a sphere by half the skin
+    (and not by less) is reported by skin_exceeded."""
+    p = jnp.asarray([[0.0, 0.0, 0.0], [0.4, 0.0, 0.0], [0.8, 0.0, 0.0]])
+    q = jnp.tile(jnp.array([1.0, 0.0, 0.0, 0.0]), (3, 1))
+    shapes = stack_shapes([sphere_shape(0.4)] * 3)
+    _, overflow = neighbour_pairs(p, q, shapes, 0.1, 3, 8, planar=True)
+    assert not bool(overflow)
+    _, overflow = neighbour_pairs(p, q, shapes, 0.1, 2, 8, planar=True)  # 3 pairs, 2 slots
+    assert bool(overflow)
+    moved = p.at[1, 0].add(0.0499)
+    assert not bool(skin_exceeded(moved, q, p, q, shapes, 0.1))
+    assert bool(skin_exceeded(moved.at[1, 0].add(0.0002), q, p, q, shapes, 0.1))
+
+
+def test_neighbour_list_flies_mission1_like_all_pairs():
+    """The list kept over many steps (rebuilt every skin/4) gives the all-pairs run of
+    mission 1 to 1e-12 over the first contacts (first contact at about 18 s)."""
+    exact, _ = mission1(duration=25.0)
+    listed, contacts = mission1(duration=25.0, broad_phase="neighbour_list")
+    contacts.check(listed)
+    assert listed.status.ok
+    np.testing.assert_allclose(listed.states, exact.states, rtol=0, atol=1e-12)
+
+
+def test_too_fast_for_the_skin_stops_the_run():
+    """A sphere crossing half the skin within one step (8 m/s, dt 0.01 s, skin 0.1 m): the
+    wrenches turn NaN and the run stops as diverged instead of missing contacts."""
+    model, env = _planar_sphere(), PLANAR
+    walls = make_walls(plane((5.0, 0.0, 0.0), (-1.0, 0.0, 0.0)))
+    contacts = FleetContacts(
+        stack_shapes([sphere_shape(RADIUS)] * 2), walls, ContactParameters(),
+        broad_phase="neighbour_list", skin=0.1, planar=True,
+    )  # fmt: skip
+    initial = [
+        asim.InitialState(position_n=(0.0, 0.0, 0.0), velocity_b=(8.0, 0.0, 0.0)),
+        asim.InitialState(position_n=(0.0, 3.0, 0.0)),
+    ]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        fleet = asim.simulate_fleet(model, 1.0, 0.01, initial, env=env, interaction=contacts)
+    assert not fleet.status.ok
+    slow = [asim.InitialState(position_n=(0.0, 0.0, 0.0)), initial[1]]
+    fleet = asim.simulate_fleet(model, 1.0, 0.01, slow, env=env, interaction=contacts)
+    assert fleet.status.ok
+
+
+def test_max_pairs_overflow_is_named_by_check():
+    """Three spheres touching pairwise with one list slot: the run stops and check() says
+    the list overflowed at t = 0."""
+    model, env = _planar_sphere(), PLANAR
+    contacts = FleetContacts(
+        stack_shapes([sphere_shape(RADIUS)] * 3), None, ContactParameters(),
+        broad_phase="neighbour_list", max_pairs=1, planar=True,
+    )  # fmt: skip
+    initial = [asim.InitialState(position_n=(0.9 * k, 0.0, 0.0)) for k in range(3)]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        fleet = asim.simulate_fleet(model, 0.5, 0.01, initial, env=env, interaction=contacts)
+    assert not fleet.status.ok
+    with pytest.raises(ContactOverflowError, match=r"more than 1 pairs .* t = 0 s"):
+        contacts.check(fleet)
