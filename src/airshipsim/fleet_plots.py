@@ -119,7 +119,7 @@ def plot_fleet_top_down(run, walls, waypoints, contacts=None, path=None, title=N
     ax.set_ylabel("y = -east [m]")
     ax.set_title(title or f"{n} airships, {run.time[-1]:.0f} s: {run.status.message}")
     if n <= 10 or contacts is not None:
-        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), fontsize="small", ncol=8)
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.3), fontsize="small", ncol=8)
     fig.tight_layout()
     if path is not None:
         save_figure(fig, path)
