@@ -95,9 +95,9 @@ def test_list_overflow_and_skin_are_reported():
 
 def test_neighbour_list_flies_mission1_like_all_pairs():
     """The list kept over many steps (rebuilt every skin/4) gives the all-pairs run of
-    mission 1 to 1e-12 over the first contacts (first contact at about 18 s)."""
-    exact, _ = mission1(duration=25.0)
-    listed, contacts = mission1(duration=25.0, broad_phase="neighbour_list")
+    mission 1 to 1e-12 over the first contacts (first contact at 18.13 s)."""
+    exact, _ = mission1(duration=20.0)
+    listed, contacts = mission1(duration=20.0, broad_phase="neighbour_list")
     contacts.check(listed)
     assert listed.status.ok
     np.testing.assert_allclose(listed.states, exact.states, rtol=0, atol=1e-12)

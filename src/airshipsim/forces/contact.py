@@ -399,8 +399,10 @@ class FleetContacts(eqx.Module):
             flag = lambda X: self._list(X)[1]
         bad = np.flatnonzero(np.asarray(jax.vmap(flag)(jnp.asarray(fleet.states))))
         if bad.size:
+            listed = self.broad_phase == "neighbour_list"
+            what = f", or more than {self.max_pairs} pairs were within the skin," if listed else ""
             raise ContactOverflowError(
-                f"a contact grid cell held more than {self.max_per_cell} spheres, or more than "
-                f"{self.max_pairs} pairs were within the skin, at t = "
-                f"{float(fleet.time[bad[0]]):.6g} s; raise max_per_cell or max_pairs"
+                f"a contact grid cell held more than {self.max_per_cell} spheres{what} at "
+                f"t = {float(fleet.time[bad[0]]):.6g} s; raise max_per_cell"
+                + (" or max_pairs" if listed else "")
             )
