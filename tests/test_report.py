@@ -17,6 +17,8 @@ REQUIRED = {
     "seed000-push",
     "seed000-spin",
     "seed000-mission1",
+    "seed000-mission2",
+    "seed000-wall",
     "seed001-linear",
     "seed001-velocity-hold",
     "seed002-trim",

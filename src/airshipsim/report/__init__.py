@@ -10,7 +10,7 @@ from __future__ import annotations
 import time
 import traceback
 
-from . import seed000, seed001, seed002, seed003  # noqa: F401  (register the sections)
+from . import seed000, seed000_more, seed001, seed002, seed003  # noqa: F401  (register the sections)
 from .registry import SECTIONS, Row, Section, SectionResult, section
 
 __all__ = ["SECTIONS", "Row", "Section", "SectionResult", "section", "build_report"]
