@@ -34,25 +34,19 @@ def wall_test(fast=False, shared=None):
             Row("c, grid [5, 7]² step 0.05", 5.90, c, "N s/m", tolerance="exactly 5.90"),
         ]
         figures.append(("Cost over the grid (the paper's search)", _cost_figure(grid)))
-    (k_lo, k_hi), (c_lo, c_hi) = fitted.interval
-    rows += [
-        Row(
-            "k, gradient fit from (6, 6)",
-            5.95,
-            float(fitted.estimate[0]),
-            "N/m",
-            tolerance="in the grid optimum's cell (± 0.05)",
-            note=f"95 % interval {k_lo:.2f} to {k_hi:.2f}",
-        ),
-        Row(
-            "c, gradient fit from (6, 6)",
-            5.90,
-            float(fitted.estimate[1]),
-            "N s/m",
-            tolerance="in the grid optimum's cell (± 0.05)",
-            note=f"95 % interval {c_lo:.2f} to {c_hi:.2f}",
-        ),
-    ]
+    for name, paper, unit, value, (lo, hi) in zip(
+        ("k", "c"), (5.95, 5.90), ("N/m", "N s/m"), fitted.estimate, fitted.interval, strict=True
+    ):
+        rows.append(
+            Row(
+                f"{name}, gradient fit from (6, 6)",
+                paper,
+                float(value),
+                unit,
+                tolerance="in the grid optimum's cell (± 0.05)",
+                note=f"95 % interval {lo:.2f} to {hi:.2f}",
+            )
+        )
     return SectionResult(rows, figures, notes)
 
 
