@@ -1,5 +1,6 @@
 """Shared fixtures. Hypothesis runs with a fixed seed (derandomize) so CI is repeatable."""
 
+import jax
 import numpy as np
 import pytest
 from hypothesis import settings
@@ -20,6 +21,14 @@ def spheroid_model():
 def micro_sphere_model():
     """Seed 000's micro airship (``micro_sphere`` preset)."""
     return asim.build_model("micro_sphere")
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _release_compiled_code():
+    """Drop JAX's compiled functions after each test file: a test process otherwise keeps
+    every kernel it ever compiled (several GB over the suite)."""
+    yield
+    jax.clear_caches()
 
 
 @pytest.fixture
