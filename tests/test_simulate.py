@@ -246,3 +246,20 @@ def test_compiled_model_gives_the_same_run_as_the_traced_one(spheroid_model):
     traced = asim.simulate(spheroid_model, 2.0, 0.01, initial=INIT, compile_model=False)
     compiled = asim.simulate(spheroid_model, 2.0, 0.01, initial=INIT, compile_model=True)
     np.testing.assert_allclose(compiled.states, traced.states, rtol=0, atol=1e-12)
+
+
+def test_atomic_outputs_have_the_permissions_of_an_ordinary_file(tmp_path):
+    """A new output is ``0o666`` less the umask (as ``open`` would make it, not ``mkstemp``'s
+    owner-only 0o600); a replaced file keeps its own permissions."""
+    import os
+
+    from airshipsim.io.atomic import write_bytes_atomic, write_text_atomic
+
+    umask = os.umask(0o022)
+    os.umask(umask)
+    new = write_text_atomic(tmp_path / "report.html", "<html></html>")
+    assert new.stat().st_mode & 0o777 == 0o666 & ~umask
+    os.chmod(new, 0o640)
+    write_bytes_atomic(new, b"again")
+    assert new.stat().st_mode & 0o777 == 0o640 and new.read_bytes() == b"again"
+    assert not list(tmp_path.glob(".*.tmp"))

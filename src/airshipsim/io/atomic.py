@@ -13,9 +13,16 @@ from pathlib import Path
 
 __all__ = ["atomic_path", "write_text_atomic", "write_bytes_atomic"]
 
+_UMASK = os.umask(0o022)  # read the process umask (os.umask only returns it by setting it)
+os.umask(_UMASK)
+
 
 def atomic_path(path, writer: Callable[[Path], None]) -> Path:
-    """Call ``writer(tmp_path)`` then move ``tmp_path`` onto ``path``; clean up on failure."""
+    """Call ``writer(tmp_path)`` then move ``tmp_path`` onto ``path``; clean up on failure.
+
+    The file gets the permissions of the file it replaces, or those of any new file
+    (``0o666`` less the umask): ``mkstemp`` alone would leave it readable by its owner only.
+    """
     path = Path(path)
     if path.parent and not path.parent.exists():
         raise FileNotFoundError(f"{path}: folder {path.parent} does not exist")
@@ -24,6 +31,8 @@ def atomic_path(path, writer: Callable[[Path], None]) -> Path:
     tmp_path = Path(tmp)
     try:
         writer(tmp_path)
+        mode = path.stat().st_mode & 0o777 if path.exists() else 0o666 & ~_UMASK
+        os.chmod(tmp_path, mode)
         os.replace(tmp_path, path)
     except BaseException:
         tmp_path.unlink(missing_ok=True)
