@@ -16,7 +16,7 @@ import pytest
 
 import airshipsim as asim
 from airshipsim.control import WaypointPD
-from airshipsim.dynamics import planar_accelerations
+from airshipsim.dynamics import planar_accelerations, solve_3x3
 
 # Seed 000's planar flights: weight and buoyancy both off (test_control_seed000.py).
 ENV_000 = asim.Environment(
@@ -283,3 +283,18 @@ def test_each_vehicle_meets_the_wind_at_its_own_position(planar):
         np.testing.assert_allclose(fleet.states[:, i], single.states, rtol=0, atol=1e-12)
     east = fleet["east"][-1]
     assert east[1] > 2.0 * east[0] > 0.0
+
+
+def test_cramer_solve_equals_lapack_on_full_matrices(rng):
+    """``solve_3x3`` (Cramer's rule, used by the planar model under vmap) against numpy's
+    LU solve on random full, non-symmetric, well-conditioned systems, batched: relative
+    1e-12 (condition numbers below 1e3 and double rounding)."""
+    A = rng.normal(size=(200, 3, 3)) + 3.0 * np.eye(3)
+    b = rng.normal(size=(200, 3))
+    assert np.max(np.linalg.cond(A)) < 1e3
+    got = np.asarray(jax.vmap(solve_3x3)(jnp.asarray(A), jnp.asarray(b)))
+    want = np.linalg.solve(A, b[..., None])[..., 0]
+    np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12)
+    # A column permutation must permute the solution: catches a wrong column in a determinant.
+    swapped = np.asarray(solve_3x3(jnp.asarray(A[0][:, [1, 0, 2]]), jnp.asarray(b[0])))
+    np.testing.assert_allclose(swapped, want[0][[1, 0, 2]], rtol=1e-12, atol=1e-12)

@@ -124,7 +124,7 @@ def test_mission2_b1_hits_the_top_wall_first(mission2_run):
 
 def test_mission2_b4_and_b5_hardly_collide(mission2_run):
     """R0-9: B4 and B5 hardly collide: each is in airship contact for under 1 s of the 100 s
-    (B2 and B3 for longer), never more than 1 cm deep (measured 0.56 s and 0.2 cm)."""
+    (B2 and B3 for longer), never more than 1 cm deep (measured: B4 0.86 s, B5 0.56 s, 0.2 cm)."""
     fleet, contacts = mission2_run
     events = contact_events(fleet, contacts.shapes)
     dt = fleet.time[1] - fleet.time[0]
