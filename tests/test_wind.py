@@ -443,6 +443,27 @@ def test_interpolant_is_c1_at_nodes(small_field):
     np.testing.assert_allclose(left, right, atol=1e-6 * scale)
 
 
+def test_interpolant_equals_the_catmull_rom_weights_of_the_nodes(small_field):
+    """Independent form: the node weights of Catmull & Rom (1974), evaluated in NumPy from
+    ``components``, against the stored per-interval coefficients, including the wrap."""
+    comps = np.asarray(small_field.components)
+    n, h = comps.shape[1], float(small_field.spacing)
+    xi = np.random.default_rng(3).uniform(-2.0 * n * h, 3.0 * n * h, 200)
+    xi[:4] = [0.0, (n - 1) * h, (n - 0.5) * h, -0.25 * h]  # last interval and before zero
+    s = xi / h
+    i0 = np.floor(s)
+    f = s - i0
+    idx = np.mod(i0.astype(int)[:, None] + np.arange(-1, 3), n)
+    w = 0.5 * np.stack(
+        [-f + 2 * f**2 - f**3, 2 - 5 * f**2 + 3 * f**3, f + 4 * f**2 - 3 * f**3, f**3 - f**2],
+        axis=1,
+    )
+    expected = np.einsum("cnk,nk->nc", comps[:, idx], w)
+    got = np.asarray(jax.vmap(small_field.components_at)(jnp.asarray(xi)))
+    # rounding of a cubic in f in [0, 1) of values O(sigma): 1e-12 of the field's scale
+    np.testing.assert_allclose(got, expected, rtol=0, atol=1e-12 * np.abs(comps).max())
+
+
 def test_periodic_wrap_and_advection(small_field):
     e = np.asarray(small_field.axes()[0])
     p = np.array([40.0, 25.0, -80.0])

@@ -58,6 +58,9 @@ series therefore has variance ``r_0 = sigma^2`` exactly in expectation and, belo
 Nyquist frequency ``pi/dxi``, the MIL spectrum (plus the aliased tail, ~(Omega dxi/2pi)^2
 relative). Between nodes the field is a Catmull-Rom cubic (C1, interpolating: the node
 values are the samples); ``xi`` wraps modulo ``P`` because the FFT field is periodic.
+The cubic of each interval is stored as its four polynomial coefficients per component
+(``coefficients``, computed once from ``components``), so that a lookup reads one
+contiguous row of 12 numbers instead of four nodes of each of three components.
 
 References
 ----------
@@ -78,6 +81,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from ..frames import matvec
 from .wind import Wind
 
 __all__ = [
@@ -226,6 +230,18 @@ def dryden_correlation(xi, sigma, scale_length, component):
     raise ValueError(f"component must be 'u', 'v' or 'w', got {component!r}")
 
 
+def _catmull_rom_coefficients(components):
+    """(N, 12) coefficients ``[a0, a1, a2, a3]`` (each u, v, w) of the periodic Catmull-Rom
+    cubic ``a0 + a1 f + a2 f^2 + a3 f^3`` on interval ``[xi_k, xi_k+1]``, from the nodes
+    ``P_k-1 .. P_k+2`` of ``components`` (3, N) (Catmull & Rom 1974)."""
+    p0, p1, p2, p3 = (jnp.roll(components, -shift, axis=1) for shift in (-1, 0, 1, 2))
+    a = jnp.stack(
+        [p1, 0.5 * (p2 - p0), p0 - 2.5 * p1 + 2.0 * p2 - 0.5 * p3,
+         0.5 * (p3 - p0) + 1.5 * (p1 - p2)]
+    )  # fmt: skip
+    return jnp.transpose(a, (2, 0, 1)).reshape(components.shape[1], 12)
+
+
 def _sample_component(rng_normal, sigma, scale_length, component, n, spacing):
     """One periodic series with the periodized Dryden covariance (circulant embedding)."""
     period = n * spacing
@@ -259,6 +275,7 @@ class DrydenTurbulence(Wind):
     """
 
     components: jax.Array
+    coefficients: jax.Array
     spacing: jax.Array
     heading_deg: jax.Array
     origin: jax.Array
@@ -281,6 +298,7 @@ class DrydenTurbulence(Wind):
             raise ValueError("components must have shape (3, N)")
         if self.components.shape[1] < 4:
             raise ValueError("the grid needs at least 4 points")
+        self.coefficients = _catmull_rom_coefficients(self.components)
         self.spacing = jnp.asarray(spacing, dtype=float)
         self.heading_deg = jnp.asarray(heading_deg, dtype=float)
         self.origin = jnp.asarray(origin, dtype=float).reshape(3)
@@ -374,7 +392,8 @@ class DrydenTurbulence(Wind):
     def along_track(self, t, p_n):
         """``xi = e . (p_n - p0) - U_adv t`` [m] (not wrapped)."""
         e = self.axes()[0]
-        return e @ (jnp.asarray(p_n, dtype=float) - self.origin) - self.advection_speed * t
+        d = jnp.asarray(p_n, dtype=float) - self.origin
+        return e[0] * d[0] + e[1] * d[1] + e[2] * d[2] - self.advection_speed * t
 
     def components_at(self, xi):
         """(u, v, w) [m/s] at ``xi`` [m]: periodic Catmull-Rom interpolation (C1)."""
@@ -382,13 +401,9 @@ class DrydenTurbulence(Wind):
         s = jnp.asarray(xi, dtype=float) / self.spacing
         i0 = jnp.floor(s)
         f = s - i0  # in [0, 1); carries the derivative
-        idx = jnp.mod(i0.astype(int) + jnp.arange(-1, 3), n)
-        f2, f3 = f * f, f * f * f
-        weights = 0.5 * jnp.stack(
-            [-f + 2.0 * f2 - f3, 2.0 - 5.0 * f2 + 3.0 * f3, f + 4.0 * f2 - 3.0 * f3, f3 - f2]
-        )
-        return self.components[:, idx] @ weights
+        a = self.coefficients[jnp.mod(i0.astype(int), n)].reshape(4, 3)
+        return a[0] + f * (a[1] + f * (a[2] + f * a[3]))
 
     def velocity(self, t, p_n):
         t = jnp.asarray(t, dtype=float)
-        return self.axes().T @ self.components_at(self.along_track(t, p_n))
+        return matvec(self.axes().T, self.components_at(self.along_track(t, p_n)))
