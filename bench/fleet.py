@@ -37,8 +37,9 @@ import numpy as np
 
 import airshipsim as asim
 from airshipsim.control import WaypointPD
-from airshipsim.forces.contact import ContactParameters, FleetContacts
+from airshipsim.forces.contact import ContactParameters
 from airshipsim.forces.contact_geometry import make_walls, plane, sphere_shape, stack_shapes
+from airshipsim.forces.fleet_contacts import FleetContacts
 
 REPEATS = 3
 DT = 0.01

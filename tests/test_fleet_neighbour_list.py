@@ -20,8 +20,19 @@ from airshipsim.forces.broad_phase import (
     neighbour_pairs,
     skin_exceeded,
 )
-from airshipsim.forces.contact import ContactParameters, FleetContacts, contact_wrenches
-from airshipsim.forces.contact_geometry import make_walls, plane, sphere_shape, stack_shapes
+from airshipsim.forces.contact import ContactParameters, contact_wrenches, wall_candidates
+from airshipsim.forces.contact_geometry import (
+    as_dcm,
+    box,
+    make_walls,
+    plane,
+    room,
+    segment,
+    sphere_shape,
+    stack_shapes,
+    world_centres,
+)
+from airshipsim.forces.fleet_contacts import FleetContacts
 from test_fleet_contacts import PLANAR, _planar_sphere
 
 RADIUS = 0.4825  # micro_sphere [m]
@@ -76,6 +87,58 @@ def test_neighbour_list_on_cell_boundaries_in_3d_and_planar():
         assert not bool(overflow)
         got = np.asarray(contact_wrenches(p, q, nu, shapes, None, PARAMS, listed))
         np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+
+
+WALLS = make_walls(
+    room((0.0, 0.0, -5.0), (12.0, 12.0, 5.0)),  # six planes
+    segment((4.0, 2.0), (4.0, 10.0)),  # one-sided, front towards -north
+    segment((8.0, 10.0), (8.0, 2.0), two_sided=True),
+    box((5.5, 5.5, -1.0), (6.5, 6.5, 1.0)),
+)
+
+
+def test_wall_list_equals_every_sphere_against_every_wall():
+    """Spheres in a room with one- and two-sided segments and a box, many touching, some
+    behind the one-sided wall: the (sphere, wall) list within the skin gives the wrenches of
+    every sphere against every primitive to 1e-12, at the positions it was built and after
+    every sphere moved by just under half the skin, including across the one-sided wall's
+    line from behind (listed from both sides for that reason)."""
+    skin = 0.2
+    p, q, nu, shapes = planar_fleet(150, 7, 12.0)
+    radii = shapes.radii.reshape(-1)
+    centres = world_centres(p, as_dcm(q), shapes)
+    listed, overflow = wall_candidates(centres, radii, WALLS, skin, 150)
+    assert not bool(overflow)
+    assert sum(int(v.sum()) for _, _, v in listed) < 150  # far fewer than 150 x 10
+    moves = np.random.default_rng(8).normal(size=(150, 3)) * np.array([1.0, 1.0, 0.0])
+    moves = 0.49 * skin * moves / np.linalg.norm(moves, axis=1, keepdims=True)
+    for shift in (np.zeros((150, 3)), moves):
+        args = (p + shift, q, nu, shapes, WALLS, PARAMS, None)
+        ref = np.asarray(contact_wrenches(*args))
+        assert np.count_nonzero(np.abs(ref).sum(1)) > 20
+        got = np.asarray(contact_wrenches(*args, listed))
+        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+    # a sphere just behind the one-sided wall, moved through it: listed, so it is pushed out
+    p1 = jnp.array([[4.0 + 0.5 * RADIUS, 6.0, 0.0]])  # behind: invisible, no force
+    one = stack_shapes([sphere_shape(RADIUS)])
+    q1, nu1 = jnp.array([[1.0, 0.0, 0.0, 0.0]]), jnp.zeros((1, 6))
+    listed1, _ = wall_candidates(world_centres(p1, as_dcm(q1), one), one.radii[0], WALLS, skin, 4)
+    crossed = p1.at[0, 0].add(-0.5 * RADIUS - 0.01)  # now 1 cm in front of the line
+    ref = np.asarray(contact_wrenches(crossed, q1, nu1, one, WALLS, PARAMS))
+    assert ref[0, 0] < 0.0  # pushed towards -north, out of the wall's front side
+    got = np.asarray(contact_wrenches(crossed, q1, nu1, one, WALLS, PARAMS, None, listed1))
+    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+
+
+def test_wall_list_overflow_is_flagged():
+    """Three spheres on one plane with two slots per wall kind: overflow; with three: none."""
+    p = jnp.asarray([[0.3, 1.0 * k + 1.0, 0.0] for k in range(3)])
+    q = jnp.tile(jnp.array([1.0, 0.0, 0.0, 0.0]), (3, 1))
+    shapes = stack_shapes([sphere_shape(0.4)] * 3)
+    walls = make_walls(plane((0.0, 0.0, 0.0), (1.0, 0.0, 0.0)))
+    c = world_centres(p, as_dcm(q), shapes)
+    assert bool(wall_candidates(c, shapes.radii[:, 0], walls, 0.1, 2)[1])
+    assert not bool(wall_candidates(c, shapes.radii[:, 0], walls, 0.1, 3)[1])
 
 
 def test_list_overflow_and_skin_are_reported():

@@ -45,7 +45,7 @@ import numpy as np
 from .environment.wind import SteadyWind
 from .forces.aerostatics import buoyancy_wrench, fluid_acceleration_wrench, gravity_wrench
 from .forces.context import FlightState
-from .frames import matvec, quat_rate, quat_to_dcm, skew
+from .frames import dot, matvec, quat_rate, quat_to_dcm, skew
 from .state import RIGID_BODY_LAYOUT
 
 __all__ = [
@@ -171,8 +171,8 @@ def solve_3x3(A, b):
     """
     c0, c1, c2 = A[:, 0], A[:, 1], A[:, 2]
     c12 = jnp.cross(c1, c2)
-    det = jnp.sum(c0 * c12)
-    dots = [jnp.sum(b * c12), jnp.sum(c0 * jnp.cross(b, c2)), jnp.sum(c0 * jnp.cross(c1, b))]
+    det = dot(c0, c12)
+    dots = [dot(b, c12), dot(c0, jnp.cross(b, c2)), dot(c0, jnp.cross(c1, b))]
     return jnp.stack(dots) / det
 
 

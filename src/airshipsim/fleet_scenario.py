@@ -5,7 +5,7 @@ A scenario file declares, in NED (north, east, down) [m] and SI units::
     [run]          duration [s], dt [s], model = "planar" | "6dof", coupling, save_every
     [environment]  gravity [m/s^2] (default 0: seed 000's planar air), density [kg/m^3]
     [contact]      law, k [N/m], c [N s/m], mu [-], v_eps [m/s], broad_phase, skin [m],
-                   max_pairs, max_per_cell
+                   max_pairs, max_wall_pairs, max_per_cell
     [[walls]]      type = "plane" (point, normal) | "segment" (a, b, two_sided) |
                    "box" (lo, hi) | "room" (lo, hi) | "floor" / "ceiling" (altitude)
     [[fleet]]      one group of airships: vehicle (preset or file, relative to the scenario),
@@ -44,7 +44,7 @@ _TABLES = {
     "run": {"duration", "dt", "model", "coupling", "save_every"},
     "environment": {"gravity", "density"},
     "contact": {"law", "k", "c", "mu", "v_eps", "broad_phase", "skin", "max_pairs",
-                "max_per_cell"},
+                "max_wall_pairs", "max_per_cell"},
     "walls": {"type", "point", "normal", "a", "b", "two_sided", "lo", "hi", "altitude"},
     "fleet": {"vehicle", "positions", "grid", "heading", "waypoints", "waypoints_each",
               "random_waypoints", "collision_radius"},
@@ -163,8 +163,9 @@ def _int(table, key, value, minimum=1):
 
 
 def _scenario(data, path):
-    from .forces.contact import BROAD_PHASES, LAWS
+    from .forces.contact import LAWS
     from .forces.contact_geometry import box, ceiling, floor, plane, room, segment
+    from .forces.fleet_contacts import BROAD_PHASES
 
     unknown = sorted(set(data) - set(_TABLES))
     if unknown:
@@ -188,8 +189,9 @@ def _scenario(data, path):
     kw["broad_phase"] = as_choice("contact", "broad_phase",
                                 contact.get("broad_phase", "all_pairs"), BROAD_PHASES)  # fmt: skip
     kw["max_per_cell"] = _int("contact", "max_per_cell", contact.get("max_per_cell", 8))
-    if "max_pairs" in contact:
-        kw["max_pairs"] = _int("contact", "max_pairs", contact["max_pairs"])
+    for key in ("max_pairs", "max_wall_pairs"):
+        if key in contact:
+            kw[key] = _int("contact", key, contact[key])
 
     walls = []
     makers = {"plane": plane, "segment": segment, "box": box, "room": room}
@@ -309,8 +311,9 @@ def run_scenario(scenario: Scenario):
     import airshipsim as asim
 
     from .control import WaypointPD
-    from .forces.contact import ContactParameters, FleetContacts
+    from .forces.contact import ContactParameters
     from .forces.contact_geometry import make_walls, sphere_shape, stack_shapes
+    from .forces.fleet_contacts import FleetContacts
 
     options = asim.ModelOptions(planar=scenario.planar)
     built = {v: asim.build_model(v, options=options) for v in sorted(set(scenario.vehicles))}

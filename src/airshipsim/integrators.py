@@ -22,6 +22,7 @@ import jax.numpy as jnp
 from jax import lax
 
 from .dynamics import derivatives
+from .frames import dot
 
 __all__ = [
     "rk4",
@@ -47,7 +48,7 @@ def normalize_quaternion(x, model):
     """``x`` with its attitude quaternion scaled to unit norm (after every step)."""
     sl = model.layout.slice("q_nb")
     q = x[sl]
-    return x.at[sl].set(q / jnp.linalg.norm(q))
+    return x.at[sl].set(q / jnp.sqrt(dot(q, q)))
 
 
 def rk4(f, t, x, dt):

@@ -17,7 +17,14 @@ from ..environment.environment import Environment
 from ..frames import quat_to_euler
 from ..state import RIGID_BODY_LAYOUT
 
-__all__ = ["wrap_angle", "input_indices", "input_gains", "AirVelocity", "rigid_body_parts"]
+__all__ = [
+    "body_x_heading",
+    "wrap_angle",
+    "input_indices",
+    "input_gains",
+    "AirVelocity",
+    "rigid_body_parts",
+]
 
 _P_N, _Q_NB, _NU = (RIGID_BODY_LAYOUT.slice(b) for b in ("p_n", "q_nb", "nu"))
 
@@ -29,6 +36,14 @@ def rigid_body_parts(x):
     Euler angles are ``frames.quat_to_euler`` of ``q_nb``.
     """
     return x[_P_N], quat_to_euler(x[_Q_NB]), x[_NU]
+
+
+def body_x_heading(q_nb):
+    """``(R_00, R_10)``: north and east components of the body x axis [-], a positive
+    multiple ``cos(theta) (cos psi, sin psi)`` of the heading direction (zero only with the
+    nose straight up or down), from the quaternion without an angle (Fossen 2021, eq. 2.72)."""
+    w, x, y, z = q_nb[0], q_nb[1], q_nb[2], q_nb[3]
+    return jnp.stack([1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y + z * w)])
 
 
 def wrap_angle(angle):

@@ -47,13 +47,24 @@ import jax.numpy as jnp
 import numpy as np
 
 from ..forces.propulsion import Thruster
+from ..frames import dot
 from ..inputs import Controller
-from .common import input_indices, rigid_body_parts, wrap_angle
+from .common import _NU, _P_N, _Q_NB, body_x_heading, input_indices
 
 __all__ = ["WaypointPD", "SEED_000_GAINS"]
 
 # EQUATIONS 000.2: k_p [N/(m/s)], k_pN [N m/rad], k_dN [N m s/rad], u_c [m/s], radius [m].
 SEED_000_GAINS = {"k_p": 0.008, "k_pN": -0.009, "k_dN": -0.014, "u_c": 1.0, "radius": 1.0}
+
+
+def _heading_error(position_ne, heading_ne, waypoint):
+    """``wrap(psi - psi_c)`` [rad] in the paper's form, ``atan2(sin psi cos psi_c - cos psi
+    sin psi_c, cos psi cos psi_c + sin psi sin psi_c)``, from any positive multiples of
+    ``(cos psi, sin psi)`` (``heading_ne``) and of the bearing ``(cos psi_c, sin psi_c)``
+    (the offset to the waypoint): one ``atan2`` and no angle in between."""
+    d_n, d_e = waypoint[0] - position_ne[0], waypoint[1] - position_ne[1]
+    h_n, h_e = heading_ne[0], heading_ne[1]
+    return jnp.arctan2(h_e * d_n - h_n * d_e, h_n * d_n + h_e * d_e)
 
 
 def _thruster_of(model, index):
@@ -153,9 +164,7 @@ class WaypointPD(Controller):
 
     def heading_error(self, position_ne, psi, waypoint):
         """``dpsi = wrap(psi - psi_c)`` [rad] with ``psi_c`` the bearing of the waypoint."""
-        delta = waypoint - position_ne
-        psi_c = jnp.arctan2(delta[1], delta[0])
-        return wrap_angle(psi - psi_c)
+        return _heading_error(position_ne, jnp.stack([jnp.cos(psi), jnp.sin(psi)]), waypoint)
 
     def thrusts(self, position_ne, psi, u, r, waypoint):
         """``(T_left, T_right)`` [N] of eq. 12 in NED (module docstring), clipped.
@@ -166,7 +175,10 @@ class WaypointPD(Controller):
         psi : yaw [rad];  u : surge [m/s];  r : yaw rate [rad/s]
         waypoint : (north, east) [m]
         """
-        dpsi = self.heading_error(position_ne, psi, waypoint)
+        return self._thrusts(position_ne, jnp.stack([jnp.cos(psi), jnp.sin(psi)]), u, r, waypoint)
+
+    def _thrusts(self, position_ne, heading_ne, u, r, waypoint):
+        dpsi = _heading_error(position_ne, heading_ne, waypoint)
         t_n = self.k_pN * dpsi + self.k_dN * r
         t_base = (jnp.pi - jnp.abs(dpsi)) / jnp.pi * self.k_p * (self.u_c - u)
         left = jnp.clip(t_base + t_n / self.arm, self.t_min, self.t_max)
@@ -175,11 +187,11 @@ class WaypointPD(Controller):
 
     def step(self, state, t, x):
         """Switch waypoints inside ``radius``, then the thrusts of the current one."""
-        p_n, euler, nu = rigid_body_parts(x)
-        position = p_n[:2]
-        distance = jnp.linalg.norm(self.waypoints[state] - position)
+        position, nu = x[_P_N][:2], x[_NU]
+        offset = self.waypoints[state] - position
         count = self.waypoints.shape[0]
-        state = jnp.where(distance < self.radius, (state + 1) % count, state)
-        left, right = self.thrusts(position, euler[2], nu[0], nu[5], self.waypoints[state])
+        state = jnp.where(dot(offset, offset) < self.radius**2, (state + 1) % count, state)
+        heading = body_x_heading(x[_Q_NB])
+        left, right = self._thrusts(position, heading, nu[0], nu[5], self.waypoints[state])
         u = jnp.zeros(self.n_inputs).at[self.indices[0]].set(left)
         return state, u.at[self.indices[1]].set(right)

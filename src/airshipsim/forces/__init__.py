@@ -21,6 +21,7 @@ from .contact_geometry import (
 from .context import FlightState, air_velocity_at
 from .drag import QuadraticDrag
 from .external import ExternalWrench
+from .fleet_contacts import FleetContacts
 from .propulsion import PropulsionSet, Rotor, Thruster
 
 __all__ = [
@@ -45,6 +46,7 @@ __all__ = [
     "box",
     "ceiling",
     "check_overflow",
+    "FleetContacts",
     "contact_law",
     "contact_wrenches",
     "floor",

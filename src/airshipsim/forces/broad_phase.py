@@ -31,6 +31,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from ..frames import dot
 from .contact_geometry import CollisionShapes, as_dcm, world_centres
 
 __all__ = [
@@ -39,6 +40,7 @@ __all__ = [
     "all_pairs",
     "check_overflow",
     "grid_pairs",
+    "moved_beyond",
     "neighbour_pairs",
     "skin_exceeded",
 ]
@@ -163,7 +165,7 @@ def neighbour_pairs(
     c = world_centres(jnp.asarray(p_n, dtype=float), as_dcm(R_nb), shapes)
     i, j = candidates.i, candidates.j
     delta = c[i] - c[j]
-    gap = jnp.sqrt(jnp.sum(delta * delta, axis=1)) - r[i] - r[j]
+    gap = jnp.sqrt(dot(delta, delta)) - r[i] - r[j]
     close = candidates.valid & (gap < skin)
     (k,) = jnp.nonzero(close, size=max_pairs, fill_value=0)
     count = jnp.sum(close)
@@ -176,8 +178,14 @@ def skin_exceeded(p_n, R_nb, p_ref, R_ref, shapes: CollisionShapes, skin, fracti
     (``fraction = 1/2``: the list may have lost a contact)."""
     c = world_centres(jnp.asarray(p_n, dtype=float), as_dcm(R_nb), shapes)
     c_ref = world_centres(jnp.asarray(p_ref, dtype=float), as_dcm(R_ref), shapes)
-    moved = jnp.sum((c - c_ref) ** 2, axis=1)
-    return jnp.any((shapes.radii.reshape(-1) > 0.0) & (moved >= (fraction * skin) ** 2))
+    return moved_beyond(c, c_ref, shapes.radii.reshape(-1), fraction * skin)
+
+
+def moved_beyond(centres, centres_ref, radii, distance):
+    """Whether a (non-padding) sphere centre is ``distance`` [m] or more from its reference."""
+    d = centres - centres_ref
+    moved = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] + d[:, 2] * d[:, 2]
+    return jnp.any((radii > 0.0) & (moved >= distance * distance))
 
 
 def check_overflow(overflow, max_per_cell: int | None = None) -> None:

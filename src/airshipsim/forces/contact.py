@@ -55,17 +55,9 @@ from __future__ import annotations
 import equinox as eqx
 import jax
 import jax.numpy as jnp
-import numpy as np
 
-from ..frames import matvec
-from .broad_phase import (
-    ContactOverflowError,
-    SpherePairs,
-    all_pairs,
-    grid_pairs,
-    neighbour_pairs,
-    skin_exceeded,
-)
+from ..frames import dot, matvec
+from .broad_phase import SpherePairs, all_pairs
 from .contact_geometry import (
     CollisionShapes,
     Walls,
@@ -80,13 +72,12 @@ from .contact_geometry import (
 from .context import FlightState
 
 __all__ = [
-    "BROAD_PHASES",
     "LAWS",
     "ContactParameters",
-    "FleetContacts",
     "WallContact",
     "contact_law",
     "contact_wrenches",
+    "wall_candidates",
 ]
 
 LAWS = ("kelvin_voigt", "seed000", "seed000_calibration")
@@ -151,55 +142,124 @@ def contact_law(params: ContactParameters, d, d_dot, v_t, n):
     return jnp.where(touching, f_n, 0.0) * n, jnp.where(touching, f_t, jnp.zeros(3))
 
 
-def _point_velocity(x, p_n, R_nb, nu):
-    """NED velocity [m/s] of the material point at NED ``x`` of a body at ``p_n``."""
-    r_b = matvec(R_nb.T, x - p_n)
-    return matvec(R_nb, nu[:3] + jnp.cross(nu[3:], r_b))
+def _kinematics(p_n, R_nb, nu):
+    """(N, 9) ``[p_n, v_n, omega_n]`` per vehicle: origin position [m], velocity [m/s] and
+    angular velocity [rad/s] in NED, so that a contact needs no rotation of its own."""
+    rotate = jax.vmap(matvec)
+    return jnp.concatenate([p_n, rotate(R_nb, nu[:, :3]), rotate(R_nb, nu[:, 3:])], axis=1)
 
 
-def _body_wrench(F, x, p_n, R_nb):
-    """Body-axis wrench about the origin [N, N m] of NED force ``F`` at NED point ``x``."""
-    F_b = matvec(R_nb.T, F)
-    return jnp.concatenate([F_b, jnp.cross(matvec(R_nb.T, x - p_n), F_b)])
+def _point_velocity(x, kin):
+    """NED velocity [m/s] of the material point at NED ``x`` of a body with ``kin``."""
+    return kin[3:6] + jnp.cross(kin[6:9], x - kin[0:3])
+
+
+def _ned_wrench(F, x, kin):
+    """NED wrench about the body origin [N, N m] of NED force ``F`` at NED point ``x``."""
+    return jnp.concatenate([F, jnp.cross(x - kin[0:3], F)])
 
 
 def _contact_force(params, depth, n, v_rel):
     """NED contact force on a body [N] from depth, normal into it and relative velocity."""
-    v_n = jnp.sum(v_rel * n)
+    v_n = dot(v_rel, n)
     F_n, F_t = contact_law(params, depth, -v_n, v_rel - v_n * n, n)
     return F_n + F_t
 
 
-def _pair_wrenches(params, i, j, centres, radii, veh, p_n, R_nb, nu):
-    """Wrenches on the vehicles of spheres i and j from their contact (i gets +F, j -F)."""
-    vi, vj = veh[i], veh[j]
+def _pair_wrenches(params, i, j, centres, radii, veh, kin):
+    """NED wrenches on the vehicles of spheres i and j from their contact (i +F, j -F)."""
+    ki, kj = kin[veh[i]], kin[veh[j]]
     delta = centres[i] - centres[j]
     dist = safe_norm(delta)
     n = unit_or(delta, _PAIR_FALLBACK_NORMAL)  # from j into i
     overlap = radii[i] + radii[j] - dist
     x = centres[j] + (radii[j] - 0.5 * overlap) * n
-    v_rel = _point_velocity(x, p_n[vi], R_nb[vi], nu[vi]) - _point_velocity(
-        x, p_n[vj], R_nb[vj], nu[vj]
-    )
+    v_rel = _point_velocity(x, ki) - _point_velocity(x, kj)
     depth = 0.5 * overlap if params.law in _SEED_LAWS else overlap
     F = _contact_force(params, depth, n, v_rel)
-    return _body_wrench(F, x, p_n[vi], R_nb[vi]), _body_wrench(-F, x, p_n[vj], R_nb[vj])
+    return _ned_wrench(F, x, ki), _ned_wrench(-F, x, kj)
 
 
-def _wall_wrenches(params, geometry, primitives, centres, radii, veh, p_n, R_nb, nu):
-    """(M, 6) wrenches of every sphere against every primitive of one wall kind, summed."""
+def _wall_wrench(params, geometry, prim, c, r, kin):
+    """NED wrench on the vehicle (``kin``) of its sphere (centre ``c``, radius ``r``)
+    against one wall primitive ``prim`` (zero when apart)."""
+    depth, n, x = geometry(c, r, *prim)
+    F = _contact_force(params, depth, n, _point_velocity(x, kin))
+    return _ned_wrench(F, x, kin)
 
-    def one(c, r, v):
-        def against(*prim):
-            depth, n, x = geometry(c, r, *prim)
-            F = _contact_force(params, depth, n, _point_velocity(x, p_n[v], R_nb[v], nu[v]))
-            return _body_wrench(F, x, p_n[v], R_nb[v])
 
+def _wall_wrenches(params, geometry, primitives, centres, radii, kin):
+    """(M, 6) NED wrenches of every sphere (vehicle ``kin`` per sphere) against every
+    primitive of one wall kind, summed."""
+
+    def one(c, r, k):
+        against = lambda *prim: _wall_wrench(params, geometry, prim, c, r, k)
         return jnp.sum(jax.vmap(against)(*primitives), axis=0)
 
     if primitives[0].shape[0] == 0:
         return jnp.zeros((centres.shape[0], 6))
-    return jax.vmap(one)(centres, radii, veh)
+    return jax.vmap(one)(centres, radii, kin)
+
+
+def _listed_wall_wrenches(params, geometry, primitives, listed, centres, radii, kin):
+    """(M, 6) NED wall wrenches per sphere from the listed (sphere, primitive) pairs only."""
+    sphere, prim, valid = listed
+    if sphere.shape[0] == 0:
+        return jnp.zeros((centres.shape[0], 6))
+    one = lambda i, k: _wall_wrench(
+        params, geometry, tuple(a[k] for a in primitives), centres[i], radii[i], kin[i]
+    )
+    w = jax.vmap(one)(sphere, prim)
+    return jnp.zeros((centres.shape[0], 6)).at[sphere].add(jnp.where(valid[:, None], w, 0.0))
+
+
+def _wall_kinds(walls: Walls):
+    """``(geometry, primitives)`` of the three wall kinds: planes, segments, boxes."""
+    return (
+        (plane_contact, (walls.plane_points, walls.plane_normals)),
+        (segment_contact, (walls.seg_a, walls.seg_b, walls.seg_two_sided)),
+        (box_contact, (walls.box_lo, walls.box_hi)),
+    )
+
+
+def _depths(geometry, primitives, centres, radii):
+    """(M, P) penetration depths [m] of every sphere against every primitive of one kind."""
+    if primitives[0].shape[0] == 0:
+        return jnp.zeros((centres.shape[0], 0))
+    one = lambda c, r: jax.vmap(lambda *prim: geometry(c, r, *prim)[0])(*primitives)
+    return jax.vmap(one)(centres, radii)
+
+
+def wall_candidates(centres, radii, walls: Walls, skin, max_slots: int):
+    """Verlet list of the walls: the (sphere, primitive) pairs closer than ``skin`` [m].
+
+    Parameters
+    ----------
+    centres : (M, 3) NED sphere centres [m]; radii : (M,) [m] (0: padding, never listed)
+    walls : Walls
+    skin : margin [m]: complete while no sphere has moved by ``skin / 2`` (a wall is fixed);
+        one-sided segments are listed when near from either side
+    max_slots : static number of slots per wall kind (at most ``M`` x primitives used)
+
+    Returns
+    -------
+    (tuple per kind of ``(sphere (K,), primitive (K,), valid (K,))``, overflow: bool) --
+    ``overflow`` when a kind has more close pairs than slots.
+    """
+    lists, overflow = [], jnp.asarray(False)
+    for geometry, primitives in _wall_kinds(walls):
+        if geometry is segment_contact:  # near from either side: one may cross the line
+            primitives = (*primitives[:2], jnp.ones_like(primitives[2]))
+        n_prim = primitives[0].shape[0]
+        slots = min(max_slots, centres.shape[0] * n_prim)
+        depth = _depths(geometry, primitives, centres, radii)
+        close = (depth > -skin) & (radii > 0.0)[:, None]
+        (flat,) = jnp.nonzero(close.reshape(-1), size=slots, fill_value=0)
+        count = jnp.sum(close)
+        valid = (jnp.arange(slots) < count) & close.reshape(-1)[flat]
+        lists.append((flat // max(n_prim, 1), flat % max(n_prim, 1), valid))
+        overflow = overflow | (count > slots)
+    return tuple(lists), overflow
 
 
 def contact_wrenches(
@@ -210,6 +270,7 @@ def contact_wrenches(
     walls: Walls | None,
     params: ContactParameters,
     pairs: SpherePairs | None = None,
+    wall_pairs=None,
 ):
     """Total contact wrench on each of N vehicles, body axes, about each body origin.
 
@@ -224,6 +285,9 @@ def contact_wrenches(
     pairs : SpherePairs, optional
         Candidate sphere pairs; default ``all_pairs(shapes)``. From ``grid_pairs`` for large
         fleets (check its overflow flag).
+    wall_pairs : optional
+        Candidate (sphere, primitive) pairs per wall kind from ``wall_candidates``; default
+        every sphere against every primitive.
 
     Returns
     -------
@@ -240,27 +304,30 @@ def contact_wrenches(
     veh = jnp.repeat(jnp.arange(n_veh), s)
     pairs = all_pairs(shapes) if pairs is None else pairs
 
-    w_i, w_j = jax.vmap(lambda i, j: _pair_wrenches(params, i, j, centres, radii, veh, p_n, R, nu))(
+    kin = _kinematics(p_n, R, nu)
+    w_i, w_j = jax.vmap(lambda i, j: _pair_wrenches(params, i, j, centres, radii, veh, kin))(
         pairs.i, pairs.j
     )
     keep = pairs.valid[:, None]
-    out = jnp.zeros((n_veh, 6))
+    out = jnp.zeros((n_veh, 6))  # NED wrenches about each origin
     out = out.at[veh[pairs.i]].add(jnp.where(keep, w_i, 0.0))
     out = out.at[veh[pairs.j]].add(jnp.where(keep, w_j, 0.0))
-    if walls is None:
-        return out
-
-    kinds = (
-        (plane_contact, (walls.plane_points, walls.plane_normals)),
-        (segment_contact, (walls.seg_a, walls.seg_b, walls.seg_two_sided)),
-        (box_contact, (walls.box_lo, walls.box_hi)),
-    )
-    per_sphere = sum(
-        _wall_wrenches(params, geometry, prims, centres, radii, veh, p_n, R, nu)
-        for geometry, prims in kinds
-    )
-    per_sphere = jnp.where((radii > 0.0)[:, None], per_sphere, 0.0)
-    return out + per_sphere.reshape(n_veh, s, 6).sum(axis=1)
+    if walls is not None:
+        kin_s = kin[veh]
+        if wall_pairs is None:
+            per_sphere = sum(
+                _wall_wrenches(params, geometry, prims, centres, radii, kin_s)
+                for geometry, prims in _wall_kinds(walls)
+            )
+        else:
+            per_sphere = sum(
+                _listed_wall_wrenches(params, geometry, prims, listed, centres, radii, kin_s)
+                for (geometry, prims), listed in zip(_wall_kinds(walls), wall_pairs, strict=True)
+            )
+        per_sphere = jnp.where((radii > 0.0)[:, None], per_sphere, 0.0)
+        out = out + per_sphere.reshape(n_veh, s, 6).sum(axis=1)
+    to_body = jax.vmap(lambda R_i, w: jnp.concatenate([matvec(R_i.T, w[:3]), matvec(R_i.T, w[3:])]))
+    return to_body(R, out)  # r_b x F_b = R^T (r x F): one rotation per vehicle
 
 
 class WallContact(eqx.Module):
@@ -283,126 +350,3 @@ class WallContact(eqx.Module):
         return contact_wrenches(
             s.p_n[None], s.R_nb[None], s.nu[None], self.shapes, self.walls, self.params
         )[0]
-
-
-BROAD_PHASES = ("all_pairs", "grid", "neighbour_list")
-
-
-class FleetContacts(eqx.Module):
-    """The fleet's ``interaction``: contacts between all vehicles and with the walls.
-
-    ``FleetContacts(shapes, walls, params)(t, X) -> (N, 6)`` for ``simulate_fleet``: body
-    wrenches about each origin from the states ``X`` (N, n_x) (position, quaternion and body
-    velocity blocks of the rigid-body layout).
-
-    Candidate pairs (``broad_phase``):
-
-    - ``"all_pairs"`` (default): every pair of spheres of different vehicles, fixed at
-      construction (exact; cost N^2), the reference;
-    - ``"grid"``: a cell list rebuilt at every evaluation (``grid_pairs``, cost about N);
-    - ``"neighbour_list"``: a Verlet list from a cell list, ``skin`` [m] wide, ``max_pairs``
-      slots (default one per sphere), built at a step start (``prepare``, which
-      ``simulate_fleet`` calls every step) and kept until a sphere has moved by ``skin / 4``;
-      the RK4 stages only evaluate those pairs (cost about N, with the smallest constant).
-
-    ``planar=True`` keys the cells on north and east only (a fleet in one plane). If a cell
-    overflows its ``max_per_cell``, the list its ``max_pairs``, or a sphere moves by ``skin /
-    2`` within a step, the wrenches are NaN, so the run stops as diverged instead of losing
-    contacts silently, and ``check(fleet)`` names the first saved time at which a cell or the
-    list overflowed.
-    """
-
-    shapes: CollisionShapes
-    walls: Walls | None
-    params: ContactParameters
-    pairs: SpherePairs | None
-    skin: jax.Array
-    broad_phase: str = eqx.field(static=True)
-    max_per_cell: int = eqx.field(static=True)
-    max_pairs: int = eqx.field(static=True)
-    planar: bool = eqx.field(static=True)
-
-    def __init__(
-        self,
-        shapes,
-        walls=None,
-        params=None,
-        broad_phase="all_pairs",
-        max_per_cell=8,
-        *,
-        skin=0.2,
-        max_pairs=None,
-        planar=False,
-    ):
-        if broad_phase not in BROAD_PHASES:
-            raise ValueError(f"broad_phase must be one of {BROAD_PHASES}, got {broad_phase!r}")
-        if not skin > 0.0:
-            raise ValueError(f"FleetContacts: skin must be > 0 [m], got {skin}")
-        self.shapes = shapes
-        self.walls = walls
-        self.params = params if params is not None else ContactParameters()
-        self.broad_phase = broad_phase
-        self.max_per_cell = int(max_per_cell)
-        self.pairs = all_pairs(shapes) if broad_phase == "all_pairs" else None
-        self.skin = jnp.asarray(float(skin))
-        n_spheres = int(np.prod(shapes.radii.shape))
-        self.max_pairs = n_spheres if max_pairs is None else int(max_pairs)
-        self.planar = bool(planar)
-
-    def _list(self, X):
-        return neighbour_pairs(
-            X[:, 0:3], X[:, 3:7], self.shapes, self.skin, self.max_pairs, self.max_per_cell,
-            self.planar,
-        )  # fmt: skip
-
-    def prepare(self, X, previous=None):
-        """Step-start data of the ``"neighbour_list"`` phase (None for the others).
-
-        The list ``previous`` (from the last step) is kept while no sphere has moved by
-        ``skin / 4`` since it was built, and rebuilt otherwise: the stages of a step that moves
-        every sphere by less than another ``skin / 4`` then never find it incomplete.
-        """
-        if self.broad_phase != "neighbour_list":
-            return None
-        build = lambda: (*self._list(X), X[:, 0:3], X[:, 3:7])
-        if previous is None:
-            return build()
-        stale = skin_exceeded(
-            X[:, 0:3], X[:, 3:7], previous[2], previous[3], self.shapes, self.skin, 0.25
-        )
-        return jax.lax.cond(stale, build, lambda: previous)
-
-    def __call__(self, t, X, prepared=None):
-        """``(N, 6)`` contact wrenches [N, N m]; ``prepared`` from ``prepare`` at step start."""
-        p_n, q_nb, nu = X[:, 0:3], X[:, 3:7], X[:, 7:13]
-        if self.pairs is not None:
-            return contact_wrenches(p_n, q_nb, nu, self.shapes, self.walls, self.params, self.pairs)
-        if self.broad_phase == "grid":
-            pairs, overflow = grid_pairs(
-                p_n, q_nb, self.shapes, self.max_per_cell, None, self.planar
-            )
-        else:
-            pairs, overflow, p_ref, q_ref = self.prepare(X) if prepared is None else prepared
-            overflow = overflow | skin_exceeded(p_n, q_nb, p_ref, q_ref, self.shapes, self.skin)
-        tau = contact_wrenches(p_n, q_nb, nu, self.shapes, self.walls, self.params, pairs)
-        return jnp.where(overflow, jnp.nan, tau)
-
-    def check(self, fleet):
-        """Raise ``ContactOverflowError`` naming the first saved time a cell or list overflowed."""
-        if self.pairs is not None:
-            return
-        if self.broad_phase == "grid":
-            flag = lambda X: grid_pairs(
-                X[:, 0:3], X[:, 3:7], self.shapes, self.max_per_cell, None, self.planar
-            )[1]
-        else:
-            flag = lambda X: self._list(X)[1]
-        bad = np.flatnonzero(np.asarray(jax.vmap(flag)(jnp.asarray(fleet.states))))
-        if bad.size:
-            listed = self.broad_phase == "neighbour_list"
-            what = f", or more than {self.max_pairs} pairs were within the skin," if listed else ""
-            raise ContactOverflowError(
-                f"a contact grid cell held more than {self.max_per_cell} spheres{what} at "
-                f"t = {float(fleet.time[bad[0]]):.6g} s; raise max_per_cell"
-                + (" or max_pairs" if listed else "")
-            )

@@ -33,6 +33,8 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from ..frames import dot
+
 __all__ = [
     "CollisionShapes",
     "Walls",
@@ -210,15 +212,9 @@ def make_walls(*items) -> Walls:
     )
 
 
-def _dot(a, b):
-    """``a . b`` as an elementwise product and sum: under ``vmap`` XLA fuses it with its
-    neighbours, where ``a @ b`` would be one small batched ``dot`` per product (slow on CPU)."""
-    return jnp.sum(a * b, axis=-1)
-
-
 def safe_norm(v):
     """``|v|`` with a zero (not NaN) gradient at ``v = 0``."""
-    vv = jnp.sum(v * v)
+    vv = dot(v, v)
     return jnp.where(vv > 0.0, jnp.sqrt(jnp.where(vv > 0.0, vv, 1.0)), 0.0)
 
 
@@ -230,19 +226,19 @@ def unit_or(v, fallback):
 
 def plane_contact(c, r, point, normal):
     """(depth [m], normal into the sphere, contact point [m]) of a sphere and a half-space."""
-    s = _dot(c - point, normal)
+    s = dot(c - point, normal)
     return r - s, normal, c - s * normal
 
 
 def segment_contact(c, r, a, b, two_sided):
     """(depth, normal, contact point) of a sphere and a vertical floor-plan wall."""
     d = b - a
-    t = jnp.clip(_dot(c[:2] - a, d) / _dot(d, d), 0.0, 1.0)
+    t = jnp.clip(dot(c[:2] - a, d) / dot(d, d), 0.0, 1.0)
     q = a + t * d
     w = c[:2] - q
-    front = jnp.array([-d[1], d[0]]) / jnp.sqrt(_dot(d, d))
+    front = jnp.array([-d[1], d[0]]) / jnp.sqrt(dot(d, d))
     n2 = unit_or(w, front)
-    visible = (two_sided > 0.5) | (_dot(w, front) >= 0.0)
+    visible = (two_sided > 0.5) | (dot(w, front) >= 0.0)
     depth = jnp.where(visible, r - safe_norm(w), _INACTIVE)
     return depth, jnp.array([n2[0], n2[1], 0.0]), jnp.array([q[0], q[1], c[2]])
 
@@ -276,5 +272,6 @@ def as_dcm(attitude):
 
 def world_centres(p_n, R_nb, shapes: CollisionShapes):
     """(N*S, 3) NED sphere centres [m] of ``shapes`` at positions ``p_n`` (N, 3) [m]."""
-    offsets = jnp.sum(R_nb[:, None, :, :] * shapes.centres_b[:, :, None, :], axis=-1)
+    c_b = shapes.centres_b  # (N, S, 3); R c_b as a sum of scaled columns (fuses, no reduce)
+    offsets = sum(R_nb[:, None, :, k] * c_b[:, :, k, None] for k in range(3))
     return (p_n[:, None, :] + offsets).reshape(-1, 3)

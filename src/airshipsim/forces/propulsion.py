@@ -37,7 +37,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ..frames import force_wrench
+from ..frames import dot, force_wrench
 from .context import FlightState
 from .mixers import (  # the mixers of the layouts below, re-exported
     differential_pair_mixing,
@@ -84,7 +84,7 @@ def rodrigues(d, k, angle):
     jax.Array, shape (3,)
     """
     c, s = jnp.cos(angle), jnp.sin(angle)
-    return d * c + jnp.cross(k, d) * s + k * (k @ d) * (1.0 - c)
+    return d * c + jnp.cross(k, d) * s + k * dot(k, d) * (1.0 - c)
 
 
 class Thruster(eqx.Module):

@@ -31,6 +31,8 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from ...frames import dot
+
 __all__ = [
     "AirData",
     "TINY_SPEED_SQ",
@@ -80,7 +82,7 @@ def safe_norm(x, tiny=TINY_SPEED_SQ):
         Threshold on ``x @ x`` [units of x squared].
     """
     x = jnp.asarray(x)
-    xx = jnp.sum(x * x)
+    xx = dot(x, x)
     small = xx < tiny
     return jnp.where(small, 0.0, jnp.sqrt(jnp.where(small, 1.0, xx)))
 

@@ -38,14 +38,14 @@ import jax
 import jax.numpy as jnp
 
 from ...environment.wind import SteadyWind
-from ...frames import matvec
+from ...frames import dot, matvec
 from ..context import FlightState, air_velocities_at, air_velocity_at
 
 __all__ = ["HullAero", "FinAero", "SurfaceAero", "GondolaAero", "stall_factor"]
 
 
 def _speed(v):
-    return jnp.sqrt(v @ v + 1e-300)
+    return jnp.sqrt(dot(v, v) + 1e-300)
 
 
 def stall_factor(v_axial, v_normal, alpha_stall):
