@@ -108,3 +108,12 @@ def test_transport_wrench_and_mass_matrix(rng):
     np.testing.assert_allclose(
         frames.transport_mass_matrix(M_O, -r), m * np.diag([1, 1, 1, 0, 0, 0]), atol=1e-12
     )
+    # NumPy in, NumPy out (build time), equal to the JAX path; traced inputs stay JAX
+    M_P = rng.normal(size=(6, 6))
+    M_np = frames.transport_mass_matrix(M_P, r)
+    assert isinstance(M_np, np.ndarray) and isinstance(frames.skew(r), np.ndarray)
+    M_jax = frames.transport_mass_matrix(jnp.asarray(M_P), jnp.asarray(r))
+    assert isinstance(M_jax, jax.Array)
+    np.testing.assert_allclose(M_np, M_jax, rtol=0, atol=1e-13 * np.abs(M_np).max())
+    traced = jax.jit(lambda a: frames.transport_mass_matrix(M_P, a))(jnp.asarray(r))
+    np.testing.assert_allclose(traced, M_np, rtol=0, atol=1e-13 * np.abs(M_np).max())

@@ -84,6 +84,17 @@ def test_uett_hull_integrals_I1_I3():
     assert hi.I3 == pytest.approx((a_x0 * (X0 - 4.35) - v_part) / (sh * 9.0), rel=1e-12)
 
 
+def test_hull_integrals_are_kept_per_hull_and_station():
+    """The cached integrals are those of the quadrature, and a different hull or station is
+    computed afresh (the cache keys on the frozen hull's fields and on x0)."""
+    fresh = UETT._hull_integrals(X0)
+    assert UETT.hull_integrals(X0) == fresh
+    assert DoubleEllipsoid(3.9, 5.1, 1.1).hull_integrals(X0) == fresh  # equal hull: shared
+    assert DoubleEllipsoid(4.0, 5.1, 1.1).hull_integrals(X0) != fresh
+    assert UETT.hull_integrals(X0 + 0.1) != fresh
+    assert UETT.hull_integrals(X0 + 0.1) == UETT._hull_integrals(X0 + 0.1)
+
+
 def test_uett_J1_J2_are_the_geometric_values_not_the_papers():
     # EQUATIONS 002.2 / 002.4 item 6: the paper's J1 = 0.9315 and J2 = -0.1086 are NOT
     # reproducible from this geometry. The [x0, L] integrals of the definitions give

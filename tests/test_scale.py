@@ -99,6 +99,22 @@ def test_vectorized_initial_states_match_to_state():
         np.testing.assert_allclose(chunk.x0[k], initial.to_state(model), rtol=0, atol=1e-15)
 
 
+def test_dispersed_vehicles_take_their_own_extra_states():
+    """Dispersed MC500 fuel mass: each run's x0 is the base initial state of its own model
+    (the fuel state starts at the drawn mass), as ``to_state`` gives it run by run."""
+    scenario = sc.Scenario(
+        "mc500", duration=0.2, dt=0.1,
+        initial=asim.InitialState(position_n=(0.0, 0.0, -100.0), velocity_b=(5.0, 0.0, 0.0)),
+    )  # fmt: skip
+    values = {"vehicle.tanks[0].mass": [20.0, 30.0, 41.5]}
+    chunk = ChunkInputs(scenario, values, 3)
+    for k, fuel in enumerate(values["vehicle.tanks[0].mass"]):
+        spec = sc.scenario.set_path(scenario.vehicle, "tanks[0].mass", fuel)
+        expected = np.asarray(scenario.initial.to_state(asim.build_model(spec)))
+        np.testing.assert_array_equal(chunk.x0[k], expected)
+        assert chunk.x0[k][13] == fuel
+
+
 def test_dask_local_cluster_gives_bitwise_identical_runs(local_10k, tmp_path):
     distributed = pytest.importorskip("dask.distributed")
     sweep, local = local_10k

@@ -19,7 +19,9 @@ Shepperd, S. W. (1978). Quaternion from rotation matrix. *J. Guidance and Contro
 
 from __future__ import annotations
 
+import jax
 import jax.numpy as jnp
+import numpy as np
 
 __all__ = [
     "dot",
@@ -70,6 +72,13 @@ def matvec(A, x):
     return sum(A[:, j] * x[j] for j in range(A.shape[1]))
 
 
+def _array_module(*arrays):
+    """``jax.numpy`` if an argument is a JAX array (or a tracer), else NumPy: the matrices
+    that ``build_model`` assembles from plain numbers cost one eager XLA call per element
+    otherwise (about 6 ms of a 19 ms UETT build)."""
+    return jnp if any(isinstance(a, jax.Array) for a in arrays) else np
+
+
 def skew(v):
     """Skew-symmetric cross-product matrix ``S(v)`` with ``S(v) @ a == cross(v, a)``.
 
@@ -80,11 +89,13 @@ def skew(v):
 
     Returns
     -------
-    jax.Array, shape (3, 3)
+    array, shape (3, 3)
+        A ``jax.Array``, or a NumPy array when ``v`` is not a JAX array.
     """
-    v = jnp.asarray(v)
-    zero = jnp.zeros_like(v[0])
-    return jnp.array(
+    xp = _array_module(v)
+    v = xp.asarray(v)
+    zero = xp.zeros_like(v[0])
+    return xp.array(
         [
             [zero, -v[2], v[1]],
             [v[2], zero, -v[0]],
@@ -297,12 +308,13 @@ def transport_matrix(r):
     Parameters
     ----------
     r : array_like, shape (3,)
-        Position of P relative to O, body axes [m].
+        Position of P relative to O, body axes [m]; NumPy in, NumPy out (``skew``).
     """
-    eye = jnp.eye(3)
-    top = jnp.hstack([eye, -skew(r)])
-    bottom = jnp.hstack([jnp.zeros((3, 3)), eye])
-    return jnp.vstack([top, bottom])
+    xp = _array_module(r)
+    eye = xp.eye(3)
+    top = xp.hstack([eye, -skew(r)])
+    bottom = xp.hstack([xp.zeros((3, 3)), eye])
+    return xp.vstack([top, bottom])
 
 
 def transport_wrench(tau_P, r):
@@ -344,6 +356,7 @@ def transport_mass_matrix(M_P, r):
     Kinetic energy is invariant: ``0.5 nu_P.T M_P nu_P = 0.5 nu_O.T (H.T M_P H) nu_O``, so
     ``M_O = H(r).T @ M_P @ H(r)`` (Fossen 2021, eq. 3.43). Applied to
     ``diag(m I, I_g)`` at the CG this gives the rigid-body ``M_RB`` with the CG offset.
+    NumPy when neither argument is a JAX array (``skew``).
     """
     H = transport_matrix(r)
     return H.T @ M_P @ H

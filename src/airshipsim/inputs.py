@@ -12,6 +12,7 @@ import numpy as np
 
 from .dynamics import require_planar
 from .frames import euler_to_quat, quat_normalize
+from .state import RIGID_BODY_LAYOUT
 
 __all__ = ["InitialState", "InputSchedule", "Controller"]
 
@@ -52,11 +53,19 @@ class InitialState:
 
     def to_state(self, model) -> jax.Array:
         """State vector ``x0`` for ``model`` (extra states, if any, start at zero)."""
+        rigid = self.rigid_state()
+        x0 = jnp.concatenate([rigid, jnp.asarray(self.extra_state(model))])
+        if model.options.planar:
+            require_planar(x0, "InitialState")
+        return x0
+
+    def rigid_state(self) -> jax.Array:
+        """``[p_n, q_nb, nu]`` (13,): the rigid-body part of ``to_state``, for any model."""
         if self.quaternion is not None:
             q = quat_normalize(jnp.asarray(self.quaternion, dtype=float))
         else:
             q = euler_to_quat(*jnp.asarray(self.euler, dtype=float))
-        rigid = jnp.concatenate(
+        return jnp.concatenate(
             [
                 jnp.asarray(self.position_n, dtype=float),
                 q,
@@ -64,7 +73,11 @@ class InitialState:
                 jnp.asarray(self.rates_b, dtype=float),
             ]
         )
-        n_rigid = rigid.shape[0]
+
+    def extra_state(self, model) -> np.ndarray:
+        """The states after the rigid body (actuators, masses): the model's initial values,
+        overridden by ``extra``."""
+        n_rigid = RIGID_BODY_LAYOUT.size
         extra = np.zeros(model.n_states - n_rigid)
         defaults = np.asarray(model.initial_extra, dtype=float)
         extra[: defaults.shape[0]] = defaults
@@ -75,10 +88,7 @@ class InitialState:
                     f"InitialState.extra: no state {name!r}; the extra states are {list(names)}"
                 )
             extra[names.index(name)] = float(value)
-        x0 = jnp.concatenate([rigid, jnp.asarray(extra)])
-        if model.options.planar:
-            require_planar(x0, "InitialState")
-        return x0
+        return extra
 
 
 class InputSchedule(eqx.Module):

@@ -68,11 +68,14 @@ def rigid_body_mass_matrix(mass, r_g, inertia_g):
 
     Returns
     -------
-    jax.Array, shape (6, 6)
-        ``[[m I, -m S(r_g)], [m S(r_g), I_g - m S(r_g)^2]]`` [kg, kg m, kg m^2].
+    array, shape (6, 6)
+        ``[[m I, -m S(r_g)], [m S(r_g), I_g - m S(r_g)^2]]`` [kg, kg m, kg m^2]; a NumPy
+        array when no argument is a JAX array (``frames.skew``).
     """
-    M_cg = jax.scipy.linalg.block_diag(mass * jnp.eye(3), jnp.asarray(inertia_g))
-    return transport_mass_matrix(M_cg, jnp.asarray(r_g))
+    xp = jnp if any(isinstance(a, jax.Array) for a in (mass, r_g, inertia_g)) else np
+    zero = xp.zeros((3, 3))
+    M_cg = xp.block([[mass * xp.eye(3), zero], [zero, xp.asarray(inertia_g)]])
+    return transport_mass_matrix(M_cg, xp.asarray(r_g))
 
 
 class Lags(eqx.Module):
@@ -257,7 +260,7 @@ def build_model(
     M_A = np.zeros((6, 6))
     if spec.added_mass is not None:
         M_A_point, point = added_mass_matrix(spec)
-        M_A = np.asarray(transport_mass_matrix(jnp.asarray(M_A_point), point - origin))
+        M_A = np.asarray(transport_mass_matrix(np.asarray(M_A_point), point - origin))
     forces, vehicle_inputs = aerodynamic_modules(spec, origin, centre, M_A)
     thrusters, thrust_inputs = propulsion_modules(spec, origin, len(vehicle_inputs))
     forces = forces + thrusters

@@ -234,12 +234,13 @@ def _catmull_rom_coefficients(components):
     """(N, 12) coefficients ``[a0, a1, a2, a3]`` (each u, v, w) of the periodic Catmull-Rom
     cubic ``a0 + a1 f + a2 f^2 + a3 f^3`` on interval ``[xi_k, xi_k+1]``, from the nodes
     ``P_k-1 .. P_k+2`` of ``components`` (3, N) (Catmull & Rom 1974)."""
-    p0, p1, p2, p3 = (jnp.roll(components, -shift, axis=1) for shift in (-1, 0, 1, 2))
-    a = jnp.stack(
+    xp = np if isinstance(components, np.ndarray) else jnp
+    p0, p1, p2, p3 = (xp.roll(components, -shift, axis=1) for shift in (-1, 0, 1, 2))
+    a = xp.stack(
         [p1, 0.5 * (p2 - p0), p0 - 2.5 * p1 + 2.0 * p2 - 0.5 * p3,
          0.5 * (p3 - p0) + 1.5 * (p1 - p2)]
     )  # fmt: skip
-    return jnp.transpose(a, (2, 0, 1)).reshape(components.shape[1], 12)
+    return xp.transpose(a, (2, 0, 1)).reshape(components.shape[1], 12)
 
 
 def _sample_component(rng_normal, sigma, scale_length, component, n, spacing):
@@ -298,7 +299,10 @@ class DrydenTurbulence(Wind):
             raise ValueError("components must have shape (3, N)")
         if self.components.shape[1] < 4:
             raise ValueError("the grid needs at least 4 points")
-        self.coefficients = _catmull_rom_coefficients(self.components)
+        concrete = not isinstance(components, jax.core.Tracer)  # built from numbers: NumPy
+        self.coefficients = jnp.asarray(
+            _catmull_rom_coefficients(np.asarray(self.components) if concrete else self.components)
+        )
         self.spacing = jnp.asarray(spacing, dtype=float)
         self.heading_deg = jnp.asarray(heading_deg, dtype=float)
         self.origin = jnp.asarray(origin, dtype=float).reshape(3)

@@ -38,6 +38,7 @@ from ..frames import euler_to_quat
 from ..inputs import Controller, InitialState, InputSchedule
 from ..model import build_model
 from ..simulate import METHODS, _steps
+from ..state import RIGID_BODY_LAYOUT
 from ..vehicle import VehicleSpec
 
 __all__ = ["Scenario", "EnvironmentSetup", "TurbulenceSetup", "ChunkInputs", "NAMESPACES"]
@@ -272,15 +273,20 @@ class ChunkInputs:
 def _initial_states(initials, models, scenario):
     """(B, n_x) initial states, ``InitialState.to_state`` of each run.
 
-    Runs that share the nominal model and differ from the base initial state only in
-    position, Euler angles, velocity or rates take a vectorized path (one ``euler_to_quat``
-    over the batch instead of B calls, 3 ms each); the rest call ``to_state`` one by one.
+    Runs that share the base initial state (dispersed vehicles) share its rigid-body part
+    and take the extra states of their own model; runs that share the nominal model and
+    differ from the base only in position, Euler angles, velocity or rates take a vectorized
+    path (one ``euler_to_quat`` over the batch instead of B calls, 3 ms each); the rest call
+    ``to_state`` one by one.
     """
     nominal = scenario.nominal_model()
     base = scenario.initial
     x_base = np.asarray(base.to_state(nominal))
-    if all(i is base for i in initials) and all(m is nominal for m in models):
-        return np.tile(x_base, (len(initials), 1))
+    if all(i is base for i in initials):
+        if all(m is nominal for m in models):
+            return np.tile(x_base, (len(initials), 1))
+        rigid = x_base[: RIGID_BODY_LAYOUT.size]  # checked planar with the nominal model
+        return np.stack([np.concatenate([rigid, base.extra_state(m)]) for m in models])
     simple = all(
         m is nominal and i.quaternion is None and i.extra == base.extra
         for i, m in zip(initials, models, strict=True)

@@ -18,6 +18,7 @@ tests check each closed form against the quadrature.
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import NamedTuple
 
@@ -79,6 +80,14 @@ def _gauss(f, lo, hi, breaks=()):
     half = 0.5 * (b - a)
     nodes = a[:, None] + half[:, None] * (_GL_X[None, :] + 1.0)
     return float(np.sum(half * (f(nodes.ravel()).reshape(nodes.shape) @ _GL_W)))
+
+
+@functools.lru_cache(maxsize=256)
+def _cached_hull_integrals(hull, x0):
+    """``hull.hull_integrals(x0)`` kept per (frozen, hashable) hull and ``x0``: the adaptive
+    quadratures cost about 6 ms, and a sweep over other vehicle parameters rebuilds the
+    model of the same hull once per run."""
+    return hull._hull_integrals(x0)
 
 
 def _spheroid_area(a, b):
@@ -304,6 +313,12 @@ class AxisymmetricHull:
         x0 = as_float(type(self).__name__, "x0", x0, minimum=0.0)
         if x0 > self.length:
             raise SpecError(type(self).__name__, "x0", f"must be <= length {self.length}, got {x0}")
+        try:
+            return _cached_hull_integrals(self, x0)
+        except TypeError:  # a hull with unhashable fields: computed every time
+            return self._hull_integrals(x0)
+
+    def _hull_integrals(self, x0):
         sh, L, xm = self.reference_area, self.length, self.centre_of_volume
         a0 = float(self.section_area(x0))
         i3 = (a0 * (x0 - xm) - PI * self._integral(self._r2, 0.0, x0)) / (sh * L)

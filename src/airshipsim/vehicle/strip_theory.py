@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import math
 
-import jax.numpy as jnp
 import numpy as np
 from scipy.optimize import minimize_scalar
 
@@ -222,7 +221,7 @@ def strip_theory_added_mass(
         i_strip = rho * float(w @ (area * (s_c - s) ** 2))
         i_air = i_strip + rho * float(w @ (area * R * R)) / 4.0
         dM = _strip_block((k2 - 1.0) * m0, 0.0, k_rot * i_air - i_strip)  # about C
-        M += np.asarray(transport_mass_matrix(jnp.asarray(dM), jnp.array([s_ref - s_c, 0.0, 0.0])))
+        M += transport_mass_matrix(np.asarray(dM), np.array([s_ref - s_c, 0.0, 0.0]))
     if fin_height is not None:
         F0 = F1 = F2 = F44 = 0.0
         for e0, e1 in _support(fin_height, L, n):
