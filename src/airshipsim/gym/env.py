@@ -138,25 +138,26 @@ def _kernel_task(task):
 def _vector_step(dyn):
     """``(state, actions, max_steps) -> (state, obs, reward, terminated, truncated)`` for the
     batch; sub-environments whose episode ended at the previous step start a new one
-    instead (the new episodes are drawn only on steps where some are due: ``lax.cond``)."""
+    instead (the new episodes and the next keys are drawn only on steps where some are due:
+    ``lax.cond``)."""
     step_all = jax.vmap(dyn.step)
 
     def fresh_all(keys, x, origin, target):
         x0, origin0, target0 = jax.vmap(dyn.initial)(keys)
-        return x0, origin0, target0, jax.vmap(dyn.observe)(x0, target0)
+        key_next = jax.vmap(lambda k: jax.random.split(k)[1])(keys)  # as after reset
+        return x0, origin0, target0, jax.vmap(dyn.observe)(x0, target0), key_next
 
     def keep(keys, x, origin, target):
-        return x, origin, target, jnp.zeros((x.shape[0], N_OBS), jnp.float32)
+        return x, origin, target, jnp.zeros((x.shape[0], N_OBS), jnp.float32), keys
 
     def step(state, actions, max_steps):
         x, target, t, origin, steps, key, done = state
         x1, target1, t1, obs1, reward1, term1 = step_all(x, target, t, actions, origin)
         steps1 = steps + 1
         trunc1 = steps1 >= max_steps
-        x0, origin0, target0, obs0 = jax.lax.cond(
+        x0, origin0, target0, obs0, key_next = jax.lax.cond(
             jnp.any(done), fresh_all, keep, key, x, origin, target
         )
-        key_next = jax.vmap(lambda k: jax.random.split(k)[1])(key)  # as after reset
 
         def pick(fresh, stepped):
             mask = done.reshape(done.shape + (1,) * (jnp.ndim(stepped) - 1))
