@@ -1,4 +1,4 @@
-"""Contacts inside a fleet (forces/contact.py FleetContacts as simulate_fleet's interaction)."""
+"""Contacts inside a fleet (forces/fleet_contacts.py: FleetContacts as the interaction)."""
 
 from __future__ import annotations
 

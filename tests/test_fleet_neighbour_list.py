@@ -17,6 +17,7 @@ from airshipsim.cases.seed000 import mission1
 from airshipsim.forces.broad_phase import (
     ContactOverflowError,
     grid_pairs,
+    moved_beyond,
     neighbour_pairs,
     skin_exceeded,
 )
@@ -28,6 +29,7 @@ from airshipsim.forces.contact_geometry import (
     plane,
     room,
     segment,
+    sphere_chain,
     sphere_shape,
     stack_shapes,
     world_centres,
@@ -130,6 +132,30 @@ def test_wall_list_equals_every_sphere_against_every_wall():
     np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
 
 
+def test_wall_list_with_sphere_chains_and_padding():
+    """Vehicles of 1 to 3 spheres (padded to 3) against the same walls: the listed wrenches
+    equal every sphere against every wall to 1e-12, and no padding sphere is listed."""
+    rng = np.random.default_rng(11)
+    n = 40
+    chains = [sphere_chain(1.2, 0.5, int(k)) for k in rng.integers(1, 4, n)]
+    shapes = stack_shapes(chains)
+    p = jnp.asarray(np.c_[rng.uniform(0.2, 11.8, (n, 2)), np.zeros(n)])
+    psi = rng.uniform(-np.pi, np.pi, n)
+    q = jnp.asarray(np.c_[np.cos(psi / 2), np.zeros((n, 2)), np.sin(psi / 2)])
+    nu = jnp.asarray(rng.normal(size=(n, 6)) * np.array([1, 1, 0, 0, 0, 1]))
+    radii = shapes.radii.reshape(-1)
+    assert int(np.sum(np.asarray(radii) == 0.0)) > 10  # padding present
+    centres = world_centres(p, as_dcm(q), shapes)
+    listed, overflow = wall_candidates(centres, radii, WALLS, 0.2, radii.shape[0])
+    assert not bool(overflow)
+    for sphere, _, valid in listed:
+        assert np.all(np.asarray(radii)[np.asarray(sphere)[np.asarray(valid)]] > 0.0)
+    ref = np.asarray(contact_wrenches(p, q, nu, shapes, WALLS, PARAMS))
+    assert np.count_nonzero(np.abs(ref).sum(1)) > 5
+    got = np.asarray(contact_wrenches(p, q, nu, shapes, WALLS, PARAMS, None, listed))
+    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+
+
 def test_wall_list_overflow_is_flagged():
     """Three spheres on one plane with two slots per wall kind: overflow; with three: none."""
     p = jnp.asarray([[0.3, 1.0 * k + 1.0, 0.0] for k in range(3)])
@@ -154,6 +180,10 @@ def test_list_overflow_and_skin_are_reported():
     moved = p.at[1, 0].add(0.0499)
     assert not bool(skin_exceeded(moved, q, p, q, shapes, 0.1))
     assert bool(skin_exceeded(moved.at[1, 0].add(0.0002), q, p, q, shapes, 0.1))
+    radii = shapes.radii.reshape(-1)  # the same on centres (what FleetContacts checks)
+    assert not bool(moved_beyond(moved, p, radii, 0.05))
+    assert bool(moved_beyond(moved.at[1, 0].add(0.0002), p, radii, 0.05))
+    assert not bool(moved_beyond(moved.at[1, 0].add(1.0), p, radii.at[1].set(0.0), 0.05))
 
 
 def test_neighbour_list_flies_mission1_like_all_pairs():

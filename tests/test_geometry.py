@@ -87,8 +87,13 @@ def test_uett_hull_integrals_I1_I3():
 def test_hull_integrals_are_kept_per_hull_and_station():
     """The cached integrals are those of the quadrature, and a different hull or station is
     computed afresh (the cache keys on the frozen hull's fields and on x0)."""
+    from airshipsim.vehicle.hull_base import _cached_hull_integrals
+
     fresh = UETT._hull_integrals(X0)
     assert UETT.hull_integrals(X0) == fresh
+    hits = _cached_hull_integrals.cache_info().hits
+    assert UETT.hull_integrals(X0) is UETT.hull_integrals(X0)  # the kept object
+    assert _cached_hull_integrals.cache_info().hits == hits + 2
     assert DoubleEllipsoid(3.9, 5.1, 1.1).hull_integrals(X0) == fresh  # equal hull: shared
     assert DoubleEllipsoid(4.0, 5.1, 1.1).hull_integrals(X0) != fresh
     assert UETT.hull_integrals(X0 + 0.1) != fresh

@@ -464,6 +464,19 @@ def test_interpolant_equals_the_catmull_rom_weights_of_the_nodes(small_field):
     np.testing.assert_allclose(got, expected, rtol=0, atol=1e-12 * np.abs(comps).max())
 
 
+def test_field_built_inside_jit_equals_the_eager_one(small_field):
+    """The interval coefficients from traced nodes (JAX) = from concrete ones (NumPy)."""
+    xi = jnp.linspace(-30.0, 400.0, 37)
+
+    def lookups(components):
+        field = asim.DrydenTurbulence(components, small_field.spacing)
+        return jax.vmap(field.components_at)(xi)
+
+    eager = np.asarray(lookups(small_field.components))
+    traced = np.asarray(jax.jit(lookups)(small_field.components))
+    np.testing.assert_allclose(traced, eager, rtol=0, atol=1e-13 * np.abs(eager).max())
+
+
 def test_periodic_wrap_and_advection(small_field):
     e = np.asarray(small_field.axes()[0])
     p = np.array([40.0, 25.0, -80.0])

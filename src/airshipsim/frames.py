@@ -24,6 +24,7 @@ import jax.numpy as jnp
 import numpy as np
 
 __all__ = [
+    "array_module",
     "dot",
     "matvec",
     "skew",
@@ -50,8 +51,8 @@ def dot(a, b):
     """``a . b`` over the last axis, written as a sum of products.
 
     Elementwise, so that under ``vmap`` XLA fuses it with its neighbours; ``jnp.sum(a * b)``
-    over a short axis is a reduction, compiled as a kernel of its own on CPU (the sphere
-    centres of 1,000 contacts: 19 -> 7 us, bench/fleet.py).
+    over a short axis is a reduction, compiled as a kernel of its own on CPU (written out
+    the same way, the sphere centres of 1,000 contacts took 7 us instead of 19, bench/fleet.py).
     """
     a, b = jnp.asarray(a), jnp.asarray(b)
     return sum(a[..., k] * b[..., k] for k in range(a.shape[-1]))
@@ -72,7 +73,7 @@ def matvec(A, x):
     return sum(A[:, j] * x[j] for j in range(A.shape[1]))
 
 
-def _array_module(*arrays):
+def array_module(*arrays):
     """``jax.numpy`` if an argument is a JAX array (or a tracer), else NumPy: the matrices
     that ``build_model`` assembles from plain numbers cost one eager XLA call per element
     otherwise (about 6 ms of a 19 ms UETT build)."""
@@ -92,7 +93,7 @@ def skew(v):
     array, shape (3, 3)
         A ``jax.Array``, or a NumPy array when ``v`` is not a JAX array.
     """
-    xp = _array_module(v)
+    xp = array_module(v)
     v = xp.asarray(v)
     zero = xp.zeros_like(v[0])
     return xp.array(
@@ -310,7 +311,7 @@ def transport_matrix(r):
     r : array_like, shape (3,)
         Position of P relative to O, body axes [m]; NumPy in, NumPy out (``skew``).
     """
-    xp = _array_module(r)
+    xp = array_module(r)
     eye = xp.eye(3)
     top = xp.hstack([eye, -skew(r)])
     bottom = xp.hstack([xp.zeros((3, 3)), eye])

@@ -19,7 +19,7 @@ import numpy as np
 
 from .forces.aerodynamics import aerodynamic_modules
 from .forces.propulsion_build import propulsion_modules
-from .frames import transport_mass_matrix
+from .frames import array_module, transport_mass_matrix
 from .state import RIGID_BODY_LAYOUT, StateLayout
 from .variable_mass import VariableMass
 from .variable_mass_build import variable_mass_module
@@ -72,7 +72,7 @@ def rigid_body_mass_matrix(mass, r_g, inertia_g):
         ``[[m I, -m S(r_g)], [m S(r_g), I_g - m S(r_g)^2]]`` [kg, kg m, kg m^2]; a NumPy
         array when no argument is a JAX array (``frames.skew``).
     """
-    xp = jnp if any(isinstance(a, jax.Array) for a in (mass, r_g, inertia_g)) else np
+    xp = array_module(mass, r_g, inertia_g)
     zero = xp.zeros((3, 3))
     M_cg = xp.block([[mass * xp.eye(3), zero], [zero, xp.asarray(inertia_g)]])
     return transport_mass_matrix(M_cg, xp.asarray(r_g))
@@ -205,8 +205,9 @@ class Model(eqx.Module):
     def replace(self, **changes) -> Model:
         """A copy with changed fields (mass, r_g, inertia_g, volume, r_b, M_A, forces...).
 
-        ``M_RB`` and ``M_inv`` are recomputed with JAX from the mass primitives, so this is
-        differentiable and traceable (e.g. a gradient with respect to ``mass``).
+        ``M_RB`` and ``M_inv`` are recomputed from the mass primitives, with JAX when a
+        primitive is a JAX array or a tracer, so this is differentiable and traceable (e.g. a
+        gradient with respect to ``mass``).
         """
         derived = {"M_RB", "M_inv"} & set(changes)
         if derived:

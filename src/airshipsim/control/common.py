@@ -40,8 +40,9 @@ def rigid_body_parts(x):
 
 def body_x_heading(q_nb):
     """``(R_00, R_10)``: north and east components of the body x axis [-], a positive
-    multiple ``cos(theta) (cos psi, sin psi)`` of the heading direction (zero only with the
-    nose straight up or down), from the quaternion without an angle (Fossen 2021, eq. 2.72)."""
+    multiple ``cos(theta) (cos psi, sin psi)`` of the heading direction, from the quaternion
+    without an angle (Fossen 2021, eq. 2.72). Zero with the nose straight up or down, where
+    the heading is undefined (``quat_to_euler`` then keeps ``psi -/+ phi`` in ``psi``)."""
     w, x, y, z = q_nb[0], q_nb[1], q_nb[2], q_nb[3]
     return jnp.stack([1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y + z * w)])
 

@@ -49,11 +49,13 @@ import numpy as np
 from ..forces.propulsion import Thruster
 from ..frames import dot
 from ..inputs import Controller
-from .common import _NU, _P_N, _Q_NB, body_x_heading, input_indices
+from ..state import RIGID_BODY_LAYOUT
+from .common import body_x_heading, input_indices
 
 __all__ = ["WaypointPD", "SEED_000_GAINS"]
 
 # EQUATIONS 000.2: k_p [N/(m/s)], k_pN [N m/rad], k_dN [N m s/rad], u_c [m/s], radius [m].
+_P_N, _Q_NB, _NU = (RIGID_BODY_LAYOUT.slice(b) for b in ("p_n", "q_nb", "nu"))
 SEED_000_GAINS = {"k_p": 0.008, "k_pN": -0.009, "k_dN": -0.014, "u_c": 1.0, "radius": 1.0}
 
 
@@ -61,7 +63,10 @@ def _heading_error(position_ne, heading_ne, waypoint):
     """``wrap(psi - psi_c)`` [rad] in the paper's form, ``atan2(sin psi cos psi_c - cos psi
     sin psi_c, cos psi cos psi_c + sin psi sin psi_c)``, from any positive multiples of
     ``(cos psi, sin psi)`` (``heading_ne``) and of the bearing ``(cos psi_c, sin psi_c)``
-    (the offset to the waypoint): one ``atan2`` and no angle in between."""
+    (the offset to the waypoint): one ``atan2`` and no angle in between. On the waypoint
+    itself (zero offset) the error is 0: full thrust, no turn (the angle form gave the
+    heading itself there); the switching radius keeps a vehicle off it unless its only
+    waypoint is where it stands."""
     d_n, d_e = waypoint[0] - position_ne[0], waypoint[1] - position_ne[1]
     h_n, h_e = heading_ne[0], heading_ne[1]
     return jnp.arctan2(h_e * d_n - h_n * d_e, h_n * d_n + h_e * d_e)

@@ -81,7 +81,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ..frames import matvec
+from ..frames import dot, matvec
 from .wind import Wind
 
 __all__ = [
@@ -299,7 +299,7 @@ class DrydenTurbulence(Wind):
             raise ValueError("components must have shape (3, N)")
         if self.components.shape[1] < 4:
             raise ValueError("the grid needs at least 4 points")
-        concrete = not isinstance(components, jax.core.Tracer)  # built from numbers: NumPy
+        concrete = not isinstance(self.components, jax.core.Tracer)  # from numbers: NumPy
         self.coefficients = jnp.asarray(
             _catmull_rom_coefficients(np.asarray(self.components) if concrete else self.components)
         )
@@ -326,7 +326,7 @@ class DrydenTurbulence(Wind):
         heading_deg=0.0,
         origin=(0.0, 0.0, 0.0),
         advection_speed=0.0,
-        max_points=2**24,
+        max_points=2**22,
     ):
         """Sample a realization from an explicit seed.
 
@@ -352,7 +352,8 @@ class DrydenTurbulence(Wind):
         heading_deg, origin, advection_speed
             See the class parameters.
         max_points : int
-            Refuse grids larger than this (memory guard).
+            Refuse grids larger than this (memory guard: 15 numbers per point, nodes and
+            interval coefficients, 0.5 GB at the default 2^22).
         """
         if intensities is None or scale_lengths is None:
             if altitude is None:
@@ -397,7 +398,7 @@ class DrydenTurbulence(Wind):
         """``xi = e . (p_n - p0) - U_adv t`` [m] (not wrapped)."""
         e = self.axes()[0]
         d = jnp.asarray(p_n, dtype=float) - self.origin
-        return e[0] * d[0] + e[1] * d[1] + e[2] * d[2] - self.advection_speed * t
+        return dot(e, d) - self.advection_speed * t
 
     def components_at(self, xi):
         """(u, v, w) [m/s] at ``xi`` [m]: periodic Catmull-Rom interpolation (C1)."""

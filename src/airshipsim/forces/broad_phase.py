@@ -16,7 +16,8 @@ Two paths give the same candidate set for every pair in contact:
   surfaces) are kept and compacted into ``max_pairs`` static slots. As long as no sphere has
   moved by ``skin / 2`` or more since, every pair in contact is among them (a gap shrinks by
   at most the sum of the two displacements), so the RK4 stages evaluate the contact law on
-  ``max_pairs`` pairs only, not on ``9 max_per_cell M`` candidates (``skin_exceeded`` tells).
+  ``max_pairs`` pairs only, not on ``9 max_per_cell M`` candidates (``moved_beyond`` on centres,
+  or ``skin_exceeded`` on positions and attitudes, tells).
 
 A cell holding more than ``max_per_cell`` valid spheres would lose contacts: ``grid_pairs``
 returns an ``overflow`` flag instead of dropping them silently; ``check_overflow`` turns it
@@ -150,7 +151,7 @@ def neighbour_pairs(
     ----------
     p_n, R_nb, shapes : as ``grid_pairs``
     skin : margin [m] (> 0): the list stays complete while every sphere has moved less than
-        ``skin / 2`` from these positions (``skin_exceeded``)
+        ``skin / 2`` from these positions (``skin_exceeded``, ``moved_beyond``)
     max_pairs : static number of pair slots
     max_per_cell, planar : as ``grid_pairs`` (cell edge ``2 r_max + skin``)
 
@@ -184,7 +185,7 @@ def skin_exceeded(p_n, R_nb, p_ref, R_ref, shapes: CollisionShapes, skin, fracti
 def moved_beyond(centres, centres_ref, radii, distance):
     """Whether a (non-padding) sphere centre is ``distance`` [m] or more from its reference."""
     d = centres - centres_ref
-    moved = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] + d[:, 2] * d[:, 2]
+    moved = dot(d, d)
     return jnp.any((radii > 0.0) & (moved >= distance * distance))
 
 

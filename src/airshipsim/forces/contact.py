@@ -237,8 +237,10 @@ def wall_candidates(centres, radii, walls: Walls, skin, max_slots: int):
     ----------
     centres : (M, 3) NED sphere centres [m]; radii : (M,) [m] (0: padding, never listed)
     walls : Walls
-    skin : margin [m]: complete while no sphere has moved by ``skin / 2`` (a wall is fixed);
-        one-sided segments are listed when near from either side
+    skin : margin [m]: complete while no sphere has moved by ``skin`` (a wall does not move,
+        so a depth changes by at most the sphere's displacement; ``FleetContacts`` checks
+        ``skin / 2``, the bound of its sphere pairs); one-sided segments are listed when near
+        from either side
     max_slots : static number of slots per wall kind (at most ``M`` x primitives used)
 
     Returns
@@ -285,9 +287,9 @@ def contact_wrenches(
     pairs : SpherePairs, optional
         Candidate sphere pairs; default ``all_pairs(shapes)``. From ``grid_pairs`` for large
         fleets (check its overflow flag).
-    wall_pairs : optional
-        Candidate (sphere, primitive) pairs per wall kind from ``wall_candidates``; default
-        every sphere against every primitive.
+    wall_pairs : tuple of three ``(sphere (K,) int, primitive (K,) int, valid (K,) bool)``, optional
+        Candidate (sphere, primitive) pairs of the planes, segments and boxes, from
+        ``wall_candidates``; default every sphere against every primitive.
 
     Returns
     -------

@@ -261,12 +261,18 @@ def box_contact(c, r, lo, hi):
 
 
 def as_dcm(attitude):
-    """(N, 3, 3) rotation matrices ``R_nb`` from (N, 3, 3) DCMs or (N, 4) quaternions ``q_nb``."""
+    """(N, 3, 3) rotation matrices ``R_nb`` from (N, 3, 3) DCMs or (N, 4) quaternions ``q_nb``.
+
+    Quaternions are scaled to unit norm first: the stage states of an RK4 step carry
+    quaternions off the unit sphere by O((h omega)^2), and the contacts rely on ``R`` being
+    orthonormal (``R^T`` as its inverse, ``docs/contact.md``).
+    """
     from ..frames import quat_to_dcm
 
     attitude = jnp.asarray(attitude, dtype=float)
     if attitude.shape[-1] == 4:
-        return jax.vmap(quat_to_dcm)(attitude)
+        unit = attitude / jnp.sqrt(dot(attitude, attitude))[..., None]
+        return jax.vmap(quat_to_dcm)(unit)
     return attitude
 
 
