@@ -383,6 +383,37 @@ def test_wall_force_at_the_wall_point_gives_the_moment_on_an_offset_sphere():
     np.testing.assert_allclose(w, np.concatenate([F_b, np.cross(r_b, F_b)]), atol=1e-13)
 
 
+def test_rotated_moving_body_against_a_wall_in_body_axes_by_hand():
+    """Independent of the NED form of ``contact_wrenches``: a vehicle rolled, pitched and
+    yawed, moving and turning, with an offset sphere pressed into a tilted plane, Kelvin-Voigt
+    law with damping and friction. Expected, in body axes as Fossen writes it: contact point
+    ``x`` under the centre, ``r_b = R^T (x - p)``, ``v = R (v_b + omega_b x r_b)``,
+    ``F = max(0, k d - c v.n) n - mu F_n v_t / |v_t|``, wrench ``[R^T F, r_b x R^T F]``
+    (1e-12 relative: the same arithmetic in another order)."""
+    R = np.asarray(asim.frames.euler_to_dcm(0.3, -0.2, 1.1))
+    p = np.array([1.0, 2.0, -3.0])
+    c_b = np.array([0.7, -0.2, 0.1])
+    r, k, c, mu = 0.5, 40.0, 3.0, 0.4
+    normal = np.array([-1.0, 0.3, 0.2]) / np.linalg.norm([-1.0, 0.3, 0.2])
+    centre = p + R @ c_b
+    point = centre - (r - 0.05) * normal  # the sphere is 5 cm into the half-space
+    walls = make_walls(plane(tuple(point), tuple(normal)))
+    nu = np.array([0.8, -0.3, 0.2, 0.4, -0.5, 0.9])
+    shapes = stack_shapes([sphere_shape(r, c_b)])
+    got = one(p, nu, R=jnp.asarray(R), shapes=shapes, walls=walls, k=k, c=c, mu=mu)
+    x = centre - (r - 0.05) * normal
+    r_b = R.T @ (x - p)
+    v = R @ (nu[:3] + np.cross(nu[3:], r_b))
+    v_n = v @ normal
+    F_n = max(0.0, k * 0.05 + c * (-v_n))
+    v_t = v - v_n * normal
+    F = F_n * normal - mu * F_n * v_t / np.linalg.norm(v_t)
+    F_b = R.T @ F
+    expected = np.concatenate([F_b, np.cross(r_b, F_b)])
+    assert F_n > 1.0 and np.linalg.norm(v_t) > 0.1  # damping, friction and moment all act
+    np.testing.assert_allclose(got, expected, rtol=0, atol=1e-12 * np.abs(expected).max())
+
+
 def test_sphere_chain_touches_the_outline_from_inside():
     """Each sphere is the largest inside the spheroid: its radius equals the distance from its
     centre to the outline (sampled at 2e5 points, 1e-6 m), the ends reach the tips."""

@@ -50,12 +50,11 @@ from ..forces.propulsion import Thruster
 from ..frames import dot
 from ..inputs import Controller
 from ..state import RIGID_BODY_LAYOUT
-from .common import body_x_heading, input_indices
+from .common import body_x_heading, input_indices, rigid_body_parts
 
 __all__ = ["WaypointPD", "SEED_000_GAINS"]
 
 # EQUATIONS 000.2: k_p [N/(m/s)], k_pN [N m/rad], k_dN [N m s/rad], u_c [m/s], radius [m].
-_P_N, _Q_NB, _NU = (RIGID_BODY_LAYOUT.slice(b) for b in ("p_n", "q_nb", "nu"))
 SEED_000_GAINS = {"k_p": 0.008, "k_pN": -0.009, "k_dN": -0.014, "u_c": 1.0, "radius": 1.0}
 
 
@@ -192,11 +191,12 @@ class WaypointPD(Controller):
 
     def step(self, state, t, x):
         """Switch waypoints inside ``radius``, then the thrusts of the current one."""
-        position, nu = x[_P_N][:2], x[_NU]
+        p_n, _, nu = rigid_body_parts(x)  # the Euler angles are unused (compiled away)
+        position = p_n[:2]
         offset = self.waypoints[state] - position
         count = self.waypoints.shape[0]
         state = jnp.where(dot(offset, offset) < self.radius**2, (state + 1) % count, state)
-        heading = body_x_heading(x[_Q_NB])
+        heading = body_x_heading(x[RIGID_BODY_LAYOUT.slice("q_nb")])
         left, right = self._thrusts(position, heading, nu[0], nu[5], self.waypoints[state])
         u = jnp.zeros(self.n_inputs).at[self.indices[0]].set(left)
         return state, u.at[self.indices[1]].set(right)
