@@ -37,6 +37,7 @@ from .environment.environment import Environment
 from .fleet_trajectory import FleetTrajectory
 from .inputs import Controller, InitialState
 from .integrators import normalize_quaternion, rk4
+from .lanes import lane_vmap
 from .simulate import SimulationDivergedWarning, _as_model, _steps, run_status
 from .trajectory import SimulationStatus
 
@@ -86,7 +87,7 @@ def fleet_derivatives(t, X, U, model, env, interaction=None, *, batched=False, f
         return derivatives(t, x, u, eqx.combine(p, static), env, w)
 
     axes = (0, 0, 0 if batched else None, None if tau is None else 0)
-    return jax.vmap(one, in_axes=axes)(X, U, params, tau)
+    return lane_vmap(one, in_axes=axes)(X, U, params, tau)
 
 
 class _ConstantInputs(eqx.Module):

@@ -57,6 +57,7 @@ import jax
 import jax.numpy as jnp
 
 from ..frames import dot, matvec
+from ..lanes import lane_vmap
 from .broad_phase import SpherePairs, all_pairs
 from .contact_geometry import (
     CollisionShapes,
@@ -209,7 +210,7 @@ def _listed_wall_wrenches(params, geometry, primitives, listed, centres, radii, 
     one = lambda i, k: _wall_wrench(
         params, geometry, tuple(a[k] for a in primitives), centres[i], radii[i], kin[i]
     )
-    w = jax.vmap(one)(sphere, prim)
+    w = lane_vmap(one)(sphere, prim)
     return jnp.zeros((centres.shape[0], 6)).at[sphere].add(jnp.where(valid[:, None], w, 0.0))
 
 
@@ -307,7 +308,7 @@ def contact_wrenches(
     pairs = all_pairs(shapes) if pairs is None else pairs
 
     kin = _kinematics(p_n, R, nu)
-    w_i, w_j = jax.vmap(lambda i, j: _pair_wrenches(params, i, j, centres, radii, veh, kin))(
+    w_i, w_j = lane_vmap(lambda i, j: _pair_wrenches(params, i, j, centres, radii, veh, kin))(
         pairs.i, pairs.j
     )
     keep = pairs.valid[:, None]

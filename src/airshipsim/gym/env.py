@@ -21,6 +21,7 @@ import numpy as np
 from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 
+from ..lanes import lane_vmap
 from .task import N_OBS, Task, task_dynamics
 
 __all__ = ["AirshipEnv", "AirshipVectorEnv"]
@@ -100,7 +101,7 @@ class AirshipVectorEnv(VectorEnv):
         if self._state is None:
             raise RuntimeError("AirshipVectorEnv.step before reset")
         state, obs, reward, terminated, truncated = self._step(
-            self._state, jnp.asarray(actions, dtype=float), self.task.max_episode_steps
+            self._state, np.asarray(actions, dtype=np.float64), self.task.max_episode_steps
         )
         self._state = state
         return (
@@ -139,8 +140,9 @@ def _vector_step(dyn):
     """``(state, actions, max_steps) -> (state, obs, reward, terminated, truncated)`` for the
     batch; sub-environments whose episode ended at the previous step start a new one
     instead (the new episodes and the next keys are drawn only on steps where some are due:
-    ``lax.cond``)."""
-    step_all = jax.vmap(dyn.step)
+    ``lax.cond``). The step of every airship is ``lane_vmap``ped (``airshipsim.lanes``:
+    the same arithmetic as ``jax.vmap``, 2-3x faster on CPU)."""
+    step_all = lane_vmap(dyn.step)
 
     def fresh_all(keys, x, origin, target):
         x0, origin0, target0 = jax.vmap(dyn.initial)(keys)
