@@ -115,7 +115,7 @@ def _fleet_loop(X0, model, env, t0, dt, inputs, controller, interaction, setting
         c_params, c_static = eqx.partition(controller, eqx.is_array)
         c_axis = 0 if settings.batched_controller else None
         c_init = jax.vmap(lambda p, x: eqx.combine(p, c_static).init(x), in_axes=(c_axis, 0))
-        c_step = jax.vmap(
+        c_step = lane_vmap(
             lambda p, c, t, x: eqx.combine(p, c_static).step(c, t, x), in_axes=(c_axis, 0, None, 0)
         )
         C0 = c_init(c_params, X0)
