@@ -180,3 +180,22 @@ def test_bad_arguments_are_reported():
         lane_vmap(lambda a, b: a + b)(jnp.ones(3), jnp.ones(4))
     with pytest.raises(ValueError, match="in_axes must be 0, None"):
         lane_vmap(lambda a, b: a + b, in_axes=(0, 1))(jnp.ones(3), jnp.ones(3))
+
+
+def test_cases_found_in_review_equal_vmap():
+    """A widening ``dot_general``, int64 indices beyond int32, an empty reduction and a
+    division by a power of two whose reciprocal overflows: each as ``vmap``."""
+    a8 = jnp.full((2, 4), 100, jnp.int8)
+    dot = lambda a: lax.dot_general(
+        a, a8[0], (((0,), (0,)), ((), ())), preferred_element_type=jnp.int32
+    )
+    np.testing.assert_array_equal(lane_vmap(dot)(a8), jax.vmap(dot)(a8))
+    take = lambda i: lax.dynamic_slice(jnp.arange(10.0), (i,), (2,))
+    i = jnp.array([2**32, -5, 3], dtype=jnp.int64)
+    np.testing.assert_array_equal(lane_vmap(take)(i), jax.vmap(take)(i))
+    empty = lambda v: jnp.sum(v, axis=1)
+    E = jnp.ones((2, 3, 0))
+    np.testing.assert_array_equal(lane_vmap(empty)(E), jax.vmap(empty)(E))
+    halve = lambda v: v / 2.0**-1023
+    x = jnp.array([[0.25], [1e-3]])
+    np.testing.assert_array_equal(lane_vmap(halve)(x), jax.vmap(halve)(x))

@@ -12,7 +12,8 @@ more than once whose not-yet-stored cone costs at least ``threshold`` is stored.
 nodes are grouped by their depth in the cut and each group is written through one small
 reduction, ``prod(stack([values, 1]), axis=0)``, which XLA neither removes nor fuses into
 its consumers. ``x * 1`` is exact for every float (signed zeros, infinities and NaN
-included), so storing never changes a value.
+included) except subnormals, which XLA's CPU code flushes to zero (as the arithmetic that
+produced them does under ``vmap`` in most cases), so storing does not change a value.
 """
 
 from __future__ import annotations

@@ -4,7 +4,9 @@ A batched value of shape ``s`` is ``Lanes``: a NumPy object array of shape ``s``
 elements are nodes (or unbatched constants). Structural primitives (slice, reshape,
 broadcast, concatenate, transpose, ...) only rearrange that array; elementwise ones make
 one node per element; reductions and ``dot_general`` are written out as sums of nodes.
-Calls (``jit``, custom derivatives) are inlined, short ``scan`` loops unrolled and ``cond``
+Calls (``jit``, custom derivatives) are inlined (a gradient taken outside ``lane_vmap``
+then differentiates the primal code, not the custom rule), short ``scan`` loops unrolled
+and ``cond``
 with a batched index evaluates every branch and selects, as ``vmap`` does. Every other
 primitive with a batched operand falls back to ``jax.vmap`` of the primitive itself, so the
 result is always that of ``vmap`` (the fallback is only slower).
@@ -90,10 +92,11 @@ class Context:
         cols = [lane_value(x, self.n, dtype) for x in flat]
         return jnp.stack(cols, axis=-1).reshape((self.n,) + value.a.shape)
 
-    def lanes_of(self, array):
-        """An ``(n, *shape)`` array as ``Lanes`` of leaves, or ``Stacked`` when large."""
+    def lanes_of(self, array, force=False):
+        """An ``(n, *shape)`` array as ``Lanes`` of leaves, or ``Stacked`` when large
+        (unless ``force``: rules that need the elements)."""
         shape = array.shape[1:]
-        if int(np.prod(shape, dtype=int)) > MAX_LANE_ELEMENTS:
+        if not force and int(np.prod(shape, dtype=int)) > MAX_LANE_ELEMENTS:
             return Stacked(array)
         a = np.empty(shape, dtype=object)
         for idx in np.ndindex(*shape):
@@ -179,7 +182,9 @@ def _fold(ctx, prim, terms, dtype):
 def _reduce(ctx, prim, a, axes, dtype):
     rest = [d for d in range(a.ndim) if d not in axes]
     t = np.transpose(a, rest + list(axes))
-    t = t.reshape(t.shape[: len(rest)] + (-1,))
+    t = t.reshape(t.shape[: len(rest)] + (int(np.prod([a.shape[d] for d in axes])),))
+    if t.shape[-1] == 0:
+        return None
     out = np.empty(t.shape[:-1], dtype=object)
     for idx in np.ndindex(*out.shape):
         out[idx] = _fold(ctx, prim, list(t[idx]), dtype)
@@ -194,8 +199,11 @@ def _dot_general(ctx, a, b, params, dtype):
     B = np.transpose(b, list(rb) + list(rc) + rf)
     nb, nf = len(lb), len(lf)
     batch, free, other = A.shape[:nb], A.shape[nb : nb + nf], B.shape[nb + len(rc) :]
-    A = A.reshape(batch + free + (-1,))
-    B = B.reshape(batch + (-1,) + other)
+    depth = int(np.prod([a.shape[d] for d in lc]))
+    if depth == 0:
+        return None
+    A = A.reshape(batch + free + (depth,))
+    B = B.reshape(batch + (depth,) + other)
     out = np.empty(batch + free + other, dtype=object)
     for i in np.ndindex(*batch):
         for j in np.ndindex(*free):
@@ -286,9 +294,12 @@ def _apply(ctx, eqn, ins):
     if name in ELEMENTWISE:
         return Lanes(_elementwise(ctx, prim, params, objs, dtype))
     if name in REDUCTIONS:
-        return Lanes(_reduce(ctx, REDUCTIONS[name], objs[0], tuple(params["axes"]), dtype))
-    if name == "dot_general" and params.get("preferred_element_type") in (None, dtype):
-        return Lanes(_dot_general(ctx, objs[0], objs[1], params, dtype))
+        out = _reduce(ctx, REDUCTIONS[name], objs[0], tuple(params["axes"]), dtype)
+        return _fallback(ctx, eqn, ins) if out is None else Lanes(out)
+    same = all(np.dtype(v.aval.dtype) == dtype for v in eqn.invars)
+    if name == "dot_general" and same:
+        out = _dot_general(ctx, objs[0], objs[1], params, dtype)
+        return _fallback(ctx, eqn, ins) if out is None else Lanes(out)
     lookup = _lookup(ctx, eqn, ins, objs, dtype)
     if lookup is not None:
         return Lanes(lookup)
@@ -345,7 +356,7 @@ def _index(ctx, x, i):
 
 def _as_lanes(ctx, x):
     if isinstance(x, Stacked):
-        return ctx.lanes_of(x.array)
+        return ctx.lanes_of(x.array, force=True)
     return x
 
 
@@ -356,8 +367,8 @@ def _cond(ctx, eqn, ins):
         if isinstance(index, jax.core.Tracer):
             return _fallback(ctx, eqn, ins)
         return _call(ctx, branches[int(index)], operands)
-    if isinstance(index, Stacked):
-        index = ctx.lanes_of(index.array)
+    if isinstance(index, Stacked) or any(isinstance(o, Stacked) for o in operands):
+        return _fallback(ctx, eqn, ins)
     results = [_call(ctx, b, operands) for b in branches]
     outs = []
     for k, aval in enumerate(branches[0].out_avals):
@@ -378,7 +389,8 @@ def _fallback(ctx, eqn, ins):
         else:
             arrays.append(a)
             axes.append(None)
-    out = jax.vmap(lambda *xs: prim.bind(*xs, **params), in_axes=axes)(*arrays)
+    bind_params = prim.get_bind_params(params)  # as jax's own eval_jaxpr
+    out = jax.vmap(lambda *xs: prim.bind(*xs, **bind_params), in_axes=axes)(*arrays)
     if prim.multiple_results:
         return [ctx.lanes_of(o) for o in out]
     return ctx.lanes_of(out)

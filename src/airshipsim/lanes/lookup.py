@@ -46,10 +46,10 @@ def _int32(scalar, x):
 
 
 def _start(scalar, index, size, dim):
-    """``clamp(index, 0, dim - size)`` as an int32 node or constant."""
-    index = _int32(scalar, index)
-    low = scalar(lax.max_p, [index, np.asarray(0, np.int32)], np.int32)
-    return scalar(lax.min_p, [low, np.asarray(dim - size, np.int32)], np.int32)
+    """``clamp(index, 0, dim - size)`` in the index's own type (as XLA clamps), as int32."""
+    kind = _dtype(index)
+    low = scalar(lax.max_p, [index, np.asarray(0, kind)], kind)
+    return _int32(scalar, scalar(lax.min_p, [low, np.asarray(dim - size, kind)], kind))
 
 
 def _read(scalar, flat, shape, index, dtype):

@@ -4,7 +4,8 @@ Exact for every input (IEEE 754, signed zeros, infinities and NaN included)::
 
     x * 1 = x        x * -1 = -x       x / 1 = x       x - (+0) = x      x + (-0) = x
     for integers also  x * 0 = 0  and  x + 0 = x
-    x / 2^k = x * 2^-k  (both correctly rounded from the same real number)
+    x / 2^k = x * 2^-k  (both correctly rounded from the same real number; only when 2^k
+                         and 2^-k are normal numbers)
     select_n(c, a, b) with a constant c: the chosen case; select_n(p, a, a) = a
 
 Only with ``assume_finite`` (a named option of ``lane_vmap``, off by default): ``x * 0 = 0``
@@ -38,10 +39,12 @@ def _concrete(a):
     return not isinstance(a, jax.core.Tracer) and not hasattr(a, "prim")
 
 
-def _power_of_two(c):
-    if c is None or c == 0 or not np.isfinite(c):
+def _power_of_two(c, dtype):
+    """``c`` is a power of two whose reciprocal is exact: both normal numbers of ``dtype``."""
+    if c is None or c == 0 or not np.isfinite(c) or np.frexp(abs(c))[0] != 0.5:
         return False
-    return np.frexp(abs(c))[0] == 0.5
+    info = np.finfo(dtype)
+    return bool(info.tiny <= abs(c) <= info.max and info.tiny <= 1.0 / abs(c) <= info.max)
 
 
 def fold(prim, args, dtype, assume_finite):
@@ -80,6 +83,6 @@ def fold(prim, args, dtype, assume_finite):
     elif name == "div":
         if cb == 1.0:
             return None, a
-        if _power_of_two(cb) and not integer:
+        if not integer and _power_of_two(cb, dtype):
             return lax.mul_p, (a, np.asarray(1.0 / cb, dtype))
     return prim, args
