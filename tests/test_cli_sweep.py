@@ -3,6 +3,7 @@ with a message naming the file, the table and the key."""
 
 import json
 
+import numpy as np
 import pandas as pd
 import pytest
 from typer.testing import CliRunner
@@ -67,6 +68,22 @@ def test_sweep_file_resumes(tmp_path):
         (('metrics = ["final:altitude", "max:u"]', 'metrics = ["max"]'), "[sweep] metrics"),
         (("duration = 1.0", "duration = -1.0"), "[scenario]: duration must be"),
         (("[scenario.initial]", "[scenario.inital]"), "[scenario] inital: unknown key"),
+        (
+            (
+                "[scenario.initial]",
+                "[scenario.environment]\ngust = { amplitude = 1.0 }\n[scenario.initial]",
+            ),
+            "[scenario.environment] gust: a discrete gust is not available in sweeps",
+        ),
+        (
+            ("[sweep]", "[scenario.inputs]\ntimes = [0.0, 1.0]\n[sweep]"),
+            "[scenario.inputs] times: a sweep's inputs are constants",
+        ),
+        (("[sweep]", "[scenario.inputs]\nrudder = 1.0\n[sweep]"), "[scenario.inputs] rudder"),
+        (("[sweep]", '[sweep]\nscenario = "run.toml"'), "[sweep] scenario: give a [scenario]"),
+        (("[scenario.initial]", "[scenario.initial]\naltitude = 5.0"), "altitude or position_n"),
+        (("[scenario.initial]", "[scenario.initial]\ntrim = {}"), "a trim or a state, not both"),
+        (("position_n = [0.0, 0.0, -100.0]", "trim = 1"), "[scenario.initial] trim: must be"),
     ],
 )
 def test_bad_sweep_files_exit_2_naming_table_and_key(tmp_path, edit, where):
@@ -80,3 +97,54 @@ def test_bad_sweep_files_exit_2_naming_table_and_key(tmp_path, edit, where):
 def test_unknown_sweep_name_exits_2(tmp_path):
     result = runner.invoke(app, ["sweep", "no-such-sweep"])
     assert result.exit_code == 2 and "uett-dispersion" in result.output
+
+
+RUN = """
+vehicle = "micro_sphere"
+duration = 6.0
+dt = 0.01
+save_every = 10
+[environment]
+density = 1.225
+gravity = 0.0
+wind = [0.05, 0.0, 0.0]
+[initial]
+position_n = [1.0, 2.0, -3.0]
+euler_deg = [0.0, 0.0, 90.0]
+velocity_b = [0.5, 0.0, 0.0]
+[output]
+path = "run.parquet"
+"""
+SWEEP_OF_FILE = """
+[sweep]
+scenario = "run.toml"
+runs = 2
+metrics = ["final:north", "final:east", "final:u", "final:psi"]
+"""
+
+
+@pytest.mark.parametrize(
+    "extra",
+    [
+        "[inputs]\nthrust_left = 0.01\n",
+        '[[controller]]\ntype = "velocity_hold"\ninputs = ["thrust_left", "thrust_right"]\n'
+        "reference = 0.3\npid = { kp = 0.2, ki = 0.05, output_min = 0.0, output_max = 0.09 }\n",
+    ],
+    ids=["constant_inputs", "velocity_hold"],
+)
+def test_a_sweep_of_a_scenario_file_flies_what_simulate_flies(tmp_path, extra):
+    """``[sweep] scenario = FILE`` takes the scenario-file format of ``airshipsim simulate``:
+    every run of an undispersed sweep ends where ``run_scenario`` of the same file ends (the
+    same RK4 steps, batched: 1e-9, rounding), with constant inputs and with a PID hold."""
+    from airshipsim.scale import run_sweep
+    from airshipsim.scale.files import load_sweep
+    from airshipsim.scenario import load_scenario, run_scenario
+
+    (tmp_path / "run.toml").write_text(RUN + extra)
+    (tmp_path / "mc.toml").write_text(SWEEP_OF_FILE)
+    result = run_sweep(load_sweep(tmp_path / "mc.toml"), tmp_path / "out")
+    traj = run_scenario(load_scenario(tmp_path / "run.toml"))
+    assert result.ok and len(result.table) == 2
+    for channel in ("north", "east", "u", "psi"):
+        np.testing.assert_allclose(result.table[f"final_{channel}"], traj[channel][-1], atol=1e-9)
+    assert traj["east"][-1] > 3.0  # it flew: heading east from (1, 2)

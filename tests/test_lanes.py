@@ -73,7 +73,7 @@ def test_derivatives_in_dryden_turbulence_read_the_field_like_vmap(rng):
     _close(jax.jit(lane_vmap(f))(X, U), jax.jit(jax.vmap(f))(X, U))
 
 
-def test_planar_fleet_derivatives_with_contacts_equal_vmap(rng):
+def test_planar_derivatives_with_an_interaction_wrench_equal_vmap(rng):
     model = asim.build_model("micro_sphere", options=asim.ModelOptions(planar=True))
     X = _states(model, 16, rng)
     X = X.at[:, 2].set(0.0).at[:, 3:7].set(jnp.array([1.0, 0, 0, 0]))

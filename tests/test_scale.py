@@ -149,7 +149,7 @@ def mixed_sweep():
     plan = sc.RunPlan(
         dispersions=(
             sc.Dispersion("vehicle.aerodynamics[0].cd_hull_cross", sc.Uniform(0.4, 0.6)),
-            sc.Dispersion("environment.wind_n[1]", sc.Normal(0.0, 1.0)),
+            sc.Dispersion("environment.wind[1]", sc.Normal(0.0, 1.0)),
             sc.Dispersion("environment.turbulence.seed", sc.Choice((1, 2, 3))),
             sc.Dispersion("environment.turbulence.offset", sc.Uniform(0.0, 1500.0)),
         ),

@@ -1,19 +1,28 @@
 """Sweep files (TOML): a scenario, dispersions, grids, metrics; bundled examples by name.
 
-Tables and keys (docs/scale.md has a full example)::
+The scenario is written as a scenario file of ``airshipsim simulate`` (``airshipsim.scenario``,
+docs/cli.md), either inline under ``[scenario]`` or as a path, ``[sweep] scenario =
+"run.toml"`` (relative to the sweep file; its ``[output]`` table is ignored). Tables and keys
+(docs/scale.md has a full example)::
 
-    [scenario]      vehicle, duration, dt, save_every, method, inputs, trim = {airspeed, altitude}
-    [scenario.initial]      position_n, euler_deg, velocity_b, rates_b
-    [scenario.environment]  density, gravity, wind_n
-    [scenario.environment.turbulence]  seed, altitude, severity, length, heading_deg, offset
-    [sweep]         name, runs, seed, chunk_size, vmap_size, metrics = ["max:altitude", ...]
+    [scenario]      vehicle, duration, dt, save_every, method
+    [scenario.initial]      altitude | position_n, euler_deg, velocity_b, rates_b;
+                            or trim = {kind = "level", airspeed, altitude, ...}
+    [scenario.environment]  density, gravity, wind, turbulence = {seed, altitude, severity,
+                            length, heading_deg, offset}
+    [scenario.inputs]       one constant per input name (over the trim's, or zeros)
+    [[scenario.controller]] type, inputs, reference, pid (PID holds, as in scenario files)
+    [sweep]         name, runs, seed, chunk_size, vmap_size, metrics = ["max:altitude", ...],
+                    scenario (a scenario file instead of the [scenario] table)
     [[dispersion]]  path, distribution (normal | uniform | lognormal | choice | integers), its
                     parameters (mean, std | low, high | mu, sigma | values, weights | low, high)
     [[grid]]        path, values
 
-``trim`` replaces the initial state and inputs by a level trim (``asim.trim``) at that
-airspeed [m/s] and altitude [m] in the scenario's atmosphere and gravity, in calm air.
-Every error names the file, the table and the key.
+``trim`` replaces the initial state and inputs by a trim (``asim.trim``, ``kind`` "level" by
+default) in the steady air of the scenario (its wind, no turbulence). What a scenario file
+can hold and a sweep cannot, each refused by name: an input schedule (``times``: a sweep's
+inputs are constants, ``inputs[i]``) and a discrete gust. Every error names the file, the
+table and the key.
 """
 
 from __future__ import annotations
@@ -26,6 +35,8 @@ from pathlib import Path
 import numpy as np
 
 from ..inputs import InitialState
+from ..model import build_model
+from ..scenario import ScenarioError, _controller
 from .distributions import DISTRIBUTIONS, Dispersion, Grid, RunPlan
 from .metrics import Metric, parse_metric
 from .scenario import EnvironmentSetup, Scenario, TurbulenceSetup
@@ -35,14 +46,17 @@ __all__ = ["SweepFileError", "load_sweep", "bundled_sweeps"]
 
 _KEYS = {
     "": {"scenario", "sweep", "dispersion", "grid"},
-    "scenario": {"vehicle", "duration", "dt", "save_every", "method", "inputs", "trim",
-                 "initial", "environment"},
-    "scenario.trim": {"airspeed", "altitude"},
-    "scenario.initial": {"position_n", "euler_deg", "velocity_b", "rates_b"},
-    "scenario.environment": {"density", "gravity", "wind_n", "turbulence"},
+    "scenario": {"vehicle", "duration", "dt", "save_every", "method", "initial", "environment",
+                 "inputs", "controller"},
+    "scenario.initial": {"altitude", "position_n", "euler_deg", "velocity_b", "rates_b", "trim"},
+    "scenario.environment": {"density", "gravity", "wind", "turbulence"},
     "scenario.environment.turbulence": {f.name for f in dataclasses.fields(TurbulenceSetup)},
-    "sweep": {"name", "runs", "seed", "chunk_size", "vmap_size", "metrics"},
+    "sweep": {"name", "runs", "seed", "chunk_size", "vmap_size", "metrics", "scenario"},
 }  # fmt: skip
+_NOT_IN_SWEEPS = {
+    "scenario.environment": {"gust": "a discrete gust is not available in sweeps"},
+    "scenario.inputs": {"times": "a sweep's inputs are constants (inputs[i]), not a schedule"},
+}
 
 
 class SweepFileError(ValueError):
@@ -88,7 +102,7 @@ class _Reader:
     def error(self, table, key, message):
         return SweepFileError(self.path, table, key, message)
 
-    def table(self, data, name, required=False):
+    def table(self, data, name, required=False, keys=None):
         value = data.get(name.rsplit(".", 1)[-1], None)
         if value is None:
             if required:
@@ -96,9 +110,13 @@ class _Reader:
             return {}
         if not isinstance(value, dict):
             raise self.error(name, "", "must be a table")
-        unknown = sorted(set(value) - _KEYS[name])
+        for key, why in _NOT_IN_SWEEPS.get(name, {}).items():
+            if key in value:
+                raise self.error(name, key, why)
+        allowed = _KEYS[name] if keys is None else set(keys)
+        unknown = sorted(set(value) - allowed)
         if unknown:
-            raise self.error(name, unknown[0], f"unknown key (allowed: {sorted(_KEYS[name])})")
+            raise self.error(name, unknown[0], f"unknown key (allowed: {sorted(allowed)})")
         return value
 
     def get(self, table, name, key, kind, default=None, required=False):
@@ -124,7 +142,7 @@ class _Reader:
         if unknown:
             raise self.error(unknown[0], "", f"unknown table (allowed: {sorted(_KEYS[''])})")
         meta = self.table(data, "sweep", required=True)
-        scenario = self.scenario(self.table(data, "scenario", required=True))
+        scenario = self.scenario(self.scenario_table(data, meta))
         dispersions = self.rows(data, "dispersion")
         plan_kwargs = dict(
             dispersions=tuple(self.dispersion(d, k) for k, d in enumerate(dispersions)),
@@ -195,71 +213,123 @@ class _Reader:
         except ValueError as exc:
             raise self.error(name, "values", str(exc)) from None
 
+    def scenario_table(self, data, meta):
+        """The ``[scenario]`` table, or the scenario file ``[sweep] scenario`` names."""
+        file = self.get(meta, "sweep", "scenario", "str")
+        if file is None:
+            return self.table(data, "scenario", required=True)
+        if "scenario" in data:
+            raise self.error("sweep", "scenario", "give a [scenario] table or a file, not both")
+        path = self.path.parent / file
+        try:
+            scenario = tomllib.loads(path.read_text(encoding="utf-8"))
+        except OSError as exc:
+            raise self.error("sweep", "scenario", f"cannot read {path}: {exc}") from None
+        except tomllib.TOMLDecodeError as exc:
+            raise self.error("sweep", "scenario", f"{path}: not valid TOML: {exc}") from None
+        scenario.pop("output", None)
+        return self.table({"scenario": scenario}, "scenario", required=True)
+
     def scenario(self, s):
+        vehicle = self.get(s, "scenario", "vehicle", "str", required=True)
+        try:
+            from ..vehicle import load_vehicle
+
+            local = self.path.parent / vehicle
+            spec = load_vehicle(local if local.is_file() else vehicle)
+        except (ValueError, OSError) as exc:
+            raise self.error("scenario", "vehicle", str(exc)) from None
+        model = build_model(spec)
         env = self.environment(self.table(s, "scenario.environment"))
         initial = self.table(s, "scenario.initial")
+        if "trim" in initial:
+            state, u0 = self.trim(model, env, initial)
+        else:
+            state, u0 = self.initial(initial), np.zeros(model.n_inputs)
+        inputs = self.inputs(self.table(s, "scenario.inputs", keys=model.input_names), model, u0)
+        dt = self.get(s, "scenario", "dt", "number", 0.05)
+        controller = None
+        if s.get("controller"):
+            if "inputs" in s:
+                raise self.error("scenario", "inputs", "give [inputs] or [[controller]], not both")
+            try:
+                controller = _controller(s, model, env.build(), np.asarray(inputs), dt, "")
+            except ScenarioError as exc:
+                raise self.error("scenario.controller", "", str(exc).lstrip(" ")) from None
+        try:
+            return Scenario(
+                spec,
+                duration=self.get(s, "scenario", "duration", "number", required=True),
+                dt=dt,
+                initial=state,
+                inputs=inputs,
+                environment=env,
+                controller=controller,
+                save_every=self.get(s, "scenario", "save_every", "int", 1),
+                method=self.get(s, "scenario", "method", "str", "rk4"),
+            )
+        except ValueError as exc:
+            raise self.error("scenario", "", str(exc)) from None
+
+    def initial(self, t):
+        name = "scenario.initial"
         vec = {}
         for key in ("position_n", "euler_deg", "velocity_b", "rates_b"):
-            v = self.get(initial, "scenario.initial", key, "vector", [0.0, 0.0, 0.0])
+            v = self.get(t, name, key, "vector", [0.0, 0.0, 0.0])
             if len(v) != 3:
-                raise self.error("scenario.initial", key, f"must have 3 numbers, got {len(v)}")
+                raise self.error(name, key, f"must have 3 numbers, got {len(v)}")
             vec[key] = tuple(map(float, v))
-        state = InitialState(
+        if "altitude" in t:
+            if "position_n" in t:
+                raise self.error(name, "altitude", "give altitude or position_n, not both")
+            altitude = float(self.get(t, name, "altitude", "number"))
+            vec["position_n"] = (0.0, 0.0, -altitude)
+        return InitialState(
             position_n=vec["position_n"],
             euler=tuple(np.deg2rad(vec["euler_deg"])),
             velocity_b=vec["velocity_b"],
             rates_b=vec["rates_b"],
         )
-        vehicle = self.get(s, "scenario", "vehicle", "str", required=True)
-        inputs = self.get(s, "scenario", "inputs", "vector")
-        trim = self.table(s, "scenario.trim")
-        kwargs = dict(
-            duration=self.get(s, "scenario", "duration", "number", required=True),
-            dt=self.get(s, "scenario", "dt", "number", 0.05),
-            save_every=self.get(s, "scenario", "save_every", "int", 1),
-            method=self.get(s, "scenario", "method", "str", "rk4"),
-            environment=env,
-        )
-        try:
-            from ..vehicle import load_vehicle
 
-            spec = load_vehicle(
-                vehicle if Path(vehicle).suffix != ".toml" else self.path.parent / vehicle
-            )
-        except (ValueError, OSError) as exc:
-            raise self.error("scenario", "vehicle", str(exc)) from None
-        if trim:
-            state, inputs = self.trim(spec, env, trim)
-        try:
-            return Scenario(spec, initial=state, inputs=inputs, **kwargs)
-        except ValueError as exc:
-            raise self.error("scenario", "", str(exc)) from None
+    def inputs(self, t, model, u0):
+        """Constant inputs: ``u0`` (the trim's, or zeros) with the named ones replaced."""
+        u = np.array(u0, dtype=float)
+        for key, value in t.items():
+            value = value[0] if isinstance(value, list) and len(value) == 1 else value
+            if not isinstance(value, int | float) or isinstance(value, bool):
+                raise self.error("scenario.inputs", key, f"must be one number, got {value!r}")
+            u[model.input_names.index(key)] = float(value)
+        return tuple(u)
 
-    def trim(self, spec, env, trim):
-        from ..analysis import trim as trim_level
-        from ..model import build_model
+    def trim(self, model, env, initial):
+        from ..analysis import trim as trim_model
 
-        airspeed = self.get(trim, "scenario.trim", "airspeed", "number", required=True)
-        altitude = self.get(trim, "scenario.trim", "altitude", "number", required=True)
-        model = build_model(spec)
+        unknown = sorted(set(initial) - {"trim"})
+        if unknown:
+            raise self.error("scenario.initial", unknown[0], "give a trim or a state, not both")
+        spec = initial["trim"]
+        if not isinstance(spec, dict):
+            raise self.error("scenario.initial", "trim", "must be a table, e.g. {kind = 'level'}")
+        spec = dict(spec)
+        kind = spec.pop("kind", "level")
+        steady = dataclasses.replace(env, turbulence=None).build()
         try:
-            calm = dataclasses.replace(env, wind_n=(0.0, 0.0, 0.0), turbulence=None).build()
-            op = trim_level(model, "level", airspeed=airspeed, altitude=altitude, env=calm)
-        except Exception as exc:  # TrimError and bad conditions: name the table
-            raise self.error("scenario.trim", "", f"level trim failed: {exc}") from None
-        return op.initial_state(model), tuple(map(float, np.asarray(op.u)))
+            op = trim_model(model, kind, env=steady, **spec)
+        except Exception as exc:  # TrimError, bad conditions or keys: name the table
+            raise self.error("scenario.initial", "trim", f"{kind} trim failed: {exc}") from None
+        return op.initial_state(model), np.asarray(op.u, dtype=float)
 
     def environment(self, e):
         name = "scenario.environment"
         turbulence = self.table(e, f"{name}.turbulence")
-        wind = self.get(e, name, "wind_n", "vector", [0.0, 0.0, 0.0])
+        wind = self.get(e, name, "wind", "vector", [0.0, 0.0, 0.0])
         if len(wind) != 3:
-            raise self.error(name, "wind_n", "must have 3 numbers")
+            raise self.error(name, "wind", "must have 3 numbers")
         try:
             return EnvironmentSetup(
                 density=self.get(e, name, "density", "number"),
                 gravity=self.get(e, name, "gravity", "number", 9.80665),
-                wind_n=tuple(map(float, wind)),
+                wind=tuple(map(float, wind)),
                 turbulence=TurbulenceSetup(**turbulence) if turbulence else None,
             )
         except (TypeError, ValueError) as exc:

@@ -7,7 +7,7 @@ syntax of ``analysis.output_error`` (``get_path`` / ``set_path``, reused here):
   ``vehicle.aerodynamics[0].parameters.drag_coefficient``; the model is rebuilt per run;
 * ``initial.<field>[i]``: the ``InitialState``, e.g. ``initial.velocity_b[0]`` [m/s];
 * ``inputs[i]``: the constant open-loop input ``i`` (``model.input_names``);
-* ``environment.<field>``: the ``EnvironmentSetup``, e.g. ``environment.wind_n[1]`` [m/s] or
+* ``environment.<field>``: the ``EnvironmentSetup``, e.g. ``environment.wind[1]`` [m/s] or
   ``environment.turbulence.seed``.
 
 Runs of one chunk are stacked leaf by leaf (``batch.stack_models`` / ``stack_trees``) and
@@ -106,14 +106,14 @@ class EnvironmentSetup:
         Constant air density [kg/m^3] (``ConstantDensityAtmosphere``); None: US 1976.
     gravity : float
         Constant gravity [m/s^2].
-    wind_n : (3,) steady wind the air moves with, NED [m/s].
+    wind : (3,) steady wind the air moves with, NED [m/s].
     turbulence : TurbulenceSetup or None
         Dryden turbulence added to the steady wind.
     """
 
     density: float | None = None
     gravity: float = 9.80665
-    wind_n: tuple = (0.0, 0.0, 0.0)
+    wind: tuple = (0.0, 0.0, 0.0)
     turbulence: TurbulenceSetup | None = None
 
     def build(self) -> Environment:
@@ -122,7 +122,7 @@ class EnvironmentSetup:
             if self.density is None
             else ConstantDensityAtmosphere(self.density)
         )
-        wind = SteadyWind(list(self.wind_n))
+        wind = SteadyWind(list(self.wind))
         if self.turbulence is not None:
             wind = SumWind((wind, self.turbulence.build()))
         return Environment(atmosphere=atmosphere, gravity=ConstantGravity(self.gravity), wind=wind)
