@@ -148,3 +148,47 @@ def test_a_sweep_of_a_scenario_file_flies_what_simulate_flies(tmp_path, extra):
     for channel in ("north", "east", "u", "psi"):
         np.testing.assert_allclose(result.table[f"final_{channel}"], traj[channel][-1], atol=1e-9)
     assert traj["east"][-1] > 3.0  # it flew: heading east from (1, 2)
+
+
+def test_a_referenced_scenario_file_keeps_its_own_folder_and_names(tmp_path):
+    """A vehicle file named in a referenced scenario file is found beside that file (not
+    beside the sweep), and errors in it name that file and its own tables."""
+    from airshipsim.scale.files import SweepFileError, load_sweep
+
+    sub = tmp_path / "sub"
+    sub.mkdir()
+    (sub / "ship.toml").write_text((asim_presets() / "micro_sphere.toml").read_text())
+    (sub / "run.toml").write_text(RUN.replace('"micro_sphere"', '"ship.toml"'))
+    (tmp_path / "mc.toml").write_text(SWEEP_OF_FILE.replace("run.toml", "sub/run.toml"))
+    assert load_sweep(tmp_path / "mc.toml").scenario.vehicle.name == "micro_sphere"
+    (sub / "run.toml").write_text(RUN.replace("gravity = 0.0", "gravity = 0.0\nwindd = 1"))
+    with pytest.raises(SweepFileError) as info:
+        load_sweep(tmp_path / "mc.toml")
+    assert str(info.value).startswith(f"{sub / 'run.toml'}: [environment] windd: unknown key")
+
+
+def test_sweep_refuses_what_would_mislead_a_velocity_hold(tmp_path):
+    """A velocity hold measures airspeed in the environment it was built with: dispersing
+    the wind under it is refused; a missing key is named once (no doubled prefix)."""
+    from airshipsim.scale.files import SweepFileError, load_sweep
+
+    hold = (
+        '[[controller]]\ntype = "velocity_hold"\ninputs = ["thrust_left", "thrust_right"]\n'
+        "reference = 0.3\n"
+    )
+    (tmp_path / "run.toml").write_text(RUN + hold)
+    grid = '[[grid]]\npath = "environment.wind[0]"\nvalues = [0.0, 0.2]\n'
+    (tmp_path / "mc.toml").write_text(SWEEP_OF_FILE + grid)
+    with pytest.raises(SweepFileError, match="measures in the nominal environment"):
+        load_sweep(tmp_path / "mc.toml")
+    (tmp_path / "run.toml").write_text(RUN.replace("duration = 6.0\n", ""))
+    (tmp_path / "mc.toml").write_text(SWEEP_OF_FILE)
+    with pytest.raises(SweepFileError) as info:
+        load_sweep(tmp_path / "mc.toml")
+    assert str(info.value) == f"{tmp_path / 'run.toml'}: [top level] duration: missing"
+
+
+def asim_presets():
+    from importlib import resources
+
+    return resources.files("airshipsim") / "presets"

@@ -54,7 +54,11 @@ _KEYS = {
     "sweep": {"name", "runs", "seed", "chunk_size", "vmap_size", "metrics", "scenario"},
 }  # fmt: skip
 _NOT_IN_SWEEPS = {
-    "scenario.environment": {"gust": "a discrete gust is not available in sweeps"},
+    "scenario": {"trim": "write it as [scenario.initial] trim = {kind = 'level', ...}"},
+    "scenario.environment": {
+        "gust": "a discrete gust is not available in sweeps",
+        "wind_n": "the key is called wind, as in scenario files",
+    },
     "scenario.inputs": {"times": "a sweep's inputs are constants (inputs[i]), not a schedule"},
 }
 
@@ -96,10 +100,14 @@ def load_sweep(source, runs: int | None = None) -> Sweep:
 
 
 class _Reader:
-    def __init__(self, path):
+    def __init__(self, path, scenario_file=None):
         self.path = path
+        self.scenario_file = scenario_file  # a referenced scenario file: its own table names
 
     def error(self, table, key, message):
+        if self.scenario_file is not None and table.split(".")[0] == "scenario":
+            table = table.partition(".")[2] or "top level"
+            return SweepFileError(self.scenario_file, table, key, message)
         return SweepFileError(self.path, table, key, message)
 
     def table(self, data, name, required=False, keys=None):
@@ -134,7 +142,8 @@ class _Reader:
             "list": isinstance(value, list),
         }[kind]
         if not ok:
-            raise self.error(name, key, f"must be a {kind}, got {value!r}")
+            article = "an" if kind == "int" else "a"
+            raise self.error(name, key, f"must be {article} {kind}, got {value!r}")
         return value
 
     def sweep(self, data, runs):
@@ -228,6 +237,7 @@ class _Reader:
         except tomllib.TOMLDecodeError as exc:
             raise self.error("sweep", "scenario", f"{path}: not valid TOML: {exc}") from None
         scenario.pop("output", None)
+        self.scenario_file = path
         return self.table({"scenario": scenario}, "scenario", required=True)
 
     def scenario(self, s):
@@ -235,7 +245,7 @@ class _Reader:
         try:
             from ..vehicle import load_vehicle
 
-            local = self.path.parent / vehicle
+            local = (self.scenario_file or self.path).parent / vehicle
             spec = load_vehicle(local if local.is_file() else vehicle)
         except (ValueError, OSError) as exc:
             raise self.error("scenario", "vehicle", str(exc)) from None
@@ -247,26 +257,30 @@ class _Reader:
         else:
             state, u0 = self.initial(initial), np.zeros(model.n_inputs)
         inputs = self.inputs(self.table(s, "scenario.inputs", keys=model.input_names), model, u0)
-        dt = self.get(s, "scenario", "dt", "number", 0.05)
+        dt = self.get(s, "scenario", "dt", "number", 0.01)
+        duration = self.get(s, "scenario", "duration", "number", required=True)
+        save_every = self.get(s, "scenario", "save_every", "int", 1)
+        method = self.get(s, "scenario", "method", "str", "rk4")
         controller = None
         if s.get("controller"):
             if "inputs" in s:
                 raise self.error("scenario", "inputs", "give [inputs] or [[controller]], not both")
             try:
-                controller = _controller(s, model, env.build(), np.asarray(inputs), dt, "")
-            except ScenarioError as exc:
-                raise self.error("scenario.controller", "", str(exc).lstrip(" ")) from None
+                built = env.build()
+                controller = _controller(s, model, built, np.asarray(inputs), dt, "")
+            except (ScenarioError, ValueError, TypeError, AttributeError) as exc:
+                raise self.error("scenario.controller", "", str(exc).strip(" :")) from None
         try:
             return Scenario(
                 spec,
-                duration=self.get(s, "scenario", "duration", "number", required=True),
+                duration=duration,
                 dt=dt,
                 initial=state,
                 inputs=inputs,
                 environment=env,
                 controller=controller,
-                save_every=self.get(s, "scenario", "save_every", "int", 1),
-                method=self.get(s, "scenario", "method", "str", "rk4"),
+                save_every=save_every,
+                method=method,
             )
         except ValueError as exc:
             raise self.error("scenario", "", str(exc)) from None
@@ -296,8 +310,11 @@ class _Reader:
         u = np.array(u0, dtype=float)
         for key, value in t.items():
             value = value[0] if isinstance(value, list) and len(value) == 1 else value
-            if not isinstance(value, int | float) or isinstance(value, bool):
-                raise self.error("scenario.inputs", key, f"must be one number, got {value!r}")
+            number = isinstance(value, int | float) and not isinstance(value, bool)
+            if not number or not np.isfinite(value):
+                raise self.error(
+                    "scenario.inputs", key, f"must be one finite number, got {value!r}"
+                )
             u[model.input_names.index(key)] = float(value)
         return tuple(u)
 
@@ -325,12 +342,17 @@ class _Reader:
         wind = self.get(e, name, "wind", "vector", [0.0, 0.0, 0.0])
         if len(wind) != 3:
             raise self.error(name, "wind", "must have 3 numbers")
+        density = self.get(e, name, "density", "number")
+        if density is not None and not density > 0:
+            raise self.error(name, "density", f"must be > 0 [kg/m^3], got {density}")
         try:
-            return EnvironmentSetup(
-                density=self.get(e, name, "density", "number"),
+            setup = EnvironmentSetup(
+                density=density,
                 gravity=self.get(e, name, "gravity", "number", 9.80665),
                 wind=tuple(map(float, wind)),
                 turbulence=TurbulenceSetup(**turbulence) if turbulence else None,
             )
+            setup.build()  # checks the turbulence (its field is cached for the runs)
         except (TypeError, ValueError) as exc:
-            raise self.error(name, "", str(exc)) from None
+            raise self.error(name, "turbulence" if turbulence else "", str(exc)) from None
+        return setup

@@ -73,6 +73,11 @@ class Sweep:
             self.scenario.check_path(path)
             if self.scenario.controller is not None and path.startswith("inputs"):
                 raise ValueError(f"{path}: open-loop inputs are not used with a controller")
+            if path.startswith("environment") and _holds_environment(self.scenario.controller):
+                raise ValueError(
+                    f"{path}: the controller measures in the nominal environment (a velocity "
+                    "hold's airspeed); dispersing the environment would mislead it"
+                )
         if not isinstance(self.vmap_size, int) or self.vmap_size < 1:
             raise ValueError(f"Sweep.vmap_size must be a positive integer: {self.vmap_size}")
         if self.chunk_size is None:
@@ -200,3 +205,12 @@ def _group(inputs, start, size):
         take(inputs.schedule) if "inputs" in b else inputs.schedule,
         take(inputs.x0),
     )
+
+
+def _holds_environment(controller) -> bool:
+    """Whether ``controller`` carries an ``Environment`` (fixed when it was built)."""
+    from ..environment import Environment
+
+    is_env = lambda x: isinstance(x, Environment)
+    leaves = jax.tree_util.tree_leaves(controller, is_leaf=is_env)
+    return any(is_env(leaf) for leaf in leaves)
