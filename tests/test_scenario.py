@@ -95,6 +95,17 @@ pid = { kp = 0.2, ki = 0.05, output_min = 0.0, output_max = 0.09 }
             "[[controller]] 1.type: must be one of",
         ),
         (
+            'vehicle = "spheroid"\nduration = 1.0\n[[controller]]\ntype = "velocity_hold"\n'
+            "refrence = 1.0\n",
+            "[[controller]] 1: unknown keys ['refrence']",
+        ),
+        ('vehicle = "spheroid"\nduration = 1.0\ncontroller = [1]\n', "1: must be a table"),
+        (
+            'vehicle = "micro_sphere"\nduration = 1.0\n[[controller]]\ntype = "velocity_hold"\n'
+            'inputs = ["thrust_left"]\n',
+            "[[controller]] 1: missing key 'reference'",
+        ),
+        (
             'vehicle = "spheroid"\nduration = 1.0\n[output]\nmovie = "a.mp4"\n',
             "[output]: unknown keys ['movie']",
         ),

@@ -217,6 +217,11 @@ def _controller(data, model, env, u0, dt, where):
     holds = []
     for k, entry in enumerate(entries):
         w = f"{where} [[controller]] {k + 1}"
+        if not isinstance(entry, dict):
+            raise ScenarioError(f"{w}: must be a table, got {entry!r}")
+        unknown = set(entry) - {"type", "inputs", "reference", "pid"}
+        if unknown:
+            raise ScenarioError(f"{w}: unknown keys {sorted(unknown)}")
         kind = entry.get("type")
         if kind not in _HOLDS:
             raise ScenarioError(f"{w}.type: must be one of {_HOLDS}, got {kind!r}")
@@ -231,6 +236,8 @@ def _controller(data, model, env, u0, dt, where):
             holds.append(
                 cls(model, pid, entry["inputs"], _number(entry, "reference", w), dt=dt, **extra)
             )
+        except ScenarioError:
+            raise
         except KeyError as exc:
             raise ScenarioError(f"{w}: missing key {exc}") from None
         except (TypeError, ValueError) as exc:
