@@ -80,6 +80,14 @@ def test_sweep_file_resumes(tmp_path):
             "[scenario.inputs] times: a sweep's inputs are constants",
         ),
         (("[sweep]", "[scenario.inputs]\nrudder = 1.0\n[sweep]"), "[scenario.inputs] rudder"),
+        (
+            ("[sweep]", "[scenario.environment.turbulence]\nseed = 1\naltitude = 9.0\n[sweep]"),
+            "[scenario.environment.turbulence] length: missing (as in scenario files)",
+        ),
+        (
+            ("[sweep]", "[scenario.environment]\nturbulence = {w20 = 3.0}\n[sweep]"),
+            "turbulence] w20: not available in sweeps",
+        ),
         (("[sweep]", '[sweep]\nscenario = "run.toml"'), "[sweep] scenario: give a [scenario]"),
         (("[scenario.initial]", "[scenario.initial]\naltitude = 5.0"), "altitude or position_n"),
         (("[scenario.initial]", "[scenario.initial]\ntrim = {}"), "a trim or a state, not both"),
@@ -129,13 +137,16 @@ metrics = ["final:north", "final:east", "final:u", "final:psi"]
         "[inputs]\nthrust_left = 0.01\n",
         '[[controller]]\ntype = "velocity_hold"\ninputs = ["thrust_left", "thrust_right"]\n'
         "reference = 0.3\npid = { kp = 0.2, ki = 0.05, output_min = 0.0, output_max = 0.09 }\n",
+        "[inputs]\nthrust_left = 0.01\n[environment.turbulence]\nseed = 3\nlength = 500.0\n"
+        'altitude = 20.0\nseverity = "moderate"\nheading_deg = 30.0\noffset = 120.0\n',
     ],
-    ids=["constant_inputs", "velocity_hold"],
+    ids=["constant_inputs", "velocity_hold", "turbulence"],
 )
 def test_a_sweep_of_a_scenario_file_flies_what_simulate_flies(tmp_path, extra):
     """``[sweep] scenario = FILE`` takes the scenario-file format of ``airshipsim simulate``:
     every run of an undispersed sweep ends where ``run_scenario`` of the same file ends (the
-    same RK4 steps, batched: 1e-9, rounding), with constant inputs and with a PID hold."""
+    same RK4 steps, batched: 1e-9, rounding), with constant inputs, with a PID hold, and in
+    turbulence placed by heading and offset (the same field both ways)."""
     from airshipsim.scale import run_sweep
     from airshipsim.scale.files import load_sweep
     from airshipsim.scenario import load_scenario, run_scenario
@@ -148,6 +159,13 @@ def test_a_sweep_of_a_scenario_file_flies_what_simulate_flies(tmp_path, extra):
     for channel in ("north", "east", "u", "psi"):
         np.testing.assert_allclose(result.table[f"final_{channel}"], traj[channel][-1], atol=1e-9)
     assert traj["east"][-1] > 3.0  # it flew: heading east from (1, 2)
+    if "turbulence" in extra:  # the same field, placed the same way, and not calm
+        swept = load_sweep(tmp_path / "mc.toml").scenario.environment.turbulence.build()
+        simulated = load_scenario(tmp_path / "run.toml").env.wind.winds[1]
+        np.testing.assert_allclose(swept.origin, simulated.origin, rtol=1e-15)
+        np.testing.assert_allclose(swept.origin[:2], [-120 * 0.8660254037844387, -60.0])
+        np.testing.assert_array_equal(swept.components, simulated.components)
+        assert float(np.std(swept.components)) > 0.1
 
 
 def test_a_referenced_scenario_file_keeps_its_own_folder_and_names(tmp_path):

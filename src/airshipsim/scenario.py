@@ -142,7 +142,7 @@ def _environment(data, where):
         if "gust" in t:
             winds.append(asim.DiscreteGust(**_table(t, "gust", w)))
         if "turbulence" in t:
-            winds.append(asim.DrydenTurbulence.sample(**_table(t, "turbulence", w)))
+            winds.append(_turbulence(dict(_table(t, "turbulence", w))))
     except (TypeError, ValueError) as exc:
         raise ScenarioError(f"{w}: {exc}") from None
     kwargs = {"atmosphere": atmosphere}
@@ -150,6 +150,20 @@ def _environment(data, where):
         kwargs["gravity"] = gravity
     wind = winds[0] if len(winds) == 1 else asim.SumWind(winds)
     return asim.Environment(wind=wind, **kwargs), asim.Environment(wind=winds[0], **kwargs)
+
+
+def _turbulence(table):
+    """``DrydenTurbulence.sample(**table)``; ``offset`` [m] (where along the field the run
+    starts, as in sweep files) becomes the field's origin ``-offset e``."""
+    import airshipsim as asim
+
+    offset = table.pop("offset", None)
+    if offset is not None:
+        if "origin" in table:
+            raise ValueError("give the turbulence an offset or an origin, not both")
+        psi = np.deg2rad(table.get("heading_deg", 0.0))
+        table["origin"] = tuple(-float(offset) * np.array([np.cos(psi), np.sin(psi), 0.0]))
+    return asim.DrydenTurbulence.sample(**table)
 
 
 def _initial(data, model, steady_env, where):

@@ -59,6 +59,19 @@ _NOT_IN_SWEEPS = {
         "gust": "a discrete gust is not available in sweeps",
         "wind_n": "the key is called wind, as in scenario files",
     },
+    "scenario.environment.turbulence": {
+        key: "not available in sweeps (seed, length, altitude, severity, heading_deg, offset)"
+        for key in (
+            "w20",
+            "sigma",
+            "intensities",
+            "scale_lengths",
+            "spacing",
+            "origin",
+            "advection_speed",
+            "max_points",
+        )
+    },
     "scenario.inputs": {"times": "a sweep's inputs are constants (inputs[i]), not a schedule"},
 }
 
@@ -339,6 +352,9 @@ class _Reader:
     def environment(self, e):
         name = "scenario.environment"
         turbulence = self.table(e, f"{name}.turbulence")
+        for key in ("seed", "length", "altitude"):
+            if turbulence and key not in turbulence:
+                raise self.error(f"{name}.turbulence", key, "missing (as in scenario files)")
         wind = self.get(e, name, "wind", "vector", [0.0, 0.0, 0.0])
         if len(wind) != 3:
             raise self.error(name, "wind", "must have 3 numbers")
