@@ -82,7 +82,27 @@ def test_sweep_file_resumes(tmp_path):
         (("[sweep]", "[scenario.inputs]\nrudder = 1.0\n[sweep]"), "[scenario.inputs] rudder"),
         (
             ("[sweep]", "[scenario.environment.turbulence]\nseed = 1\naltitude = 9.0\n[sweep]"),
-            "[scenario.environment.turbulence] length: missing (as in scenario files)",
+            "[scenario.environment.turbulence] length: missing",
+        ),
+        (
+            ("[sweep]", "[scenario.environment]\nturbulence = {}\n[sweep]"),
+            "[scenario.environment.turbulence] seed: missing",
+        ),
+        (
+            (
+                "[sweep]",
+                "[scenario.environment.turbulence]\nseed = 3.7\nlength = 1.0\n"
+                "altitude = 9.0\n[sweep]",
+            ),
+            "turbulence] seed: must be an int, got 3.7",
+        ),
+        (
+            (
+                "[sweep]",
+                "[scenario.environment.turbulence]\nseed = 3\nlength = 100.0\n"
+                "altitude = 9.0\noffset = nan\n[sweep]",
+            ),
+            "turbulence] offset: must be finite",
         ),
         (
             ("[sweep]", "[scenario.environment]\nturbulence = {w20 = 3.0}\n[sweep]"),

@@ -143,6 +143,8 @@ def _environment(data, where):
             winds.append(asim.DiscreteGust(**_table(t, "gust", w)))
         if "turbulence" in t:
             winds.append(_turbulence(dict(_table(t, "turbulence", w))))
+    except ScenarioError:
+        raise
     except (TypeError, ValueError) as exc:
         raise ScenarioError(f"{w}: {exc}") from None
     kwargs = {"atmosphere": atmosphere}
@@ -157,6 +159,14 @@ def _turbulence(table):
     starts, as in sweep files) becomes the field's origin ``-offset e``."""
     import airshipsim as asim
 
+    seed = table.get("seed")
+    if seed is not None and (not isinstance(seed, int) or isinstance(seed, bool)):
+        raise ValueError(f"turbulence.seed: must be an integer, got {seed!r}")
+    for key in ("length", "altitude", "heading_deg", "offset"):
+        value = table.get(key, 0.0)
+        number = isinstance(value, int | float) and not isinstance(value, bool)
+        if not number or not math.isfinite(value):
+            raise ValueError(f"turbulence.{key}: must be a finite number, got {value!r}")
     offset = table.pop("offset", None)
     if offset is not None:
         if "origin" in table:

@@ -53,6 +53,8 @@ _KEYS = {
     "scenario.environment.turbulence": {f.name for f in dataclasses.fields(TurbulenceSetup)},
     "sweep": {"name", "runs", "seed", "chunk_size", "vmap_size", "metrics", "scenario"},
 }  # fmt: skip
+_TURBULENCE_KINDS = {"seed": "int", "length": "number", "altitude": "number", "severity": "str",
+                     "heading_deg": "number", "offset": "number"}  # fmt: skip
 _NOT_IN_SWEEPS = {
     "scenario": {"trim": "write it as [scenario.initial] trim = {kind = 'level', ...}"},
     "scenario.environment": {
@@ -349,12 +351,19 @@ class _Reader:
             raise self.error("scenario.initial", "trim", f"{kind} trim failed: {exc}") from None
         return op.initial_state(model), np.asarray(op.u, dtype=float)
 
+    def check_turbulence(self, t):
+        """Each key typed as in scenario files; ``seed``, ``length``, ``altitude`` required."""
+        where = "scenario.environment.turbulence"
+        for key, kind in _TURBULENCE_KINDS.items():
+            value = self.get(t, where, key, kind, required=key in ("seed", "length", "altitude"))
+            if kind == "number" and value is not None and not np.isfinite(value):
+                raise self.error(where, key, f"must be finite, got {value!r}")
+
     def environment(self, e):
         name = "scenario.environment"
         turbulence = self.table(e, f"{name}.turbulence")
-        for key in ("seed", "length", "altitude"):
-            if turbulence and key not in turbulence:
-                raise self.error(f"{name}.turbulence", key, "missing (as in scenario files)")
+        if "turbulence" in e:
+            self.check_turbulence(turbulence)
         wind = self.get(e, name, "wind", "vector", [0.0, 0.0, 0.0])
         if len(wind) != 3:
             raise self.error(name, "wind", "must have 3 numbers")
@@ -366,9 +375,9 @@ class _Reader:
                 density=density,
                 gravity=self.get(e, name, "gravity", "number", 9.80665),
                 wind=tuple(map(float, wind)),
-                turbulence=TurbulenceSetup(**turbulence) if turbulence else None,
+                turbulence=TurbulenceSetup(**turbulence) if "turbulence" in e else None,
             )
             setup.build()  # checks the turbulence (its field is cached for the runs)
         except (TypeError, ValueError) as exc:
-            raise self.error(name, "turbulence" if turbulence else "", str(exc)) from None
+            raise self.error(name, "turbulence" if "turbulence" in e else "", str(exc)) from None
         return setup
