@@ -101,6 +101,11 @@ pid = { kp = 0.2, ki = 0.05, output_min = 0.0, output_max = 0.09 }
         ),
         ('vehicle = "spheroid"\nduration = 1.0\ncontroller = [1]\n', "1: must be a table"),
         (
+            'vehicle = "spheroid"\nduration = 1.0\n[[controller]]\ntype = "velocity_hold"\n'
+            "pid = 3\n",
+            "[[controller]] 1.pid: must be a table",
+        ),
+        (
             'vehicle = "spheroid"\nduration = 1.0\n[environment]\n'
             "turbulence = { seed = 3.7, length = 100.0, altitude = 9.0 }\n",
             "turbulence.seed: must be an integer, got 3.7",

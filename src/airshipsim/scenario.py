@@ -255,6 +255,8 @@ def _controller(data, model, env, u0, dt, where):
             "altitude_hold": asim.AltitudeHold,
         }[kind]
         extra = {"env": env} if kind == "velocity_hold" else {}
+        if not isinstance(entry.get("pid", {}), dict):
+            raise ScenarioError(f"{w}.pid: must be a table, e.g. {{ kp = 1.0 }}")
         try:
             pid = asim.PID(**entry.get("pid", {}))
             holds.append(
