@@ -111,7 +111,7 @@ def test_sweep_file_resumes(tmp_path):
         (("[sweep]", '[sweep]\nscenario = "run.toml"'), "[sweep] scenario: give a [scenario]"),
         (("[scenario.initial]", "[scenario.initial]\naltitude = 5.0"), "altitude or position_n"),
         (("[scenario.initial]", "[scenario.initial]\ntrim = {}"), "a trim or a state, not both"),
-        (("position_n = [0.0, 0.0, -100.0]", "trim = 1"), "[scenario.initial] trim: must be"),
+        (("position_n = [0.0, 0.0, -100.0]", "trim = 1"), "[initial].trim: must be a table"),
     ],
 )
 def test_bad_sweep_files_exit_2_naming_table_and_key(tmp_path, edit, where):

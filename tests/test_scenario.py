@@ -150,3 +150,19 @@ def test_bundled_example_builds():
     starboard = s.model.input_names.index("surface_starboard")
     assert float(s.inputs(2.0)[starboard]) == pytest.approx(0.178)
     assert float(s.initial.velocity_b[0]) == pytest.approx(8.3, rel=1e-3)
+
+
+@pytest.mark.parametrize(
+    "initial",
+    [
+        "altitude = 5.0\nposition_n = [0.0, 0.0, -5.0]",
+        'euler_deg = [0.0, 0.0, 0.0]\ntrim = { kind = "level" }',
+    ],
+)
+def test_ambiguous_initial_tables_are_refused(tmp_path, initial):
+    """A state given twice (altitude and position_n) or a trim beside state keys is an error,
+    in scenario files as in sweeps (one reader, ``scenario._initial``)."""
+    with pytest.raises(ScenarioError, match="not both"):
+        load_scenario(
+            write(tmp_path, f'vehicle = "spheroid"\nduration = 1.0\n[initial]\n{initial}\n')
+        )

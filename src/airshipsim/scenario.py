@@ -171,8 +171,7 @@ def _turbulence(table):
     if offset is not None:
         if "origin" in table:
             raise ValueError("give the turbulence an offset or an origin, not both")
-        psi = np.deg2rad(table.get("heading_deg", 0.0))
-        table["origin"] = tuple(-float(offset) * np.array([np.cos(psi), np.sin(psi), 0.0]))
+        table["origin"] = asim.DrydenTurbulence.origin_at(offset, table.get("heading_deg", 0.0))
     return asim.DrydenTurbulence.sample(**table)
 
 
@@ -182,6 +181,10 @@ def _initial(data, model, steady_env, where):
     t = _table(data, "initial", where)
     w = f"{where} [initial]"
     if "trim" in t:
+        if len(t) > 1:
+            raise ScenarioError(
+                f"{w}: give a trim or a state, not both ({sorted(set(t) - {'trim'})})"
+            )
         spec = dict(t["trim"]) if isinstance(t["trim"], dict) else None
         if spec is None:
             raise ScenarioError(f"{w}.trim: must be a table, e.g. {{ kind = 'level' }}")
@@ -194,6 +197,8 @@ def _initial(data, model, steady_env, where):
     unknown = set(t) - {"altitude", "position_n", "euler_deg", "velocity_b", "rates_b"}
     if unknown:
         raise ScenarioError(f"{w}: unknown keys {sorted(unknown)}")
+    if "altitude" in t and "position_n" in t:
+        raise ScenarioError(f"{w}: give altitude or position_n, not both")
     position = _vector(t, "position_n", w, (0.0, 0.0, -_number(t, "altitude", w, 0.0)))
     initial = asim.InitialState(
         position_n=tuple(position),

@@ -380,6 +380,13 @@ class DrydenTurbulence(Wind):
         )
         return cls(comps, spacing, heading_deg, origin, advection_speed, intensities, scale_lengths)
 
+    @staticmethod
+    def origin_at(offset, heading_deg=0.0):
+        """The field origin ``p0 = -offset e`` [m] that puts ``xi = offset`` at the NED origin
+        (a run starts ``offset`` metres along the field), ``e`` at ``heading_deg``."""
+        psi = np.deg2rad(heading_deg)
+        return tuple(-float(offset) * np.array([np.cos(psi), np.sin(psi), 0.0]))
+
     @property
     def period(self):
         """Length of the periodic grid ``N dxi`` [m]."""

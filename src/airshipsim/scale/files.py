@@ -34,9 +34,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..inputs import InitialState
 from ..model import build_model
-from ..scenario import ScenarioError, _controller
+from ..scenario import ScenarioError, _controller, _initial, _schedule
 from .distributions import DISTRIBUTIONS, Dispersion, Grid, RunPlan
 from .metrics import Metric, parse_metric
 from .scenario import EnvironmentSetup, Scenario, TurbulenceSetup
@@ -266,12 +265,9 @@ class _Reader:
             raise self.error("scenario", "vehicle", str(exc)) from None
         model = build_model(spec)
         env = self.environment(self.table(s, "scenario.environment"))
-        initial = self.table(s, "scenario.initial")
-        if "trim" in initial:
-            state, u0 = self.trim(model, env, initial)
-        else:
-            state, u0 = self.initial(initial), np.zeros(model.n_inputs)
-        inputs = self.inputs(self.table(s, "scenario.inputs", keys=model.input_names), model, u0)
+        self.table(s, "scenario.initial")
+        self.table(s, "scenario.inputs", keys=model.input_names)
+        state, inputs = self.initial_and_inputs(s, model, env)
         dt = self.get(s, "scenario", "dt", "number", 0.01)
         duration = self.get(s, "scenario", "duration", "number", required=True)
         save_every = self.get(s, "scenario", "save_every", "int", 1)
@@ -300,56 +296,22 @@ class _Reader:
         except ValueError as exc:
             raise self.error("scenario", "", str(exc)) from None
 
-    def initial(self, t):
-        name = "scenario.initial"
-        vec = {}
-        for key in ("position_n", "euler_deg", "velocity_b", "rates_b"):
-            v = self.get(t, name, key, "vector", [0.0, 0.0, 0.0])
-            if len(v) != 3:
-                raise self.error(name, key, f"must have 3 numbers, got {len(v)}")
-            vec[key] = tuple(map(float, v))
-        if "altitude" in t:
-            if "position_n" in t:
-                raise self.error(name, "altitude", "give altitude or position_n, not both")
-            altitude = float(self.get(t, name, "altitude", "number"))
-            vec["position_n"] = (0.0, 0.0, -altitude)
-        return InitialState(
-            position_n=vec["position_n"],
-            euler=tuple(np.deg2rad(vec["euler_deg"])),
-            velocity_b=vec["velocity_b"],
-            rates_b=vec["rates_b"],
-        )
-
-    def inputs(self, t, model, u0):
-        """Constant inputs: ``u0`` (the trim's, or zeros) with the named ones replaced."""
-        u = np.array(u0, dtype=float)
-        for key, value in t.items():
-            value = value[0] if isinstance(value, list) and len(value) == 1 else value
-            number = isinstance(value, int | float) and not isinstance(value, bool)
-            if not number or not np.isfinite(value):
-                raise self.error(
-                    "scenario.inputs", key, f"must be one finite number, got {value!r}"
-                )
-            u[model.input_names.index(key)] = float(value)
-        return tuple(u)
-
-    def trim(self, model, env, initial):
-        from ..analysis import trim as trim_model
-
-        unknown = sorted(set(initial) - {"trim"})
-        if unknown:
-            raise self.error("scenario.initial", unknown[0], "give a trim or a state, not both")
-        spec = initial["trim"]
-        if not isinstance(spec, dict):
-            raise self.error("scenario.initial", "trim", "must be a table, e.g. {kind = 'level'}")
-        spec = dict(spec)
-        kind = spec.pop("kind", "level")
+    def initial_and_inputs(self, s, model, env):
+        """The initial state and constant inputs, read as scenario files read them
+        (``scenario._initial`` over the steady air, ``scenario._schedule``)."""
         steady = dataclasses.replace(env, turbulence=None).build()
         try:
-            op = trim_model(model, kind, env=steady, **spec)
-        except Exception as exc:  # TrimError, bad conditions or keys: name the table
-            raise self.error("scenario.initial", "trim", f"{kind} trim failed: {exc}") from None
-        return op.initial_state(model), np.asarray(op.u, dtype=float)
+            state, u0 = _initial(s, model, steady, "")
+        except ScenarioError as exc:
+            raise self.error("scenario.initial", "", str(exc).strip()) from None
+        except Exception as exc:  # TrimError and bad trim conditions: name the table
+            raise self.error("scenario.initial", "trim", f"trim failed: {exc}") from None
+        try:
+            schedule = _schedule(s, model, np.asarray(u0, dtype=float), "")
+        except (ScenarioError, ValueError) as exc:
+            raise self.error("scenario.inputs", "", str(exc).strip()) from None
+        values = schedule if isinstance(schedule, np.ndarray) else schedule.values[0]
+        return state, tuple(map(float, np.asarray(values)))
 
     def check_turbulence(self, t):
         """Each key typed as in scenario files; ``seed``, ``length``, ``altitude`` required."""

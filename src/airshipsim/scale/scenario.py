@@ -77,8 +77,7 @@ class TurbulenceSetup:
 
     def build(self) -> DrydenTurbulence:
         field = _sampled(int(self.seed), self.length, self.altitude, self.severity)
-        psi = np.deg2rad(self.heading_deg)
-        origin = -self.offset * np.array([np.cos(psi), np.sin(psi), 0.0])
+        origin = np.asarray(DrydenTurbulence.origin_at(self.offset, self.heading_deg))
         return DrydenTurbulence(
             field.components,
             field.spacing,
