@@ -2,13 +2,14 @@
 
 ``AirshipVectorEnv(N).step`` (one ``jit(vmap)`` call) against N calls of
 ``AirshipEnv.step`` (one jitted call each, the interactive path), station keeping in light
-turbulence (``--turbulence none``: calm), UETT. Prints the time per environment-step of
+turbulence (``--turbulence none``: calm), UETT, float64 (``--precision float32``: the task in
+float32, both environments). Prints the time per environment-step of
 each and their ratio (the issue asks for >= 100x at N = 1000). Medians of ``--repeats``;
 the machine is shared.
 
 Run::
 
-    python bench/gym.py [--envs 1000] [--repeats 5]
+    python bench/gym.py [--envs 1000] [--repeats 5] [--turbulence none] [--precision float32]
 """
 
 from __future__ import annotations
@@ -33,10 +34,12 @@ def main(argv=None):
     parser.add_argument(
         "--turbulence", default="light", help="Dryden severity, or 'none' for calm air"
     )
+    parser.add_argument("--precision", default="float64", choices=["float64", "float32"])
     args = parser.parse_args(argv)
     from airshipsim.gym import AirshipEnv, AirshipVectorEnv, Task
 
-    task = Task(turbulence=None if args.turbulence == "none" else args.turbulence)
+    turbulence = None if args.turbulence == "none" else args.turbulence
+    task = Task(turbulence=turbulence, precision=args.precision)
 
     n = args.envs
     actions = np.random.default_rng(0).uniform(-0.2, 0.2, (n, 6)).astype(np.float32)
@@ -59,7 +62,7 @@ def main(argv=None):
     print(f"ratio                       {t_single / t_vector:10.0f}x  (target >= 100x)")
     print(
         time.strftime("%Y-%m-%d %H:%M:%S"),
-        f"turbulence {args.turbulence}, control_dt 0.1 s, 2 RK4 substeps",
+        f"turbulence {args.turbulence}, {args.precision}, control_dt 0.1 s, 2 RK4 substeps",
     )
 
 

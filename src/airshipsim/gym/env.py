@@ -7,13 +7,20 @@ with one call of ``jit(vmap(step))`` and resets finished ones inside the same ca
 first observation with reward 0). Seeds: ``reset(seed=s)`` starts episode keys from
 ``jax.random.PRNGKey(s)``; sub-environment ``i`` of a vector env from ``s + i``, so it
 flies the episode of ``AirshipEnv`` reset with seed ``s + i``.
+
+A ``Task(precision="float32")`` is compiled and run inside ``jax.enable_x64(False)``
+(``_scope``): every array of its state is float32 (int32 counters), whatever the process-wide
+setting, and each call of its compiled functions enters the scope again so that it finds them.
+Episode keys are made outside it, so a seed means the same key in both precisions.
 """
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import functools
 
+import equinox as eqx
 import gymnasium
 import jax
 import jax.numpy as jnp
@@ -48,17 +55,20 @@ class AirshipEnv(gymnasium.Env):
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
         key_seed = seed if seed is not None else int(self.np_random.integers(2**31))
-        x, origin, target = self._initial(jax.random.PRNGKey(key_seed))
-        self._state = (x, target, jnp.asarray(0.0), origin, 0)
-        return np.asarray(self._observe(x, target)), {}
+        key = jax.random.PRNGKey(key_seed)
+        with _scope(self.task):
+            x, origin, target = self._initial(key)
+            self._state = (x, target, jnp.asarray(0.0), origin, 0)
+            return np.asarray(self._observe(x, target)), {}
 
     def step(self, action):
         if self._state is None:
             raise RuntimeError("AirshipEnv.step before reset")
         x, target, t, origin, steps = self._state
-        x, target, t, obs, reward, terminated = self._step(
-            x, target, t, np.asarray(action, dtype=float), origin
-        )
+        with _scope(self.task):
+            x, target, t, obs, reward, terminated = self._step(
+                x, target, t, np.asarray(action, dtype=float), origin
+            )
         steps += 1
         self._state = (x, target, t, origin, steps)
         truncated = steps >= self.task.max_episode_steps
@@ -90,19 +100,22 @@ class AirshipVectorEnv(VectorEnv):
             seed = int(self.np_random.integers(2**31))
         seeds = np.asarray(seed, dtype=np.int64) + np.arange(self.num_envs)
         keys = jax.vmap(jax.random.PRNGKey)(jnp.asarray(seeds))
-        x, origin, target = self._initial(keys)
-        keys = jax.vmap(lambda k: jax.random.split(k)[1])(keys)
-        zeros = jnp.zeros(self.num_envs)
-        done = jnp.zeros(self.num_envs, dtype=bool)
-        self._state = (x, target, zeros, origin, jnp.zeros(self.num_envs, int), keys, done)
-        return np.asarray(self._observe(x, target)), {}
+        next_keys = jax.vmap(lambda k: jax.random.split(k)[1])(keys)
+        with _scope(self.task):
+            x, origin, target = self._initial(keys)
+            zeros = jnp.zeros(self.num_envs)
+            done = jnp.zeros(self.num_envs, dtype=bool)
+            steps = jnp.zeros(self.num_envs, int)
+            self._state = (x, target, zeros, origin, steps, next_keys, done)
+            return np.asarray(self._observe(x, target)), {}
 
     def step(self, actions):
         if self._state is None:
             raise RuntimeError("AirshipVectorEnv.step before reset")
-        state, obs, reward, terminated, truncated = self._step(
-            self._state, np.asarray(actions, dtype=np.float64), self.task.max_episode_steps
-        )
+        with _scope(self.task):
+            state, obs, reward, terminated, truncated = self._step(
+                self._state, np.asarray(actions, dtype=np.float64), self.task.max_episode_steps
+            )
         self._state = state
         return (
             np.asarray(obs),
@@ -118,6 +131,9 @@ def _compiled(task, vector):
     """``(step, initial, observe)`` compiled once per task and kind, shared by every
     environment of that task; the model's numbers are compile-time constants."""
     dyn = task_dynamics(task)
+    if task.precision == "float32":
+        with _scope(task):
+            dyn = jax.tree_util.tree_map(_single, dyn)
     if not vector:
         return (
             jax.jit(lambda *args: dyn.step(*args)),
@@ -129,6 +145,17 @@ def _compiled(task, vector):
         jax.jit(jax.vmap(lambda key: dyn.initial(key))),
         jax.jit(jax.vmap(lambda x, target: dyn.observe(x, target))),
     )
+
+
+def _scope(task):
+    """Where a task's arrays are made and its functions traced and called (module notes)."""
+    return jax.enable_x64(False) if task.precision == "float32" else contextlib.nullcontext()
+
+
+def _single(leaf):
+    if eqx.is_array(leaf) and jnp.issubdtype(leaf.dtype, jnp.floating):
+        return leaf.astype(jnp.float32)
+    return leaf
 
 
 def _kernel_task(task):

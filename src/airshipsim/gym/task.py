@@ -31,6 +31,12 @@ calm air), displaced by ``N(0, initial_position_std^2)`` per axis [m] and with f
 speed ``+ N(0, initial_speed_std^2)`` [m/s]; the flight starts at a uniform random place
 along one Dryden field sampled once from ``turbulence_seed``. Draws use ``jax.random`` from
 the episode key: the same seed gives the same episode.
+
+Precision (``Task.precision``): ``"float64"`` (default) or ``"float32"``. A float32 task is
+built in float64 (trim, Dryden field), then its numbers are rounded to float32 and its step
+is traced, compiled and run with JAX's 64-bit types off (``gym.env``); its episodes are those
+of the float64 task to float32 rounding, except that the random draws of a reset differ
+(``jax.random`` uses 32 random bits per float32 number, 64 per float64 one).
 """
 
 from __future__ import annotations
@@ -46,9 +52,13 @@ import numpy as np
 from ..frames import quat_to_dcm, quat_to_euler
 from ..integrators import RunSettings, advance, initial_carry
 
-__all__ = ["Task", "TaskDynamics", "N_OBS"]
+__all__ = ["Task", "TaskDynamics", "N_OBS", "PRECISIONS"]
 
 N_OBS = 13
+
+#: Arithmetic of the compiled task (``Task.precision``): float64 (default), or float32, the
+#: usual precision of RL physics (Brax, MJX), about 1.3x faster in a vector env on a CPU.
+PRECISIONS = ("float64", "float32")
 
 
 @dataclass(frozen=True)
@@ -76,6 +86,7 @@ class Task:
     action_weight: float = 0.01
     progress_weight: float = 1.0
     reach_bonus: float = 10.0
+    precision: str = "float64"
 
     def __post_init__(self):
         if self.mode not in ("station_keeping", "waypoints"):
@@ -84,6 +95,8 @@ class Task:
             raise ValueError("Task.control_dt must be > 0 and Task.substeps an integer >= 1")
         if self.max_episode_steps < 1:
             raise ValueError("Task.max_episode_steps must be >= 1")
+        if self.precision not in PRECISIONS:
+            raise ValueError(f"Task.precision must be one of {PRECISIONS}: {self.precision!r}")
         if self.mode == "waypoints" and not self.waypoints:
             raise ValueError("Task.waypoints: give at least one (north, east) [m]")
 
