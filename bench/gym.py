@@ -4,12 +4,13 @@
 ``AirshipEnv.step`` (one jitted call each, the interactive path), station keeping in light
 turbulence (``--turbulence none``: calm), UETT, float64 (``--precision float32``: the task in
 float32, both environments). Prints the time per environment-step of
-each and their ratio (the issue asks for >= 100x at N = 1000). Medians of ``--repeats``;
-the machine is shared.
+each and their ratio (the issue asks for >= 100x at N = 1000): medians over ``--repeats``
+rounds, each timing 1000 single steps and then 5 vector steps back to back (their median),
+and the median of the rounds' ratios; the machine is shared.
 
 Run::
 
-    python bench/gym.py [--envs 1000] [--repeats 5] [--turbulence none] [--precision float32]
+    python bench/gym.py [--envs 1000] [--repeats 15] [--turbulence none] [--precision float32]
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ from single import timed  # noqa: E402
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--envs", type=int, default=1000)
-    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--repeats", type=int, default=15, help="interleaved rounds")
     parser.add_argument(
         "--turbulence", default="light", help="Dryden severity, or 'none' for calm air"
     )
@@ -55,11 +56,17 @@ def main(argv=None):
     vector.reset(seed=0)
     vector.step(actions)  # compile
 
-    t_single = statistics.median(timed(singles, args.repeats)) / n
-    t_vector = statistics.median(timed(lambda: vector.step(actions), args.repeats)) / n
+    rounds = []  # interleaved: the machine's speed drifts between and within runs
+    for _ in range(args.repeats):
+        (t_single,) = timed(singles, 1)
+        # a training loop steps the vector env back to back: the median of 5 such steps,
+        # not the first one after the singles (which meets their cold caches)
+        t_vector = statistics.median(timed(lambda: vector.step(actions), 5))
+        rounds.append((t_single / n, t_vector / n, t_single / t_vector))
+    t_single, t_vector, ratio = (statistics.median(r) for r in zip(*rounds, strict=True))
     print(f"single AirshipEnv.step      {t_single * 1e6:10.1f} us per env-step")
     print(f"AirshipVectorEnv({n}).step  {t_vector * 1e6:10.2f} us per env-step")
-    print(f"ratio                       {t_single / t_vector:10.0f}x  (target >= 100x)")
+    print(f"ratio                       {ratio:10.0f}x  (median of rounds; target >= 100x)")
     print(
         time.strftime("%Y-%m-%d %H:%M:%S"),
         f"turbulence {args.turbulence}, {args.precision}, control_dt 0.1 s, 2 RK4 substeps",
