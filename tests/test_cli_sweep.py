@@ -42,7 +42,7 @@ def test_bundled_example_by_name_prints_json(tmp_path):
     stats = summary["statistics"]["final_altitude"]
     assert stats["count"] == 4 and stats["q05"] <= stats["q50"] <= stats["q95"]
     table = pd.read_parquet(out / "chunk-00000.parquet")
-    assert "vehicle.envelope.gas_mass" in table and table["run"].tolist() == [0, 1, 2, 3]
+    assert "vehicle.mass_properties.mass" in table and table["run"].tolist() == [0, 1, 2, 3]
 
 
 def test_sweep_file_resumes(tmp_path):
@@ -120,6 +120,19 @@ def test_bad_sweep_files_exit_2_naming_table_and_key(tmp_path, edit, where):
     result = runner.invoke(app, ["sweep", str(path), "--out", str(tmp_path / "o")])
     assert result.exit_code == 2, result.output
     assert str(path) in result.output and where in result.output, result.output
+
+
+def test_a_dispersion_the_model_ignores_exits_2_with_a_hint(tmp_path):
+    """The UETT's [mass_properties] holds the totals: its helium mass changes no model."""
+    path = tmp_path / "helium.toml"
+    text = SMALL.replace('"spheroid"', '"uett"').replace(
+        "initial.velocity_b[0]", "vehicle.envelope.gas_mass"
+    )
+    path.write_text(text.replace("low = 1.0", "low = 3.8").replace("high = 2.0", "high = 3.9"))
+    result = runner.invoke(app, ["sweep", str(path), "--out", str(tmp_path / "o")])
+    assert result.exit_code == 2, result.output
+    assert "'vehicle.envelope.gas_mass': the built model is the same" in result.output
+    assert "disperse vehicle.mass_properties.mass" in result.output
 
 
 def test_unknown_sweep_name_exits_2(tmp_path):

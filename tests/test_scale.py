@@ -312,6 +312,22 @@ def test_bad_paths_and_metrics_are_named():
         sc.parse_metric("median:altitude")
 
 
+def test_a_vehicle_number_the_model_ignores_is_refused_and_one_it_uses_passes():
+    """The UETT's [mass_properties] overrides the parts' masses, so its helium mass changes
+    no model (a dispersion of it would be silently void); the total mass and a drag
+    coefficient do change it."""
+    scenario = uett_sweep(runs=2).scenario
+    metrics = (sc.parse_metric("final:altitude"),)
+    with pytest.raises(ValueError, match=r"gas_mass'.*same.*mass_properties\.mass"):
+        sc.Sweep(
+            scenario,
+            sc.RunPlan((sc.Dispersion("vehicle.envelope.gas_mass", sc.Normal(3.87, 0.04)),)),
+            metrics,
+        )
+    for path in ("vehicle.mass_properties.mass", "vehicle.aerodynamics[0].cd_hull_cross"):
+        sc.Sweep(scenario, sc.RunPlan((sc.Dispersion(path, sc.Normal(1.0, 0.1)),)), metrics)
+
+
 def test_process_pool_gives_the_same_runs(tmp_path):
     scenario = sc.Scenario(
         "spheroid", duration=1.0, dt=0.1, initial=asim.InitialState(position_n=(0, 0, -100.0))

@@ -294,9 +294,7 @@ def load_scenario(path) -> Scenario:
         raise ScenarioError(f"{where}: unknown keys {sorted(unknown)}")
     if not isinstance(data.get("vehicle"), str):
         raise ScenarioError(f"{where}: 'vehicle' must name a preset or a vehicle file")
-    vehicle = data["vehicle"]
-    local = path.parent / vehicle
-    model = asim.build_model(asim.load_vehicle(local if local.is_file() else vehicle))
+    model = asim.build_model(asim.load_vehicle(data["vehicle"], base=path.parent))
     duration = _number(data, "duration", where, positive=True)
     dt = _number(data, "dt", where, 0.01, positive=True)
     env, steady_env = _environment(data, where)

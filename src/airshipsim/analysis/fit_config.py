@@ -199,10 +199,8 @@ def load_fit_config(path) -> FitConfig:
     base = file.parent
     if "vehicle" not in doc:
         raise ConfigError(file, "", "vehicle", "is required (a preset name or a vehicle file)")
-    vehicle = doc["vehicle"]
-    target = base / vehicle if (base / vehicle).is_file() else vehicle
     try:
-        spec = asim.load_vehicle(target)
+        spec = asim.load_vehicle(doc["vehicle"], base=base)
     except (ValueError, OSError) as exc:
         raise ConfigError(file, "", "vehicle", str(exc)) from None
     method = doc.get("method", "gradient")

@@ -259,8 +259,7 @@ class _Reader:
         try:
             from ..vehicle import load_vehicle
 
-            local = (self.scenario_file or self.path).parent / vehicle
-            spec = load_vehicle(local if local.is_file() else vehicle)
+            spec = load_vehicle(vehicle, base=(self.scenario_file or self.path).parent)
         except (ValueError, OSError) as exc:
             raise self.error("scenario", "vehicle", str(exc)) from None
         model = build_model(spec)

@@ -39,7 +39,7 @@ from ..inputs import Controller, InitialState, InputSchedule
 from ..model import build_model
 from ..simulate import METHODS, _steps
 from ..state import RIGID_BODY_LAYOUT
-from ..vehicle import VehicleSpec
+from ..vehicle import SpecError, VehicleSpec
 
 __all__ = ["Scenario", "EnvironmentSetup", "TurbulenceSetup", "ChunkInputs", "NAMESPACES"]
 
@@ -138,7 +138,7 @@ class Scenario:
     duration : float
         Simulated time [s]; a whole number of steps.
     dt : float
-        Integration step [s].
+        Integration step [s]; 0.01 by default, as ``simulate`` and sweep files.
     initial : InitialState
     inputs : tuple of float, optional
         Constant open-loop inputs (default zeros); ignored with a controller.
@@ -153,7 +153,7 @@ class Scenario:
 
     vehicle: VehicleSpec | str
     duration: float
-    dt: float = 0.05
+    dt: float = 0.01
     initial: InitialState = dataclasses.field(default_factory=InitialState)
     inputs: tuple | None = None
     environment: EnvironmentSetup = dataclasses.field(default_factory=EnvironmentSetup)
@@ -203,6 +203,30 @@ class Scenario:
             raise ValueError(
                 f"parameter path {path!r} reaches a {type(value).__name__}, not a number"
             )
+        if head == "vehicle" and not isinstance(value, str):
+            self._check_effect(path, value)
+
+    def _check_effect(self, path, value):
+        """Refuse a vehicle number the built model does not depend on (a dispersion of it
+        would change nothing), e.g. a part's mass under a ``[mass_properties]`` table."""
+        other = value + 1 if isinstance(value, int) else value * 1.01 + 0.01
+        try:
+            changed = build_model(set_path(self.vehicle, _split(path)[1], other))
+        except (SpecError, ValueError):
+            return  # the perturbed value is refused: the drawn ones are checked when built
+        if not eqx.tree_equal(changed, self.nominal_model()):
+            return
+        hint = ""
+        if self.vehicle.mass_properties is not None and "mass_properties" not in path:
+            hint = (
+                "; the vehicle's [mass_properties] holds the measured totals and overrides "
+                "the parts' masses and positions: disperse vehicle.mass_properties.mass, "
+                ".cg or .inertia instead"
+            )
+        raise ValueError(
+            f"parameter path {path!r}: the built model is the same with {other:g} as with "
+            f"{value:g}, so dispersing it would change nothing{hint}"
+        )
 
 
 def _split(path):

@@ -65,8 +65,12 @@ def preset_names():
     return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
 
 
-def load_vehicle(name_or_path) -> VehicleSpec:
+def load_vehicle(name_or_path, base=None) -> VehicleSpec:
     """Load a vehicle: a bundled preset name (e.g. ``"spheroid"``) or a path to a TOML file.
+
+    ``base``: a folder in which a file of that name is looked up first (the folder of the
+    scenario, sweep or fit file that names the vehicle); otherwise the name is a preset or a
+    path from the working directory.
 
     Raises
     ------
@@ -74,6 +78,8 @@ def load_vehicle(name_or_path) -> VehicleSpec:
         The file is missing, is not TOML, or breaks a rule; the message names the file, the
         table and the key.
     """
+    if base is not None and (Path(base) / name_or_path).is_file():
+        name_or_path = Path(base) / name_or_path
     path = Path(name_or_path)
     if path.suffix != ".toml" and not path.exists():
         if str(name_or_path) not in preset_names():
