@@ -130,3 +130,13 @@ def test_seed000_spin_test_gives_t_max_and_c_nr_and_rejects_0_23():
         env=planar(), channels=("psi",), dt=0.01,
     )  # fmt: skip
     assert cost[0, 1] > 100 * cost[0, 0]
+
+
+def test_a_parameter_that_changes_nothing_is_named():
+    """No thrust in the record (inputs 0): T_max has no effect, its Jacobian column is zero."""
+    spec = asim.load_vehicle("micro_sphere")
+    record = _record(spec, 6, duration=3.0)
+    pars = [Parameter(CD, 0.01, 1.0, start=0.2), Parameter("thrusters[0].max_thrust", 0.01, 0.1)]
+    with pytest.warns(UserWarning, match="thrusters.0..max_thrust does not change the compared"):
+        result = fit(spec, record, pars, env=PLANAR, channels=tuple(NOISE), sigma=NOISE, substeps=5)
+    assert not any(CD in w and "does not change" in w for w in result.warnings)

@@ -128,7 +128,13 @@ def summarize(problem, theta, *, success=True, message="", method="gradient", wa
     n, p = J.shape
     rss = float(np.sum(r**2))
     s2 = rss / max(n - p, 1)
-    notes = []
+    notes = [
+        f"{names[i]} does not change the compared channels (its column of J is zero): the "
+        "records do not excite it, or the built model does not depend on it (a part's mass "
+        "under [mass_properties], say)"
+        for i in range(p)
+        if not np.any(J[:, i])
+    ]
     try:
         cov = s2 * np.linalg.inv(J.T @ J)
     except np.linalg.LinAlgError:
