@@ -9,6 +9,7 @@ import pytest
 from typer.testing import CliRunner
 
 from airshipsim.cli import app
+from airshipsim.scale import read_results
 
 runner = CliRunner()
 
@@ -133,6 +134,59 @@ def test_a_dispersion_the_model_ignores_exits_2_with_a_hint(tmp_path):
     assert result.exit_code == 2, result.output
     assert "'vehicle.envelope.gas_mass': the built model is the same" in result.output
     assert "disperse vehicle.mass_properties.mass" in result.output
+
+
+TRIMMED = """
+[scenario]
+vehicle = "uett"
+duration = 2.0
+dt = 0.05
+[scenario.initial]
+trim = { kind = "level", airspeed = 8.3, altitude = 67.0, each_run = true }
+[scenario.environment]
+density = 1.225
+gravity = 9.8
+[sweep]
+metrics = ["final:altitude", "mean:u"]
+[[grid]]
+path = "trim.airspeed"
+values = [6.0, 8.3]
+[[grid]]
+path = "vehicle.mass_properties.mass"
+values = [27.9, 28.1]
+"""
+
+
+def test_each_run_trims_fly_level_from_a_file(tmp_path):
+    """trim = {..., each_run = true}: every run starts from its own trim (Scenario.trim), so
+    each speed and mass holds 67 m (an equilibrium of the same right-hand side)."""
+    path = tmp_path / "trimmed.toml"
+    path.write_text(TRIMMED)
+    out = tmp_path / "o"
+    result = runner.invoke(app, ["sweep", str(path), "--out", str(out), "--json"])
+    assert result.exit_code == 0, result.output
+    table = read_results(out)
+    assert len(table) == 4 and table["ok"].all()
+    np.testing.assert_allclose(table["final_altitude"], 67.0, atol=1e-6)
+
+
+@pytest.mark.parametrize(
+    "edit, where",
+    [
+        (("each_run = true", 'each_run = "yes"'), "each_run must be true or false"),
+        (("each_run = true", "each_run = true, tol = 1e-6"), "trim.tol: not available"),
+        (("[scenario.environment]", "[scenario.inputs]\nthrust_port = 5.0\n[scenario.environment]"),
+         "the runs fly their own trims' inputs"),
+        (("airspeed = 8.3,", "airspeed = 60.0,"), "[scenario.initial] trim: trim failed"),
+        (('path = "trim.airspeed"', 'path = "inputs[4]"'), "the runs start from their trims"),
+    ],
+)  # fmt: skip
+def test_bad_each_run_trims_exit_2(tmp_path, edit, where):
+    path = tmp_path / "bad.toml"
+    path.write_text(TRIMMED.replace(*edit))
+    result = runner.invoke(app, ["sweep", str(path), "--out", str(tmp_path / "o")])
+    assert result.exit_code == 2, result.output
+    assert where in result.output, result.output
 
 
 def test_unknown_sweep_name_exits_2(tmp_path):

@@ -338,3 +338,47 @@ def test_process_pool_gives_the_same_runs(tmp_path):
     pool = sc.run_sweep(sweep, tmp_path / "pool", backend=sc.LocalBackend(processes=2))
     assert pool.ok and pool.completed == [0, 1, 2]
     assert_same_runs(local.table, pool.table)
+
+
+CALM = sc.EnvironmentSetup(density=1.225, gravity=9.8)
+LEVEL = sc.TrimSetup("level", airspeed=8.3, altitude=67.0)
+HOLD = tuple(sc.parse_metric(m) for m in ("final:altitude", "min:altitude", "mean:u"))
+
+
+def test_runs_start_from_their_own_trims(tmp_path):
+    """Scenario.trim: each dispersed UETT flies level from its own trim (a trim is an
+    equilibrium of the same right-hand side, so RK4 keeps it: altitude 67 m to 1e-6 m over
+    5 s); from the nominal trim the same masses climb or sink. A grid over trim.airspeed
+    flies each speed's own trim; a speed with no trim is a failed run at t = 0."""
+    scenario = sc.Scenario("uett", duration=5.0, dt=0.05, environment=CALM, trim=LEVEL)
+    masses = sc.RunPlan((sc.Dispersion("vehicle.mass_properties.mass", sc.Normal(27.94, 0.2)),),
+                        runs=4, seed=1)  # fmt: skip
+    own = sc.run_sweep(sc.Sweep(scenario, masses, HOLD), tmp_path / "own").table
+    np.testing.assert_allclose(own["final_altitude"], 67.0, atol=1e-6)
+    np.testing.assert_allclose(own["min_altitude"], 67.0, atol=1e-6)
+    nominal_trim = asim.trim(scenario.nominal_model(), "level", airspeed=8.3, altitude=67.0,
+                             env=scenario.steady_environment())  # fmt: skip
+    nominal = sc.Scenario(
+        "uett", duration=5.0, dt=0.05, environment=CALM,
+        initial=nominal_trim.initial_state(scenario.nominal_model()), inputs=tuple(nominal_trim.u),
+    )  # fmt: skip
+    drift = sc.run_sweep(sc.Sweep(nominal, masses, HOLD), tmp_path / "nominal").table
+    assert np.max(np.abs(drift["final_altitude"] - 67.0)) > 1e-2
+
+    speeds = sc.RunPlan(grids=(sc.Grid("trim.airspeed", (6.0, 11.0, 60.0)),))
+    table = sc.run_sweep(sc.Sweep(scenario, speeds, HOLD), tmp_path / "speeds").table
+    assert table["ok"].tolist() == [True, True, False] and table["fail_time"].iloc[2] == 0.0
+    for speed, mean_u in zip(table["trim.airspeed"][:2], table["mean_u"][:2], strict=True):
+        op = asim.trim(scenario.nominal_model(), "level", airspeed=speed, altitude=67.0,
+                       env=scenario.steady_environment())  # fmt: skip
+        assert mean_u == pytest.approx(float(op.x[7]), abs=1e-6)  # u = V cos(alpha)
+
+
+def test_trimmed_scenarios_refuse_what_the_trim_replaces():
+    with pytest.raises(ValueError, match="a trim, or an initial state and inputs, not both"):
+        sc.Scenario("uett", duration=1.0, trim=LEVEL, inputs=TRIM_U)
+    with pytest.raises(ValueError, match="the nominal vehicle does not trim"):
+        sc.Scenario("uett", duration=1.0, environment=CALM, trim=sc.TrimSetup(airspeed=60.0))
+    scenario = sc.Scenario("uett", duration=1.0, dt=0.1, environment=CALM, trim=LEVEL)
+    with pytest.raises(ValueError, match=r"inputs\[4\]: the runs start from their trims"):
+        sc.Sweep(scenario, sc.RunPlan((sc.Dispersion("inputs[4]", sc.Normal(5, 1)),)), HOLD)

@@ -9,7 +9,7 @@ from .backends import DaskBackend, LocalBackend
 from .distributions import Choice, Dispersion, Grid, Integers, LogNormal, Normal, RunPlan, Uniform
 from .metrics import Metric, parse_metric
 from .runner import SweepResult, read_results, run_sweep, statistics
-from .scenario import EnvironmentSetup, Scenario, TurbulenceSetup
+from .scenario import EnvironmentSetup, Scenario, TrimSetup, TurbulenceSetup
 from .sweep import Sweep
 
 __all__ = [
@@ -26,6 +26,7 @@ __all__ = [
     "RunPlan",
     "Scenario",
     "Sweep",
+    "TrimSetup",
     "SweepResult",
     "TurbulenceSetup",
     "Uniform",

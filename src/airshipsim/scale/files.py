@@ -19,10 +19,12 @@ docs/cli.md), either inline under ``[scenario]`` or as a path, ``[sweep] scenari
     [[grid]]        path, values
 
 ``trim`` replaces the initial state and inputs by a trim (``asim.trim``, ``kind`` "level" by
-default) in the steady air of the scenario (its wind, no turbulence). What a scenario file
-can hold and a sweep cannot, each refused by name: an input schedule (``times``: a sweep's
-inputs are constants, ``inputs[i]``) and a discrete gust. Every error names the file, the
-table and the key.
+default) in the steady air of the scenario (its wind, no turbulence), solved once on the
+nominal vehicle; with ``each_run = true`` every run starts from its own trim (``TrimSetup``:
+``kind``, ``airspeed``, ``altitude``, ``heading``, ``gamma``, ``turn_rate``; ``trim.*``
+paths). What a scenario file can hold and a sweep cannot, each refused by name: an input
+schedule (``times``: a sweep's inputs are constants, ``inputs[i]``) and a discrete gust.
+Every error names the file, the table and the key.
 """
 
 from __future__ import annotations
@@ -34,11 +36,12 @@ from pathlib import Path
 
 import numpy as np
 
+from ..inputs import InitialState
 from ..model import build_model
 from ..scenario import ScenarioError, _controller, _initial, _schedule
 from .distributions import DISTRIBUTIONS, Dispersion, Grid, RunPlan
 from .metrics import Metric, parse_metric
-from .scenario import EnvironmentSetup, Scenario, TurbulenceSetup
+from .scenario import EnvironmentSetup, Scenario, TrimSetup, TurbulenceSetup
 from .sweep import Sweep
 
 __all__ = ["SweepFileError", "load_sweep", "bundled_sweeps"]
@@ -52,6 +55,7 @@ _KEYS = {
     "scenario.environment.turbulence": {f.name for f in dataclasses.fields(TurbulenceSetup)},
     "sweep": {"name", "runs", "seed", "chunk_size", "vmap_size", "metrics", "scenario"},
 }  # fmt: skip
+_TRIM_KEYS = {f.name for f in dataclasses.fields(TrimSetup)}
 _TURBULENCE_KINDS = {"seed": "int", "length": "number", "altitude": "number", "severity": "str",
                      "heading_deg": "number", "offset": "number"}  # fmt: skip
 _NOT_IN_SWEEPS = {
@@ -266,7 +270,14 @@ class _Reader:
         env = self.environment(self.table(s, "scenario.environment"))
         self.table(s, "scenario.initial")
         self.table(s, "scenario.inputs", keys=model.input_names)
-        state, inputs = self.initial_and_inputs(s, model, env)
+        trim = self.trim_each_run(s)
+        if trim is None:
+            state, inputs = self.initial_and_inputs(s, model, env)
+        else:
+            solved, message = trim.solve(model, dataclasses.replace(env, turbulence=None).build())
+            if solved is None:
+                raise self.error("scenario.initial", "trim", f"trim failed: {message}")
+            state, inputs = InitialState(), tuple(solved[1])  # the nominal trim: for holds
         dt = self.get(s, "scenario", "dt", "number", 0.01)
         duration = self.get(s, "scenario", "duration", "number", required=True)
         save_every = self.get(s, "scenario", "save_every", "int", 1)
@@ -286,14 +297,49 @@ class _Reader:
                 duration=duration,
                 dt=dt,
                 initial=state,
-                inputs=inputs,
+                inputs=None if trim is not None else inputs,
                 environment=env,
                 controller=controller,
                 save_every=save_every,
                 method=method,
+                trim=trim,
             )
         except ValueError as exc:
             raise self.error("scenario", "", str(exc)) from None
+
+    def trim_each_run(self, s):
+        """The ``TrimSetup`` of ``trim = {..., each_run = true}``, else None (a trim solved
+        once on the nominal vehicle, or a state)."""
+        where = "scenario.initial"
+        initial = s.get("initial", {})
+        spec = initial.get("trim") if isinstance(initial, dict) else None
+        if not isinstance(spec, dict) or "each_run" not in spec:
+            return None
+        spec = dict(spec)
+        each_run = spec.pop("each_run")
+        if not isinstance(each_run, bool):
+            raise self.error(where, "trim", f"each_run must be true or false, got {each_run!r}")
+        if not each_run:
+            s["initial"] = {**initial, "trim": spec}  # as a scenario file reads it
+            return None
+        if len(initial) > 1:
+            extra = sorted(set(initial) - {"trim"})
+            raise self.error(where, "", f"give a trim or a state, not both ({extra})")
+        if "inputs" in s:
+            raise self.error(
+                "scenario", "inputs", "the runs fly their own trims' inputs (each_run)"
+            )
+        unknown = sorted(set(spec) - _TRIM_KEYS)
+        if unknown:
+            raise self.error(
+                where,
+                f"trim.{unknown[0]}",
+                f"not available with each_run (only {sorted(_TRIM_KEYS)})",
+            )
+        values = {
+            k: self.get(spec, f"{where}.trim", k, "str" if k == "kind" else "number") for k in spec
+        }
+        return TrimSetup(**values)
 
     def initial_and_inputs(self, s, model, env):
         """The initial state and constant inputs, read as scenario files read them

@@ -8,7 +8,9 @@ syntax of ``analysis.output_error`` (``get_path`` / ``set_path``, reused here):
 * ``initial.<field>[i]``: the ``InitialState``, e.g. ``initial.velocity_b[0]`` [m/s];
 * ``inputs[i]``: the constant open-loop input ``i`` (``model.input_names``);
 * ``environment.<field>``: the ``EnvironmentSetup``, e.g. ``environment.wind[1]`` [m/s] or
-  ``environment.turbulence.seed``.
+  ``environment.turbulence.seed``;
+* ``trim.<field>``: the ``TrimSetup`` of a scenario whose runs start from their own trims,
+  e.g. ``trim.airspeed`` [m/s].
 
 Runs of one chunk are stacked leaf by leaf (``batch.stack_models`` / ``stack_trees``) and
 integrated by one compiled function: a dispersion changes numbers, never the compiled code.
@@ -41,9 +43,16 @@ from ..simulate import METHODS, _steps
 from ..state import RIGID_BODY_LAYOUT
 from ..vehicle import SpecError, VehicleSpec
 
-__all__ = ["Scenario", "EnvironmentSetup", "TurbulenceSetup", "ChunkInputs", "NAMESPACES"]
+__all__ = [
+    "Scenario",
+    "EnvironmentSetup",
+    "TurbulenceSetup",
+    "TrimSetup",
+    "ChunkInputs",
+    "NAMESPACES",
+]
 
-NAMESPACES = ("vehicle", "initial", "inputs", "environment")
+NAMESPACES = ("vehicle", "initial", "inputs", "environment", "trim")
 
 
 @dataclass(frozen=True)
@@ -128,6 +137,48 @@ class EnvironmentSetup:
 
 
 @dataclass(frozen=True)
+class TrimSetup:
+    """Every run starts from its own trim: ``asim.trim`` of the run's model in the run's steady
+    air (its wind, no turbulence), so that a dispersed heaviness or drag starts in balance.
+
+    Attributes
+    ----------
+    kind : str
+        ``"level"``, ``"climb"``, ``"turn"`` or ``"hover"`` (``analysis.trim``).
+    airspeed : float
+        Air-relative speed [m/s].
+    altitude : float
+        Altitude of the body origin [m].
+    heading : float
+        Yaw angle [rad].
+    gamma : float
+        Air-relative flight-path angle [rad] (climb).
+    turn_rate : float
+        Rate of turn [rad/s] (turn).
+    """
+
+    kind: str = "level"
+    airspeed: float = 0.0
+    altitude: float = 0.0
+    heading: float = 0.0
+    gamma: float = 0.0
+    turn_rate: float = 0.0
+
+    def solve(self, model, env):
+        """``(x, u)`` of the trim, or ``None`` with the solver's message if there is none."""
+        from ..analysis.trim import trim
+
+        op = trim(
+            model, self.kind, airspeed=self.airspeed, altitude=self.altitude,
+            heading=self.heading, gamma=self.gamma, turn_rate=self.turn_rate, env=env,
+            raise_on_failure=False,
+        )  # fmt: skip
+        if not op.success:
+            return None, op.message
+        return (np.asarray(op.x, dtype=float), np.asarray(op.u, dtype=float)), op.message
+
+
+@dataclass(frozen=True)
 class Scenario:
     """One run of a sweep before dispersion.
 
@@ -149,6 +200,11 @@ class Scenario:
         Steps between the samples the metrics see.
     method : str
         Integrator (``simulate.METHODS``).
+    trim : TrimSetup, optional
+        Start every run from its own trim instead of ``initial`` and ``inputs`` (which must
+        then be left out): the runs of a dispersed vehicle or environment start in balance.
+        The nominal trim is solved here (no trim: ``ValueError``); a run whose own trim
+        fails starts from NaN and is reported failed at t = 0.
     """
 
     vehicle: VehicleSpec | str
@@ -160,6 +216,7 @@ class Scenario:
     controller: Controller | None = None
     save_every: int = 1
     method: str = "rk4"
+    trim: TrimSetup | None = None
 
     def __post_init__(self):
         if not isinstance(self.vehicle, VehicleSpec):
@@ -170,6 +227,12 @@ class Scenario:
             raise ValueError(f"Scenario.method must be one of {METHODS}, got {self.method!r}")
         _steps(self.duration, self.dt, self.save_every, self.controller)
         n_u = self.nominal_model().n_inputs
+        if self.trim is not None:
+            if self.initial != InitialState() or self.inputs is not None:
+                raise ValueError("Scenario: give a trim, or an initial state and inputs, not both")
+            solved, message = self.trim.solve(self.nominal_model(), self.steady_environment())
+            if solved is None:
+                raise ValueError(f"Scenario.trim: the nominal vehicle does not trim: {message}")
         inputs = (0.0,) * n_u if self.inputs is None else tuple(map(float, self.inputs))
         if len(inputs) != n_u:
             raise ValueError(f"Scenario.inputs: {len(inputs)} values for {n_u} model inputs")
@@ -182,6 +245,12 @@ class Scenario:
             model = build_model(self.vehicle)
             object.__setattr__(self, "_model", model)
         return model
+
+    def steady_environment(self, setup=None):
+        """The environment of ``setup`` (default this scenario's) without its turbulence:
+        where trims are flown, as in scenario files."""
+        setup = self.environment if setup is None else setup
+        return dataclasses.replace(setup, turbulence=None).build()
 
     def __getstate__(self):
         return {k: v for k, v in self.__dict__.items() if k != "_model"}
@@ -242,6 +311,7 @@ class _Run:
     def __init__(self, scenario):
         self.vehicle, self.initial = scenario.vehicle, scenario.initial
         self.inputs, self.environment = scenario.inputs, scenario.environment
+        self.trim = scenario.trim
 
 
 class ChunkInputs:
@@ -259,7 +329,10 @@ class ChunkInputs:
             head, rest = _split(path)
             for run, value in zip(runs, column, strict=True):
                 setattr(run, head, set_path(getattr(run, head), rest, value))
-        self.batched = frozenset(h for h in heads if h != "initial")
+        per_run_inputs = scenario.trim is not None and scenario.controller is None
+        self.batched = frozenset(h for h in heads if h not in ("initial", "trim"))
+        if per_run_inputs:
+            self.batched |= {"inputs"}  # each run flies its own trim's inputs
         if "vehicle" in heads:
             built = {}  # runs with the same drawn vehicle (choices) share one build
             models = []
@@ -278,11 +351,15 @@ class ChunkInputs:
             else scenario.environment.build()
         )
         n_u = len(scenario.inputs)
+        if scenario.trim is not None:
+            self.x0, trim_inputs = _trimmed_starts(runs, models, scenario)
+            for run, u in zip(runs, trim_inputs, strict=True):
+                run.inputs = tuple(u)
         if scenario.controller is not None:
             self.schedule = None
-        elif "inputs" in heads:
+        elif "inputs" in self.batched:
             rows = np.array([s.inputs for s in runs], dtype=float).reshape(n_runs, 1, n_u)
-            if not np.all(np.isfinite(rows)):
+            if scenario.trim is None and not np.all(np.isfinite(rows)):  # (a failed trim: NaN)
                 raise ValueError("dispersed inputs: a drawn value is not finite")
             base = InputSchedule([0.0], np.reshape(scenario.inputs, (1, n_u)))
             self.schedule = eqx.tree_at(  # the stack of B one-row schedules, built at once
@@ -290,7 +367,27 @@ class ChunkInputs:
             )
         else:
             self.schedule = InputSchedule([0.0], np.reshape(scenario.inputs, (1, n_u)))
-        self.x0 = _initial_states([r.initial for r in runs], models, scenario)
+        if scenario.trim is None:
+            self.x0 = _initial_states([r.initial for r in runs], models, scenario)
+
+
+def _trimmed_starts(runs, models, scenario):
+    """``(B, n_x)`` trimmed states and ``(B, n_u)`` trim inputs: one ``TrimSetup.solve`` per
+    distinct (model, steady air, trim) of the chunk; a run without a trim gets NaN."""
+    solved = {}
+    xs, us = [], []
+    for run, model in zip(runs, models, strict=True):
+        key = (id(model), repr(dataclasses.replace(run.environment, turbulence=None)), run.trim)
+        if key not in solved:
+            env = scenario.steady_environment(run.environment)
+            solved[key] = run.trim.solve(model, env)[0]
+        if solved[key] is None:
+            xs.append(np.full(model.n_states, np.nan))
+            us.append(np.full(model.n_inputs, np.nan))
+        else:
+            xs.append(solved[key][0])
+            us.append(solved[key][1])
+    return np.stack(xs), np.stack(us)
 
 
 def _initial_states(initials, models, scenario):

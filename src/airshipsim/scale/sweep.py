@@ -71,6 +71,11 @@ class Sweep:
         object.__setattr__(self, "metrics", metrics)
         for path in self.plan.paths:
             self.scenario.check_path(path)
+            if self.scenario.trim is not None and path.startswith(("initial", "inputs")):
+                raise ValueError(
+                    f"{path}: the runs start from their trims (Scenario.trim); "
+                    "disperse trim.* (e.g. trim.airspeed) instead"
+                )
             if self.scenario.controller is not None and path.startswith("inputs"):
                 raise ValueError(f"{path}: open-loop inputs are not used with a controller")
             if path.startswith("environment") and _holds_environment(self.scenario.controller):
