@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -166,6 +167,16 @@ def test_cli_bad_configs_exit_2_naming_file_table_and_key(tmp_path, body, messag
     out = CliRunner().invoke(app, ["fit", str(config)])
     assert out.exit_code == 2
     assert str(config) in out.output and message in out.output, out.output
+
+
+@pytest.mark.parametrize("flag", ["--as-coded", "--library"])
+def test_cli_calibration_flags_beside_a_config_are_refused(flag):
+    """--as-coded/--library choose the paper code's or the library's model for the bundled
+    calibrations; beside a configuration they used to be dropped without a word."""
+    out = CliRunner().invoke(
+        app, ["fit", str(Path(__file__).parents[1] / "examples" / "fit_seed000_push.toml"), flag]
+    )
+    assert out.exit_code == 2 and f"{flag} applies to the bundled calibrations only" in out.output
 
 
 def test_cli_unknown_target_exits_2():

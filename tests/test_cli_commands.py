@@ -191,3 +191,14 @@ def test_bad_input_fails_cleanly(args, message, tmp_path):
     )
     quiet = ["--no-progress"] if args[0] in ("trim", "modes", "linearize", "simulate") else []
     clean_failure(airshipsim(*args, *quiet, cwd=tmp_path), message)
+
+
+def test_run_options_beside_a_scenario_file_are_refused(tmp_path):
+    """A scenario file sets its own duration, step, state and air: --duration or --wind next
+    to it used to be dropped without a word; now they are named and nothing runs."""
+    scenario = tmp_path / "s.toml"
+    scenario.write_text('vehicle = "spheroid"\nduration = 1.0\n[output]\npath = "run.csv"\n')
+    result = airshipsim("simulate", scenario, "--duration", "0.5", "--wind", "3", "0", "0")
+    assert result.returncode == 2
+    assert "--duration, --wind:" in result.stderr and "is a scenario file" in result.stderr
+    assert not (tmp_path / "run.csv").exists()

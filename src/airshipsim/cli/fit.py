@@ -48,6 +48,13 @@ def fit(
         if target.endswith(".toml"):
             from ..analysis.fit_config import ConfigError, load_fit_config, run_fit_config
 
+            if as_coded is not None:
+                flag = "--as-coded" if as_coded else "--library"
+                fail(
+                    f"{target}: {flag} applies to the bundled calibrations only; a fit "
+                    "configuration sets its integrator with its integrator key and its model in "
+                    "its tables"
+                )
             try:
                 config = load_fit_config(target)
                 if method is not None and method != config.method:

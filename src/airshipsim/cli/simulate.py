@@ -16,8 +16,16 @@ from .common import app, enable_compilation_cache, fail
 OUTPUT_SUFFIXES = (".parquet", ".csv")
 
 
+#: Options that describe the run of a vehicle; a scenario file sets these itself.
+VEHICLE_RUN_OPTIONS = (
+    "duration", "dt", "method", "altitude", "speed", "roll_deg", "pitch_deg", "heading_deg",
+    "wind", "save_every",
+)  # fmt: skip
+
+
 @app.command()
 def simulate(
+    ctx: typer.Context,
     vehicle: str = typer.Argument(
         ..., help="Vehicle TOML file, bundled preset name, or scenario TOML file."
     ),
@@ -44,7 +52,7 @@ def simulate(
 
       airshipsim simulate spheroid --duration 60 --pitch-deg 10 --out run.parquet
 
-      airshipsim simulate examples/uett_gust.toml
+      airshipsim simulate examples/uett_elevator.toml
     """
     import numpy as np
 
@@ -53,6 +61,17 @@ def simulate(
     from .scenario import is_scenario, simulate_scenario
 
     if is_scenario(vehicle):
+        given = [
+            "--" + name.replace("_", "-")
+            for name in VEHICLE_RUN_OPTIONS
+            if getattr(ctx.get_parameter_source(name), "name", "DEFAULT") == "COMMANDLINE"
+        ]
+        if given:
+            fail(
+                f"{', '.join(given)}: {vehicle} is a scenario file, which sets the duration, "
+                "step, method, initial state, wind and sampling itself (edit the file); "
+                "only --out and --progress apply"
+            )
         simulate_scenario(Path(vehicle), out, progress)
         return
     out = out or Path("run.parquet")
