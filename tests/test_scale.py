@@ -382,3 +382,9 @@ def test_trimmed_scenarios_refuse_what_the_trim_replaces():
     scenario = sc.Scenario("uett", duration=1.0, dt=0.1, environment=CALM, trim=LEVEL)
     with pytest.raises(ValueError, match=r"inputs\[4\]: the runs start from their trims"):
         sc.Sweep(scenario, sc.RunPlan((sc.Dispersion("inputs[4]", sc.Normal(5, 1)),)), HOLD)
+    with pytest.raises(ValueError, match="'trim.turn_rate': a level trim takes no turn_rate"):
+        sc.Sweep(scenario, sc.RunPlan(grids=(sc.Grid("trim.turn_rate", (0.0, 0.05)),)), HOLD)
+    with pytest.raises(ValueError, match="level flight takes no gamma = 0.1"):
+        sc.Scenario(
+            "uett", duration=1.0, environment=CALM, trim=sc.TrimSetup(airspeed=8.3, gamma=0.1)
+        )

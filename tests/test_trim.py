@@ -121,6 +121,12 @@ def test_contradictory_and_unknown_trim_settings(uett):
         trim(uett, "cruise", airspeed=8.0)
     with pytest.raises(ValueError, match="needs an airspeed > 0"):
         trim(uett, "level")
+    # conditions a kind does not use are refused: a "level" trim with a flight-path angle
+    # used to climb, a climb with a turn rate to fly straight, a hover to drop its airspeed
+    for kind, bad in [("level", {"gamma": 0.1}), ("climb", {"gamma": 0.1, "turn_rate": 0.05}),
+                      ("hover", {"airspeed": 2.0})]:  # fmt: skip
+        with pytest.raises(ValueError, match=f"{kind} flight takes no"):
+            trim(uett, kind, **{"airspeed": 8.0, **bad} if kind != "hover" else bad)
     # A zero-sideslip turn of a neutrally buoyant airship has no centripetal force: banking
     # tilts no net weight, so only the hull's side force at a sideslip could turn it.
     with pytest.raises(TrimError, match="cannot balance"):

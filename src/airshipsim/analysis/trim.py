@@ -55,9 +55,20 @@ __all__ = [
     "default_trim_variables",
     "surface_trim_groups",
     "KINDS",
+    "CONDITIONS",
 ]
 
 KINDS = ("level", "climb", "turn", "hover")
+
+#: The flight-condition numbers each kind uses besides ``altitude`` and ``heading``; any other
+#: of ``airspeed``, ``gamma``, ``turn_rate`` must be 0 (a "level" trim with a flight-path
+#: angle would climb).
+CONDITIONS = {
+    "level": ("airspeed",),
+    "climb": ("airspeed", "gamma"),
+    "turn": ("airspeed", "gamma", "turn_rate"),
+    "hover": (),
+}
 _ATTITUDE_BOUNDS = {
     "theta": (-math.pi / 2 + 1e-6, math.pi / 2 - 1e-6),
     "phi": (-math.pi / 2, math.pi / 2),
@@ -241,11 +252,11 @@ def trim(
     ----------
     model : Model
     kind : ``"level"``, ``"climb"``, ``"turn"`` or ``"hover"`` (module docstring)
-    airspeed : air-relative speed [m/s] (not for hover)
+    airspeed : air-relative speed [m/s] (not for hover: must be 0; ``CONDITIONS``)
     altitude : geometric altitude of the body origin [m]
     heading : yaw angle psi [rad]
-    gamma : air-relative flight-path angle [rad] (climb > 0)
-    turn_rate : rate of turn about the NED down axis [rad/s] (turn; > 0 to the right)
+    gamma : air-relative flight-path angle [rad] (climb > 0; climb and turn only)
+    turn_rate : rate of turn about the NED down axis [rad/s] (turn only; > 0 to the right)
     env : Environment; default US 1976, standard gravity, calm
     free : trim unknowns besides ``theta``, ``phi``, ``alpha``: input names, extra-state
         names or ``TrimVariable`` groups, and ``"beta"`` to free the sideslip; default
@@ -268,10 +279,18 @@ def trim(
         the largest airspeed that can be trimmed) or the residual the free variables cannot
         remove.
     ValueError
-        An unknown kind, input or state name, or a variable both fixed and free.
+        An unknown kind, input or state name, a variable both fixed and free, or a
+        condition the kind does not use (a flight-path angle for "level", say).
     """
     if kind not in KINDS:
         raise ValueError(f"trim: kind must be one of {KINDS}, got {kind!r}")
+    given = {"airspeed": airspeed, "gamma": gamma, "turn_rate": turn_rate}
+    unused = [f"{n} = {v:g}" for n, v in given.items() if n not in CONDITIONS[kind] and v != 0.0]
+    if unused:
+        raise ValueError(
+            f"trim: {kind} flight takes no {', '.join(unused)} (a flight-path angle is kind "
+            "'climb' or 'turn', a turn rate kind 'turn'; hover holds position)"
+        )
     if kind != "hover" and not airspeed > 0:
         raise ValueError(f"trim: {kind} flight needs an airspeed > 0, got {airspeed}")
     env = env or Environment()
@@ -299,9 +318,7 @@ def trim(
         kind=kind,
         attitude=attitude,
     )
-    params = jnp.asarray(
-        [airspeed, altitude, heading, gamma, turn_rate if kind == "turn" else 0.0, t]
-    )
+    params = jnp.asarray([airspeed, altitude, heading, gamma, turn_rate, t])
     names = list(attitude) + [v.name for v in variables]
     bounds = [_ATTITUDE_BOUNDS[a] for a in attitude] + var_bounds
     guess = dict(guess or {})

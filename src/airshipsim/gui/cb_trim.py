@@ -16,6 +16,7 @@ __all__ = ["register", "trim_and_modes"]
 def trim_and_modes(set_progress, vehicle_text, params, env, init, trim):
     """``(summary, modes rows, message)`` of the trim asked for in the ``trim`` form."""
     import airshipsim as asim
+    from airshipsim.analysis.trim import CONDITIONS
 
     start_job(set_progress, 0, 3)
     kind = trim["kind"]
@@ -25,15 +26,14 @@ def trim_and_modes(set_progress, vehicle_text, params, env, init, trim):
     turn_deg = forms.number(trim["turn_rate_deg"], "turn rate [deg/s]", low=-90, high=90)
     model, environment, _ = model_and_setup(vehicle_text, params, env, init, 1.0)
     set_progress(("1", "3"))
-    op = asim.trim(
-        model,
-        kind,
-        airspeed=airspeed,
-        altitude=altitude,
-        gamma=math.radians(gamma_deg),
-        turn_rate=math.radians(turn_deg),
-        env=environment,
-    )
+    given = {
+        "airspeed": airspeed,
+        "gamma": math.radians(gamma_deg),
+        "turn_rate": math.radians(turn_deg),
+    }
+    # the form's fields are labelled with the kinds that use them: pass those only
+    conditions = {k: v for k, v in given.items() if k in CONDITIONS[kind]}
+    op = asim.trim(model, kind, altitude=altitude, env=environment, **conditions)
     set_progress(("2", "3"))
     mode_list = asim.modes(asim.linearize(model, op, env=environment))
     set_progress(("3", "3"))

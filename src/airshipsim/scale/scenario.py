@@ -274,6 +274,15 @@ class Scenario:
             )
         if head == "vehicle" and not isinstance(value, str):
             self._check_effect(path, value)
+        field = _split(path)[1]
+        if head == "trim" and field in ("airspeed", "gamma", "turn_rate"):
+            from ..analysis.trim import CONDITIONS
+
+            if field not in CONDITIONS[self.trim.kind]:
+                raise ValueError(
+                    f"parameter path {path!r}: a {self.trim.kind} trim takes no {field}, "
+                    "so dispersing it would change nothing or fail every run"
+                )
 
     def _check_effect(self, path, value):
         """Refuse a vehicle number the built model does not depend on (a dispersion of it
