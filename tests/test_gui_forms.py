@@ -103,6 +103,16 @@ def test_dryden_seed_gives_the_same_field_and_must_be_whole():
         forms.parse_environment({**f, "dryden_seed": "1.5"}, altitude=50, duration=5)
 
 
+def test_dryden_field_runs_along_the_initial_heading():
+    """The MIL field is one-dimensional: sampled along north, a run heading east met a
+    steady wind. It now varies along the heading given (the GUI passes the initial one)."""
+    f = {**ENV, "dryden": ["on"], "dryden_seed": "7", "dryden_speed": "10"}
+    east = forms.parse_environment(f, altitude=50, duration=30, heading_deg=90.0).wind
+    along = np.array([east(0.0, np.array([0.0, e, -50.0]))[0] for e in np.linspace(0, 300, 61)])
+    across = np.array([east(0.0, np.array([n, 0.0, -50.0]))[0] for n in np.linspace(0, 300, 61)])
+    assert np.all(np.std(along, axis=0) > 0.1) and np.all(np.std(across, axis=0) < 1e-12)
+
+
 def test_initial_state_converts_degrees_at_the_boundary():
     init = forms.parse_initial(
         {"altitude": "67", "speed": "8", "roll_deg": "0", "pitch_deg": "-3", "heading_deg": "90"}

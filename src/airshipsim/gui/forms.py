@@ -138,13 +138,15 @@ def _vector(values, field, n=3):
     return [number(v, f"{field}[{i}]") for i, v in enumerate(values[:n])]
 
 
-def parse_environment(f: dict, *, altitude: float, duration: float):
+def parse_environment(f: dict, *, altitude: float, duration: float, heading_deg: float = 0.0):
     """``Environment`` from the environment form ``f`` (US 1976, standard gravity).
 
     Keys: ``wind_n, wind_e, wind_d`` [m/s]; ``gust`` (bool), ``gust_amplitude`` [m/s],
     ``gust_length`` [m], ``gust_direction_{n,e,d}``, ``gust_start_n`` [m]; ``dryden``
     (bool), ``dryden_severity``, ``dryden_seed`` (int), ``dryden_speed`` [m/s] (the
-    distance the frozen field must cover is ``speed * duration``).
+    distance the frozen field must cover is ``speed * duration``). The Dryden field varies
+    along ``heading_deg`` [deg] (the initial heading: the MIL model is one-dimensional, along
+    the flight path), so a run at any heading flies through it.
     """
     import airshipsim as asim
 
@@ -173,6 +175,7 @@ def parse_environment(f: dict, *, altitude: float, duration: float):
                     length=max(speed * duration, 1.0),
                     altitude=max(altitude, 1.0),
                     severity=f.get("dryden_severity") or "moderate",
+                    heading_deg=heading_deg,
                 )
             )
         except ValueError as exc:

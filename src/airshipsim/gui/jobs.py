@@ -8,6 +8,8 @@ in each job (``start_job``) and repeated runs skip compilation.
 
 from __future__ import annotations
 
+import math
+
 from dash import Input, Output, State
 
 __all__ = ["job_options", "start_job", "field_states", "setup_states", "model_and_setup", "POLL_MS"]
@@ -67,6 +69,9 @@ def model_and_setup(vehicle_text, params, env_form, init_form, duration):
     spec = forms.edited_spec(vehicle_text, params)
     initial = forms.parse_initial(init_form)
     env = forms.parse_environment(
-        env_form, altitude=-float(initial.position_n[2]), duration=duration
+        env_form,
+        altitude=-float(initial.position_n[2]),
+        duration=duration,
+        heading_deg=math.degrees(initial.euler[2]),
     )
     return asim.build_model(spec), env, initial
