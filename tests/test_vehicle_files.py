@@ -116,6 +116,15 @@ def test_bad_files_fail_with_one_clear_message(edit, expected):
     assert "\n" not in message
 
 
+def test_a_part_mass_under_mass_properties_is_refused():
+    """[mass_properties] replaces the sum of the parts: a 2 kg payload beside it used to load
+    and change nothing (the GUI even offered it for editing)."""
+    text = (asim.vehicle.io.resources.files("airshipsim") / "presets" / "uett.toml").read_text()
+    extra = '\n[[masses]]\nname = "payload"\nmass = 2.0\nposition = [0.0, 0.0, 0.5]\n'
+    with pytest.raises(asim.VehicleFileError, match=r"\[masses.payload\] mass: 2 kg is ignored"):
+        asim.load_vehicle_text(text + extra, source="uett+payload.toml")
+
+
 def test_missing_table_and_syntax_errors_name_the_file(tmp_path):
     assert _error('name = "x"').startswith("bad.toml: [masses]: no mass")
     assert _error("name = ").startswith("bad.toml: not valid TOML")

@@ -273,6 +273,32 @@ class VehicleSpec:
         check_variable_mass(self)
         if self.mass_properties is None:
             self.check_total_inertia()
+        else:
+            self._check_parts_under_totals()
+
+    def _check_parts_under_totals(self):
+        """``[mass_properties]`` replaces the sum of the parts, so a fixed part's own mass
+        would be ignored without a word: refuse it (the UETT's parts carry 0)."""
+        named = [(f"masses.{m.name}", "mass", m.mass) for m in self.masses]
+        named += [(f"thrusters.{t.name}", "mass", t.mass) for t in self.thrusters]
+        named += [(f"rotors.{r.name}", "mass", r.mass) for r in self.rotors]
+        if self.gondola is not None:
+            named.append(("gondola", "mass", self.gondola.mass))
+        if self.fins is not None:
+            named += [
+                ("fins", "mass", self.fins.mass),
+                ("fins", "areal_density", self.fins.areal_density),
+            ]
+        for table, key, value in named:
+            if value:
+                raise SpecError(
+                    table,
+                    key,
+                    f"{value:g} {'kg' if key == 'mass' else 'kg/m^2'} is ignored: "
+                    "[mass_properties] holds the measured totals "
+                    "(include this part in them and set it to 0, or remove [mass_properties] "
+                    "to sum the parts)",
+                )
 
     def _check_aerodynamics(self):
         env = self.envelope
