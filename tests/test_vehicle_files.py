@@ -125,6 +125,37 @@ def test_a_part_mass_under_mass_properties_is_refused():
         asim.load_vehicle_text(text + extra, source="uett+payload.toml")
 
 
+@pytest.mark.parametrize(
+    "extra, expected",
+    [
+        ('[envelope]\nvolume = 3.0\ngas_mass = 0.5\nfabric_areal_density = 0.2\n',
+         "[envelope] fabric_areal_density: needs a shape"),
+        ('[[aerodynamics]]\nmodel = "sphere"\ncontrols = true\n',
+         "[aerodynamics] controls: model 'sphere' reads no control inputs"),
+        ('[added_mass]\nmethod = "ellipsoid"\nn_slices = 100\n',
+         "[added_mass] n_slices: is not used by method 'ellipsoid'"),
+        ('[added_mass]\nmethod = "ellipsoid"\npoint = [0.0, 0.0, 0.0]\n',
+         "[added_mass] point: is not used by method 'ellipsoid'"),
+    ],
+)  # fmt: skip
+def test_keys_the_model_would_not_read_are_refused(extra, expected):
+    """Each of these loaded and changed nothing in the built model (found by building every
+    preset with each number moved); now the key is named."""
+    message = _error(GOOD + extra)
+    assert expected in message, message
+
+
+def test_fin_added_mass_efficiency_needs_strip_theory():
+    text = (asim.vehicle.io.resources.files("airshipsim") / "presets" / "uett.toml").read_text()
+    edited = text.replace(
+        "control_surface_fraction = 0.3",
+        "control_surface_fraction = 0.3\nadded_mass_efficiency = 0.8",
+        1,
+    )
+    with pytest.raises(asim.VehicleFileError, match="added_mass_efficiency: is used by"):
+        asim.load_vehicle_text(edited, source="uett.toml")
+
+
 def test_missing_table_and_syntax_errors_name_the_file(tmp_path):
     assert _error('name = "x"').startswith("bad.toml: [masses]: no mass")
     assert _error("name = ").startswith("bad.toml: not valid TOML")

@@ -50,6 +50,18 @@ class AddedMass:
     correction: str = "lamb"
     n_slices: int = 400
 
+    def _check_unused(self, t):
+        """Keys the method does not read are refused, not ignored (as ``matrix`` is)."""
+        used = {
+            "explicit": ("point",),
+            "ellipsoid": ("reference_altitude",),
+            "strip_theory": ("reference_altitude", "correction", "n_slices"),
+        }[self.method]
+        defaults = {"point": None, "reference_altitude": 0.0, "correction": "lamb", "n_slices": 400}
+        for key, default in defaults.items():
+            if key not in used and getattr(self, key) != default:
+                raise SpecError(t, key, f"is not used by method {self.method!r}")
+
     def __post_init__(self):
         t = "added_mass"
         as_choice(t, "method", self.method, ADDED_MASS_METHODS)
@@ -65,6 +77,7 @@ class AddedMass:
         )
         if self.point is not None:
             _set(self, "point", as_vector3(t, "point", self.point))
+        self._check_unused(t)
         if self.matrix is None:
             return
         _set(self, "matrix", as_matrix(t, "matrix", self.matrix, (6, 6)))

@@ -197,3 +197,9 @@ class SimpleAero:
             from .validation import as_vector3
 
             _set(self, "point", as_vector3("aerodynamics", "point", self.point))
+        if self.controls and self.model not in ("coefficients", "derivatives"):
+            raise SpecError(
+                "aerodynamics",
+                "controls",
+                f"model '{self.model}' reads no control inputs (coefficients and derivatives do)",
+            )

@@ -180,6 +180,10 @@ class Envelope:
             "fabric_areal_density",
             as_float(t, "fabric_areal_density", self.fabric_areal_density, minimum=0.0),
         )
+        if self.shape is None and self.fabric_areal_density != 0.0:
+            raise SpecError(
+                t, "fabric_areal_density", "needs a shape (the fabric's area comes from it)"
+            )
         as_choice(t, "gas", self.gas, GASES)
         if self.gas_mass is not None and self.gas_density is not None:
             raise SpecError(t, "gas_mass", "give only one of gas_mass [kg] or gas_density")

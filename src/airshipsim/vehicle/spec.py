@@ -262,6 +262,13 @@ class VehicleSpec:
             )
         if self.added_mass is not None:
             self._check_added_mass()
+        strip = self.added_mass is not None and self.added_mass.method == "strip_theory"
+        if self.fins is not None and self.fins.added_mass_efficiency != 1.0 and not strip:
+            raise SpecError(
+                "fins",
+                "added_mass_efficiency",
+                "is used by [added_mass] method 'strip_theory' only",
+            )
         self._check_gas()
         if self.fins is not None:
             if env is None:
