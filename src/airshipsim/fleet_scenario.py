@@ -3,7 +3,8 @@
 A scenario file declares, in NED (north, east, down) [m] and SI units::
 
     [run]          duration [s], dt [s], model = "planar" | "6dof", coupling, save_every
-    [environment]  gravity [m/s^2] (default 0: seed 000's planar air), density [kg/m^3]
+    [environment]  gravity [m/s^2] (default 0: seed 000's air; only model = "6dof" feels it, the
+                   planar model's forces lie in its plane), density [kg/m^3]
     [contact]      law, k [N/m], c [N s/m], mu [-], v_eps [m/s], broad_phase, skin [m],
                    max_pairs, max_wall_pairs, max_per_cell
     [[walls]]      type = "plane" (point, normal) | "segment" (a, b, two_sided) |
