@@ -179,6 +179,7 @@ def test_each_run_trims_fly_level_from_a_file(tmp_path):
          "the runs fly their own trims' inputs"),
         (("airspeed = 8.3,", "airspeed = 60.0,"), "[scenario.initial] trim: trim failed"),
         (('path = "trim.airspeed"', 'path = "inputs[4]"'), "the runs start from their trims"),
+        (('kind = "level"', 'kind = "lvl"'), "[scenario.initial] trim: TrimSetup.kind must be"),
     ],
 )  # fmt: skip
 def test_bad_each_run_trims_exit_2(tmp_path, edit, where):

@@ -5,6 +5,7 @@ Independent answers: per-run results of the local backend against a real
 (bitwise), and a Monte Carlo mean against its closed form (within 3 standard errors).
 """
 
+import dataclasses
 import os
 
 import numpy as np
@@ -324,8 +325,19 @@ def test_a_vehicle_number_the_model_ignores_is_refused_and_one_it_uses_passes():
             sc.RunPlan((sc.Dispersion("vehicle.envelope.gas_mass", sc.Normal(3.87, 0.04)),)),
             metrics,
         )
-    for path in ("vehicle.mass_properties.mass", "vehicle.aerodynamics[0].cd_hull_cross"):
+    for path in (
+        "vehicle.mass_properties.mass",
+        "vehicle.aerodynamics[0].cd_hull_cross",
+        "vehicle.mass_properties.cg[0]",
+    ):  # fmt: skip  (cg[0] = -1: 1.01 x + 0.01 = x)
         sc.Sweep(scenario, sc.RunPlan((sc.Dispersion(path, sc.Normal(1.0, 0.1)),)), metrics)
+    # a part mass under [mass_properties] must stay 0: no other value builds
+    with pytest.raises(ValueError, match="'vehicle.gondola.mass': the vehicle refuses any other"):
+        sc.Sweep(
+            scenario,
+            sc.RunPlan((sc.Dispersion("vehicle.gondola.mass", sc.Normal(0.1, 0.01)),)),
+            metrics,
+        )
 
 
 def test_process_pool_gives_the_same_runs(tmp_path):
@@ -365,9 +377,10 @@ def test_runs_start_from_their_own_trims(tmp_path):
     drift = sc.run_sweep(sc.Sweep(nominal, masses, HOLD), tmp_path / "nominal").table
     assert np.max(np.abs(drift["final_altitude"] - 67.0)) > 1e-2
 
-    speeds = sc.RunPlan(grids=(sc.Grid("trim.airspeed", (6.0, 11.0, 60.0)),))
+    speeds = sc.RunPlan(grids=(sc.Grid("trim.airspeed", (6.0, 11.0, 60.0, 0.0)),))
     table = sc.run_sweep(sc.Sweep(scenario, speeds, HOLD), tmp_path / "speeds").table
-    assert table["ok"].tolist() == [True, True, False] and table["fail_time"].iloc[2] == 0.0
+    assert table["ok"].tolist() == [True, True, False, False]  # no trim; level needs V > 0
+    assert table["fail_time"].iloc[2:].tolist() == [0.0, 0.0]
     for speed, mean_u in zip(table["trim.airspeed"][:2], table["mean_u"][:2], strict=True):
         op = asim.trim(scenario.nominal_model(), "level", airspeed=speed, altitude=67.0,
                        env=scenario.steady_environment())  # fmt: skip
@@ -382,8 +395,19 @@ def test_trimmed_scenarios_refuse_what_the_trim_replaces():
     scenario = sc.Scenario("uett", duration=1.0, dt=0.1, environment=CALM, trim=LEVEL)
     with pytest.raises(ValueError, match=r"inputs\[4\]: the runs start from their trims"):
         sc.Sweep(scenario, sc.RunPlan((sc.Dispersion("inputs[4]", sc.Normal(5, 1)),)), HOLD)
-    with pytest.raises(ValueError, match="'trim.turn_rate': a level trim takes no turn_rate"):
+    with pytest.raises(ValueError, match="trim.turn_rate: a level trim takes no turn_rate"):
         sc.Sweep(scenario, sc.RunPlan(grids=(sc.Grid("trim.turn_rate", (0.0, 0.05)),)), HOLD)
+    kinds = sc.Grid("trim.kind", ("level", "climb"))
+    sc.Sweep(scenario, sc.RunPlan(grids=(kinds, sc.Grid("trim.gamma", (0.0, 0.05)))), HOLD)
+    with pytest.raises(ValueError, match=r"trim.kind: \['loop'\] are not trim kinds"):
+        sc.Sweep(scenario, sc.RunPlan(grids=(sc.Grid("trim.kind", ("level", "loop")),)), HOLD)
+    with pytest.raises(ValueError, match="this scenario has no Scenario.trim"):
+        sc.Sweep(uett_sweep(runs=2).scenario,
+                 sc.RunPlan(grids=(sc.Grid("trim.airspeed", (6.0,)),)), HOLD)  # fmt: skip
+    with pytest.raises(ValueError, match="TrimSetup.kind must be one of"):
+        sc.TrimSetup("lvl")
+    shorter = dataclasses.replace(scenario, duration=0.5)  # a trimmed scenario keeps inputs None
+    assert shorter.inputs is None and shorter.trim == scenario.trim
     with pytest.raises(ValueError, match="level flight takes no gamma = 0.1"):
         sc.Scenario(
             "uett", duration=1.0, environment=CALM, trim=sc.TrimSetup(airspeed=8.3, gamma=0.1)

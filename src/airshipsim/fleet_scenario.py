@@ -245,11 +245,11 @@ def _group(g, k, path):
 
     where = f"fleet[{k}]"
     vehicle = str(g.get("vehicle", "micro_sphere"))
-    if vehicle not in preset_names():
-        file = Path(vehicle) if Path(vehicle).is_absolute() else path.parent / vehicle
-        if not file.exists():
-            raise SpecError(where, "vehicle", f"no preset and no file {vehicle!r}")
+    file = path.parent / vehicle  # a file beside the scenario first, as load_vehicle(base=)
+    if file.is_file():
         vehicle = str(file)
+    elif vehicle not in preset_names():
+        raise SpecError(where, "vehicle", f"no preset and no file {vehicle!r}")
     if ("positions" in g) == ("grid" in g):
         raise SpecError(where, "positions", "give either positions or grid")
     if "positions" in g:

@@ -339,7 +339,10 @@ class _Reader:
         values = {
             k: self.get(spec, f"{where}.trim", k, "str" if k == "kind" else "number") for k in spec
         }
-        return TrimSetup(**values)
+        try:
+            return TrimSetup(**values)
+        except ValueError as exc:
+            raise self.error(where, "trim", str(exc)) from None
 
     def initial_and_inputs(self, s, model, env):
         """The initial state and constant inputs, read as scenario files read them

@@ -164,15 +164,29 @@ class TrimSetup:
     gamma: float = 0.0
     turn_rate: float = 0.0
 
+    def __post_init__(self):
+        from ..analysis.trim import KINDS
+
+        if self.kind not in KINDS:
+            raise ValueError(f"TrimSetup.kind must be one of {KINDS}, got {self.kind!r}")
+        for name in ("airspeed", "altitude", "heading", "gamma", "turn_rate"):
+            value = getattr(self, name)
+            number = isinstance(value, int | float) and not isinstance(value, bool)
+            if not (number and np.isfinite(value)):
+                raise ValueError(f"TrimSetup.{name} must be a finite number, got {value!r}")
+
     def solve(self, model, env):
         """``(x, u)`` of the trim, or ``None`` with the solver's message if there is none."""
         from ..analysis.trim import trim
 
-        op = trim(
-            model, self.kind, airspeed=self.airspeed, altitude=self.altitude,
-            heading=self.heading, gamma=self.gamma, turn_rate=self.turn_rate, env=env,
-            raise_on_failure=False,
-        )  # fmt: skip
+        try:
+            op = trim(
+                model, self.kind, airspeed=self.airspeed, altitude=self.altitude,
+                heading=self.heading, gamma=self.gamma, turn_rate=self.turn_rate, env=env,
+                raise_on_failure=False,
+            )  # fmt: skip
+        except ValueError as exc:  # a condition this kind cannot take (an airspeed <= 0, ...)
+            return None, str(exc)
         if not op.success:
             return None, op.message
         return (np.asarray(op.x, dtype=float), np.asarray(op.u, dtype=float)), op.message
@@ -192,7 +206,8 @@ class Scenario:
         Integration step [s]; 0.01 by default, as ``simulate`` and sweep files.
     initial : InitialState
     inputs : tuple of float, optional
-        Constant open-loop inputs (default zeros); ignored with a controller.
+        Constant open-loop inputs (default zeros; None with a ``trim``, whose runs fly their
+        own trims' inputs); ignored with a controller.
     environment : EnvironmentSetup
     controller : Controller, optional
         The same controller for every run (designed on the nominal vehicle).
@@ -233,6 +248,7 @@ class Scenario:
             solved, message = self.trim.solve(self.nominal_model(), self.steady_environment())
             if solved is None:
                 raise ValueError(f"Scenario.trim: the nominal vehicle does not trim: {message}")
+            return  # inputs stay None: every run flies its own trim's
         inputs = (0.0,) * n_u if self.inputs is None else tuple(map(float, self.inputs))
         if len(inputs) != n_u:
             raise ValueError(f"Scenario.inputs: {len(inputs)} values for {n_u} model inputs")
@@ -267,6 +283,13 @@ class Scenario:
         head, _ = _split(path)
         if head not in NAMESPACES:
             raise ValueError(f"parameter path {path!r}: must start with one of {NAMESPACES}")
+        if head == "trim" and self.trim is None:
+            raise ValueError(f"parameter path {path!r}: this scenario has no Scenario.trim")
+        if head in ("initial", "inputs") and self.trim is not None:
+            raise ValueError(
+                f"{path}: the runs start from their trims (Scenario.trim); "
+                "disperse trim.* (e.g. trim.airspeed) instead"
+            )
         value = get_path(self, path)
         if not isinstance(value, int | float | str) or isinstance(value, bool):
             raise ValueError(
@@ -274,36 +297,38 @@ class Scenario:
             )
         if head == "vehicle" and not isinstance(value, str):
             self._check_effect(path, value)
-        field = _split(path)[1]
-        if head == "trim" and field in ("airspeed", "gamma", "turn_rate"):
-            from ..analysis.trim import CONDITIONS
-
-            if field not in CONDITIONS[self.trim.kind]:
-                raise ValueError(
-                    f"parameter path {path!r}: a {self.trim.kind} trim takes no {field}, "
-                    "so dispersing it would change nothing or fail every run"
-                )
 
     def _check_effect(self, path, value):
         """Refuse a vehicle number the built model does not depend on (a dispersion of it
-        would change nothing), e.g. a part's mass under a ``[mass_properties]`` table."""
-        other = value + 1 if isinstance(value, int) else value * 1.01 + 0.01
-        try:
-            changed = build_model(set_path(self.vehicle, _split(path)[1], other))
-        except (SpecError, ValueError):
-            return  # the perturbed value is refused: the drawn ones are checked when built
-        if not eqx.tree_equal(changed, self.nominal_model()):
-            return
-        hint = ""
-        if self.vehicle.mass_properties is not None and "mass_properties" not in path:
-            hint = (
-                "; the vehicle's [mass_properties] holds the measured totals and overrides "
-                "the parts' masses and positions: disperse vehicle.mass_properties.mass, "
-                ".cg or .inertia instead"
+        would change nothing), e.g. a part's mass under a ``[mass_properties]`` table. The
+        number is moved by 1 % of itself (at least 0.01) up, or down if the vehicle refuses
+        that; an integer by one."""
+        rest = _split(path)[1]
+        step = 1 if isinstance(value, int) else 0.01 * max(abs(value), 1.0)
+        refusal = None
+        for other in (value + step, value - step):
+            try:
+                changed = build_model(set_path(self.vehicle, rest, other))
+            except (SpecError, ValueError) as exc:
+                refusal = refusal or exc
+                continue
+            if not eqx.tree_equal(changed, self.nominal_model()):
+                return
+            hint = ""
+            mass_field = any(k in rest for k in ("mass", "position", "inertia", "areal_density"))
+            if self.vehicle.mass_properties is not None and mass_field:
+                hint = (
+                    "; the vehicle's [mass_properties] holds the measured totals and overrides "
+                    "the parts' masses and positions: disperse vehicle.mass_properties.mass, "
+                    ".cg or .inertia instead"
+                )
+            raise ValueError(
+                f"parameter path {path!r}: the built model is the same with {other:g} as with "
+                f"{value:g}, so dispersing it would change nothing{hint}"
             )
         raise ValueError(
-            f"parameter path {path!r}: the built model is the same with {other:g} as with "
-            f"{value:g}, so dispersing it would change nothing{hint}"
+            f"parameter path {path!r}: the vehicle refuses any other value than {value:g}: "
+            f"{refusal}"
         )
 
 
@@ -359,7 +384,7 @@ class ChunkInputs:
             if "environment" in heads
             else scenario.environment.build()
         )
-        n_u = len(scenario.inputs)
+        n_u = nominal.n_inputs
         if scenario.trim is not None:
             self.x0, trim_inputs = _trimmed_starts(runs, models, scenario)
             for run, u in zip(runs, trim_inputs, strict=True):
@@ -370,7 +395,7 @@ class ChunkInputs:
             rows = np.array([s.inputs for s in runs], dtype=float).reshape(n_runs, 1, n_u)
             if scenario.trim is None and not np.all(np.isfinite(rows)):  # (a failed trim: NaN)
                 raise ValueError("dispersed inputs: a drawn value is not finite")
-            base = InputSchedule([0.0], np.reshape(scenario.inputs, (1, n_u)))
+            base = InputSchedule([0.0], np.zeros((1, n_u)))  # its values: the rows below
             self.schedule = eqx.tree_at(  # the stack of B one-row schedules, built at once
                 lambda sc: (sc.times, sc.values), base, (np.zeros((n_runs, 1)), rows)
             )

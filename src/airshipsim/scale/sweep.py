@@ -23,7 +23,7 @@ import numpy as np
 
 from ..integrators import advance, initial_carry
 from ..simulate import _settings
-from .distributions import RunPlan
+from .distributions import Grid, RunPlan
 from .metrics import Metric, channel_table
 from .scenario import ChunkInputs, Scenario
 
@@ -71,11 +71,6 @@ class Sweep:
         object.__setattr__(self, "metrics", metrics)
         for path in self.plan.paths:
             self.scenario.check_path(path)
-            if self.scenario.trim is not None and path.startswith(("initial", "inputs")):
-                raise ValueError(
-                    f"{path}: the runs start from their trims (Scenario.trim); "
-                    "disperse trim.* (e.g. trim.airspeed) instead"
-                )
             if self.scenario.controller is not None and path.startswith("inputs"):
                 raise ValueError(f"{path}: open-loop inputs are not used with a controller")
             if path.startswith("environment") and _holds_environment(self.scenario.controller):
@@ -83,6 +78,8 @@ class Sweep:
                     f"{path}: the controller measures in the nominal environment (a velocity "
                     "hold's airspeed); dispersing the environment would mislead it"
                 )
+        if self.scenario.trim is not None:
+            _check_trim_plan(self.scenario.trim, self.plan)
         if not isinstance(self.vmap_size, int) or self.vmap_size < 1:
             raise ValueError(f"Sweep.vmap_size must be a positive integer: {self.vmap_size}")
         if self.chunk_size is None:
@@ -154,6 +151,30 @@ class Sweep:
         if len(_KERNELS) > 8:
             _KERNELS.popitem(last=False)
         return kernel
+
+
+def _check_trim_plan(trim, plan):
+    """The kinds a plan can draw (``trim.kind`` by grid or choice) are trim kinds, and each
+    dispersed flight condition is used by one of them (``analysis.trim.CONDITIONS``)."""
+    from ..analysis.trim import CONDITIONS, KINDS
+
+    kinds = {trim.kind}
+    for p in (*plan.grids, *plan.dispersions):
+        if p.path == "trim.kind":
+            values = p.values if isinstance(p, Grid) else getattr(p.distribution, "values", ())
+            unknown = sorted(set(values) - set(KINDS))
+            if unknown or not values:
+                raise ValueError(f"trim.kind: {unknown or values} are not trim kinds {KINDS}")
+            kinds = set(values)
+    for path in plan.paths:
+        field = path.removeprefix("trim.")
+        if field in ("airspeed", "gamma", "turn_rate") and not any(
+            field in CONDITIONS[k] for k in kinds
+        ):
+            raise ValueError(
+                f"{path}: a {' or '.join(sorted(kinds))} trim takes no {field}, so dispersing "
+                "it would change nothing or fail every run"
+            )
 
 
 def _make_kernel(scenario, metrics, batched, vmap_size):
