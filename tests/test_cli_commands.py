@@ -202,3 +202,45 @@ def test_run_options_beside_a_scenario_file_are_refused(tmp_path):
     assert result.returncode == 2
     assert "--duration, --wind:" in result.stderr and "is a scenario file" in result.stderr
     assert not (tmp_path / "run.csv").exists()
+
+
+BAD_SCENARIO = 'vehicle = "spheroid"\nduration = 1.0\n'
+
+
+@pytest.mark.parametrize(
+    "args, files, code, message",
+    [
+        (["simulate", "spheroid", "--duration", "1", "--out", "{tmp}/dir.csv"], {"dir.csv/x": ""},
+         2, "dir.csv: is a folder"),
+        (["simulate", "spheroid", "--duration", "1", "--altitude", "nan"], {}, 2,
+         "--altitude nan: must be a finite number"),
+        (["simulate", "spheroid", "--duration", "2", "--speed", "1e6", "--out", "{tmp}/d.csv"],
+         {}, 1, "airshipsim: error: spheroid: diverged"),
+        (["trim", "uett", "--airspeed", "8.3", "--altitude", "nan"], {}, 2,
+         "--altitude nan: must be a finite number"),
+        (["trim", "uett", "--airspeed", "8.3", "--gravity", "-9.8"], {}, 2,
+         "--gravity -9.8: must be a number >= 0"),
+        (["simulate", "{tmp}/s.toml"], {"s.toml": BAD_SCENARIO + "save_every = 2.7\n"}, 2,
+         "save_every: expected an integer >= 1, got 2.7"),
+        (["simulate", "{tmp}/s.toml"],
+         {"s.toml": 'vehicle = "uett"\nduration = 1.0\n[initial]\n'
+                    'trim = { kind = "level", airspeed = 50.0 }\n'}, 1,
+         "s.toml: [initial] trim: no trim for level flight at 50 m/s"),
+        (["check", "{tmp}/bin.toml"], {"bin.toml": b"\xff\xfe name"}, 2, "not UTF-8 text"),
+        (["simulate", "spheroid", "--duration", "1", "--out", "/proc/x.parquet"], {}, 2,
+         "/proc/x.parquet: cannot write"),
+    ],
+)  # fmt: skip
+def test_bad_runs_end_in_one_error_line_with_the_right_code(tmp_path, args, files, code, message):
+    """Each of these used to end in a traceback, a silent truncation or a location-less
+    message (found by an independent review of the command line)."""
+    for name, content in files.items():
+        target = tmp_path / name
+        target.parent.mkdir(exist_ok=True)
+        target.write_bytes(content) if isinstance(content, bytes) else target.write_text(content)
+    argv = [a.replace("{tmp}", str(tmp_path)) for a in args]
+    if argv[0] in ("simulate", "trim"):
+        argv.append("--no-progress")
+    result = airshipsim(*argv, cwd=tmp_path)
+    assert result.returncode == code, result.stderr
+    assert message in result.stderr and "Traceback" not in result.stderr, result.stderr

@@ -53,6 +53,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .simulate import METHODS
+
 __all__ = ["Scenario", "ScenarioError", "load_scenario", "run_scenario"]
 
 _TOP = {
@@ -289,6 +291,10 @@ def load_scenario(path) -> Scenario:
         raise ScenarioError(f"{where}: no such file") from None
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(f"{where}: invalid TOML: {exc}") from None
+    except UnicodeDecodeError as exc:
+        raise ScenarioError(f"{where}: not UTF-8 text (byte {exc.start})") from None
+    except OSError as exc:
+        raise ScenarioError(f"{where}: cannot read: {exc.strerror}") from None
     unknown = set(data) - _TOP
     if unknown:
         raise ScenarioError(f"{where}: unknown keys {sorted(unknown)}")
@@ -308,6 +314,12 @@ def load_scenario(path) -> Scenario:
     if bad:
         raise ScenarioError(f"{where} [output]: unknown keys {sorted(bad)}; use {_OUTPUTS}")
     outputs = {k: path.parent / str(v) for k, v in out.items()}
+    method = data.get("method", "rk4")
+    if method not in METHODS:
+        raise ScenarioError(f"{where}.method: must be one of {METHODS}, got {method!r}")
+    save_every = data.get("save_every", 1)
+    if isinstance(save_every, bool) or not isinstance(save_every, int) or save_every < 1:
+        raise ScenarioError(f"{where}.save_every: expected an integer >= 1, got {save_every!r}")
     return Scenario(
         path.stem,
         model,
@@ -317,8 +329,8 @@ def load_scenario(path) -> Scenario:
         controller,
         duration,
         dt,
-        str(data.get("method", "rk4")),
-        int(data.get("save_every", 1)),
+        method,
+        save_every,
         outputs,
     )
 

@@ -12,5 +12,13 @@ __all__ = ["app", "main"]
 
 
 def main():
-    """Entry point of the ``airshipsim`` console script."""
-    app()
+    """Entry point of the ``airshipsim`` console script. An output that cannot be written
+    (a folder in its place, a read-only or virtual file system) ends in one error line that
+    names it, exit code 2, instead of a traceback; atomic writes leave nothing behind."""
+    import sys
+
+    try:
+        app()
+    except OSError as exc:
+        print(f"airshipsim: error: {exc}", file=sys.stderr)
+        sys.exit(2)

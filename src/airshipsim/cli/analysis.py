@@ -57,6 +57,8 @@ def _environment(density, gravity):
             fail(f"--density {density}: must be a positive number")
         kwargs["atmosphere"] = asim.ConstantDensityAtmosphere(density)
     if gravity is not None:
+        if not (math.isfinite(gravity) and gravity >= 0):
+            fail(f"--gravity {gravity}: must be a number >= 0 [m/s^2]")
         kwargs["gravity"] = asim.ConstantGravity(gravity)
     return asim.Environment(**kwargs)
 
@@ -71,6 +73,12 @@ def trimmed(
 
     if kind not in KINDS:
         fail(f"--kind {kind}: trim: kind must be one of {', '.join(KINDS)}")
+    for name, value in (("airspeed", airspeed), ("altitude", altitude),
+                        ("gamma-deg", gamma_deg), ("turn-rate-deg", turn_rate_deg)):  # fmt: skip
+        if not math.isfinite(value):
+            fail(f"--{name} {value}: must be a finite number")
+    if not -2000.0 <= altitude <= 86_000.0:
+        fail(f"--altitude {altitude}: outside the US 1976 atmosphere (-2,000 to 86,000 m)")
     enable_compilation_cache()
     env = _environment(density, gravity)
     try:

@@ -15,7 +15,7 @@ def fleet(
         ..., help="Bundled scenario (seed000-mission1, seed000-mission2, room-1000) or a TOML file."
     ),
     out: Path = typer.Option(Path("fleet"), help="Output folder (created)."),
-    duration: float = typer.Option(None, help="Simulated time [s]; default the scenario's."),
+    duration: float = typer.Option(None, help="Simulated time \\[s]; default the scenario's."),
     plots: bool = typer.Option(False, help="Also write top-down and speed plots and a GIF."),
 ):
     """Run a fleet scenario; write each airship's trajectory (Parquet) and summary.json.
@@ -34,7 +34,7 @@ def fleet(
     except ScenarioFileError as exc:
         fail(str(exc))
     if duration is not None:
-        steps = round(duration / spec.dt) if duration > 0 else 0
+        steps = round(duration / spec.dt) if 0 < duration < float("inf") else 0
         if (
             steps < 1
             or abs(steps * spec.dt - duration) > 1e-9 * duration

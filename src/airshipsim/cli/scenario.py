@@ -21,7 +21,7 @@ def is_scenario(argument: str) -> bool:
         return False
     try:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (OSError, tomllib.TOMLDecodeError):
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
         return True
     return isinstance(data.get("vehicle"), str)
 
@@ -65,7 +65,9 @@ def simulate_scenario(path: Path, out, progress):
     try:
         with spinner(f"building {path.name}", progress):
             scenario = load_scenario(path)
-    except (ScenarioError, asim.VehicleFileError, asim.SpecError, asim.TrimError) as exc:
+    except asim.TrimError as exc:  # the file is fine, the flight condition has no trim
+        fail(f"{path}: [initial] trim: {exc}", code=1)
+    except (ScenarioError, asim.VehicleFileError, asim.SpecError) as exc:
         fail(str(exc))
     except ValueError as exc:
         fail(f"{path}: {exc}")
@@ -89,4 +91,4 @@ def simulate_scenario(path: Path, out, progress):
     typer.echo(f"{scenario.model.name} ({path.name}): {traj.status.message}; {len(traj)} samples")
     _write_outputs(traj, outputs)
     if not traj.status.ok:
-        raise typer.Exit(1)
+        fail(f"{path}: {traj.status.message} (what was computed is written)", code=1)

@@ -29,19 +29,19 @@ def simulate(
     vehicle: str = typer.Argument(
         ..., help="Vehicle TOML file, bundled preset name, or scenario TOML file."
     ),
-    duration: float = typer.Option(60.0, help="Simulated time [s]."),
-    dt: float = typer.Option(0.01, help="Time step [s] (output interval for adaptive methods)."),
+    duration: float = typer.Option(60.0, help="Simulated time \\[s]."),
+    dt: float = typer.Option(0.01, help="Time step \\[s] (output interval for adaptive methods)."),
     out: Path = typer.Option(
         None, help="Output file: .parquet or .csv (default run.parquet, or the scenario's)."
     ),
     method: str = typer.Option("rk4", help="rk4, dopri5 (adaptive), dopri8 or tsit5."),
-    altitude: float = typer.Option(100.0, help="Initial altitude of the body origin [m]."),
-    speed: float = typer.Option(0.0, help="Initial forward body speed u [m/s]."),
-    roll_deg: float = typer.Option(0.0, help="Initial roll [deg]."),
-    pitch_deg: float = typer.Option(0.0, help="Initial pitch [deg]."),
-    heading_deg: float = typer.Option(0.0, help="Initial heading [deg]."),
+    altitude: float = typer.Option(100.0, help="Initial altitude of the body origin \\[m]."),
+    speed: float = typer.Option(0.0, help="Initial forward body speed u \\[m/s]."),
+    roll_deg: float = typer.Option(0.0, help="Initial roll \\[deg]."),
+    pitch_deg: float = typer.Option(0.0, help="Initial pitch \\[deg]."),
+    heading_deg: float = typer.Option(0.0, help="Initial heading \\[deg]."),
     wind: tuple[float, float, float] = typer.Option(
-        (0.0, 0.0, 0.0), help="Steady wind the air moves with, north east down [m/s]."
+        (0.0, 0.0, 0.0), help="Steady wind the air moves with, north east down \\[m/s]."
     ),
     save_every: int = typer.Option(1, help="Save one sample every N steps."),
     progress: bool = typer.Option(True, help="Show a progress bar."),
@@ -87,6 +87,14 @@ def simulate(
 
     if method not in METHODS:
         fail(f"--method {method}: choose one of {', '.join(METHODS)}")
+    for name, value in (("altitude", altitude), ("speed", speed), ("roll-deg", roll_deg),
+                        ("pitch-deg", pitch_deg), ("heading-deg", heading_deg)):  # fmt: skip
+        if not np.isfinite(value):
+            fail(f"--{name} {value}: must be a finite number")
+    if not np.all(np.isfinite(wind)):
+        fail(f"--wind {' '.join(map(str, wind))}: must be three finite numbers")
+    if out.is_dir():
+        fail(f"--out {out}: is a folder; give a file name")
     enable_compilation_cache()
     try:
         model = asim.build_model(asim.load_vehicle(vehicle))
@@ -110,7 +118,7 @@ def simulate(
     (traj.to_parquet if out.suffix == ".parquet" else traj.to_csv)(out)
     typer.echo(f"{model.name}: {traj.status.message}; {len(traj)} samples written to {out}")
     if not traj.status.ok:
-        raise typer.Exit(1)
+        fail(f"{model.name}: {traj.status.message} (what was computed is written)", code=1)
 
 
 def run_with_progress(run, duration, progress):

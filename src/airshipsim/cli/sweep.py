@@ -17,7 +17,7 @@ def sweep(
         None, help="Dask scheduler address tcp://host:port; default: this process."
     ),
     out: Path = typer.Option(None, help="Results folder (default ./<sweep name>)."),
-    runs: int = typer.Option(None, help="Runs per grid point, instead of [sweep] runs."),
+    runs: int = typer.Option(None, help="Runs per grid point, instead of \\[sweep] runs."),
     processes: int = typer.Option(0, help="Local process pool size (0: batched in-process)."),
     retries: int = typer.Option(2, help="Further tries of a failed chunk."),
     as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON."),

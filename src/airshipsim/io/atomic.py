@@ -26,7 +26,12 @@ def atomic_path(path, writer: Callable[[Path], None]) -> Path:
     path = Path(path)
     if path.parent and not path.parent.exists():
         raise FileNotFoundError(f"{path}: folder {path.parent} does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
+    if path.is_dir():
+        raise IsADirectoryError(f"{path}: cannot write: it is a folder")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
+    except OSError as exc:  # a read-only or virtual folder: name the file asked for
+        raise OSError(f"{path}: cannot write: {exc.strerror}") from None
     os.close(fd)
     tmp_path = Path(tmp)
     try:

@@ -93,6 +93,8 @@ def load_vehicle(name_or_path, base=None) -> VehicleSpec:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise VehicleFileError(str(path), f"cannot read: {exc.strerror}") from None
+    except UnicodeDecodeError as exc:
+        raise VehicleFileError(str(path), f"not UTF-8 text (byte {exc.start})") from None
     return load_vehicle_text(text, source=str(path))
 
 
