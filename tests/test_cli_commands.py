@@ -229,6 +229,10 @@ BAD_SCENARIO = 'vehicle = "spheroid"\nduration = 1.0\n'
         (["check", "{tmp}/bin.toml"], {"bin.toml": b"\xff\xfe name"}, 2, "not UTF-8 text"),
         (["simulate", "spheroid", "--duration", "1", "--out", "/proc/x.parquet"], {}, 2,
          "/proc/x.parquet: cannot write"),
+        (["modes", "uett", "--airspeed", "8.3", "--out", "{tmp}/m.csv", "--plot", "{tmp}/m.xyz"],
+         {}, 2, "--plot"),
+        (["simulate", "{tmp}/s.toml"], {"s.toml": BAD_SCENARIO + '[output]\nplot = "a.xyz"\n'},
+         2, "[output] plot"),
     ],
 )  # fmt: skip
 def test_bad_runs_end_in_one_error_line_with_the_right_code(tmp_path, args, files, code, message):
@@ -244,3 +248,5 @@ def test_bad_runs_end_in_one_error_line_with_the_right_code(tmp_path, args, file
     result = airshipsim(*argv, cwd=tmp_path)
     assert result.returncode == code, result.stderr
     assert message in result.stderr and "Traceback" not in result.stderr, result.stderr
+    if "--plot" in message:  # checked before the run: nothing else written either
+        assert not (tmp_path / "m.csv").exists()

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import typer
 
-from .common import app, enable_compilation_cache, fail
+from .common import app, enable_compilation_cache, fail, figure_suffix_problem
 from .scenario import spinner
 
 KIND = typer.Option("level", help="level, climb, turn or hover.")
@@ -226,6 +226,8 @@ def _linear_command(show):
         for path in (out, plot):
             if path is not None and not path.parent.exists():
                 fail(f"{path}: folder {path.parent} does not exist")
+        if plot is not None and figure_suffix_problem(plot):
+            fail(f"--plot {plot}: {figure_suffix_problem(plot)}")
         _, _, lin = _linear(form, subsystem, progress, **options)
         show(lin, options["airspeed"], out, plot)
 

@@ -36,3 +36,15 @@ def fail(message: str, code: int = 2):
     """Print ``airshipsim: error: MESSAGE`` on stderr and exit with ``code``."""
     typer.echo(f"airshipsim: error: {message}", err=True)
     raise typer.Exit(code)
+
+
+def figure_suffix_problem(path) -> str | None:
+    """Why matplotlib cannot write a figure to ``path`` (its suffix), or None: checked before
+    the computation, so that a typo in a plot name does not cost the run."""
+    from matplotlib.figure import Figure
+
+    formats = Figure().canvas.get_supported_filetypes()
+    suffix = Path(path).suffix.lstrip(".").lower()
+    if suffix in formats:
+        return None
+    return f"the suffix must be one of {', '.join('.' + f for f in sorted(formats))}"

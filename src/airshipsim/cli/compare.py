@@ -8,7 +8,7 @@ from pathlib import Path
 
 import typer
 
-from .common import app, enable_compilation_cache, fail
+from .common import app, enable_compilation_cache, fail, figure_suffix_problem
 from .scenario import spinner
 
 _CHANNELS = (
@@ -93,6 +93,8 @@ def compare(
     for path in (out, plot):
         if path is not None and not path.parent.exists():
             fail(f"{path}: folder {path.parent} does not exist")
+    if plot is not None and figure_suffix_problem(plot):
+        fail(f"--plot {plot}: {figure_suffix_problem(plot)}")
     enable_compilation_cache()
     flight = load_record_csv(record)
     try:

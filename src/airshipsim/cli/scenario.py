@@ -8,7 +8,7 @@ from pathlib import Path
 
 import typer
 
-from .common import enable_compilation_cache, fail
+from .common import enable_compilation_cache, fail, figure_suffix_problem
 
 __all__ = ["is_scenario", "simulate_scenario", "spinner"]
 
@@ -78,6 +78,8 @@ def simulate_scenario(path: Path, out, progress):
     for key, target in outputs.items():
         if key == "path" and target.suffix not in OUTPUT_SUFFIXES:
             fail(f"{path}: output path {target}: the suffix must be one of .parquet, .csv")
+        if key in ("plot", "view") and figure_suffix_problem(target):
+            fail(f"{path}: [output] {key} {target}: {figure_suffix_problem(target)}")
         try:
             target.parent.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
