@@ -233,6 +233,8 @@ BAD_SCENARIO = 'vehicle = "spheroid"\nduration = 1.0\n'
          {}, 2, "--plot"),
         (["simulate", "{tmp}/s.toml"], {"s.toml": BAD_SCENARIO + '[output]\nplot = "a.xyz"\n'},
          2, "[output] plot"),
+        (["compare", "{tmp}/r.csv", "spheroid", "--substeps", "0"], {}, 2,
+         "--substeps 0: must be an integer >= 1"),
     ],
 )  # fmt: skip
 def test_bad_runs_end_in_one_error_line_with_the_right_code(tmp_path, args, files, code, message):

@@ -193,6 +193,7 @@ def test_bad_each_run_trims_exit_2(tmp_path, edit, where):
 def test_unknown_sweep_name_exits_2(tmp_path):
     result = runner.invoke(app, ["sweep", "no-such-sweep"])
     assert result.exit_code == 2 and "uett-dispersion" in result.output
+    assert "[]" not in result.output  # a file-level error has no empty table name
 
 
 RUN = """

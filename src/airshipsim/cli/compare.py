@@ -95,6 +95,8 @@ def compare(
             fail(f"{path}: folder {path.parent} does not exist")
     if plot is not None and figure_suffix_problem(plot):
         fail(f"--plot {plot}: {figure_suffix_problem(plot)}")
+    if substeps < 1:
+        fail(f"--substeps {substeps}: must be an integer >= 1")
     enable_compilation_cache()
     flight = load_record_csv(record)
     try:

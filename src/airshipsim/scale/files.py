@@ -86,8 +86,9 @@ class SweepFileError(ValueError):
 
     def __init__(self, source, table, key, message):
         self.source, self.table, self.key = source, table, key
-        where = f"[{table}]" + (f" {key}" if key else "")
-        super().__init__(f"{source}: {where}: {message}")
+        where = (f"[{table}]" if table else "") + (f" {key}" if key else "")
+        where = where.strip()
+        super().__init__(f"{source}: {where}: {message}" if where else f"{source}: {message}")
 
 
 def bundled_sweeps() -> dict:
