@@ -275,7 +275,7 @@ class _Reader:
         if trim is None:
             state, inputs = self.initial_and_inputs(s, model, env)
         else:
-            solved, message = trim.solve(model, dataclasses.replace(env, turbulence=None).build())
+            solved, message = trim.solve(model, env.steady().build())
             if solved is None:
                 raise self.error("scenario.initial", "trim", f"trim failed: {message}")
             state, inputs = InitialState(), tuple(solved[1])  # the nominal trim: for holds
@@ -348,7 +348,7 @@ class _Reader:
     def initial_and_inputs(self, s, model, env):
         """The initial state and constant inputs, read as scenario files read them
         (``scenario._initial`` over the steady air, ``scenario._schedule``)."""
-        steady = dataclasses.replace(env, turbulence=None).build()
+        steady = env.steady().build()
         try:
             state, u0 = _initial(s, model, steady, "")
         except ScenarioError as exc:

@@ -124,6 +124,11 @@ class EnvironmentSetup:
     wind: tuple = (0.0, 0.0, 0.0)
     turbulence: TurbulenceSetup | None = None
 
+    def steady(self) -> EnvironmentSetup:
+        """This environment without its turbulence: the air trims are flown in, as in
+        scenario files."""
+        return dataclasses.replace(self, turbulence=None)
+
     def build(self) -> Environment:
         atmosphere = (
             StandardAtmosphere()
@@ -266,7 +271,7 @@ class Scenario:
         """The environment of ``setup`` (default this scenario's) without its turbulence:
         where trims are flown, as in scenario files."""
         setup = self.environment if setup is None else setup
-        return dataclasses.replace(setup, turbulence=None).build()
+        return setup.steady().build()
 
     def __getstate__(self):
         return {k: v for k, v in self.__dict__.items() if k != "_model"}
@@ -411,7 +416,7 @@ def _trimmed_starts(runs, models, scenario):
     solved = {}
     xs, us = [], []
     for run, model in zip(runs, models, strict=True):
-        key = (id(model), repr(dataclasses.replace(run.environment, turbulence=None)), run.trim)
+        key = (id(model), repr(run.environment.steady()), run.trim)
         if key not in solved:
             env = scenario.steady_environment(run.environment)
             solved[key] = run.trim.solve(model, env)[0]
