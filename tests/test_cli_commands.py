@@ -235,6 +235,21 @@ BAD_SCENARIO = 'vehicle = "spheroid"\nduration = 1.0\n'
          2, "[output] plot"),
         (["compare", "{tmp}/r.csv", "spheroid", "--substeps", "0"], {}, 2,
          "--substeps 0: must be an integer >= 1"),
+        (["compare", "{tmp}/t.csv", "spheroid"], {"t.csv": "time,u,psi\n0,1,0\n1,1,0\n"}, 2,
+         "t.csv: lacks the columns north, east, down, phi, theta, psi (or q0, q1, q2, q3)"),
+        (["simulate", "spheroid", "--duration", "1", "--save-every", "3"], {}, 2,
+         "--save-every 3: must be a positive integer dividing the 100 steps"),
+        (["linearize", "uett", "--airspeed", "8", "--form", "polar"], {}, 2,
+         "--form polar: choose euler, quaternion or full"),
+        (["sweep", "uett-dispersion", "--runs", "2", "--out", "{tmp}/f.txt"], {"f.txt": ""}, 2,
+         "--out {tmp}/f.txt: is a file, not a folder"),
+        (["fleet", "seed000-mission1", "--out", "/proc/fleet"], {}, 2,
+         "--out /proc/fleet: cannot create the folder"),
+        (["simulate", "spheroid", "--bogus"], {}, 2,
+         "No such option: --bogus (Possible options: --out) (see 'airshipsim simulate --help')"),
+        (["trim", "uett", "--airspeed", "fast"], {}, 2,
+         "Invalid value for '--airspeed'"),
+        (["nocommand"], {}, 2, "No such command 'nocommand'. (see 'airshipsim --help')"),
     ],
 )  # fmt: skip
 def test_bad_runs_end_in_one_error_line_with_the_right_code(tmp_path, args, files, code, message):
@@ -249,6 +264,8 @@ def test_bad_runs_end_in_one_error_line_with_the_right_code(tmp_path, args, file
         argv.append("--no-progress")
     result = airshipsim(*argv, cwd=tmp_path)
     assert result.returncode == code, result.stderr
+    message = message.replace("{tmp}", str(tmp_path))
     assert message in result.stderr and "Traceback" not in result.stderr, result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1, result.stderr  # one line
     if "--plot" in message:  # checked before the run: nothing else written either
         assert not (tmp_path / "m.csv").exists()

@@ -113,6 +113,16 @@ def test_sweep_file_resumes(tmp_path):
         (("[scenario.initial]", "[scenario.initial]\naltitude = 5.0"), "altitude or position_n"),
         (("[scenario.initial]", "[scenario.initial]\ntrim = {}"), "a trim or a state, not both"),
         (("position_n = [0.0, 0.0, -100.0]", "trim = 1"), "[initial].trim: must be a table"),
+        (("[scenario]\n", 'name = "x"\n[scenario]\n'), "name: unknown top-level key"),
+        (("[sweep]", "[extra]\na = 1\n[sweep]"), "[extra]: unknown table"),
+        (
+            (
+                "[[dispersion]]",
+                '[[grid]]\npath = "initial.nowhere"\nvalues = [1.0]\n[[dispersion]]',
+            ),
+            "[grid 0] path: ",
+        ),
+        (("initial.velocity_b[0]", "vehicle.nowhere"), "[dispersion 0] path: "),
     ],
 )
 def test_bad_sweep_files_exit_2_naming_table_and_key(tmp_path, edit, where):

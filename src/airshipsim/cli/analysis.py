@@ -150,6 +150,8 @@ def _linear(form, subsystem, progress, **options):
 
     if subsystem not in ("all", "longitudinal", "lateral"):
         fail(f"--subsystem {subsystem}: choose all, longitudinal or lateral")
+    if form not in ("euler", "quaternion", "full"):
+        fail(f"--form {form}: choose euler, quaternion or full")
     model, env, op = trimmed(progress=progress, **options)
     try:
         with spinner(f"linearizing {model.name}", progress):

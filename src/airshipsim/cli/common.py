@@ -38,6 +38,16 @@ def fail(message: str, code: int = 2):
     raise typer.Exit(code)
 
 
+def make_folder(path, option: str = "--out"):
+    """Create the output folder ``path`` (and its parents) or fail naming ``option``."""
+    if path.exists() and not path.is_dir():
+        fail(f"{option} {path}: is a file, not a folder")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        fail(f"{option} {path}: cannot create the folder ({exc.strerror or exc})")
+
+
 def figure_suffix_problem(path) -> str | None:
     """Why matplotlib cannot write a figure to ``path`` (its suffix), or None: checked before
     the computation, so that a typo in a plot name does not cost the run."""

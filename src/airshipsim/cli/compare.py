@@ -38,6 +38,7 @@ def load_record_csv(path: Path):
     import numpy as np
     import pandas as pd
 
+    from ..io import records
     from ..io.records import ColumnMap, derive_rates, read_record, resample
 
     try:
@@ -47,13 +48,21 @@ def load_record_csv(path: Path):
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
         fail(f"{path}: not a CSV file ({exc})")
     columns = {c: c for c in header if c in _CHANNELS or c.startswith("input_")}
+    missing = [c for c in ("time", *records.POSITION) if c not in header]
+    if not (set(records.EULER) <= set(columns) or set(records.QUATERNION) <= set(columns)):
+        missing.append("phi, theta, psi (or q0, q1, q2, q3)")
+    if missing:
+        fail(
+            f"{path}: lacks the columns {', '.join(missing)}; a record needs time [s], north, "
+            f"east, down [m] and an attitude [rad] (the file has {', '.join(header) or 'none'})"
+        )
     if {"phi", "theta", "psi"} <= set(columns):
         for c in ("q0", "q1", "q2", "q3"):
             columns.pop(c, None)
     try:
         record = read_record(path, ColumnMap(columns))
     except ValueError as exc:
-        fail(str(exc))
+        fail(str(exc) if str(exc).startswith(str(path)) else f"{path}: {exc}")
     t = record.time
     dt = float(np.median(np.diff(t)))
     if np.max(np.abs(np.diff(t) - dt)) > 1e-6 * dt:

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import typer
 
-from .common import app, enable_compilation_cache, fail
+from .common import app, enable_compilation_cache, fail, make_folder
 
 
 @app.command()
@@ -43,10 +43,7 @@ def fleet(
             fail(f"--duration must be > 0 and a whole number of saved steps, got {duration}")
         spec = dataclasses.replace(spec, duration=float(duration))
     enable_compilation_cache()
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        fail(f"cannot create {out}: {exc.strerror}")
+    make_folder(out)
     run, contacts = run_scenario(spec)
     summary = fleet_summary(run, contacts.shapes, contacts.walls, spec.waypoints)
     summary = {"scenario": spec.name, "status": run.status.message, **summary}

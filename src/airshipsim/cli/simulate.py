@@ -83,6 +83,12 @@ def simulate(
         fail(f"--duration {duration}: must be a positive number of seconds")
     if not (np.isfinite(dt) and 0 < dt <= duration):
         fail(f"--dt {dt}: must be positive and at most the duration")
+    steps = duration / dt
+    if save_every < 1 or (abs(steps - round(steps)) <= 1e-9 * steps and round(steps) % save_every):
+        fail(
+            f"--save-every {save_every}: must be a positive integer dividing the "
+            f"{round(steps)} steps of --duration {duration:g} at --dt {dt:g}"
+        )
     from airshipsim.simulate import METHODS
 
     if method not in METHODS:

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import typer
 
-from .common import app, enable_compilation_cache, fail
+from .common import app, enable_compilation_cache, fail, make_folder
 
 
 @app.command()
@@ -42,6 +42,7 @@ def sweep(
     except SweepFileError as exc:
         fail(str(exc))
     out = out if out is not None else Path(definition.name)
+    make_folder(out)
     backend = scheduler if scheduler is not None else scale.LocalBackend(processes)
     try:
         result = _run(scale, definition, out, backend, retries, progress)
@@ -85,6 +86,8 @@ def _print_table(result, definition):
     for name, row in result.statistics.iterrows():
         table.add_row(name, *(f"{row[c]:.6g}" for c in ("mean", "std", "sem", "q05", "q50", "q95")))
     console = Console()
+    if not console.is_terminal:  # piped or redirected: no terminal width to fit, never cut
+        console = Console(width=240)
     console.print(table)
     if result.failed:
         console.print(f"failed chunks (rerun to retry): {sorted(result.failed)}")

@@ -168,7 +168,10 @@ class _Reader:
     def sweep(self, data, runs):
         unknown = sorted(set(data) - _KEYS[""])
         if unknown:
-            raise self.error(unknown[0], "", f"unknown table (allowed: {sorted(_KEYS[''])})")
+            allowed = ", ".join(f"[{k}]" for k in sorted(_KEYS[""]))
+            if isinstance(data[unknown[0]], dict | list):
+                raise self.error(unknown[0], "", f"unknown table (allowed: {allowed})")
+            raise self.error("", unknown[0], f"unknown top-level key (the file holds {allowed})")
         meta = self.table(data, "sweep", required=True)
         scenario = self.scenario(self.scenario_table(data, meta))
         dispersions = self.rows(data, "dispersion")
@@ -201,7 +204,9 @@ class _Reader:
                 name=self.get(meta, "sweep", "name", "str", self.path.stem),
             )
         except ValueError as exc:
-            raise self.error("dispersion/grid", "path", str(exc)) from None
+            raise self.error(
+                *_where(str(exc), dispersions, data.get("grid", [])), str(exc)
+            ) from None
 
     def rows(self, data, name):
         rows = data.get(name, [])
@@ -392,3 +397,17 @@ class _Reader:
         except (TypeError, ValueError) as exc:
             raise self.error(name, "turbulence" if "turbulence" in e else "", str(exc)) from None
         return setup
+
+
+def _where(message, dispersions, grids):
+    """``(table, key)`` of the sweep file that a ``Sweep`` refusal ``message`` is about: a
+    ``[sweep]`` setting it names, else the first dispersion or grid whose path it names."""
+    for key in ("vmap_size", "chunk_size", "metrics"):
+        if message.startswith(f"Sweep.{key}"):
+            return "sweep", key
+    rows = [(f"dispersion {k}", r) for k, r in enumerate(dispersions)]
+    rows += [(f"grid {k}", r) for k, r in enumerate(grids)]
+    for name, row in rows:
+        if str(row.get("path")) in message:
+            return name, "path"
+    return "sweep", ""
