@@ -407,7 +407,8 @@ def _where(message, dispersions, grids):
             return "sweep", key
     rows = [(f"dispersion {k}", r) for k, r in enumerate(dispersions)]
     rows += [(f"grid {k}", r) for k, r in enumerate(grids)]
-    for name, row in rows:
-        if str(row.get("path")) in message:
+    for name, row in rows:  # named as 'path' or at the start, "path: ..." (not a prefix)
+        path = str(row.get("path"))
+        if repr(path) in message or message.startswith(f"{path}:"):
             return name, "path"
     return "sweep", ""
