@@ -6,11 +6,14 @@ What is measured
 a waypoint drawn uniformly in the room (seed 0), start on a 2 m grid in a square room of side
 ``2 ceil(sqrt N) + 2`` m (four walls, ``kelvin_voigt`` contacts k = 5.95, c = 5.90), RK4 at
 dt = 0.01 s, one saved sample per run (``save_every`` = all steps). Each configuration runs
-``k`` and ``2 k`` steps, each compiled once (not timed) and then run ``REPEATS`` times; the
-cost per step is the difference of the median times over ``k`` (what a long run pays per
-step, without the fixed per-call set-up). The table gives it, steps/s, the real-time factor
-``steps/s * dt`` and, from N = 1,000 to 10,000, the growth exponent
-``log(t_10000 / t_1000) / log 10`` of the cost per step.
+``k`` and ``2 k`` steps, each compiled once (not timed), then ``REPEATS`` pairs of runs, the
+``k`` and the ``2 k`` run of a pair back to back; the cost per step is the median over the
+pairs of ``(t_2k - t_k) / k`` (what a long run pays per step, without the fixed per-call
+set-up). The two runs of a pair meet the same load, so a slow spell of the shared machine
+moves a pair, not only one of the two medians (a difference of separate medians once gave
+0.24 ms per step in a run whose neighbours gave 0.6-0.9 ms). The table gives it, the range
+over the pairs, steps/s, the real-time factor ``steps/s * dt`` and, from N = 1,000 to
+10,000, the growth exponent ``log(t_10000 / t_1000) / log 10`` of the cost per step.
 
 Two contact paths in the same run:
 
@@ -41,7 +44,7 @@ from airshipsim.forces.contact import ContactParameters
 from airshipsim.forces.contact_geometry import make_walls, plane, sphere_shape, stack_shapes
 from airshipsim.forces.fleet_contacts import FleetContacts
 
-REPEATS = 3
+REPEATS = 5
 DT = 0.01
 RADIUS = 0.5 * 0.96545  # micro_sphere, b / 2 [m]
 ENV = asim.Environment(
@@ -76,10 +79,10 @@ def contacts(path: str, n: int, walls):
     return FleetContacts(shapes, walls, params, broad_phase="neighbour_list", planar=True)
 
 
-def time_per_step(model, n: int, path: str, steps: int) -> float:
-    """Wall time of one RK4 step of the whole fleet [s]: the difference of the median run
-    times of ``2 steps`` and ``steps`` steps over ``steps`` (compile and the per-call set-up,
-    which a long run pays once, excluded)."""
+def time_per_step(model, n: int, path: str, steps: int) -> tuple[float, float, float]:
+    """Wall time of one RK4 step of the whole fleet [s]: the median over ``REPEATS`` pairs of
+    back-to-back runs of ``(t(2 steps) - t(steps)) / steps``, and the least and greatest
+    pair (compile and the per-call set-up, which a long run pays once, excluded)."""
     X0, controllers, walls, _ = room_fleet(model, n)
     interaction = contacts(path, n, walls)
 
@@ -88,16 +91,14 @@ def time_per_step(model, n: int, path: str, steps: int) -> float:
         if not fleet.status.ok:
             raise RuntimeError(f"N = {n}, {path}: {fleet.status.message}")
 
-    medians = []
-    for k in (steps, 2 * steps):
+    def seconds(k):
+        start = time.perf_counter()
         run(k)
-        times = []
-        for _ in range(REPEATS):
-            start = time.perf_counter()
-            run(k)
-            times.append(time.perf_counter() - start)
-        medians.append(statistics.median(times))
-    return (medians[1] - medians[0]) / steps
+        return time.perf_counter() - start
+
+    run(steps), run(2 * steps)  # compile both
+    per_step = [(seconds(2 * steps) - seconds(steps)) / steps for _ in range(REPEATS)]
+    return statistics.median(per_step), min(per_step), max(per_step)
 
 
 def main() -> None:
@@ -107,7 +108,10 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=1000, help="steps per run (N <= 1000)")
     args = parser.parse_args()
     model = asim.build_model("micro_sphere", options=asim.ModelOptions(planar=True))
-    print(f"{'N':>6} {'path':>15} {'s/step':>10} {'steps/s':>9} {'x real time':>11}")
+    print(
+        f"{'N':>6} {'path':>15} {'s/step':>10} {'pairs min-max':>19} {'steps/s':>9} "
+        f"{'x real time':>11}"
+    )
     cost = {}
     for n in args.sizes:
         for path in ("neighbour_list", "grid"):
@@ -115,9 +119,13 @@ def main() -> None:
                 continue
             steps = args.steps if n <= 1000 else max(args.steps // 10, 10)
             steps = steps if path == "neighbour_list" else max(args.steps // 100, 10)
-            t = time_per_step(model, n, path, steps)
+            t, low, high = time_per_step(model, n, path, steps)
             cost[n, path] = t
-            print(f"{n:>6} {path:>15} {t:>10.3g} {1 / t:>9.4g} {DT / t:>11.3g}", flush=True)
+            spread = f"{low:.3g}-{high:.3g}"
+            print(
+                f"{n:>6} {path:>15} {t:>10.3g} {spread:>19} {1 / t:>9.4g} {DT / t:>11.3g}",
+                flush=True,
+            )
     for path in ("neighbour_list", "grid"):
         if (1000, path) in cost and (10000, path) in cost:
             slope = math.log(cost[10000, path] / cost[1000, path]) / math.log(10.0)
@@ -125,6 +133,7 @@ def main() -> None:
     for n in args.sizes:
         if (n, "grid") in cost:
             print(f"speed-up at N = {n}: {cost[n, 'grid'] / cost[n, 'neighbour_list']:.1f}x")
+    print(time.strftime("%Y-%m-%d %H:%M:%S"), f"dt {DT} s, {REPEATS} pairs of runs per row")
 
 
 if __name__ == "__main__":

@@ -3,14 +3,16 @@
 ``AirshipVectorEnv(N).step`` (one ``jit(vmap)`` call) against N calls of
 ``AirshipEnv.step`` (one jitted call each, the interactive path), station keeping in light
 turbulence (``--turbulence none``: calm), UETT, float64 (``--precision float32``: the task in
-float32, both environments). Prints the time per environment-step of
-each and their ratio (the issue asks for >= 100x at N = 1000): medians over ``--repeats``
-rounds, each timing 1000 single steps and then 5 vector steps back to back (their median),
-and the median of the rounds' ratios; the machine is shared.
+float32, both environments), 2 RK4 steps per control step (``--substeps``: the task's
+``substeps``; accuracy of each choice: ``bench/gym_substeps.py``). Prints the time per
+environment-step of each and their ratio (the issue asks for >= 100x at N = 1000): medians
+over ``--repeats`` rounds, each timing 1000 single steps and then 5 vector steps back to back
+(their median), and the median of the rounds' ratios; the machine is shared.
 
 Run::
 
     python bench/gym.py [--envs 1000] [--repeats 15] [--turbulence none] [--precision float32]
+                        [--substeps 1]
 """
 
 from __future__ import annotations
@@ -36,11 +38,15 @@ def main(argv=None):
         "--turbulence", default="light", help="Dryden severity, or 'none' for calm air"
     )
     parser.add_argument("--precision", default="float64", choices=["float64", "float32"])
+    parser.add_argument(
+        "--substeps", type=int, default=None, help="RK4 steps per control step (Task default: 2)"
+    )
     args = parser.parse_args(argv)
     from airshipsim.gym import AirshipEnv, AirshipVectorEnv, Task
 
     turbulence = None if args.turbulence == "none" else args.turbulence
-    task = Task(turbulence=turbulence, precision=args.precision)
+    options = {} if args.substeps is None else {"substeps": args.substeps}
+    task = Task(turbulence=turbulence, precision=args.precision, **options)
 
     n = args.envs
     actions = np.random.default_rng(0).uniform(-0.2, 0.2, (n, 6)).astype(np.float32)
@@ -69,7 +75,8 @@ def main(argv=None):
     print(f"ratio                       {ratio:10.0f}x  (median of rounds; target >= 100x)")
     print(
         time.strftime("%Y-%m-%d %H:%M:%S"),
-        f"turbulence {args.turbulence}, {args.precision}, control_dt 0.1 s, 2 RK4 substeps",
+        f"turbulence {args.turbulence}, {args.precision}, control_dt {task.control_dt} s, "
+        f"{task.substeps} RK4 substeps",
     )
 
 

@@ -87,7 +87,8 @@ def fleet_derivatives(t, X, U, model, env, interaction=None, *, batched=False, f
         return derivatives(t, x, u, eqx.combine(p, static), env, w)
 
     axes = (0, 0, 0 if batched else None, None if tau is None else 0)
-    return lane_vmap(one, in_axes=axes)(X, U, params, tau)
+    with jax.named_scope("vehicle_dynamics"):  # phase names: bench/profile_fleet.py
+        return lane_vmap(one, in_axes=axes)(X, U, params, tau)
 
 
 class _ConstantInputs(eqx.Module):
@@ -131,16 +132,18 @@ def _fleet_loop(X0, model, env, t0, dt, inputs, controller, interaction, setting
         if controller is None:
             U = jnp.broadcast_to(jnp.zeros(n_u) if inputs is None else inputs(t), (n, n_u))
         else:
-            C, U = lax.cond(
-                i % settings.control_every == 0,
-                lambda: c_step(c_params, C, t, X),
-                lambda: (C, U_held),
-            )
+            with jax.named_scope("controller"):
+                C, U = lax.cond(
+                    i % settings.control_every == 0,
+                    lambda: c_step(c_params, C, t, X),
+                    lambda: (C, U_held),
+                )
         U = jnp.asarray(U, dtype=float).reshape(n, n_u)
         frozen = X if settings.coupling == "frozen" else None
         stage_interaction = interaction
         if prepare is not None:
-            P = prepare(X, P)
+            with jax.named_scope("neighbour_list"):
+                P = prepare(X, P)
             stage_interaction = lambda tt, XX: interaction(tt, XX, P)
         f = lambda tt, XX: fleet_derivatives(
             tt, XX, U, model, env, stage_interaction, batched=settings.batched_model,

@@ -298,39 +298,50 @@ def contact_wrenches(
         ``[X, Y, Z, L, M, N]`` per vehicle [N, N m]. Pair forces are equal and opposite at
         the contact point; wall forces act at the wall surface point nearest each centre.
     """
-    p_n = jnp.asarray(p_n, dtype=float)
-    nu = jnp.asarray(nu, dtype=float)
-    R = as_dcm(R_nb)
     n_veh, s = shapes.radii.shape
-    centres = world_centres(p_n, R, shapes)
     radii = shapes.radii.reshape(-1)
     veh = jnp.repeat(jnp.arange(n_veh), s)
     pairs = all_pairs(shapes) if pairs is None else pairs
+    with jax.named_scope("contact_kinematics"):  # phase names: bench/profile_fleet.py
+        p_n = jnp.asarray(p_n, dtype=float)
+        nu = jnp.asarray(nu, dtype=float)
+        R = as_dcm(R_nb)
+        centres = world_centres(p_n, R, shapes)
+        kin = _kinematics(p_n, R, nu)
+    with jax.named_scope("pair_contacts"):
+        w_i, w_j = lane_vmap(lambda i, j: _pair_wrenches(params, i, j, centres, radii, veh, kin))(
+            pairs.i, pairs.j
+        )
+        keep = pairs.valid[:, None]
+        out = jnp.zeros((n_veh, 6))  # NED wrenches about each origin
+        out = out.at[veh[pairs.i]].add(jnp.where(keep, w_i, 0.0))
+        out = out.at[veh[pairs.j]].add(jnp.where(keep, w_j, 0.0))
+    out = _add_wall_wrenches(out, walls, params, wall_pairs, centres, radii, veh, kin)
+    with jax.named_scope("contact_to_body"):
+        to_body = jax.vmap(
+            lambda R_i, w: jnp.concatenate([matvec(R_i.T, w[:3]), matvec(R_i.T, w[3:])])
+        )
+        return to_body(R, out)  # r_b x F_b = R^T (r x F): one rotation per vehicle
 
-    kin = _kinematics(p_n, R, nu)
-    w_i, w_j = lane_vmap(lambda i, j: _pair_wrenches(params, i, j, centres, radii, veh, kin))(
-        pairs.i, pairs.j
-    )
-    keep = pairs.valid[:, None]
-    out = jnp.zeros((n_veh, 6))  # NED wrenches about each origin
-    out = out.at[veh[pairs.i]].add(jnp.where(keep, w_i, 0.0))
-    out = out.at[veh[pairs.j]].add(jnp.where(keep, w_j, 0.0))
-    if walls is not None:
-        kin_s = kin[veh]
-        if wall_pairs is None:
-            per_sphere = sum(
-                _wall_wrenches(params, geometry, prims, centres, radii, kin_s)
-                for geometry, prims in _wall_kinds(walls)
-            )
-        else:
-            per_sphere = sum(
-                _listed_wall_wrenches(params, geometry, prims, listed, centres, radii, kin_s)
-                for (geometry, prims), listed in zip(_wall_kinds(walls), wall_pairs, strict=True)
-            )
-        per_sphere = jnp.where((radii > 0.0)[:, None], per_sphere, 0.0)
-        out = out + per_sphere.reshape(n_veh, s, 6).sum(axis=1)
-    to_body = jax.vmap(lambda R_i, w: jnp.concatenate([matvec(R_i.T, w[:3]), matvec(R_i.T, w[3:])]))
-    return to_body(R, out)  # r_b x F_b = R^T (r x F): one rotation per vehicle
+
+@jax.named_scope("wall_contacts")
+def _add_wall_wrenches(out, walls, params, wall_pairs, centres, radii, veh, kin):
+    """``out`` (N, 6) NED wrenches plus those of every sphere against ``walls`` (or None)."""
+    if walls is None:
+        return out
+    kin_s = kin[veh]
+    if wall_pairs is None:
+        per_sphere = sum(
+            _wall_wrenches(params, geometry, prims, centres, radii, kin_s)
+            for geometry, prims in _wall_kinds(walls)
+        )
+    else:
+        per_sphere = sum(
+            _listed_wall_wrenches(params, geometry, prims, listed, centres, radii, kin_s)
+            for (geometry, prims), listed in zip(_wall_kinds(walls), wall_pairs, strict=True)
+        )
+    per_sphere = jnp.where((radii > 0.0)[:, None], per_sphere, 0.0)
+    return out + per_sphere.reshape(out.shape[0], -1, 6).sum(axis=1)
 
 
 class WallContact(eqx.Module):

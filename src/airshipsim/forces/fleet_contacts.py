@@ -145,7 +145,9 @@ class FleetContacts(eqx.Module):
         else:
             pairs, walled, overflow, c_ref = self.prepare(X) if prepared is None else prepared
             radii = self.shapes.radii.reshape(-1)
-            overflow = overflow | moved_beyond(self._centres(X), c_ref, radii, 0.5 * self.skin)
+            with jax.named_scope("skin_check"):
+                moved = moved_beyond(self._centres(X), c_ref, radii, 0.5 * self.skin)
+            overflow = overflow | moved
         tau = contact_wrenches(p_n, q_nb, nu, self.shapes, self.walls, self.params, pairs, walled)
         return jnp.where(overflow, jnp.nan, tau)
 
