@@ -122,6 +122,24 @@ def test_tables_read_at_batched_indices_clamp_like_xla(rng):
     np.testing.assert_allclose(lane_vmap(f)(i, j), jax.vmap(f)(i, j), rtol=1e-14)
 
 
+def test_a_shared_traced_table_is_read_without_splitting_it(rng, monkeypatch):
+    """A table shared by all lanes and traced (a fleet's sphere centres inside the jitted
+    loop) is read as one array at the lanes' indices: only the indices become elements.
+    Splitting the centres of 10,000 airships into 30,000 traced slices made the fleet
+    benchmark trace for minutes (session 11). Same results as ``vmap``, exactly (reads)."""
+    from airshipsim.lanes import interpret
+
+    split = []
+    real = interpret._objects
+    monkeypatch.setattr(interpret, "_objects", lambda x: split.append(np.shape(x)) or real(x))
+    table = jnp.asarray(rng.normal(size=(1000, 3)))
+    index = jnp.asarray(rng.integers(0, 1000, 64))
+    read = lambda t, i: t[i] * 2.0 + t[(i + 1) % 1000, 1]
+    got = jax.jit(lane_vmap(read, in_axes=(None, 0)))(table, index)
+    np.testing.assert_array_equal(got, jax.vmap(read, in_axes=(None, 0))(table, index))
+    assert (1000, 3) not in split and split  # the indices were split, the table never
+
+
 def test_identities_are_exact_for_signed_zeros_infinities_and_nan():
     """x*1, x*-1, x/1, x/4, x-0, x+(-0): bitwise the vmap result on signed zeros and
     infinities, NaN where vmap has NaN (a NaN's sign bit carries no meaning)."""

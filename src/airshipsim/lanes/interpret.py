@@ -289,8 +289,13 @@ def _apply(ctx, eqn, ins):
         return ins
     if any(isinstance(a, Stacked) for a in ins):
         return _fallback(ctx, eqn, ins)
-    objs = [_objects(a) for a in ins]
     dtype = eqn.outvars[0].aval.dtype
+    if name in ("dynamic_slice", "gather") and not _batched(ins[0]):
+        # an unbatched table read at batched indices: only the indices are split into
+        # elements (splitting a traced table of a 10,000-vehicle fleet took minutes)
+        out = _lookup(ctx, eqn, ins, [None] + [_objects(a) for a in ins[1:]], dtype)
+        return _fallback(ctx, eqn, ins) if out is None else Lanes(out)
+    objs = [_objects(a) for a in ins]
     if name in ELEMENTWISE:
         return Lanes(_elementwise(ctx, prim, params, objs, dtype))
     if name in REDUCTIONS:
@@ -300,9 +305,6 @@ def _apply(ctx, eqn, ins):
     if name == "dot_general" and same:
         out = _dot_general(ctx, objs[0], objs[1], params, dtype)
         return _fallback(ctx, eqn, ins) if out is None else Lanes(out)
-    lookup = _lookup(ctx, eqn, ins, objs, dtype)
-    if lookup is not None:
-        return Lanes(lookup)
     out = _structural(name, params, objs)
     if out is None:
         return _fallback(ctx, eqn, ins)
@@ -310,10 +312,9 @@ def _apply(ctx, eqn, ins):
 
 
 def _lookup(ctx, eqn, ins, objs, dtype):
-    """An unbatched table read at batched indices (``lookup``), else ``None``."""
+    """An unbatched table ``ins[0]`` read at batched indices (``lookup``), else ``None``;
+    ``objs`` holds the elements of the indices (``objs[0]``, the table's, is not used)."""
     name, params = eqn.primitive.name, eqn.params
-    if not (name in ("dynamic_slice", "gather") and not _batched(ins[0])):
-        return None
 
     def scalar(prim, args, out_dtype, **p):
         return _scalar(ctx, prim, p, args, out_dtype)
