@@ -11,7 +11,7 @@ dt = 0.01 s, one saved sample per run (``save_every`` = all steps). Each configu
 pairs of ``(t_2k - t_k) / k`` (what a long run pays per step, without the fixed per-call
 set-up). The two runs of a pair meet the same load, so a slow spell of the shared machine
 moves a pair, not only one of the two medians (a difference of separate medians once gave
-0.24 ms per step in a run whose neighbours gave 0.6-0.9 ms). The table gives it, the range
+0.24 ms per step in a run whose neighbours gave 0.56-1.56 ms). The table gives it, the range
 over the pairs, steps/s, the real-time factor ``steps/s * dt`` and, from N = 1,000 to
 10,000, the growth exponent ``log(t_10000 / t_1000) / log 10`` of the cost per step.
 
@@ -34,7 +34,9 @@ from __future__ import annotations
 import argparse
 import math
 import statistics
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -43,6 +45,9 @@ from airshipsim.control import WaypointPD
 from airshipsim.forces.contact import ContactParameters
 from airshipsim.forces.contact_geometry import make_walls, plane, sphere_shape, stack_shapes
 from airshipsim.forces.fleet_contacts import FleetContacts
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from single import timed  # noqa: E402
 
 REPEATS = 5
 DT = 0.01
@@ -92,9 +97,7 @@ def time_per_step(model, n: int, path: str, steps: int) -> tuple[float, float, f
             raise RuntimeError(f"N = {n}, {path}: {fleet.status.message}")
 
     def seconds(k):
-        start = time.perf_counter()
-        run(k)
-        return time.perf_counter() - start
+        return timed(lambda: run(k), 1)[0]
 
     run(steps), run(2 * steps)  # compile both
     per_step = [(seconds(2 * steps) - seconds(steps)) / steps for _ in range(REPEATS)]

@@ -43,7 +43,7 @@ def fastest_mode(task):
 
     model = asim.build_model(task.vehicle)
     op = asim.trim(model, "level", airspeed=task.airspeed, altitude=task.altitude)
-    return float(np.max(np.abs(np.linalg.eigvals(np.asarray(asim.linearize(model, op).A)))))
+    return float(np.max(np.abs(asim.linearize(model, op).eigenvalues())))
 
 
 def main(argv=None):
