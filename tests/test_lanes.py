@@ -193,6 +193,24 @@ def test_gradients_through_lane_vmap_equal_vmap(rng):
     _close(g_lanes, g_vmap, rtol=1e-10)
 
 
+def test_a_row_of_a_table_is_read_as_one_window(rng):
+    """A lookup of a whole row (a Dryden field's 12 coefficients) is one XLA gather of a
+    contiguous window per lane, not one gather per element (``lookup`` notes); a sparse
+    read (2 of 12 elements) stays two element reads. Values as ``vmap``, exactly (reads
+    and one multiplication each)."""
+    table = jnp.asarray(rng.normal(size=(64, 12)))
+    row = lambda s: table[jnp.floor(s).astype(int) % 64] * s
+    ends = lambda s: table[jnp.floor(s).astype(int) % 64][jnp.array([0, 11])] * s
+    s = jnp.asarray(rng.uniform(-100.0, 100.0, 50))
+    for f, gathers in ((row, 1), (ends, 2)):
+        compiled = jax.jit(lane_vmap(f)).lower(s).compile().as_text()
+        assert compiled.count(" gather(") == gathers
+        np.testing.assert_array_equal(lane_vmap(f)(s), jax.vmap(f)(s))
+    i = jnp.asarray(rng.integers(0, 64, 50))
+    empty = lambda i: lax.dynamic_slice(table, (i, 0), (0, 3))  # no element to read
+    assert lane_vmap(empty)(i).shape == jax.vmap(empty)(i).shape == (50, 0, 3)
+
+
 def test_bad_arguments_are_reported():
     with pytest.raises(ValueError, match="one common leading size"):
         lane_vmap(lambda a, b: a + b)(jnp.ones(3), jnp.ones(4))

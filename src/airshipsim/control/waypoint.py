@@ -104,14 +104,14 @@ class WaypointPD(Controller):
     """
 
     waypoints: jax.Array
-    k_p: jax.Array
-    k_pN: jax.Array
-    k_dN: jax.Array
-    u_c: jax.Array
-    radius: jax.Array
-    arm: jax.Array
-    t_min: jax.Array
-    t_max: jax.Array
+    k_p: np.ndarray
+    k_pN: np.ndarray
+    k_dN: np.ndarray
+    u_c: np.ndarray
+    radius: np.ndarray
+    arm: np.ndarray
+    t_min: np.ndarray
+    t_max: np.ndarray
     indices: tuple = eqx.field(static=True)
     n_inputs: int = eqx.field(static=True)
 
@@ -146,20 +146,25 @@ class WaypointPD(Controller):
                     f"WaypointPD: inputs {left!r}, {right!r} do not drive thrusters of "
                     f"{model.name!r}; give arm and t_max"
                 )
-            y = [float(th.position[1]) for th in pair]
-            forward = all(float(th.direction[0]) > 1 - 1e-9 for th in pair)
+            # one host copy per array (a fleet builds thousands of these controllers)
+            y = [float(np.asarray(th.position)[1]) for th in pair]
+            forward = all(float(np.asarray(th.direction)[0]) > 1 - 1e-9 for th in pair)
             if not forward or not y[0] < 0 < y[1] or abs(y[0] + y[1]) > 1e-9 * abs(y[1]):
                 raise ValueError(
                     f"WaypointPD: need forward thrusters at y = -d ({left}) and +d ({right}), "
                     f"got y = {y}"
                 )
             arm = y[1] if arm is None else arm
-            t_max = min(float(th.max_thrust) for th in pair) if t_max is None else t_max
+            t_max = min(float(np.asarray(th.max_thrust)) for th in pair) if t_max is None else t_max
+        # The waypoints are read at a traced index (``step``): a JAX array. The gains are
+        # NumPy scalars, leaves like JAX arrays (traced under ``jit``, stacked by
+        # ``simulate_fleet``) that cost no device transfer each: 10,000 controllers of a
+        # fleet were built in 26 s with ``jnp.asarray`` gains (session 11).
         self.waypoints = jnp.asarray(waypoints)
-        self.k_p, self.k_pN, self.k_dN = (jnp.asarray(g, dtype=float) for g in (k_p, k_pN, k_dN))
-        self.u_c, self.radius = jnp.asarray(u_c, dtype=float), jnp.asarray(radius, dtype=float)
-        self.arm = jnp.asarray(arm, dtype=float)
-        self.t_min, self.t_max = jnp.asarray(t_min, dtype=float), jnp.asarray(t_max, dtype=float)
+        self.k_p, self.k_pN, self.k_dN = (np.asarray(g, dtype=float) for g in (k_p, k_pN, k_dN))
+        self.u_c, self.radius = np.asarray(u_c, dtype=float), np.asarray(radius, dtype=float)
+        self.arm = np.asarray(arm, dtype=float)
+        self.t_min, self.t_max = np.asarray(t_min, dtype=float), np.asarray(t_max, dtype=float)
         self.dt = float(dt)
 
     def init(self, x0):

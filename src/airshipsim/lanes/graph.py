@@ -125,7 +125,7 @@ def _plan(order, targets, threshold):
             for c in consumers[id(node)]:
                 r |= roots[id(c)]
             k = bin(r).count("1")
-            floating = _floating(node)
+            floating = _floating(node) and node.prim.name != "take_window"  # lookup notes
             shared = k >= 2 or (len(consumers[id(node)]) >= 2 and node.prim.name in EXPENSIVE)
             if floating and shared and cost[id(node)] * max(k - 1, 1) >= threshold:
                 stored.add(id(node))
