@@ -45,6 +45,19 @@ def test_waypoint_pd_law_hand_values(sphere):
     assert float(left) == 0.0  # the lower clip is active: the left thruster is off
 
 
+def test_gains_can_be_traced_for_tuning(sphere):
+    """A controller built inside ``jax.grad`` (tuning a gain; the gains are NumPy scalars only
+    when concrete): facing the waypoint (dpsi = 0, r = 0) eq. 12 gives T_left = k_p (u_c - u)
+    unclipped, so dT_left/dk_p = u_c - u = 0.5 at u = 0.5 m/s (exact, to rounding)."""
+
+    def left(k_p):
+        pd = WaypointPD(sphere, [10.0, 0.0], k_p=k_p)
+        return pd.thrusts(jnp.zeros(2), 0.0, 0.5, 0.0, jnp.array([10.0, 0.0]))[0]
+
+    assert float(jax.grad(left)(0.008)) == pytest.approx(0.5, rel=1e-12)
+    assert isinstance(WaypointPD(sphere, [10.0, 0.0]).k_p, np.ndarray)
+
+
 def without_lower_clip(model):
     """``model`` with its thrusters reversible and unbounded below (``Controller_Tuning.m``)."""
     idx = [i for i, f in enumerate(model.forces) if isinstance(f, Thruster)]

@@ -71,6 +71,14 @@ def _heading_error(position_ne, heading_ne, waypoint):
     return jnp.arctan2(h_e * d_n - h_n * d_e, h_n * d_n + h_e * d_e)
 
 
+def _gain(value):
+    """A gain as a NumPy scalar, or as it is when traced (a controller built inside
+    ``jit`` or ``grad``, for tuning)."""
+    if isinstance(value, jax.core.Tracer):
+        return jnp.asarray(value, dtype=float)
+    return np.asarray(value, dtype=float)
+
+
 def _thruster_of(model, index):
     for force in model.forces:
         if isinstance(force, Thruster) and force.input_index == index:
@@ -104,14 +112,14 @@ class WaypointPD(Controller):
     """
 
     waypoints: jax.Array
-    k_p: np.ndarray
-    k_pN: np.ndarray
-    k_dN: np.ndarray
-    u_c: np.ndarray
-    radius: np.ndarray
-    arm: np.ndarray
-    t_min: np.ndarray
-    t_max: np.ndarray
+    k_p: np.ndarray | jax.Array
+    k_pN: np.ndarray | jax.Array
+    k_dN: np.ndarray | jax.Array
+    u_c: np.ndarray | jax.Array
+    radius: np.ndarray | jax.Array
+    arm: np.ndarray | jax.Array
+    t_min: np.ndarray | jax.Array
+    t_max: np.ndarray | jax.Array
     indices: tuple = eqx.field(static=True)
     n_inputs: int = eqx.field(static=True)
 
@@ -161,10 +169,9 @@ class WaypointPD(Controller):
         # ``simulate_fleet``) that cost no device transfer each: 10,000 controllers of a
         # fleet were built in 26 s with ``jnp.asarray`` gains (session 11).
         self.waypoints = jnp.asarray(waypoints)
-        self.k_p, self.k_pN, self.k_dN = (np.asarray(g, dtype=float) for g in (k_p, k_pN, k_dN))
-        self.u_c, self.radius = np.asarray(u_c, dtype=float), np.asarray(radius, dtype=float)
-        self.arm = np.asarray(arm, dtype=float)
-        self.t_min, self.t_max = np.asarray(t_min, dtype=float), np.asarray(t_max, dtype=float)
+        self.k_p, self.k_pN, self.k_dN = (_gain(g) for g in (k_p, k_pN, k_dN))
+        self.u_c, self.radius, self.arm = _gain(u_c), _gain(radius), _gain(arm)
+        self.t_min, self.t_max = _gain(t_min), _gain(t_max)
         self.dt = float(dt)
 
     def init(self, x0):
