@@ -401,3 +401,16 @@ def test_range_ends_are_accepted_and_traced_values_are_not_checked():
     assert np.isfinite(float(isa(86000.0).pressure))
     assert np.isfinite(float(jax.jit(isa)(90000.0).pressure))  # traced: no check
     assert np.isfinite(float(jax.grad(lambda h: isa(h).density)(90000.0)))
+
+
+def test_seed002_flight_condition_at_67_m():
+    """EQUATIONS.md 002.1 (VERIFIED-NUM): at h = 67 m, T = 287.714 K, P = 100522.7 Pa,
+    rho = 1.21714 kg/m^3, a = 340.035 m/s, from the troposphere formulas with R = 287.05 and
+    gamma = 1.4; each to its last printed digit. US 1976's R = 8314.32/28.9644 = 287.0531
+    J/(kg K) raises a by the factor sqrt(287.0531/287.05) (+0.0018 m/s)."""
+    air = isa(67.0)
+    assert float(air.temperature) == pytest.approx(287.714, abs=1e-3)
+    assert float(air.pressure) == pytest.approx(100522.7, abs=0.1)
+    assert float(air.density) == pytest.approx(1.21714, abs=1e-5)
+    r_ratio = (8314.32 / 28.9644) / 287.05
+    assert float(air.speed_of_sound) == pytest.approx(340.035 * math.sqrt(r_ratio), abs=1e-3)

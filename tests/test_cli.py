@@ -100,7 +100,10 @@ def test_fleet_scenario_writes_trajectories_and_summary(tmp_path):
     )
     assert result.exit_code == 0, result.output
     summary = json.loads((tmp_path / "summary.json").read_text())
-    assert summary["first_contact_time"] == pytest.approx(18.13, abs=0.05)  # mission 1, R0-8
+    # this implementation's own first contact, 18.13 s (a regression pin; R0-8's 18.3 +- 2 s
+    # is test_seed000_mission's): the preset's added mass is 1/2 rho Vol, not the paper
+    # code's (8/3)(b/2)^3 (test_control_seed000, R0-6)
+    assert summary["first_contact_time"] == pytest.approx(18.13, abs=0.05)
     assert summary["arrival_times"] == [None] * 5  # nobody arrives in 25 s
     frame = pd.read_parquet(tmp_path / "airship_3.parquet")
     assert len(frame) == 2501 and {"north", "east", "psi"} <= set(frame.columns)

@@ -285,6 +285,45 @@ def test_seed_laws_in_pairs_use_half_the_overlap_and_the_full_rate():
         np.testing.assert_allclose(w[1, :3], [expect, 0, 0], atol=1e-14)
 
 
+def test_seed_law_pair_friction_and_spin_moment_follow_eq_10():
+    """EQUATIONS 000.1 eq 10 for a sliding, spinning pair at an oblique line of centres, both
+    bodies yawed: e_p = (p_i - p_j)/rho, e_t = e_p turned +90 deg (e_p x e_t > 0 about z),
+    contact point -(rho/2) e_p from i, v_p = v + r z x r_cp, dv = v_p,j - v_p,i; force on i
+    (k delta + c|dv . e_p|) e_p + c (dv . e_t) e_t in NED, N = F_t rho / 2 with
+    F_t = -c dv . e_t, the same N on j and the opposite force (hand formulas, 1e-13). The
+    code's index bug in v_p,j (quirk 6 of ``contact``) is not reproduced."""
+    rho, psi = 0.9, np.radians([40.0, -25.0])
+    e_p = -np.array([np.cos(np.radians(30.0)), np.sin(np.radians(30.0)), 0.0])
+    p = np.stack([np.zeros(3), -rho * e_p])
+    e_t = np.array([-e_p[1], e_p[0], 0.0])
+    assert np.cross(e_p, e_t)[2] > 0
+    R = np.stack([[[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1]] for a in psi])
+    v_n = np.array([[0.2, 0.1, 0.0], [-0.1, -0.3, 0.0]])
+    r_z = np.array([0.4, -0.2])
+    nu = np.concatenate(
+        [np.einsum("kji,kj->ki", R, v_n), np.stack([np.zeros(2), np.zeros(2), r_z], axis=1)],
+        axis=1,
+    )
+    r_cp = np.stack([-rho / 2 * e_p, rho / 2 * e_p])
+    v_p = v_n + r_z[:, None] * np.stack([-r_cp[:, 1], r_cp[:, 0], np.zeros(2)], axis=1)
+    dv = v_p[1] - v_p[0]
+    delta = (1.0 - rho) / 2
+    F_t = -C_000 * (dv @ e_t)
+    force_i = (K_000 * delta + C_000 * abs(dv @ e_p)) * e_p - F_t * e_t
+    N = F_t * rho / 2
+    shapes = stack_shapes([sphere_shape(0.5), sphere_shape(0.5)])
+    w = np.asarray(
+        contact_wrenches(
+            jnp.asarray(p), jnp.asarray(R), jnp.asarray(nu), shapes, None,
+            ContactParameters(law="seed000"),
+        )
+    )  # fmt: skip
+    for k, f_n in ((0, force_i), (1, -force_i)):
+        np.testing.assert_allclose(w[k, :3], R[k].T @ f_n, atol=1e-13)
+        np.testing.assert_allclose(w[k, 3:], [0.0, 0.0, N], atol=1e-13)
+    assert abs(F_t) > 0.5 and abs(N) > 0.2  # the case exercises both terms
+
+
 # --- friction ------------------------------------------------------------------------------------
 
 

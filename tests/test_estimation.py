@@ -130,6 +130,10 @@ def test_seed000_spin_test_gives_t_max_and_c_nr_and_rejects_0_23():
         env=planar(), channels=("psi",), dt=0.01,
     )  # fmt: skip
     assert cost[0, 1] > 100 * cost[0, 0]
+    # R0-2's costs, 0.75 and 219, to their printed digits (219: half a unit is 0.23 %; 0.5 %
+    # allows the port's Euler steps against RK4 here)
+    assert cost[0, 0] == pytest.approx(0.75, abs=0.005)
+    assert cost[0, 1] == pytest.approx(219.0, rel=5e-3)
 
 
 def test_a_parameter_that_changes_nothing_is_named():

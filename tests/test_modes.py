@@ -71,12 +71,13 @@ def test_seed001_eigenvalues_and_names():
 
 def test_seed001_pi_velocity_hold():
     """R1-3: with thrust entering only the u equation, V_ref = 3 gives u(5) = 1.76,
-    u(10) = 2.64, u(15) = 3.03, u(30) = 3.16 (EQUATIONS.md, read from Fig. 7 to +-0.05).
+    u(10) = 2.64, u(15) = 3.03, u(30) = 3.16: EQUATIONS.md computed them from the u-only
+    model to 2 decimals (half a unit, 0.005, here with a margin of 1e-4), and Fig. 7 agrees.
     With the full B the loop is unstable, pole +0.275 (printed to 3 decimals: 5e-4),
     because the steady-state gain from thrust to u is negative (docs/linear.md)."""
     t, u, poles, gain = pi_velocity_hold(PAPER_B_U_ONLY)
     for time, value in FIG7_READINGS.items():
-        assert np.interp(time, t, u) == pytest.approx(value, abs=0.05)
+        assert np.interp(time, t, u) == pytest.approx(value, abs=0.0051)
     assert np.all(poles.real < 0)
     assert gain == pytest.approx(0.016 / 0.0409)
 

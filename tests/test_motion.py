@@ -225,6 +225,39 @@ def test_a_body_of_air_moves_with_any_uniform_unsteady_wind():
     assert np.max(np.abs(v_lag - v_wind)) > 0.1
 
 
+def test_a_body_of_air_follows_the_particle_path_of_a_steady_strain_field():
+    # The spatial-gradient term of the wind the body meets, dv/dt + J p_dot (Thomasson 2000,
+    # dynamics.py): in the steady irrotational strain v = G p, G = diag(0.1, -0.1, 0) [1/s],
+    # a body of air released at the local air velocity moves as an air particle,
+    # p(t) = expm(G t) p0 = (x0 e^{0.1 t}, y0 e^{-0.1 t}, z0), without rotating. Uniform
+    # winds (above) have J = 0 and do not see the term. 1e-8 m over 20 s: dopri8 at 1e-12.
+    rho = 1.225
+    spec = vehicle(mass=rho * 8.0, volume=8.0, cg=(0, 0, 0), M_A=np.diag([1.0, 6, 6, 0, 4, 4]))
+    model = asim.build_model(spec)
+    G = np.diag([0.1, -0.1, 0.0])
+    env = asim.Environment(
+        atmosphere=asim.ConstantDensityAtmosphere(density=rho),
+        wind=asim.LinearShear([0.0, 0.0, 0.0], G),
+    )
+    p0 = np.array([2.0, 3.0, -50.0])
+    init = asim.InitialState(position_n=p0, euler=[0.2, -0.1, 0.5])
+    R0 = np.asarray(frames.euler_to_dcm(0.2, -0.1, 0.5))
+    init = dataclasses.replace(init, velocity_b=tuple(R0.T @ (G @ p0)))
+
+    def run(m):
+        return asim.simulate(
+            m, 20.0, 0.1, initial=init, env=env, method="dopri8", rtol=1e-12, atol=1e-12
+        )
+
+    traj = run(model)
+    exact = p0 * np.exp(np.outer(traj.time, np.diag(G)))
+    np.testing.assert_allclose(traj.states[:, :3], exact, atol=1e-8)
+    np.testing.assert_allclose(traj.states[:, 10:13], 0.0, atol=1e-10)
+    # Without the fluid-acceleration terms the body lags the accelerating air by metres.
+    lazy = run(asim.build_model(spec, options=asim.ModelOptions(fluid_acceleration=False)))
+    assert np.max(np.abs(lazy.states[:, :3] - exact)) > 1.0
+
+
 def test_galilean_invariance_in_steady_wind(spheroid_model):
     # Same air-relative initial condition with and without a steady horizontal wind: the
     # motion relative to the air is identical (position shifted by wind * t).

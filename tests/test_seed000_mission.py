@@ -16,13 +16,14 @@ def run():
 
 def test_mission1_matches_the_papers_timeline(run):
     """EQUATIONS.md 000.3 R0-8: first contact at 18.3 +- 2 s with the airships near x = -5 m;
-    first arrivals within 1 m between 50 and 60 s (port of the code: 53.1-57.1 s)."""
+    first arrivals within 1 m between 50 and 60 s (port of the code: 53.1-57.1 s); all
+    eventually reach the waypoint (the port's last, B5, at 95 s of the 100)."""
     fleet, summary = run
     assert fleet.status.ok
     assert abs(summary["first_contact_time"] - 18.3) < 2.0
     assert abs(summary["first_contact_x"] - (-5.0)) < 1.0
-    arrivals = [t for t in summary["arrival_times"] if t is not None]
-    assert 50.0 <= min(arrivals) <= 60.0
+    assert None not in summary["arrival_times"], summary["arrival_times"]
+    assert 50.0 <= min(summary["arrival_times"]) <= 60.0
     assert summary["contacts"] > 5  # they jostle on the way
 
 

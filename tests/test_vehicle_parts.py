@@ -64,7 +64,7 @@ def test_double_ellipsoid_envelope_places_the_centre_of_volume():
 
 def test_neutral_ballast_makes_weight_equal_buoyancy_at_its_altitude():
     model = asim.build_model(asim.load_vehicle_text(UETT))
-    # Heaviness W - B vanishes at 67 m (US 1976 density 1.21718 kg/m^3) to round-off ...
+    # Heaviness W - B vanishes at 67 m (US 1976 density 1.21714 kg/m^3) to round-off ...
     assert float(asim.heaviness(model, 67.0)) == pytest.approx(0.0, abs=1e-9)
     # ... is positive above (thinner air) and negative below.
     assert float(asim.heaviness(model, 500.0)) > 0 > float(asim.heaviness(model, 0.0))

@@ -68,6 +68,10 @@ class HullFin:
     Attributes
     ----------
     hull_efficiency : ``eta_k`` of the potential-flow hull terms [-]
+    hull_k1, hull_k2 : axial and transverse added-mass factors ``k1 <= k2`` of
+        ``K_h = (k2 - k1) eta_k`` [-], both or neither; default Lamb's for the prolate
+        spheroid of the hull's fineness (a paper's table may give its own, as seed 002's
+        Table 4 does)
     fin_efficiency : ``eta_f`` of the fin lift and flap terms [-]
     x0 : end of the potential-flow region, station aft of the nose [m]; default
         ``0.378 L + 0.527 x1`` with ``x1`` the station of the steepest area decrease
@@ -87,6 +91,8 @@ class HullFin:
 
     model: str = "hull_fin"
     hull_efficiency: float = 1.0
+    hull_k1: float | None = None
+    hull_k2: float | None = None
     fin_efficiency: float = 1.0
     x0: float | None = None
     cd_hull_axial: float = 0.025
@@ -115,9 +121,15 @@ class HullFin:
             "cd_gondola_cross",
         ):
             _set(self, key, as_float(t, key, getattr(self, key), minimum=0.0))
-        for key in ("x0", "fin_lift_slope", "flap_lift_slope"):
+        for key in ("hull_k1", "hull_k2", "x0", "fin_lift_slope", "flap_lift_slope"):
             if getattr(self, key) is not None:
                 _set(self, key, as_float(t, key, getattr(self, key), minimum=0.0))
+        if (self.hull_k1 is None) != (self.hull_k2 is None):
+            raise SpecError(t, "hull_k1", "give both hull_k1 and hull_k2, or neither (Lamb's)")
+        if self.hull_k1 is not None and self.hull_k2 < self.hull_k1:
+            raise SpecError(
+                t, "hull_k2", f"must be at least hull_k1 = {self.hull_k1}, got {self.hull_k2}"
+            )
         stall = as_float(t, "fin_stall_deg", self.fin_stall_deg, minimum=0.0, strictly=True)
         if stall > 90.0:
             raise SpecError(t, "fin_stall_deg", f"must be at most 90 deg, got {stall}")

@@ -92,7 +92,10 @@ def hull_fin_modules(spec, table, origin, M_A, first_input=0):
     nose_b = env.nose_position - origin
     fins = spec.fins.fin_set() if spec.fins is not None else None
     x0 = table.x0 if table.x0 is not None else default_x0(hull, fins.fin if fins else None)
-    k1, k2, _ = spheroid_factors(max(hull.fineness, 1.0))
+    if table.hull_k1 is None:
+        k1, k2, _ = spheroid_factors(max(hull.fineness, 1.0))
+    else:
+        k1, k2 = table.hull_k1, table.hull_k2
     integrals = hull.hull_integrals(x0)
     S_h, L = hull.reference_area, hull.length
     K_h = (k2 - k1) * table.hull_efficiency
