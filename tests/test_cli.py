@@ -109,3 +109,44 @@ def test_fleet_scenario_writes_trajectories_and_summary(tmp_path):
     assert len(frame) == 2501 and {"north", "east", "psi"} <= set(frame.columns)
     bad = runner.invoke(app, ["fleet", "seed000-mission9", "--out", str(tmp_path)])
     assert bad.exit_code == 2 and "seed000-mission9: no such file and no bundled" in bad.output
+
+
+def test_bad_inputs_found_in_review_get_one_line_errors(tmp_path):
+    """Session 13's CLI review: each of these used to end in a traceback or a misleading
+    message; now one line naming the option or key, exit code 2."""
+    broken = tmp_path / "v.toml"
+    broken.write_text('name = "x"\n[body\n')
+    result = runner.invoke(app, ["simulate", str(broken), "--duration", "1"])
+    assert result.exit_code == 2 and "v.toml: not valid TOML" in result.output
+    missing = runner.invoke(app, ["simulate", str(tmp_path / "none.toml"), "--duration", "1"])
+    assert missing.exit_code == 2 and "cannot read" in missing.output
+    for args, says in [
+        (["--duration", "inf"], "need finite"),
+        (["--duration", "1", "--dt", "0.3"], "whole number of steps"),
+    ]:
+        result = runner.invoke(app, ["bench", *args, "--repeats", "1"])
+        assert result.exit_code == 2 and says in result.output, result.output
+
+
+def test_gust_geometry_is_checked():
+    import airshipsim as asim
+
+    with pytest.raises(ValueError, match="length must be > 0"):
+        asim.DiscreteGust(2.0, 0.0)
+    with pytest.raises(ValueError, match="direction must not be zero"):
+        asim.DiscreteGust(2.0, 25.0, (0.0, 0.0, 0.0))
+
+
+@pytest.mark.parametrize(("value", "says"), [('"two"', "'two'"), ("0", "0"), ("-3", "-3")])
+def test_fit_configuration_counts_are_checked(tmp_path, value, says):
+    from pathlib import Path
+
+    root = Path(__file__).parents[1]
+    text = (root / "examples" / "fit_seed000_push.toml").read_text()
+    text = text.replace('"../src/', f'"{root}/src/')
+    text = text.replace('channels = ["north"]', f'channels = ["north"]\nsubsteps = {value}')
+    config = tmp_path / "fit.toml"
+    config.write_text(text)
+    result = runner.invoke(app, ["fit", str(config)])
+    assert result.exit_code == 2, result.output
+    assert f"substeps: must be a whole number >= 1, got {says}" in result.output

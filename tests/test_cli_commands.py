@@ -159,6 +159,9 @@ def test_bench_prints_steps_per_second(tmp_path):
     data = json.loads(out.read_text())
     assert data["steps"] == 100 and data["steps_per_s"] > 0
     assert "steps/s" in result.stdout
+    assert result.stdout.startswith("spheroid:")  # the progress bar is on stderr
+    # 5 steps (not a multiple of the 10 between samples) run too
+    assert airshipsim("bench", "--duration", "0.05", "--repeats", "1").returncode == 0
 
 
 def test_report_single_section_and_list(tmp_path):

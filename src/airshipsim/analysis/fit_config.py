@@ -101,6 +101,13 @@ def _number(file, table, key, value, positive=False):
     return float(value)
 
 
+def _count(file, key, value):
+    """A whole number >= 1 (``substeps``, ``starts``)."""
+    if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+        raise ConfigError(file, "", key, f"must be a whole number >= 1, got {value!r}")
+    return value
+
+
 def _record(file, base, i, table):
     from ..io.records import ColumnMap, derive_rates, read_record
 
@@ -217,7 +224,7 @@ def load_fit_config(path) -> FitConfig:
                         dict(doc.get("sigma", {})).items()}  # fmt: skip
     if "dt" in doc:
         options["dt"] = _number(file, "", "dt", doc["dt"], positive=True)
-    options["substeps"] = int(doc.get("substeps", 1))
+    options["substeps"] = _count(file, "substeps", doc.get("substeps", 1))
     options["method"] = doc.get("integrator", "rk4")
     if options["method"] not in ("rk4", "euler"):
         raise ConfigError(file, "", "integrator", "must be 'rk4' or 'euler'")
@@ -238,7 +245,8 @@ def load_fit_config(path) -> FitConfig:
     _check_keys(file, "outputs", outputs, {"json", "report"})
     return FitConfig(
         file, spec, records, [p for p, _ in pairs], options, method,
-        tuple(g for _, g in pairs) if method == "grid" else None, int(doc.get("starts", 1)),
+        tuple(g for _, g in pairs) if method == "grid" else None,
+        _count(file, "starts", doc.get("starts", 1)),
         base / outputs["json"] if "json" in outputs else None,
         base / outputs["report"] if "report" in outputs else None,
     )  # fmt: skip

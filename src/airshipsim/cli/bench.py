@@ -8,6 +8,7 @@ JSBSim); this command is a quick look at one machine: after one run that compile
 from __future__ import annotations
 
 import json
+import math
 import statistics
 import time
 from pathlib import Path
@@ -37,8 +38,11 @@ def bench(
 
     import airshipsim as asim
 
-    if not (duration > 0 and 0 < dt <= duration):
-        fail(f"--duration {duration} / --dt {dt}: need 0 < dt <= duration")
+    if not (math.isfinite(duration) and math.isfinite(dt) and 0 < dt <= duration):
+        fail(f"--duration {duration} / --dt {dt}: need finite 0 < dt <= duration")
+    steps = round(duration / dt)
+    if abs(duration / dt - steps) > 1e-9 * steps:
+        fail(f"--duration {duration} / --dt {dt}: the duration must be a whole number of steps")
     if repeats < 1:
         fail(f"--repeats {repeats}: must be at least 1")
     if out is not None and not out.parent.exists():
@@ -50,19 +54,22 @@ def bench(
     initial = asim.InitialState(
         position_n=[0.0, 0.0, -100.0], euler=[0.0, 0.17, 0.0], velocity_b=[2.0, 0.0, 0.0]
     )
+    from rich.console import Console
     from rich.progress import Progress
 
+    save_every = 10 if steps % 10 == 0 else 1  # a sample per 10 steps where they divide
     walls = []
-    with Progress(transient=True) as bar:
+    with Progress(console=Console(stderr=True), transient=True) as bar:
         task = bar.add_task(f"benchmark {model.name}", total=repeats + 1)
         for k in range(repeats + 1):
             start = time.perf_counter()
-            traj = asim.simulate(model, duration, dt, initial=initial, save_every=10)
+            traj = asim.simulate(
+                model, duration, dt, initial=initial, save_every=save_every, compile_model=True
+            )
             np.asarray(traj.states)
-            if k:  # the first run compiles
+            if k:  # the first run compiles (the model-specialized loop, from the start)
                 walls.append(time.perf_counter() - start)
             bar.advance(task)
-    steps = round(duration / dt)
     median = statistics.median(walls)
     result = {
         "vehicle": model.name,

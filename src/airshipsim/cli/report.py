@@ -39,10 +39,11 @@ def report(
     except OSError as exc:
         fail(f"--out {out}: cannot create {out.parent}: {exc.strerror}")
     enable_compilation_cache()
+    from rich.console import Console
     from rich.progress import Progress
 
     keys = list(only) if only else list(SECTIONS)
-    with Progress(transient=True) as bar:
+    with Progress(console=Console(stderr=True), transient=True) as bar:
         task = bar.add_task("report", total=len(keys))
 
         def step(key, index, total):

@@ -15,14 +15,15 @@ __all__ = ["is_scenario", "simulate_scenario", "spinner"]
 
 def is_scenario(argument: str) -> bool:
     """A ``.toml`` file whose top level has a ``vehicle`` string (vehicle files have none).
-    A missing or invalid TOML file goes the scenario way too: its error names the file."""
+    A missing or unreadable file, or invalid TOML, is no scenario: loading it as a vehicle
+    reports the real problem, with the file name (not a complaint about run options)."""
     path = Path(argument)
     if path.suffix != ".toml":
         return False
     try:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
-        return True
+        return False
     return isinstance(data.get("vehicle"), str)
 
 

@@ -138,8 +138,9 @@ def run_with_progress(run, duration, progress):
         warnings.simplefilter("ignore", asim.SimulationDivergedWarning)
         if not progress:
             return run(None)
+        from rich.console import Console
         from rich.progress import Progress
 
-        with Progress(transient=True) as bar:
+        with Progress(console=Console(stderr=True), transient=True) as bar:
             task = bar.add_task(f"simulating {duration:g} s", total=1.0)
             return run(lambda f: bar.update(task, completed=f))

@@ -19,6 +19,7 @@ from __future__ import annotations
 import equinox as eqx
 import jax
 import jax.numpy as jnp
+import numpy as np
 
 from .wind import Wind
 
@@ -58,6 +59,15 @@ def one_minus_cosine(x, length, shape="ramp"):
     span = length if shape == "ramp" else 2.0 * length
     x_clipped = jnp.clip(x, 0.0, span)
     return 0.5 * (1.0 - jnp.cos(jnp.pi * x_clipped / length))
+
+
+def _check_concrete(name, value, ok, problem):
+    """Refuse a bad concrete ``value`` (traced ones, in a sweep or a gradient, pass)."""
+    if isinstance(value, jax.core.Tracer):
+        return
+    v = np.asarray(value, dtype=float)
+    if not (np.all(np.isfinite(v)) and ok(v)):
+        raise ValueError(f"DiscreteGust {name} {problem}, got {value!r}")
 
 
 class DiscreteGust(Wind):
@@ -140,6 +150,9 @@ class DiscreteGust(Wind):
             raise ValueError(f"frame must be one of {_FRAMES}, got {frame!r}")
         if frame == "time" and speed is None:
             raise ValueError('frame="time" needs the penetration speed [m/s]')
+        _check_concrete("length", length, lambda v: np.all(v > 0), "must be > 0 [m]")
+        for name, vector in (("direction", direction), ("travel_direction", travel_direction)):
+            _check_concrete(name, vector, lambda v: np.linalg.norm(v) > 0, "must not be zero")
         self.shape = shape
         self.frame = frame
         self.amplitude = jnp.asarray(amplitude, dtype=float)
