@@ -178,8 +178,8 @@ def test_report_single_section_and_list(tmp_path):
     [
         (["trim", "no_such_preset"], "no_such_preset"),
         (["modes", "uett", "--kind", "sideways", "--airspeed", "8"], "--kind sideways"),
-        (["simulate", "missing.toml"], "missing.toml: no such file"),
-        (["simulate", "bad.toml"], "bad.toml: invalid TOML"),
+        (["simulate", "missing.toml"], "missing.toml: cannot read: No such file"),
+        (["simulate", "bad.toml"], "bad.toml: not valid TOML"),
         (["simulate", "unknown.toml"], "[environment]: unknown keys ['windd']"),
         (["compare", "missing.csv", "spheroid"], "missing.csv: no such file"),
         (["report", "--only", "seed999"], "--only seed999: no such section"),

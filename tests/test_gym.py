@@ -3,13 +3,10 @@ against the single one, the documented reward, termination, truncation and autor
 
 import numpy as np
 import pytest
+from gymnasium.utils.env_checker import check_env  # dev dependency: fails, never skips
 
-gymnasium = pytest.importorskip("gymnasium")
-
-from gymnasium.utils.env_checker import check_env  # noqa: E402
-
-from airshipsim.gym import AirshipEnv, AirshipVectorEnv, Task  # noqa: E402
-from airshipsim.gym.task import PRECISIONS  # noqa: E402
+from airshipsim.gym import AirshipEnv, AirshipVectorEnv, Task
+from airshipsim.gym.task import PRECISIONS
 
 
 @pytest.mark.parametrize(

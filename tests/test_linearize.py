@@ -387,3 +387,19 @@ def test_actuator_states_follow_the_rigid_body_ones():
     assert lin.A[lin.state_names.index("u"), thrust] > 0  # the lagged thrust pushes forward
     assert lin.longitudinal().state_names[5:] == lin.state_names[12:]
     assert lin.lateral(extra=False).state_names == ("v", "p", "r", "phi", "psi")
+
+
+def test_a_trim_result_is_linearized_in_the_air_it_was_trimmed_in():
+    """DESIGN.md §6: ``op = trim(..., env=env)``, then ``linearize(model, op)``: the wind of
+    the trim, not calm air (which would leave a residual acceleration and false modes)."""
+    import airshipsim as asim
+
+    env = asim.Environment(wind=asim.SteadyWind([0.0, 3.0, 0.0]))
+    model = asim.build_model("uett")
+    op = asim.trim(model, airspeed=8.0, altitude=67.0, env=env)
+    implied = asim.linearize(model, op)
+    explicit = asim.linearize(model, op, env=env)
+    np.testing.assert_array_equal(np.asarray(implied.A), np.asarray(explicit.A))
+    assert np.max(np.abs(np.asarray(implied.z_dot0)[6:])) < 1e-9  # accelerations (not p_dot)
+    calm = asim.linearize(model, op, env=asim.Environment())
+    assert np.max(np.abs(np.asarray(calm.z_dot0)[6:])) > 1.0  # what the old default gave

@@ -123,7 +123,10 @@ def test_hover_pendulum_frequencies(spheroid_model, form):
 def test_hover_zero_modes(spheroid_model):
     """At rest every translation and the heading are free: 8 zero modes, the Jordan chains
     u -> north, v -> east, w -> down, r -> psi, named after their integrators."""
-    names = sorted(m.name for m in modes(_hover(spheroid_model)) if m.zero)
+    zeros = [m for m in modes(_hover(spheroid_model)) if m.zero]
+    # no decay: an infinite time constant, not -1/lambda of a rounding-level eigenvalue
+    assert all(m.time_constant == np.inf for m in zeros)
+    names = sorted(m.name for m in zeros)
     assert names == sorted(
         2
         * [

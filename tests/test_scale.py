@@ -117,7 +117,8 @@ def test_dispersed_vehicles_take_their_own_extra_states():
 
 
 def test_dask_local_cluster_gives_bitwise_identical_runs(local_10k, tmp_path):
-    distributed = pytest.importorskip("dask.distributed")
+    import dask.distributed as distributed  # a dev dependency: fail, never skip
+
     sweep, local = local_10k
     with (
         distributed.LocalCluster(
@@ -183,7 +184,8 @@ def test_killing_a_worker_loses_no_result(tmp_path, shared_compilation_cache):
     """Worker processes; one is killed (SIGKILL) after two chunks are written."""
     import signal
 
-    distributed = pytest.importorskip("dask.distributed")
+    import dask.distributed as distributed  # a dev dependency: fail, never skip
+
     sweep = mixed_sweep()
     local = sc.run_sweep(sweep, tmp_path / "local")
     state = {"killed": None}
@@ -311,6 +313,9 @@ def test_bad_paths_and_metrics_are_named():
         )
     with pytest.raises(ValueError, match="statistic"):
         sc.parse_metric("median:altitude")
+    # a channel the runs do not have is refused before any run (not in every chunk)
+    with pytest.raises(ValueError, match="metric 'final_eastt': no channel 'eastt'"):
+        sc.Sweep(sweep.scenario, sweep.plan, (sc.parse_metric("final:eastt"),))
 
 
 def test_a_vehicle_number_the_model_ignores_is_refused_and_one_it_uses_passes():

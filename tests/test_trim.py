@@ -194,3 +194,28 @@ def test_trim_variable_groups_and_results(uett):
     assert "thrust" in result.summary()
     state = result.initial_state(uett)
     np.testing.assert_allclose(state.velocity_b, result.x[7:10])
+
+
+def test_trim_takes_a_spec_or_a_preset_name_like_linearize():
+    """DESIGN.md §6: ``asim.trim(spec_or_model, ...)``; a name or a spec is built first."""
+    by_model = asim.trim(asim.build_model("uett"), airspeed=8.3, altitude=67.0)
+    for vehicle in ("uett", asim.load_vehicle("uett")):
+        op = asim.trim(vehicle, airspeed=8.3, altitude=67.0)
+        np.testing.assert_array_equal(np.asarray(op.x), np.asarray(by_model.x))
+
+
+def test_a_planar_model_trims_in_its_plane():
+    """``ModelOptions(planar=True)`` (seed 000's x, y, psi; u, v, r): no pitch, roll or
+    incidence is freed, so the trim is the full model's level one (1 m/s: same thrust, 1e-9
+    relative) and 2 m/s, past the thrust limit, has none (before, a 64 deg pitch absorbed
+    the drag in the zeroed w, p, q equations and was reported trimmed)."""
+    env = asim.Environment(
+        atmosphere=asim.ConstantDensityAtmosphere(1.225), gravity=asim.ConstantGravity(0.0)
+    )
+    planar = asim.build_model("micro_sphere", options=asim.ModelOptions(planar=True))
+    full = asim.trim("micro_sphere", airspeed=1.0, altitude=10.0, env=env)
+    op = asim.trim(planar, airspeed=1.0, altitude=10.0, env=env)
+    np.testing.assert_allclose(np.asarray(op.u), np.asarray(full.u), rtol=1e-9)
+    np.testing.assert_array_equal(np.asarray(op.x[3:7]), [1.0, 0.0, 0.0, 0.0])
+    with pytest.raises(asim.TrimError, match="maximum level airspeed is 1.393 m/s"):
+        asim.trim(planar, airspeed=2.0, altitude=10.0, env=env)

@@ -17,7 +17,7 @@ from airshipsim.cases.seed002 import uett_operating_point
 
 def main(path):
     model = asim.build_model("uett")
-    speeds = np.r_[np.arange(2.0, 3.01, 0.25), np.arange(3.75, 12.01, 0.25)]
+    speeds = np.r_[np.arange(2.0, 3.01, 0.25), 3.8, np.arange(4.0, 12.01, 0.25)]  # docs/trim.md
     points = [uett_operating_point(V, model)[2] for V in speeds]
     env = uett_operating_point(8.3, model)[1]
     sweep = asim.analysis.mode_sweep(points, speeds, model=model, env=env)

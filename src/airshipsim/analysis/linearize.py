@@ -180,7 +180,8 @@ def linearize(
     u : array_like, shape (n_u,), optional
         Inputs at the operating point (``model.input_names``); default zero.
     env : Environment, optional
-        Atmosphere, gravity and wind; default ``Environment()`` (US 1976, calm).
+        Atmosphere, gravity and wind; default the ``TrimResult``'s own (the air it was
+        trimmed in) when ``x`` is one, else ``Environment()`` (US 1976, calm).
     t : float
         Time [s] (matters only for time-varying wind).
     form : {"euler", "quaternion", "full"}
@@ -205,7 +206,9 @@ def linearize(
     """
     if not isinstance(model, Model):
         model = build_model(model)
-    env = env if env is not None else Environment()
+    if env is None:  # a trim result brings the air it was trimmed in
+        env = getattr(x, "env", None) if u is None else None
+        env = env if env is not None else Environment()
     x, u = operating_point(x, u)
     u0 = jnp.zeros(model.n_inputs) if u is None else jnp.asarray(u, dtype=float)
     if u0.shape != (model.n_inputs,):

@@ -259,6 +259,8 @@ def modes(linear_model, zero_tol: float = ZERO_TOL) -> list[Mode]:
         wn = abs(lam)
         if oscillatory:
             time_constant = float("nan")
+        elif zero:  # |lambda| below zero_tol: no decay to speak of (not -1/1e-18 s)
+            time_constant = float("inf")
         else:
             time_constant = -1.0 / lam.real if lam.real != 0 else float("inf")
         groups.append(group)

@@ -37,6 +37,7 @@ from ..dynamics import derivatives
 from ..environment.environment import Environment
 from ..frames import euler_to_quat, matvec, quat_to_dcm
 from ..inputs import InitialState
+from ..model import Model, build_model
 from .limits import input_limits
 from .trim_report import failure_message
 from .trim_variables import (
@@ -103,6 +104,7 @@ class TrimResult:
     success : residual_norm below the tolerance
     message : what was found, or why no trim exists
     t : time of the operating point [s]
+    env : the Environment it was trimmed in (``linearize`` uses it when given none)
     """
 
     kind: str
@@ -115,6 +117,7 @@ class TrimResult:
     success: bool
     message: str
     t: float = 0.0
+    env: Environment | None = dataclasses.field(default=None, repr=False, compare=False)
 
     def initial_state(self, model) -> InitialState:
         """The trimmed state as an ``InitialState`` for ``simulate`` (extra states included)."""
@@ -250,7 +253,8 @@ def trim(
 
     Parameters
     ----------
-    model : Model
+    model : Model, VehicleSpec or str
+        The vehicle (``build_model`` is applied to a spec or preset name, as ``linearize``).
     kind : ``"level"``, ``"climb"``, ``"turn"`` or ``"hover"`` (module docstring)
     airspeed : air-relative speed [m/s] (not for hover: must be 0; ``CONDITIONS``)
     altitude : geometric altitude of the body origin [m]
@@ -294,9 +298,13 @@ def trim(
     if kind != "hover" and not airspeed > 0:
         raise ValueError(f"trim: {kind} flight needs an airspeed > 0, got {airspeed}")
     env = env or Environment()
+    if not isinstance(model, Model):
+        model = build_model(model)
     fixed = dict(fixed or {})
     free = list(default_trim_variables(model, kind) if free is None else free)
     attitude = ("theta", "phi") + (() if kind == "hover" else ("alpha",))
+    if model.options.planar:  # the plane of motion: no pitch, roll or incidence to free
+        attitude = ()
     attitude += ("beta",) if "beta" in free else ()
     variables, G_u, G_x, var_bounds = trim_variables(model, free, fixed)
     u_base = np.zeros(model.n_inputs)
@@ -399,4 +407,5 @@ def _result(problem, sol, params, model, env, names, bounds, kind, t, tol, varia
         success=success,
         message=message,
         t=t,
+        env=env,
     )

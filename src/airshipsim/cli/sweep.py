@@ -91,4 +91,9 @@ def _print_table(result, definition):
     console.print(table)
     if result.failed:
         console.print(f"failed chunks (rerun to retry): {sorted(result.failed)}")
+        reasons = {}
+        for chunk, message in sorted(result.failed.items()):
+            reasons.setdefault(message, []).append(chunk)
+        for message, chunks in reasons.items():
+            console.print(f"  chunks {chunks}: {message}", markup=False)
     console.print(f"results: {result.out}")

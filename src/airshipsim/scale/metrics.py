@@ -84,6 +84,11 @@ def parse_metric(text: str) -> Metric:
     return Metric(f"{statistic}_{channel}", channel, statistic)
 
 
+def channel_names(model):
+    """Names of the channels that ``channel_table`` gives for ``model`` (metrics read them)."""
+    return [*STATE_CHANNELS, "altitude", *model.input_names]
+
+
 def channel_table(xs, us, model):
     """``{channel: (N,) array}`` of saved states ``xs`` (N, n_x) and inputs ``us`` (N, n_u)."""
     columns = _channels(xs, model.layout, STATE_CHANNELS)

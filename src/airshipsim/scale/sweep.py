@@ -24,7 +24,7 @@ import numpy as np
 from ..integrators import advance, initial_carry
 from ..simulate import _settings
 from .distributions import Grid, RunPlan
-from .metrics import Metric, channel_table
+from .metrics import Metric, channel_names, channel_table
 from .scenario import ChunkInputs, Scenario
 
 __all__ = ["Sweep", "MEMORY_BUDGET"]
@@ -69,6 +69,12 @@ class Sweep:
         if clash:
             raise ValueError(f"Sweep.metrics: names {sorted(clash)} clash with other columns")
         object.__setattr__(self, "metrics", metrics)
+        have = channel_names(self.scenario.nominal_model())
+        for m in metrics:
+            if m.function is None and m.channel not in have:
+                raise ValueError(
+                    f"Sweep.metrics: metric {m.name!r}: no channel {m.channel!r}; have {have}"
+                )
         for path in self.plan.paths:
             self.scenario.check_path(path)
             if self.scenario.controller is not None and path.startswith("inputs"):
