@@ -150,3 +150,15 @@ def test_fit_configuration_counts_are_checked(tmp_path, value, says):
     result = runner.invoke(app, ["fit", str(config)])
     assert result.exit_code == 2, result.output
     assert f"substeps: must be a whole number >= 1, got {says}" in result.output
+
+
+def test_simulate_altitude_is_inside_the_atmosphere():
+    result = runner.invoke(app, ["simulate", "spheroid", "--altitude", "1e6", "--duration", "1"])
+    assert result.exit_code == 2 and "outside the US 1976 atmosphere" in result.output
+
+
+def test_swapped_pid_limits_are_refused():
+    from airshipsim.control import PID
+
+    with pytest.raises(ValueError, match="output_min 5.0 is above output_max -5.0"):
+        PID(kp=1.0, output_min=5.0, output_max=-5.0)

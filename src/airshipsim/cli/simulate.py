@@ -97,6 +97,8 @@ def simulate(
                         ("pitch-deg", pitch_deg), ("heading-deg", heading_deg)):  # fmt: skip
         if not np.isfinite(value):
             fail(f"--{name} {value}: must be a finite number")
+    if not -2000.0 <= altitude <= 86_000.0:  # the run's air is US 1976's, as trim's
+        fail(f"--altitude {altitude}: outside the US 1976 atmosphere (-2,000 to 86,000 m)")
     if not np.all(np.isfinite(wind)):
         fail(f"--wind {' '.join(map(str, wind))}: must be three finite numbers")
     if out.is_dir():

@@ -25,6 +25,7 @@ from __future__ import annotations
 import equinox as eqx
 import jax
 import jax.numpy as jnp
+import numpy as np
 
 from .common import wrap_angle
 
@@ -119,6 +120,11 @@ class PID(eqx.Module):
         self.derivative_time_constant = jnp.asarray(derivative_time_constant, dtype=float)
         self.output_min = jnp.asarray(output_min, dtype=float)
         self.output_max = jnp.asarray(output_max, dtype=float)
+        traced = any(isinstance(v, jax.core.Tracer) for v in (output_min, output_max))
+        if not traced and np.any(np.asarray(output_min) > np.asarray(output_max)):
+            raise ValueError(
+                f"PID: output_min {output_min} is above output_max {output_max} (swapped limits?)"
+            )
         if tracking_time_constant is None:
             safe_ki = jnp.where(self.ki != 0, self.ki, 1.0)
             t_i = jnp.abs(self.kp / safe_ki)

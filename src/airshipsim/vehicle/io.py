@@ -92,7 +92,10 @@ def load_vehicle(name_or_path, base=None) -> VehicleSpec:
     try:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
-        raise VehicleFileError(str(path), f"cannot read: {exc.strerror}") from None
+        looked = "" if base is None or path.is_absolute() else (
+            f" (looked in {base} and in the working directory)"
+        )  # fmt: skip
+        raise VehicleFileError(str(path), f"cannot read: {exc.strerror}{looked}") from None
     except UnicodeDecodeError as exc:
         raise VehicleFileError(str(path), f"not UTF-8 text (byte {exc.start})") from None
     return load_vehicle_text(text, source=str(path))
