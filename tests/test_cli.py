@@ -162,3 +162,19 @@ def test_swapped_pid_limits_are_refused():
 
     with pytest.raises(ValueError, match="output_min 5.0 is above output_max -5.0"):
         PID(kp=1.0, output_min=5.0, output_max=-5.0)
+
+
+def test_scenario_outputs_are_checked_before_the_run(tmp_path):
+    """A folder where a file goes and a GIF or HTML with another suffix are refused before
+    simulating, and nothing is written (before: found after the run, some outputs written)."""
+    (tmp_path / "o" / "adir.png").mkdir(parents=True)
+    base = 'vehicle = "spheroid"\nduration = 0.5\n[initial]\naltitude = 50.0\n[output]\n'
+    for extra, says in [
+        ('path = "o/q.parquet"\nplot = "o/adir.png"\n', "cannot write: it is a folder"),
+        ('path = "o/q.parquet"\ngif = "o/anim.txt"\n', "the suffix must be .gif"),
+        ('path = "o/q.parquet"\nhtml = "o/anim.png"\n', "the suffix must be .html"),
+    ]:
+        (tmp_path / "s.toml").write_text(base + extra)
+        result = runner.invoke(app, ["simulate", str(tmp_path / "s.toml")])
+        assert result.exit_code == 2 and says in result.output, result.output
+        assert not (tmp_path / "o" / "q.parquet").exists()

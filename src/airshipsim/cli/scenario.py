@@ -81,6 +81,10 @@ def simulate_scenario(path: Path, out, progress):
             fail(f"{path}: output path {target}: the suffix must be one of .parquet, .csv")
         if key in ("plot", "view") and figure_suffix_problem(target):
             fail(f"{path}: [output] {key} {target}: {figure_suffix_problem(target)}")
+        if key in ("gif", "html") and target.suffix != f".{key}":
+            fail(f"{path}: [output] {key} {target}: the suffix must be .{key}")
+        if target.is_dir():  # found before the run, not after it
+            fail(f"{path}: [output] {key} {target}: cannot write: it is a folder")
         try:
             target.parent.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
