@@ -178,3 +178,9 @@ def test_scenario_outputs_are_checked_before_the_run(tmp_path):
         result = runner.invoke(app, ["simulate", str(tmp_path / "s.toml")])
         assert result.exit_code == 2 and says in result.output, result.output
         assert not (tmp_path / "o" / "q.parquet").exists()
+
+
+@pytest.mark.parametrize("command", ["trim", "linearize", "modes"])
+def test_analysis_outputs_are_checked_before_trimming(tmp_path, command):
+    result = runner.invoke(app, [command, "uett", "--airspeed", "8.3", "--out", str(tmp_path)])
+    assert result.exit_code == 2 and "is a folder; give a file name" in result.output

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import typer
 
-from .common import app, enable_compilation_cache, fail, figure_suffix_problem
+from .common import app, check_output_file, enable_compilation_cache, fail, figure_suffix_problem
 from .scenario import spinner
 
 KIND = typer.Option("level", help="level, climb, turn or hover.")
@@ -127,8 +127,7 @@ def trim(
 
       airshipsim trim mc500 --kind hover --altitude 1000 --out hover.json
     """
-    if out is not None and not out.parent.exists():
-        fail(f"--out {out}: folder {out.parent} does not exist")
+    check_output_file(out)
     model, _, op = trimmed(progress=progress, **options)
     typer.echo(op.summary())
     _write_json(
@@ -225,9 +224,8 @@ def _linear_command(show):
         progress: bool = PROGRESS,
         **options,
     ):
-        for path in (out, plot):
-            if path is not None and not path.parent.exists():
-                fail(f"{path}: folder {path.parent} does not exist")
+        check_output_file(out)
+        check_output_file(plot, "--plot")
         if plot is not None and figure_suffix_problem(plot):
             fail(f"--plot {plot}: {figure_suffix_problem(plot)}")
         _, _, lin = _linear(form, subsystem, progress, **options)

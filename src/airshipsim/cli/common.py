@@ -48,6 +48,19 @@ def make_folder(path, option: str = "--out"):
         fail(f"{option} {path}: cannot create the folder ({exc.strerror or exc})")
 
 
+def check_output_file(path, option: str = "--out"):
+    """Fail before any computation if ``path`` cannot be written: a missing or unwritable
+    folder, or a folder where the file goes."""
+    if path is None:
+        return
+    if not path.parent.exists():
+        fail(f"{option} {path}: folder {path.parent} does not exist")
+    if path.is_dir():
+        fail(f"{option} {path}: is a folder; give a file name")
+    if not os.access(path.parent, os.W_OK):
+        fail(f"{option} {path}: cannot write in {path.parent}")
+
+
 def figure_suffix_problem(path) -> str | None:
     """Why matplotlib cannot write a figure to ``path`` (its suffix), or None: checked before
     the computation, so that a typo in a plot name does not cost the run."""
