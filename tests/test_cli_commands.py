@@ -272,3 +272,16 @@ def test_bad_runs_end_in_one_error_line_with_the_right_code(tmp_path, args, file
     assert len(result.stderr.strip().splitlines()) == 1, result.stderr  # one line
     if "--plot" in message:  # checked before the run: nothing else written either
         assert not (tmp_path / "m.csv").exists()
+
+
+def test_a_warning_is_one_line_without_python_source(tmp_path):
+    """compare drops a row with a non-numeric cell and says so: one ``airshipsim: warning:``
+    line on stderr, not Python's file, line number and source line."""
+    rows = ["time,north,east,down,phi,theta,psi"]
+    rows += [f"{0.1 * k:.1f},{0.2 * k:.2f},0,-10,0,0,0" for k in range(20)]
+    rows[5] = "0.4,abc,0,-10,0,0,0"
+    (tmp_path / "r.csv").write_text("\n".join(rows) + "\n")
+    result = airshipsim("compare", tmp_path / "r.csv", "spheroid", "--out", tmp_path / "c.json")
+    warned = [line for line in result.stderr.splitlines() if "dropped 1 of 20 rows" in line]
+    assert warned and warned[0].startswith("airshipsim: warning: "), result.stderr
+    assert "UserWarning" not in result.stderr and "compare.py" not in result.stderr

@@ -16,11 +16,17 @@ def main():
     stderr, ``airshipsim: error: ...``: a bad command, option or option value (exit code 2,
     with the command whose ``--help`` to read), and an output that cannot be written (a folder
     in its place, a read-only or virtual file system; exit code 2, naming it) instead of a
-    traceback; atomic writes leave nothing behind."""
+    traceback; atomic writes leave nothing behind. A warning is one line too,
+    ``airshipsim: warning: ...``, without Python's file and source line."""
     import sys
+    import warnings
 
     import typer
 
+    def one_line(message, category, filename, lineno, file=None, line=None):
+        print(f"airshipsim: warning: {message}", file=sys.stderr)
+
+    warnings.showwarning = one_line
     try:
         code = app(standalone_mode=False, prog_name="airshipsim")
     except typer.Abort:
