@@ -211,6 +211,16 @@ def _initial(data, model, steady_env, where):
     return initial, np.zeros(model.n_inputs)
 
 
+def _numbers(value, where):
+    """``value`` (a number or a list of them) as a 1-D float array, or a ScenarioError."""
+    try:
+        return np.asarray(value, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        raise ScenarioError(
+            f"{where}: must be a number or a list of numbers, got {value!r}"
+        ) from None
+
+
 def _schedule(data, model, u0, where):
     import airshipsim as asim
 
@@ -223,11 +233,11 @@ def _schedule(data, model, u0, where):
         raise ScenarioError(
             f"{w}: unknown inputs {sorted(unknown)}; {model.name} has {list(model.input_names)}"
         )
-    times = np.asarray(t.get("times", [0.0]), dtype=float)
+    times = _numbers(t.get("times", [0.0]), f"{w}.times")
     values = np.tile(u0, (times.size, 1))
     for name in model.input_names:
         if name in t:
-            column = np.asarray(t[name], dtype=float).reshape(-1)
+            column = _numbers(t[name], f"{w}.{name}")
             if column.size not in (1, times.size):
                 raise ScenarioError(f"{w}.{name}: {column.size} values for {times.size} times")
             values[:, model.input_names.index(name)] = column
