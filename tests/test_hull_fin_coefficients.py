@@ -25,6 +25,7 @@ from airshipsim.vehicle.validation import VehicleFileError
 # Table 4: k1 = 0.085, k2 = 0.865, eta_k = 1.19, C_Dh0 = 0.025, C_Dch = 0.5.
 A1, A2, B, X0 = 3.9, 5.1, 1.1, 6.43
 K_H = (0.865 - 0.085) * 1.19
+CD_CH = 0.5  # C_Dch, Table 4 (not a factor 1/2)
 RHO = 1.225
 
 
@@ -86,7 +87,7 @@ def test_uett_hull_coefficients_are_table_4s(uett):
     assert float(hull.CD0_S_h) == pytest.approx(0.025 * c["S_h"], rel=1e-12)
     # Gauss-Legendre crossflow strips: their weights integrate C_Dch 2 r over [x0, L]; the
     # sqrt-type end at the tail limits 12 points to ~1e-3 (measured 4e-4)
-    assert float(jnp.sum(hull.strip_weight)) == pytest.approx(0.5 * c["J1"] * c["S_h"], rel=1e-3)
+    assert float(jnp.sum(hull.strip_weight)) == pytest.approx(CD_CH * c["J1"] * c["S_h"], rel=1e-3)
 
 
 def test_uett_hull_wrench_at_incidence_follows_eq_002_1(uett):
@@ -108,11 +109,11 @@ def test_uett_hull_wrench_at_incidence_follows_eq_002_1(uett):
     S_h, L = c["S_h"], c["L"]
     sin_a = math.sin(alpha)
     Z = -q * (K_H * c["I1"] * S_h * math.cos(alpha / 2) * math.sin(2 * alpha)
-              + 0.5 * c["J1"] * S_h * sin_a * abs(sin_a))  # fmt: skip
+              + CD_CH * c["J1"] * S_h * sin_a * abs(sin_a))  # fmt: skip
     M_A = np.asarray(uett.M_A)
     munk = (M_A[2, 2] - M_A[0, 0]) * u * w
     M = q * (-K_H * c["I3"] * S_h * L * math.cos(alpha / 2) * math.sin(2 * alpha)
-             - 0.5 * c["J2"] * S_h * L * sin_a * abs(sin_a)) - munk  # fmt: skip
+             - CD_CH * c["J2"] * S_h * L * sin_a * abs(sin_a)) - munk  # fmt: skip
     assert tau[2] == pytest.approx(Z, rel=2e-3)
     assert tau[4] == pytest.approx(M, rel=2e-3)
     assert np.allclose(tau[[1, 3, 5]], 0.0, atol=1e-9)

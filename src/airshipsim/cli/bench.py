@@ -15,7 +15,7 @@ from pathlib import Path
 
 import typer
 
-from .common import app, fail
+from .common import app, check_output_file, fail
 
 
 @app.command()
@@ -45,8 +45,7 @@ def bench(
         fail(f"--duration {duration} / --dt {dt}: the duration must be a whole number of steps")
     if repeats < 1:
         fail(f"--repeats {repeats}: must be at least 1")
-    if out is not None and not out.parent.exists():
-        fail(f"--out {out}: folder {out.parent} does not exist")
+    check_output_file(out)
     try:
         model = asim.build_model(asim.load_vehicle(vehicle))
     except (asim.VehicleFileError, asim.SpecError) as exc:
