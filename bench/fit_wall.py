@@ -20,8 +20,8 @@ import statistics
 import time
 import warnings
 
-from airshipsim.cases.seed000_calibration import calibrate
-from airshipsim.cli.common import enable_compilation_cache
+from airshipsim.apps.cli.common import enable_compilation_cache
+from airshipsim.papers.cases.seed000_calibration import calibrate
 
 
 def timed(method):

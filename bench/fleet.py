@@ -42,9 +42,9 @@ import numpy as np
 
 import airshipsim as asim
 from airshipsim.control import WaypointPD
+from airshipsim.fleet.contacts import FleetContacts
 from airshipsim.forces.contact import ContactParameters
 from airshipsim.forces.contact_geometry import make_walls, plane, sphere_shape, stack_shapes
-from airshipsim.forces.fleet_contacts import FleetContacts
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from single import timed  # noqa: E402

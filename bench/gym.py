@@ -42,7 +42,7 @@ def main(argv=None):
         "--substeps", type=int, default=None, help="RK4 steps per control step (Task default: 2)"
     )
     args = parser.parse_args(argv)
-    from airshipsim.gym import AirshipEnv, AirshipVectorEnv, Task
+    from airshipsim.apps.gym import AirshipEnv, AirshipVectorEnv, Task
 
     turbulence = None if args.turbulence == "none" else args.turbulence
     options = {} if args.substeps is None else {"substeps": args.substeps}

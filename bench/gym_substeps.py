@@ -26,7 +26,7 @@ import numpy as np
 
 def episode(task, actions, seed=3):
     """``(steps, n_x)`` states after each control step of one seeded episode."""
-    from airshipsim.gym.task import task_dynamics
+    from airshipsim.apps.gym.task import task_dynamics
 
     dyn = task_dynamics(task)
     step = jax.jit(lambda *args: dyn.step(*args))
@@ -53,7 +53,7 @@ def main(argv=None):
     parser.add_argument("--reference", type=int, default=16)
     parser.add_argument("--steps", type=int, default=600)
     args = parser.parse_args(argv)
-    from airshipsim.gym import Task
+    from airshipsim.apps.gym import Task
 
     actions = np.random.default_rng(1).uniform(-0.5, 0.5, (args.steps, 6))
     lam = fastest_mode(Task())

@@ -5,7 +5,7 @@ Prints, per held-out flight, the position RMSE over the first 5 s [m], the mean-
 and the fitted ones with Lamb's added mass of the envelope (docs/estimation.md).
 
 Run: ``python examples/rgblimp_fit.py [--data DIR]``; the data default to
-``<repo>/../shared/reference/rgblimp``.
+the repository's ``data/reference/rgblimp``.
 """
 
 import argparse
@@ -14,13 +14,13 @@ from pathlib import Path
 import pandas as pd
 
 import airshipsim as asim
-from airshipsim.cases.rgblimp_fit import fit_rgblimp, predict
+from airshipsim.papers.cases.rgblimp_fit import fit_rgblimp, predict
 
 COLUMNS = ["rmse_position", "speed_error", "pitch_error"]
 
 
 def main():
-    default = Path(__file__).resolve().parents[1].parent / "shared" / "reference" / "rgblimp"
+    default = Path(__file__).resolve().parents[1] / "data" / "reference" / "rgblimp"
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--data", type=Path, default=default)
     folder = parser.parse_args().data

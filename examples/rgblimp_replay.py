@@ -7,7 +7,7 @@ and the final pitch, simulated against measured (docs/rgblimp.md).
 
 Run: ``python examples/rgblimp_replay.py [OUT_DIR] [--data DIR]``. With OUT_DIR, an overlay
 plot ``rgblimp_replay.png`` (data solid, simulation dashed) is written there. The data default
-to ``<repo>/../shared/reference/rgblimp``.
+to the repository's ``data/reference/rgblimp``.
 """
 
 import argparse
@@ -15,11 +15,11 @@ from pathlib import Path
 
 import numpy as np
 
+from airshipsim.atomic import atomic_path
 from airshipsim.frames import quat_to_euler
-from airshipsim.io.atomic import atomic_path
 from airshipsim.io.rgblimp import read_rgblimp_csv, replay, replay_metrics
 
-DATA = Path(__file__).resolve().parents[2] / "shared" / "reference" / "rgblimp"
+DATA = Path(__file__).resolve().parents[1] / "data" / "reference" / "rgblimp"
 FLIGHTS = (*range(121, 131), 17)
 HORIZON = 12.0  # [s] one simulation length for all flights: one compilation
 

@@ -9,8 +9,8 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from airshipsim.animation import animate_gif, animate_html, attitude_glyphs, plot_trajectory_3d
 from airshipsim.frames import euler_to_quat
+from airshipsim.viz.animation import animate_gif, animate_html, attitude_glyphs, plot_trajectory_3d
 
 
 def fake_trajectory(eulers, positions):

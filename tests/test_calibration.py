@@ -9,14 +9,14 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from airshipsim.cases.seed000_calibration import (
+from airshipsim.apps.cli import app
+from airshipsim.papers.cases.seed000_calibration import (
     WALL_GRID,
     calibrate,
     fit_push,
     quadratic_initial_speed,
     wall_problem,
 )
-from airshipsim.cli import app
 
 
 def contact_m(k, c, record, dt=0.01):
@@ -200,7 +200,7 @@ def test_cli_config_with_a_contact_table_fits_contact_k_and_c(tmp_path):
     Python API's wall problem (library physics: RK4, the preset's added mass) to 1e-9."""
     from pathlib import Path
 
-    from airshipsim.cases.seed000_calibration import WALL_DISTANCE, wall_record
+    from airshipsim.papers.cases.seed000_calibration import WALL_DISTANCE, wall_record
 
     csv = Path(__file__).parents[1] / "src" / "airshipsim" / "data" / "seed000" / "wall.csv"
     config = tmp_path / "wall.toml"

@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
-from airshipsim.cli import app
+from airshipsim.apps.cli import app
 
 runner = CliRunner()
 

@@ -18,9 +18,9 @@ UETT = ["--airspeed", "8.3", "--altitude", "67", "--density", "1.225", "--gravit
 
 
 def airshipsim(*args, cwd=None, timeout=600):
-    """Run ``python -m airshipsim.cli ARGS``; returns the CompletedProcess."""
+    """Run ``python -m airshipsim.apps.cli ARGS``; returns the CompletedProcess."""
     env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
-    code = "from airshipsim.cli import main; main()"
+    code = "from airshipsim.apps.cli import main; main()"
     return subprocess.run(
         [sys.executable, "-c", code, *map(str, args)],
         capture_output=True,
@@ -44,7 +44,7 @@ def test_trim_linearize_and_modes(tmp_path):
     """The CLI gives what the library computes: the trim of cases.seed002 (8.3 m/s, seed
     002's air) to the solver tolerance, and the modes table with every mode of the paper
     named (tests/test_uett_modes.py); linearize on the sphere at rest."""
-    from airshipsim.cases.seed002 import uett_operating_point
+    from airshipsim.papers.cases.seed002 import uett_operating_point
 
     out = tmp_path / "trim.json"
     result = airshipsim("trim", "uett", *UETT, "--out", out, "--no-progress")

@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
-from airshipsim.cli import app
+from airshipsim.apps.cli import app
 from airshipsim.scale import read_results
 
 runner = CliRunner()
@@ -246,9 +246,9 @@ def test_a_sweep_of_a_scenario_file_flies_what_simulate_flies(tmp_path, extra):
     every run of an undispersed sweep ends where ``run_scenario`` of the same file ends (the
     same RK4 steps, batched: 1e-9, rounding), with constant inputs, with a PID hold, and in
     turbulence placed by heading and offset (the same field both ways)."""
+    from airshipsim.config.run import load_scenario, run_scenario
+    from airshipsim.config.sweep import load_sweep
     from airshipsim.scale import run_sweep
-    from airshipsim.scale.files import load_sweep
-    from airshipsim.scenario import load_scenario, run_scenario
 
     (tmp_path / "run.toml").write_text(RUN + extra)
     (tmp_path / "mc.toml").write_text(SWEEP_OF_FILE)
@@ -270,7 +270,7 @@ def test_a_sweep_of_a_scenario_file_flies_what_simulate_flies(tmp_path, extra):
 def test_a_referenced_scenario_file_keeps_its_own_folder_and_names(tmp_path):
     """A vehicle file named in a referenced scenario file is found beside that file (not
     beside the sweep), and errors in it name that file and its own tables."""
-    from airshipsim.scale.files import SweepFileError, load_sweep
+    from airshipsim.config.sweep import SweepFileError, load_sweep
 
     sub = tmp_path / "sub"
     sub.mkdir()
@@ -287,7 +287,7 @@ def test_a_referenced_scenario_file_keeps_its_own_folder_and_names(tmp_path):
 def test_sweep_refuses_what_would_mislead_a_velocity_hold(tmp_path):
     """A velocity hold measures airspeed in the environment it was built with: dispersing
     the wind under it is refused; a missing key is named once (no doubled prefix)."""
-    from airshipsim.scale.files import SweepFileError, load_sweep
+    from airshipsim.config.sweep import SweepFileError, load_sweep
 
     hold = (
         '[[controller]]\ntype = "velocity_hold"\ninputs = ["thrust_left", "thrust_right"]\n'

@@ -32,7 +32,7 @@ from airshipsim.control import (
     wrap_angle,
 )
 from airshipsim.frames import euler_to_quat
-from airshipsim.trajectory import output_channels
+from airshipsim.sim.trajectory import output_channels
 
 # Seed 000 (EQUATIONS 000.2): planar flight with weight and buoyancy both off, rho = 1.225.
 ENV_000 = asim.Environment(

@@ -16,7 +16,7 @@ import pytest
 
 import airshipsim as asim
 from airshipsim.control import WaypointPD
-from airshipsim.dynamics import planar_accelerations, solve_3x3
+from airshipsim.core.dynamics import planar_accelerations, solve_3x3
 
 # Seed 000's planar flights: weight and buoyancy both off (test_control_seed000.py).
 ENV_000 = asim.Environment(

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 import airshipsim as asim
+from airshipsim.fleet.contacts import FleetContacts
 from airshipsim.forces.contact import ContactParameters, WallContact
 from airshipsim.forces.contact_geometry import make_walls, plane, sphere_shape, stack_shapes
-from airshipsim.forces.fleet_contacts import FleetContacts
 
 PLANAR = asim.Environment(
     atmosphere=asim.ConstantDensityAtmosphere(1.225), gravity=asim.ConstantGravity(0.0)

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import airshipsim as asim
-from airshipsim.cases.seed000 import mission1
+from airshipsim.fleet.contacts import FleetContacts
 from airshipsim.forces.broad_phase import (
     ContactOverflowError,
     grid_pairs,
@@ -34,7 +34,7 @@ from airshipsim.forces.contact_geometry import (
     stack_shapes,
     world_centres,
 )
-from airshipsim.forces.fleet_contacts import FleetContacts
+from airshipsim.papers.cases.seed000 import mission1
 from test_fleet_contacts import PLANAR, _planar_sphere
 
 RADIUS = 0.4825  # micro_sphere [m]

@@ -10,10 +10,10 @@ import pytest
 from PIL import Image
 from typer.testing import CliRunner
 
-from airshipsim.cases.seed000 import MISSION1_START, MISSION1_WAYPOINT, mission2
-from airshipsim.cli import app
-from airshipsim.fleet_scenario import ScenarioFileError, load_scenario, scenario_names
-from airshipsim.fleet_summary import contact_events, wall_depths
+from airshipsim.apps.cli import app
+from airshipsim.config.fleet import ScenarioFileError, load_scenario, scenario_names
+from airshipsim.fleet.summary import contact_events, wall_depths
+from airshipsim.papers.cases.seed000 import MISSION1_START, MISSION1_WAYPOINT, mission2
 
 runner = CliRunner()
 

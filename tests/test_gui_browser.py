@@ -14,8 +14,8 @@ equilibrium, DESIGN.md §8; to 1 mm, the rounding of the preset's mass); the mod
 ``tri_turbofan`` trim are the ones ``asim.modes`` gives for the same trim called directly (the
 same names in the same order); the record comparison's RMS errors are the ones
 ``analysis.compare`` gives on the same file and column map (to 1e-3 relative: the table shows
-four significant digits). The RGBlimp flight lives beside the repository, in
-``<repo>/../shared/reference/rgblimp/`` (as for tests/test_rgblimp.py); missing, it fails.
+four significant digits). The RGBlimp flight is ``data/reference/rgblimp/data_121.csv``;
+missing, it fails.
 """
 
 from __future__ import annotations
@@ -33,8 +33,10 @@ from pathlib import Path
 import pytest
 from playwright import sync_api as playwright
 
+from reference import RGBLIMP
+
 CHROMIUM = "/usr/bin/chromium"
-RECORD = Path(__file__).resolve().parents[1].parent / "shared/reference/rgblimp/data_121.csv"
+RECORD = RGBLIMP / "data_121.csv"
 TIMEOUT = 120_000  # [ms] for a job's first run: spawn, import and JAX compilation under load
 
 
@@ -52,7 +54,7 @@ def server(tmp_path_factory):
     env = {**os.environ, "AIRSHIPSIM_CACHE": str(tmp_path_factory.mktemp("jax-cache"))}
     src = Path(__file__).resolve().parents[1] / "src"
     env["PYTHONPATH"] = os.pathsep.join([str(src), env.get("PYTHONPATH", "")])
-    cmd = [sys.executable, "-c", "from airshipsim.cli import main; main()", "gui"]
+    cmd = [sys.executable, "-c", "from airshipsim.apps.cli import main; main()", "gui"]
     with open(log, "w") as out:
         proc = subprocess.Popen([*cmd, "--port", str(port)], stdout=out, stderr=out, env=env)
     url = f"http://127.0.0.1:{port}"
@@ -191,8 +193,8 @@ def _direct_modes():
 def _direct_comparison():
     import airshipsim as asim
     from airshipsim.analysis.compare import compare
-    from airshipsim.gui import forms
-    from airshipsim.gui.layout import RGBLIMP_COLUMNS
+    from airshipsim.apps.gui import forms
+    from airshipsim.apps.gui.layout import RGBLIMP_COLUMNS
     from airshipsim.io.records import read_record
 
     record = read_record(RECORD, forms.parse_column_map(RGBLIMP_COLUMNS, "", "ned", "", "60"))

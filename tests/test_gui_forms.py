@@ -16,9 +16,9 @@ import numpy as np
 import pytest
 
 import airshipsim as asim
-from airshipsim.gui import forms
-from airshipsim.gui.layout import ENV_FIELDS, RGBLIMP_COLUMNS
-from airshipsim.gui.messages import guarded
+from airshipsim.apps.gui import forms
+from airshipsim.apps.gui.layout import ENV_FIELDS, RGBLIMP_COLUMNS
+from airshipsim.apps.gui.messages import guarded
 
 ENV = {k: (d if not isinstance(d, bool) else []) for k, (_, d) in ENV_FIELDS.items()}
 
@@ -197,7 +197,7 @@ def test_guarded_turns_errors_into_messages(caplog):
     out = bad_value()
     assert out[0] is out[2]  # both no_update
     assert out[1].children == "dt: 'abc' is not a number" and out[1].className == "error"
-    with caplog.at_level(logging.ERROR, logger="airshipsim.gui"):
+    with caplog.at_level(logging.ERROR, logger="airshipsim.apps.gui"):
         out = bug()
     assert out[0].children.startswith("internal error (KeyError")
     assert "unexpected error in bug" in caplog.text
@@ -219,7 +219,7 @@ def test_uploaded_c3d_gives_the_poses_and_their_rates(tmp_path):
     record read from the upload has those poses (to 1e-6 m: C3D stores float32 millimetres,
     2.4e-7 m at 2 m) and the derived yaw rate (to 1e-4 rad/s: that rounding differentiated
     by the Savitzky-Golay filter)."""
-    from airshipsim.gui.cb_record import read_upload
+    from airshipsim.apps.gui.cb_record import read_upload
     from airshipsim.io.c3d import write_c3d_markers
 
     body = np.array([[1.0, 0, 0], [-1.0, 0, 0], [0, 0.6, 0], [0, -0.6, 0.2]])
@@ -242,7 +242,7 @@ def test_uploaded_c3d_gives_the_poses_and_their_rates(tmp_path):
 def test_gui_command_refuses_a_bad_or_busy_port():
     from typer.testing import CliRunner
 
-    from airshipsim.cli import app
+    from airshipsim.apps.cli import app
 
     runner = CliRunner()
     result = runner.invoke(app, ["gui", "--port", "70000"])

@@ -1,12 +1,12 @@
-"""Gymnasium environments (airshipsim.gym): the checker, seeding, the vectorized step
+"""Gymnasium environments (airshipsim.apps.gym): the checker, seeding, the vectorized step
 against the single one, the documented reward, termination, truncation and autoreset."""
 
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env  # dev dependency: fails, never skips
 
-from airshipsim.gym import AirshipEnv, AirshipVectorEnv, Task
-from airshipsim.gym.task import PRECISIONS
+from airshipsim.apps.gym import AirshipEnv, AirshipVectorEnv, Task
+from airshipsim.apps.gym.task import PRECISIONS
 
 
 @pytest.mark.parametrize(

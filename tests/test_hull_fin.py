@@ -175,7 +175,7 @@ def test_wind_gradient_along_the_hull_gives_the_hand_computed_yaw_moment(airship
     N = _aero(airship, x, env=env, names=("aero_hull",))[5]
     spec = asim.load_vehicle_text(HULL_FINS)
     shape = spec.envelope.hull
-    from airshipsim.forces.aerodynamics.build import default_x0
+    from airshipsim.build.hull_fin import default_x0
 
     s0 = default_x0(shape, spec.fins.fin_set().fin)
     x_nose = 4.35

@@ -14,11 +14,7 @@ import numpy as np
 import pytest
 
 import airshipsim as asim
-from airshipsim.forces.aerodynamics.build import (
-    default_x0,
-    flap_effectiveness,
-    helmbold_lift_slope,
-)
+from airshipsim.build.hull_fin import default_x0, flap_effectiveness, helmbold_lift_slope
 from airshipsim.vehicle.validation import VehicleFileError
 
 # UETT (EQUATIONS.md 002.2): double ellipsoid a1 = 3.9, a2 = 5.1, b = 1.1 m; x0 = 6.43 m;

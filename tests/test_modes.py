@@ -8,7 +8,7 @@ import pytest
 import airshipsim as asim
 from airshipsim.analysis import LinearModel, linearize, mode_sweep, modes, modes_table
 from airshipsim.analysis.plots import plot_root_locus
-from airshipsim.cases.seed001 import (
+from airshipsim.papers.cases.seed001 import (
     FIG7_READINGS,
     PAPER_A,
     PAPER_B,
@@ -21,7 +21,7 @@ from steady_states import UETT_ENV, neutral_air, uett_steady
 STILL_AIR = neutral_air(asim.build_model("spheroid"))
 
 # Seed 001 (Frye et al. 2007), EQUATIONS.md 001.3 R1-1: the printed longitudinal A (states u,
-# w, q, theta) and B (thrust), from airshipsim.cases.seed001 (the report shows the same).
+# w, q, theta) and B (thrust), from airshipsim.papers.cases.seed001 (the report shows the same).
 SEED_A = PAPER_A
 
 

@@ -3,8 +3,8 @@
 Source: NASA/TM-2015-218675, *Check-Cases for Verification of 6-Degree-of-Freedom Flight
 Vehicle Simulations* (Murri, Jackson, Shelton; NASA Engineering and Safety Center), public data
 release as redistributed in ``nasa/simupy-flight`` (``NESC_data/Atmospheric_checkcases/``). The
-CSVs live outside the repository, in ``<repo>/../shared/reference/nesc/`` (see its README.md for
-the vehicle data quoted below). They are in US units; we convert exactly with 1 ft = 0.3048 m,
+CSVs are in ``data/reference/nesc/`` (its README.md gives the vehicle data quoted below).
+They are in US units; we convert exactly with 1 ft = 0.3048 m,
 1 slug = 14.5939029 kg, 1 slug ft^2 = 1.35581795 kg m^2 and compare in the files' units.
 
 * Case 2, tumbling brick without damping (torque-free rotation): body rates p, q, r within
@@ -24,7 +24,6 @@ relative below GM / (R + h)^2 = 32.1263131060 ft/s^2 with the README's GM and R;
 the residual falls to 5e-5 ft.
 """
 
-from pathlib import Path
 
 import jax
 import numpy as np
@@ -32,12 +31,13 @@ import pandas as pd
 import pytest
 
 import airshipsim as asim
+from reference import NESC
 
 FT = 0.3048  # [m] exactly
 SLUG = 14.5939029  # [kg]
 SLUG_FT2 = 1.35581795  # [kg m^2]
 
-REFERENCE_DIR = Path(__file__).resolve().parents[1].parent / "shared" / "reference" / "nesc"
+REFERENCE_DIR = NESC
 CASE2 = "Atmos_02_TumblingBrickNoDamping"
 CASE4 = "Atmos_04_DroppedSphereRoundNonRotation"
 
@@ -65,12 +65,11 @@ CASE4_EARTH_RADIUS = 20_902_255.199 * FT  # [m] from 20,902,255.199 ft
 
 
 def read_reference(case: str, filename: str) -> pd.DataFrame:
-    """One NESC reference CSV; fails (never skips) if the shared data are not checked out."""
+    """One NESC reference CSV; fails (never skips) if the file is missing."""
     path = REFERENCE_DIR / case / filename
     if not path.is_file():
         pytest.fail(
-            f"NESC reference data not found: {path}. These tests need the folder "
-            "shared/reference/nesc/ beside the repository (<repo>/../shared/reference/nesc).",
+            f"NESC reference data not found: {path} (data/reference/nesc in the repository).",
             pytrace=False,
         )
     table = pd.read_csv(path)

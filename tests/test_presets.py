@@ -14,8 +14,8 @@ import pytest
 from typer.testing import CliRunner
 
 import airshipsim as asim
-from airshipsim.cli import app
-from airshipsim.dynamics import wrenches
+from airshipsim.apps.cli import app
+from airshipsim.core.dynamics import wrenches
 from airshipsim.forces.propulsion import quad_rotor_allocation
 from airshipsim.frames import transport_wrench
 from airshipsim.vehicle import SpecError, parallel_axis

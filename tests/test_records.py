@@ -13,8 +13,8 @@ import airshipsim as asim
 from airshipsim.analysis.compare import compare, plot_comparison
 from airshipsim.io import rgblimp
 from airshipsim.io.records import ColumnMap, derive_rates, read_record
+from reference import RGBLIMP
 
-RGBLIMP = Path(__file__).resolve().parents[2] / "shared" / "reference" / "rgblimp"
 CHANNELS = ("north", "east", "down", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r")
 
 

@@ -8,8 +8,8 @@ import re
 
 import pytest
 
-from airshipsim.report import SECTIONS, Row, build_report
-from airshipsim.report.registry import SectionResult, section
+from airshipsim.papers.report import SECTIONS, Row, build_report
+from airshipsim.papers.report.registry import SectionResult, section
 
 SEEDS = {"000", "001", "002", "003"}
 # The case studies the issue asks for (issue 9 item 3), by section key.

@@ -1,11 +1,10 @@
 """RGBlimp: the motion-capture data, the ``rgblimp`` preset against the authors' equations, and
 the open-loop replay of the published model.
 
-Source: ``../shared/reference/rgblimp/`` (README.md and the CSVs of the repository
+Source: ``data/reference/rgblimp/`` (README.md and the CSVs of the repository
 ``zhu-yj/ABNODE``, folder ``data/``), the authors' model code ``models/RGBlimp_dynamics.py`` and
 parameters ``utils/parameters.py`` of the same repository (Zhu, Cheng & Zhang, IEEE RA-L 2024).
-The data live outside the repository, in ``<repo>/../shared/reference/rgblimp/``; the tests
-fail (never skip) if they are missing, as tests/test_nesc.py does.
+The tests fail (never skip) if a file is missing, as tests/test_nesc.py does.
 
 Besides the measured channels the files carry the authors' model accelerations at every row
 (``vb_dot_sim_*``, ``wb_dot_sim_*``): a second implementation to check the preset against.
@@ -30,8 +29,9 @@ from airshipsim.io.rgblimp import (
     rgblimp_environment,
     rgblimp_vehicle,
 )
+from reference import RGBLIMP
 
-REFERENCE_DIR = Path(__file__).resolve().parents[1].parent / "shared" / "reference" / "rgblimp"
+REFERENCE_DIR = RGBLIMP
 STRAIGHT = tuple(range(121, 131))
 SPIRAL = 17
 
@@ -50,8 +50,7 @@ def flight_path(number: int) -> Path:
     path = REFERENCE_DIR / f"data_{number}.csv"
     if not path.is_file():
         pytest.fail(
-            f"RGBlimp data not found: {path}. These tests need the folder "
-            "shared/reference/rgblimp/ beside the repository (<repo>/../shared/reference/rgblimp).",
+            f"RGBlimp data not found: {path} (data/reference/rgblimp in the repository).",
             pytrace=False,
         )
     return path

@@ -1,20 +1,19 @@
 """RGBlimp: aerodynamic and damping parameters fitted on four flights predict the other seven
 open loop at least as well as the authors' published parameters (cases/rgblimp_fit.py).
 
-The reference data are part of the repository's shared reference set; the test fails (never
-skips) if they are missing, as tests/test_rgblimp.py does."""
+The flights are in ``data/reference/rgblimp``; the test fails (never skips) if they are
+missing, as tests/test_rgblimp.py does."""
 
 from __future__ import annotations
-
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 import airshipsim as asim
-from airshipsim.cases.rgblimp_fit import HELD_OUT, PARAMETERS, fit_rgblimp, predict
+from airshipsim.papers.cases.rgblimp_fit import HELD_OUT, PARAMETERS, fit_rgblimp, predict
+from reference import RGBLIMP
 
-REFERENCE_DIR = Path(__file__).resolve().parents[1].parent / "shared" / "reference" / "rgblimp"
+REFERENCE_DIR = RGBLIMP
 
 
 @pytest.fixture(scope="module")

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import airshipsim as asim
-from airshipsim.scenario import ScenarioError, load_scenario, run_scenario
+from airshipsim.config.run import ScenarioError, load_scenario, run_scenario
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 

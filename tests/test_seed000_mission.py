@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from airshipsim.cases.seed000 import HALLWAY_WIDTH, mission1, mission_summary
+from airshipsim.papers.cases.seed000 import HALLWAY_WIDTH, mission1, mission_summary
 
 
 @pytest.fixture(scope="module")

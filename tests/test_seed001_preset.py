@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from airshipsim.cases.seed001 import preset_longitudinal_modes
+from airshipsim.papers.cases.seed001 import preset_longitudinal_modes
 
 
 def test_preset_hover_pendulum_is_undamped():

@@ -1,13 +1,13 @@
 """Seed 002's qualitative time-response facts (EQUATIONS.md 002.3) on the UETT, with the
-assumed inputs of airshipsim.cases.seed002_responses (the report shows the same numbers)."""
+assumed inputs of airshipsim.papers.cases.seed002_responses (the report shows the same numbers)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from airshipsim.cases.seed002 import uett_operating_point
-from airshipsim.cases.seed002_responses import (
+from airshipsim.papers.cases.seed002 import uett_operating_point
+from airshipsim.papers.cases.seed002_responses import (
     RESPONSES,
     linear_response,
     response_metrics,

@@ -1,13 +1,13 @@
 """Seed 003 (MC500): hover on the rotors and the rotor yaw manoeuvre, against analytic answers
 and the linearization (the paper has structural tests only, EQUATIONS.md 003.3). The report
-shows the same numbers (airshipsim.report.seed003)."""
+shows the same numbers (airshipsim.papers.report.seed003)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from airshipsim.cases.seed003 import mc500_hover, mc500_yaw_manoeuvre
+from airshipsim.papers.cases.seed003 import mc500_hover, mc500_yaw_manoeuvre
 
 
 @pytest.fixture(scope="module")

@@ -51,7 +51,7 @@ def test_saved_samples_are_the_step_by_step_states(pushed):
     sample must be the state after exactly its number of steps, with the input held over
     that step, as a plain Python loop over ``rk4_step`` gives it (the same arithmetic in
     another compilation: 1e-12 relative, rounding only)."""
-    from airshipsim.integrators import normalize_quaternion, rk4_step
+    from airshipsim.core.integrators import normalize_quaternion, rk4_step
 
     schedule = asim.InputSchedule([0.0, 0.05, 0.13], [[0.0, 0.0], [5.0, 0.0], [0.0, 1.0]])
     traj = asim.simulate(pushed, 0.23, 0.01, initial=INIT, inputs=schedule)
@@ -253,7 +253,7 @@ def test_atomic_outputs_have_the_permissions_of_an_ordinary_file(tmp_path):
     owner-only 0o600); a replaced file keeps its own permissions."""
     import os
 
-    from airshipsim.io.atomic import write_bytes_atomic, write_text_atomic
+    from airshipsim.atomic import write_bytes_atomic, write_text_atomic
 
     umask = os.umask(0o022)
     os.umask(umask)

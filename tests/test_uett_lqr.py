@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from airshipsim.cases.uett_lqr import fly_uett_gust
+from airshipsim.papers.cases.uett_lqr import fly_uett_gust
 
 
 @pytest.fixture(scope="module")

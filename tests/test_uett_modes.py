@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import airshipsim as asim
-from airshipsim.cases.seed002 import (
+from airshipsim.papers.cases.seed002 import (
     UETT_PAPER_EIGENVALUES,
     uett_mode_comparison,
     uett_operating_point,

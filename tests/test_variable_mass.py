@@ -17,9 +17,9 @@ import pytest
 from scipy.optimize import brentq
 
 import airshipsim as asim
-from airshipsim.dynamics import mass_state
+from airshipsim.build.variable_mass import R_AIR
+from airshipsim.core.dynamics import mass_state
 from airshipsim.frames import quat_to_dcm
-from airshipsim.variable_mass_build import R_AIR
 from airshipsim.vehicle.envelope import MOLAR_MASS, R_STAR
 
 R_HE = R_STAR / MOLAR_MASS["helium"]

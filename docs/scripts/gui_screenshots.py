@@ -21,7 +21,7 @@ from playwright.sync_api import sync_playwright
 
 ROOT = Path(__file__).resolve().parents[2]
 OUT = ROOT / "docs" / "img"
-RECORD = ROOT.parent / "shared" / "reference" / "rgblimp" / "data_121.csv"
+RECORD = ROOT / "data" / "reference" / "rgblimp" / "data_121.csv"
 CHROMIUM = "/usr/bin/chromium"
 
 
@@ -101,7 +101,7 @@ def main():
     OUT.mkdir(parents=True, exist_ok=True)
     port = _port()
     env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
-    cmd = [sys.executable, "-c", "from airshipsim.cli import main; main()", "gui"]
+    cmd = [sys.executable, "-c", "from airshipsim.apps.cli import main; main()", "gui"]
     server = subprocess.Popen([*cmd, "--port", str(port)], env=env, stderr=subprocess.DEVNULL)
     try:
         for _ in range(200):

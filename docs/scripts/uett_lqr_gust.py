@@ -11,8 +11,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from airshipsim.cases.uett_lqr import fly_uett_gust  # noqa: E402
-from airshipsim.plotting import save_figure  # noqa: E402
+from airshipsim.papers.cases.uett_lqr import fly_uett_gust  # noqa: E402
+from airshipsim.viz.plots import save_figure  # noqa: E402
 
 
 def main(path):

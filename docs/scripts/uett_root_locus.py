@@ -12,7 +12,7 @@ import sys
 import numpy as np
 
 import airshipsim as asim
-from airshipsim.cases.seed002 import uett_operating_point
+from airshipsim.papers.cases.seed002 import uett_operating_point
 
 
 def main(path):

@@ -1,6 +1,6 @@
 """airshipsim: flight dynamics of airships and blimps.
 
-Public API (DESIGN.md §6)::
+Public API (docs/architecture.md, "Public API")::
 
     import airshipsim as asim
     spec = asim.load_vehicle("spheroid")
@@ -14,8 +14,9 @@ import jax
 
 jax.config.update("jax_enable_x64", True)
 
-from . import analysis, control, frames, plotting  # noqa: E402
-from .analysis import (  # noqa: E402
+# ruff: noqa: E402  (the imports follow the float64 switch on purpose)
+from airshipsim import analysis, control, frames, scale
+from airshipsim.analysis import (
     LinearModel,
     Mode,
     TrimError,
@@ -25,8 +26,9 @@ from .analysis import (  # noqa: E402
     modes,
     trim,
 )
-from .batch import BatchTrajectory, simulate_batch, stack_models  # noqa: E402
-from .control import (  # noqa: E402
+from airshipsim.build.model import build_model
+from airshipsim.config.run import Scenario, ScenarioError, load_scenario, run_scenario
+from airshipsim.control import (
     PID,
     AltitudeHold,
     Autopilot,
@@ -38,8 +40,10 @@ from .control import (  # noqa: E402
     WaypointPD,
     lqr_gain,
 )
-from .dynamics import coriolis_force, coriolis_matrix, derivatives, wrenches  # noqa: E402
-from .environment import (  # noqa: E402
+from airshipsim.core.controller import Controller
+from airshipsim.core.dynamics import coriolis_force, coriolis_matrix, derivatives, wrenches
+from airshipsim.core.model import Model, ModelOptions
+from airshipsim.environment import (
     CALM,
     Air,
     ConstantDensityAtmosphere,
@@ -60,26 +64,29 @@ from .environment import (  # noqa: E402
     dryden_parameters,
     isa,
 )
-from .fleet import FleetTrajectory, fleet_derivatives, simulate_fleet  # noqa: E402
-from .forces import ExternalWrench, QuadraticDrag, heaviness  # noqa: E402
-from .forces.contact import ContactParameters, contact_wrenches  # noqa: E402
-from .inputs import Controller, InitialState, InputSchedule  # noqa: E402
-from .model import Model, ModelOptions, build_model  # noqa: E402
-from .simulate import SimulationDivergedWarning, integrate, simulate  # noqa: E402
-from .trajectory import SimulationStatus, Trajectory  # noqa: E402
-from .vehicle import (  # noqa: E402
+from airshipsim.fleet.simulate import fleet_derivatives, simulate_fleet
+from airshipsim.fleet.trajectory import FleetTrajectory
+from airshipsim.forces import ExternalWrench, QuadraticDrag, heaviness
+from airshipsim.forces.contact import ContactParameters, contact_wrenches
+from airshipsim.sim.batch import BatchTrajectory, simulate_batch, stack_models
+from airshipsim.sim.inputs import InitialState, InputSchedule
+from airshipsim.sim.simulate import SimulationDivergedWarning, integrate, simulate
+from airshipsim.sim.trajectory import SimulationStatus, Trajectory
+from airshipsim.vehicle import (
     SpecError,
     VehicleFileError,
     VehicleSpec,
-    added_mass,  # noqa: E402
+    added_mass,
     dump_vehicle,
     load_vehicle,
     load_vehicle_text,
     preset_names,
     save_vehicle,
 )
+from airshipsim.viz import animation
+from airshipsim.viz import plots as plotting
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 __all__ = [
     "analysis",
@@ -107,7 +114,6 @@ __all__ = [
     "SumWind",
     "dryden_parameters",
     "added_mass",
-    "analysis",
     "Air",
     "BatchTrajectory",
     "ConstantDensityAtmosphere",
@@ -159,13 +165,10 @@ __all__ = [
     "FleetTrajectory",
     "fleet_derivatives",
     "simulate_fleet",
+    "animation",
+    "Scenario",
+    "ScenarioError",
+    "load_scenario",
+    "run_scenario",
+    "scale",
 ]
-
-from . import animation  # noqa: E402
-from .scenario import Scenario, ScenarioError, load_scenario, run_scenario  # noqa: E402
-
-__all__ += ["animation", "Scenario", "ScenarioError", "load_scenario", "run_scenario"]
-
-from . import scale  # noqa: E402  (Monte Carlo and sweeps; airshipsim.gym needs gymnasium)
-
-__all__ += ["scale"]

@@ -6,15 +6,28 @@ right-hand side) with JAX; everything else here works on the resulting NumPy ``L
 (docs/trim.md, docs/linear.md).
 """
 
-from .compare import Comparison, compare, plot_comparison
-from .estimation import FitResult, Parameter, fit, grid_search
-from .limits import input_limits
-from .linear_model import LATERAL_STATES, LONGITUDINAL_STATES, LinearModel
-from .linearize import FORMS, linearize, operating_point, state_form
-from .modes import INTEGRATOR_SHARE, PENDULUM_SHARE, ZERO_TOL, Mode, modes, modes_table
-from .plots import plot_root_locus
-from .sweep import mode_sweep
-from .trim import TrimError, TrimResult, TrimVariable, default_trim_variables, trim
+from airshipsim.analysis.compare import Comparison, compare, plot_comparison
+from airshipsim.analysis.estimation import FitResult, Parameter, fit, grid_search
+from airshipsim.analysis.limits import input_limits
+from airshipsim.analysis.linear_model import LATERAL_STATES, LONGITUDINAL_STATES, LinearModel
+from airshipsim.analysis.linearize import FORMS, linearize, operating_point, state_form
+from airshipsim.analysis.modes import (
+    INTEGRATOR_SHARE,
+    PENDULUM_SHARE,
+    ZERO_TOL,
+    Mode,
+    modes,
+    modes_table,
+)
+from airshipsim.analysis.plots import plot_root_locus
+from airshipsim.analysis.sweep import mode_sweep
+from airshipsim.analysis.trim import (
+    TrimError,
+    TrimResult,
+    TrimVariable,
+    default_trim_variables,
+    trim,
+)
 
 __all__ = [
     "FitResult",

@@ -21,7 +21,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from .estimation import FitResult, _problem
+from airshipsim.analysis.estimation import FitResult, _problem
 
 __all__ = ["fit_batch"]
 

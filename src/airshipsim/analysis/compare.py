@@ -64,8 +64,8 @@ def compare(model, record, env=None, channels=None, thresholds=None, substeps=1,
         ``table`` indexed by channel: ``rmse``, ``max_error``, ``threshold``,
         ``time_to_diverge`` [s] (NaN if never).
     """
-    from ..inputs import InputSchedule
-    from ..simulate import simulate
+    from airshipsim.sim.inputs import InputSchedule
+    from airshipsim.sim.simulate import simulate
 
     t = record.time
     dt = float(np.median(np.diff(t)))
@@ -107,7 +107,7 @@ def plot_comparison(result: Comparison, path, channels=("north", "east", "down",
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ..plotting import save_figure
+    from airshipsim.viz.plots import save_figure
 
     traj, record = result.trajectory, result.record
     fig, axes = plt.subplots(len(channels), 1, figsize=(7, 1.8 * len(channels)), sharex=True)

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import least_squares
 
-from .output_error import STATE_CHANNELS, OutputError, get_path, set_path
+from airshipsim.analysis.output_error import STATE_CHANNELS, OutputError, get_path, set_path
 
 __all__ = [
     "Parameter",

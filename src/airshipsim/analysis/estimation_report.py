@@ -103,8 +103,8 @@ def _cost_figure(grid):
 def write_report(result, out_dir, grid=None):
     """Write the tables and figures of ``result`` (a ``FitResult`` with its problem) to
     ``out_dir`` (created). Returns ``(figure paths {name: Path}, numbers dict)``."""
-    from ..io.atomic import atomic_path, write_text_atomic
-    from ..plotting import save_figure
+    from airshipsim.atomic import atomic_path, write_text_atomic
+    from airshipsim.viz.plots import save_figure
 
     if result.problem is None:
         raise ValueError("write_report: the FitResult carries no problem (made by fit/summarize)")

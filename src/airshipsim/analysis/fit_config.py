@@ -109,7 +109,7 @@ def _count(file, key, value):
 
 
 def _record(file, base, i, table):
-    from ..io.records import ColumnMap, derive_rates, read_record
+    from airshipsim.io.records import ColumnMap, derive_rates, read_record
 
     where = f"records[{i}]"
     _check_keys(file, where, table, _RECORD)
@@ -143,7 +143,7 @@ def _record(file, base, i, table):
 
 
 def _parameter(file, i, table, method):
-    from .estimation import Parameter
+    from airshipsim.analysis.estimation import Parameter
 
     where = f"parameters[{i}]"
     _check_keys(file, where, table, _PARAMETER)
@@ -169,8 +169,8 @@ def _parameter(file, i, table, method):
 
 
 def _contact(file, table):
-    from ..forces.contact import ContactParameters, WallContact
-    from ..forces.contact_geometry import make_walls, plane, sphere_shape, stack_shapes
+    from airshipsim.forces.contact import ContactParameters, WallContact
+    from airshipsim.forces.contact_geometry import make_walls, plane, sphere_shape, stack_shapes
 
     _check_keys(file, "contact", table, _CONTACT)
     try:
@@ -254,7 +254,7 @@ def load_fit_config(path) -> FitConfig:
 
 def run_fit_config(config: FitConfig):
     """``(FitResult, GridResult or None)`` of a parsed configuration."""
-    from .estimation import fit, grid_search
+    from airshipsim.analysis.estimation import fit, grid_search
 
     try:
         if config.method == "grid":

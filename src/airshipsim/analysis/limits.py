@@ -27,8 +27,8 @@ def input_limits(model) -> dict:
     surface limit), blowers, valves and payload releases ``[0, 1]``; every other input is
     unbounded.
     """
-    from ..forces.aerodynamics.hull_fin import SurfaceAero
-    from ..forces.propulsion import Rotor, Thruster
+    from airshipsim.forces.aerodynamics.hull_fin import SurfaceAero
+    from airshipsim.forces.propulsion import Rotor, Thruster
 
     names = model.input_names
     limits = {name: (-math.inf, math.inf) for name in names}

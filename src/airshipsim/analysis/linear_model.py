@@ -134,7 +134,7 @@ class LinearModel:
 
     def modes(self, **kwargs) -> list:
         """The modes of ``A`` (``analysis.modes.modes``; keyword arguments passed on)."""
-        from .modes import modes
+        from airshipsim.analysis.modes import modes
 
         return modes(self, **kwargs)
 

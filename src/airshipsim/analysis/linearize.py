@@ -29,9 +29,12 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ..dynamics import derivatives
-from ..environment.environment import Environment
-from ..frames import (
+from airshipsim.analysis.linear_model import LinearModel
+from airshipsim.build.model import build_model
+from airshipsim.core.dynamics import derivatives
+from airshipsim.core.model import Model
+from airshipsim.environment.environment import Environment
+from airshipsim.frames import (
     euler_to_quat,
     quat_conjugate,
     quat_multiply,
@@ -40,9 +43,7 @@ from ..frames import (
     quat_to_rotation_vector,
     rotation_vector_to_quat,
 )
-from ..model import Model, build_model
-from ..trajectory import output_channels
-from .linear_model import LinearModel
+from airshipsim.sim.trajectory import output_channels
 
 __all__ = ["linearize", "state_form", "operating_point", "FORMS"]
 

@@ -76,7 +76,7 @@ def set_path(obj, path, value):
 def _channels(xs, lay, names):
     """Channels of saved states (position, Euler angles, velocities, rates); the heading
     unwrapped (a spin compares turn by turn), as is the measured one."""
-    from ..frames import quat_to_euler
+    from airshipsim.frames import quat_to_euler
 
     euler = jax.vmap(quat_to_euler)(xs[:, lay.slice("q_nb")])
     cols = {"north": xs[:, 0], "east": xs[:, 1], "down": xs[:, 2]}
@@ -109,7 +109,7 @@ class OutputError:
         self, spec, records, parameters, env, channels, sigma, substeps, dt=None, *,
         scenario=None, forces=None, vehicle=None, method="rk4",
     ):  # fmt: skip
-        from ..environment.environment import Environment
+        from airshipsim.environment.environment import Environment
 
         unknown = [c for c in channels if c not in STATE_CHANNELS]
         if unknown:
@@ -144,7 +144,7 @@ class OutputError:
         """One model per record at ``theta``. The vehicle models are rebuilt only when a
         spec parameter changed; scenario forces are appended to them (they do not touch the
         mass properties), so a scenario-only grid builds the vehicle once."""
-        from ..model import build_model
+        from airshipsim.build.model import build_model
 
         spec, scenario, key = self.spec, self.scenario, []
         for par, v in zip(self.parameters, theta, strict=True):
@@ -177,8 +177,8 @@ class OutputError:
 
     def simulation(self, model, record):
         """``(run, x0, schedule)``: ``run(model, x0, schedule)`` gives the channels."""
-        from ..inputs import InputSchedule
-        from ..simulate import integrate
+        from airshipsim.sim.inputs import InputSchedule
+        from airshipsim.sim.simulate import integrate
 
         step, index = self._grid(record)
         x0 = record.initial_state().to_state(model)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ..plotting import save_figure
+from airshipsim.viz.plots import save_figure
 
 __all__ = ["plot_root_locus"]
 

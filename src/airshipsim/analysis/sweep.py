@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .linear_model import LinearModel
-from .linearize import linearize, operating_point
-from .modes import ZERO_TOL, modes
+from airshipsim.analysis.linear_model import LinearModel
+from airshipsim.analysis.linearize import linearize, operating_point
+from airshipsim.analysis.modes import ZERO_TOL, modes
 
 __all__ = ["mode_sweep"]
 

@@ -33,20 +33,21 @@ import jax.numpy as jnp
 import numpy as np
 from scipy.optimize import least_squares
 
-from ..dynamics import derivatives
-from ..environment.environment import Environment
-from ..frames import euler_to_quat, matvec, quat_to_dcm
-from ..inputs import InitialState
-from ..model import Model, build_model
-from .limits import input_limits
-from .trim_report import failure_message
-from .trim_variables import (
+from airshipsim.analysis.limits import input_limits
+from airshipsim.analysis.trim_report import failure_message
+from airshipsim.analysis.trim_variables import (
     ATTITUDE,
     TrimVariable,
     default_trim_variables,
     surface_trim_groups,
     trim_variables,
 )
+from airshipsim.build.model import build_model
+from airshipsim.core.dynamics import derivatives
+from airshipsim.core.model import Model
+from airshipsim.environment.environment import Environment
+from airshipsim.frames import euler_to_quat, matvec, quat_to_dcm
+from airshipsim.sim.inputs import InitialState
 
 __all__ = [
     "trim",

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from .limits import input_limits
-from .trim_variables import ATTITUDE
+from airshipsim.analysis.limits import input_limits
+from airshipsim.analysis.trim_variables import ATTITUDE
 
 __all__ = ["failure_message"]
 
@@ -64,7 +64,7 @@ def failure_message(result, model, kind, variables, retry, airspeed):
 def _largest_airspeed(model, kind, airspeed, retry, iterations=40):
     """Bisection on the airspeed between a trimmable fraction of it and it [m/s]."""
 
-    from .trim import trim
+    from airshipsim.analysis.trim import trim
 
     def ok(v):
         return trim(model, kind, airspeed=v, raise_on_failure=False, **retry).success

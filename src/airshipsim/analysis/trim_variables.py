@@ -8,7 +8,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from .limits import input_limits
+from airshipsim.analysis.limits import input_limits
 
 __all__ = ["TrimVariable", "default_trim_variables", "surface_trim_groups", "trim_variables"]
 
@@ -73,7 +73,7 @@ def default_trim_variables(model, kind="level") -> list:
 
 def surface_trim_groups(model):
     """``elevator``, ``rudder``, ``aileron`` groups of individually commanded surfaces."""
-    from ..forces.aerodynamics.hull_fin import SurfaceAero
+    from airshipsim.forces.aerodynamics.hull_fin import SurfaceAero
 
     names = model.input_names
     out = []

@@ -13,10 +13,10 @@ See docs/control.md.
 - ``lqr``: ``lqr_gain``, ``euler_state``, ``LQRController``, ``ScheduledLQR``.
 """
 
-from .autopilots import AltitudeHold, Autopilot, HeadingHold, Hold, VelocityHold
-from .common import AirVelocity, input_gains, input_indices, wrap_angle
-from .function import FunctionController
-from .lqr import (
+from airshipsim.control.autopilots import AltitudeHold, Autopilot, HeadingHold, Hold, VelocityHold
+from airshipsim.control.common import AirVelocity, input_gains, input_indices, wrap_angle
+from airshipsim.control.function import FunctionController
+from airshipsim.control.lqr import (
     EULER_STATE_NAMES,
     LQRController,
     ScheduledLQR,
@@ -24,8 +24,8 @@ from .lqr import (
     euler_state,
     lqr_gain,
 )
-from .pid import ANTI_WINDUP, PID, PIDState
-from .waypoint import SEED_000_GAINS, WaypointPD
+from airshipsim.control.pid import ANTI_WINDUP, PID, PIDState
+from airshipsim.control.waypoint import SEED_000_GAINS, WaypointPD
 
 __all__ = [
     "ANTI_WINDUP",

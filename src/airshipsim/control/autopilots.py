@@ -21,10 +21,10 @@ import equinox as eqx
 import jax
 import jax.numpy as jnp
 
-from ..environment.environment import Environment
-from ..inputs import Controller
-from .common import AirVelocity, input_gains, rigid_body_parts, wrap_angle
-from .pid import PID, PIDState
+from airshipsim.control.common import AirVelocity, input_gains, rigid_body_parts, wrap_angle
+from airshipsim.control.pid import PID, PIDState
+from airshipsim.core.controller import Controller
+from airshipsim.environment.environment import Environment
 
 __all__ = ["Hold", "VelocityHold", "HeadingHold", "AltitudeHold", "Autopilot"]
 

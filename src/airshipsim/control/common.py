@@ -12,10 +12,10 @@ import equinox as eqx
 import jax
 import jax.numpy as jnp
 
-from ..dynamics import flight_state
-from ..environment.environment import Environment
-from ..frames import quat_to_euler
-from ..state import RIGID_BODY_LAYOUT
+from airshipsim.core.dynamics import flight_state
+from airshipsim.environment.environment import Environment
+from airshipsim.frames import quat_to_euler
+from airshipsim.state import RIGID_BODY_LAYOUT
 
 __all__ = [
     "body_x_heading",

@@ -9,7 +9,7 @@ import equinox as eqx
 import jax
 import jax.numpy as jnp
 
-from ..inputs import Controller
+from airshipsim.core.controller import Controller
 
 __all__ = ["FunctionController"]
 

@@ -20,10 +20,10 @@ import jax.numpy as jnp
 import numpy as np
 import scipy.linalg
 
-from ..environment.environment import Environment
-from ..inputs import Controller
-from ..state import RIGID_BODY_LAYOUT
-from .common import AirVelocity, rigid_body_parts, wrap_angle
+from airshipsim.control.common import AirVelocity, rigid_body_parts, wrap_angle
+from airshipsim.core.controller import Controller
+from airshipsim.environment.environment import Environment
+from airshipsim.state import RIGID_BODY_LAYOUT
 
 __all__ = [
     "EULER_STATE_NAMES",

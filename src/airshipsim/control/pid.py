@@ -27,7 +27,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from .common import wrap_angle
+from airshipsim.control.common import wrap_angle
 
 __all__ = ["PID", "PIDState", "ANTI_WINDUP"]
 

@@ -46,11 +46,11 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ..forces.propulsion import Thruster
-from ..frames import dot
-from ..inputs import Controller
-from ..state import RIGID_BODY_LAYOUT
-from .common import body_x_heading, input_indices, rigid_body_parts
+from airshipsim.control.common import body_x_heading, input_indices, rigid_body_parts
+from airshipsim.core.controller import Controller
+from airshipsim.forces.propulsion import Thruster
+from airshipsim.frames import dot
+from airshipsim.state import RIGID_BODY_LAYOUT
 
 __all__ = ["WaypointPD", "SEED_000_GAINS"]
 

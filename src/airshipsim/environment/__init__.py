@@ -1,10 +1,15 @@
 """Environment models: atmosphere, gravity and wind."""
 
-from .atmosphere import Air, ConstantDensityAtmosphere, StandardAtmosphere, isa
-from .environment import Environment
-from .gravity import STANDARD_GRAVITY, ConstantGravity, InverseSquareGravity
-from .wind import CALM, FunctionWind, SteadyWind, UniformWind, Wind
-from .wind_fields import (
+from airshipsim.environment.atmosphere import (
+    Air,
+    ConstantDensityAtmosphere,
+    StandardAtmosphere,
+    isa,
+)
+from airshipsim.environment.environment import Environment
+from airshipsim.environment.gravity import STANDARD_GRAVITY, ConstantGravity, InverseSquareGravity
+from airshipsim.environment.wind import CALM, FunctionWind, SteadyWind, UniformWind, Wind
+from airshipsim.environment.wind_fields import (
     DiscreteGust,
     DrydenTurbulence,
     LinearShear,

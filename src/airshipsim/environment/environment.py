@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import equinox as eqx
 
-from .atmosphere import StandardAtmosphere
-from .gravity import ConstantGravity
-from .wind import SteadyWind, Wind
+from airshipsim.environment.atmosphere import StandardAtmosphere
+from airshipsim.environment.gravity import ConstantGravity
+from airshipsim.environment.wind import SteadyWind, Wind
 
 __all__ = ["Environment"]
 

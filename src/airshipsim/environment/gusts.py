@@ -21,7 +21,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from .wind import Wind
+from airshipsim.environment.wind import Wind
 
 __all__ = ["DiscreteGust", "one_minus_cosine"]
 

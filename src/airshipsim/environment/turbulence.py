@@ -81,8 +81,8 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ..frames import dot, matvec
-from .wind import Wind
+from airshipsim.environment.wind import Wind
+from airshipsim.frames import dot, matvec
 
 __all__ = [
     "DrydenParameters",

@@ -36,9 +36,14 @@ from __future__ import annotations
 import jax
 import jax.numpy as jnp
 
-from .gusts import DiscreteGust
-from .turbulence import DrydenTurbulence, dryden_correlation, dryden_parameters, dryden_psd
-from .wind import Wind
+from airshipsim.environment.gusts import DiscreteGust
+from airshipsim.environment.turbulence import (
+    DrydenTurbulence,
+    dryden_correlation,
+    dryden_parameters,
+    dryden_psd,
+)
+from airshipsim.environment.wind import Wind
 
 __all__ = [
     "DiscreteGust",

@@ -1,10 +1,22 @@
 """Force models: each a pure function returning a body-axis wrench ``[X, Y, Z, L, M, N]``
 [N, N m] about the body origin."""
 
-from .aerostatics import buoyancy_wrench, fluid_acceleration_wrench, gravity_wrench, heaviness
-from .broad_phase import ContactOverflowError, SpherePairs, all_pairs, check_overflow, grid_pairs
-from .contact import ContactParameters, WallContact, contact_law, contact_wrenches
-from .contact_geometry import (
+from airshipsim.fleet.contacts import FleetContacts
+from airshipsim.forces.aerostatics import (
+    buoyancy_wrench,
+    fluid_acceleration_wrench,
+    gravity_wrench,
+    heaviness,
+)
+from airshipsim.forces.broad_phase import (
+    ContactOverflowError,
+    SpherePairs,
+    all_pairs,
+    check_overflow,
+    grid_pairs,
+)
+from airshipsim.forces.contact import ContactParameters, WallContact, contact_law, contact_wrenches
+from airshipsim.forces.contact_geometry import (
     CollisionShapes,
     Walls,
     box,
@@ -18,11 +30,10 @@ from .contact_geometry import (
     sphere_shape,
     stack_shapes,
 )
-from .context import FlightState, air_velocity_at
-from .drag import QuadraticDrag
-from .external import ExternalWrench
-from .fleet_contacts import FleetContacts
-from .propulsion import PropulsionSet, Rotor, Thruster
+from airshipsim.forces.context import FlightState, air_velocity_at
+from airshipsim.forces.drag import QuadraticDrag
+from airshipsim.forces.external import ExternalWrench
+from airshipsim.forces.propulsion import PropulsionSet, Rotor, Thruster
 
 __all__ = [
     "ExternalWrench",

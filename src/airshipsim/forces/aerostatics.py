@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import jax.numpy as jnp
 
-from ..frames import force_wrench
+from airshipsim.frames import force_wrench
 
 __all__ = ["gravity_wrench", "buoyancy_wrench", "fluid_acceleration_wrench", "heaviness"]
 
@@ -77,7 +77,7 @@ def heaviness(model, altitude, env=None):
     jax.Array
         ``(m - rho(h) V) g(h)`` [N]; its negative is the net (static) lift.
     """
-    from ..environment.environment import Environment
+    from airshipsim.environment.environment import Environment
 
     env = env if env is not None else Environment()
     h = jnp.asarray(altitude, dtype=float)

@@ -32,8 +32,8 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ..frames import dot
-from .contact_geometry import CollisionShapes, as_dcm, world_centres
+from airshipsim.forces.contact_geometry import CollisionShapes, as_dcm, world_centres
+from airshipsim.frames import dot
 
 __all__ = [
     "ContactOverflowError",

@@ -56,10 +56,8 @@ import equinox as eqx
 import jax
 import jax.numpy as jnp
 
-from ..frames import dot, matvec
-from ..lanes import lane_vmap
-from .broad_phase import SpherePairs, all_pairs
-from .contact_geometry import (
+from airshipsim.forces.broad_phase import SpherePairs, all_pairs
+from airshipsim.forces.contact_geometry import (
     CollisionShapes,
     Walls,
     as_dcm,
@@ -70,7 +68,9 @@ from .contact_geometry import (
     unit_or,
     world_centres,
 )
-from .context import FlightState
+from airshipsim.forces.context import FlightState
+from airshipsim.frames import dot, matvec
+from airshipsim.lanes import lane_vmap
 
 __all__ = [
     "LAWS",

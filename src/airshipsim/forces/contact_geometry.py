@@ -33,7 +33,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ..frames import dot
+from airshipsim.frames import dot
 
 __all__ = [
     "CollisionShapes",
@@ -267,7 +267,7 @@ def as_dcm(attitude):
     quaternions off the unit sphere by O((h omega)^2), and the contacts rely on ``R`` being
     orthonormal (``R^T`` as its inverse, ``docs/contact.md``).
     """
-    from ..frames import quat_to_dcm
+    from airshipsim.frames import quat_to_dcm
 
     attitude = jnp.asarray(attitude, dtype=float)
     if attitude.shape[-1] == 4:

@@ -13,8 +13,8 @@ from typing import Any, NamedTuple
 import jax
 import jax.numpy as jnp
 
-from ..environment.atmosphere import Air
-from ..frames import matvec
+from airshipsim.environment.atmosphere import Air
+from airshipsim.frames import matvec
 
 __all__ = ["FlightState", "air_velocity_at", "air_velocities_at"]
 
@@ -77,7 +77,7 @@ def air_velocities_at(s: FlightState, r_b):
     In a steady uniform wind every point shares the centre-of-volume relative velocity, so
     ``v_r(P) = v_r(O) + omega x r`` with no wind lookups (the fast path of the hot loop).
     """
-    from ..environment.wind import SteadyWind
+    from airshipsim.environment.wind import SteadyWind
 
     r_b = jnp.asarray(r_b)
     omega = jnp.broadcast_to(s.nu[3:], r_b.shape)

@@ -11,8 +11,8 @@ import equinox as eqx
 import jax
 import jax.numpy as jnp
 
-from ..frames import transport_wrench
-from .context import FlightState
+from airshipsim.forces.context import FlightState
+from airshipsim.frames import transport_wrench
 
 __all__ = ["QuadraticDrag"]
 

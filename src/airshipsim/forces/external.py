@@ -7,7 +7,7 @@ from collections.abc import Callable
 import equinox as eqx
 import jax.numpy as jnp
 
-from .context import FlightState
+from airshipsim.forces.context import FlightState
 
 __all__ = ["ExternalWrench"]
 

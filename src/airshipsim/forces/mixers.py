@@ -53,7 +53,7 @@ def quad_rotors(
     -------
     tuple of Rotor
     """
-    from .propulsion import Rotor
+    from airshipsim.forces.propulsion import Rotor
 
     centre = np.asarray(centre, dtype=float)
     rotors = []

@@ -37,14 +37,14 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ..frames import dot, force_wrench
-from .context import FlightState
-from .mixers import (  # the mixers of the layouts below, re-exported
+from airshipsim.forces.context import FlightState
+from airshipsim.forces.mixers import (
     differential_pair_mixing,
     quad_rotor_allocation,
     quad_rotor_speeds,
     quad_rotors,
 )
+from airshipsim.frames import dot, force_wrench
 
 __all__ = [
     "Thruster",

@@ -20,7 +20,7 @@ import numpy as np
 import pandas as pd
 from scipy.spatial.transform import Rotation
 
-from .records import FRAMES, UNITS, FlightRecord
+from airshipsim.io.records import FRAMES, UNITS, FlightRecord
 
 __all__ = ["MarkerSet", "kabsch", "read_c3d", "write_c3d_markers"]
 

@@ -131,7 +131,7 @@ class FlightRecord:
 
     def initial_state(self):
         """The first sample as an ``InitialState`` (needs velocities and rates)."""
-        from ..inputs import InitialState
+        from airshipsim.sim.inputs import InitialState
 
         missing = [c for c in (*VELOCITY, *RATES) if c not in self.data]
         if missing:

@@ -23,11 +23,11 @@ from typing import NamedTuple
 import numpy as np
 import pandas as pd
 
-from ..environment import ConstantDensityAtmosphere, ConstantGravity, Environment
-from ..frames import quat_to_euler
-from ..inputs import InitialState
-from ..simulate import simulate
-from ..vehicle.io import load_vehicle
+from airshipsim.environment import ConstantDensityAtmosphere, ConstantGravity, Environment
+from airshipsim.frames import quat_to_euler
+from airshipsim.sim.inputs import InitialState
+from airshipsim.sim.simulate import simulate
+from airshipsim.vehicle.io import load_vehicle
 
 __all__ = [
     "SAMPLE_RATE",
@@ -209,8 +209,8 @@ def replay(
     Trajectory
         At the flight's sample times.
     """
-    from ..model import build_model
-    from ..trajectory import Trajectory
+    from airshipsim.build.model import build_model
+    from airshipsim.sim.trajectory import Trajectory
 
     model = build_model(rgblimp_vehicle(flight.rb, spec))
     thrust = {"thrust_left": flight.thrust_left, "thrust_right": flight.thrust_right}

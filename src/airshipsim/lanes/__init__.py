@@ -23,8 +23,8 @@ import functools
 import jax
 import numpy as np
 
-from .graph import emit
-from .interpret import Context, Lanes, Stacked, run_jaxpr
+from airshipsim.lanes.graph import emit
+from airshipsim.lanes.interpret import Context, Lanes, Stacked, run_jaxpr
 
 __all__ = ["lane_vmap"]
 

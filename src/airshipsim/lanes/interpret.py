@@ -20,9 +20,9 @@ import numpy as np
 from jax import lax
 from jax.extend import core as jcore
 
-from . import lookup
-from .graph import Node, emit, lane_value
-from .simplify import fold
+from airshipsim.lanes import lookup
+from airshipsim.lanes.graph import Node, emit, lane_value
+from airshipsim.lanes.simplify import fold
 
 __all__ = ["Lanes", "Stacked", "Context", "run_jaxpr"]
 

@@ -24,7 +24,7 @@ import jax.numpy as jnp
 import numpy as np
 from jax import lax
 
-from .graph import Node
+from airshipsim.lanes.graph import Node
 
 __all__ = ["TAKE", "dynamic_slice", "gather"]
 

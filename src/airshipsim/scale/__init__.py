@@ -5,12 +5,21 @@ them chunk by chunk (vmapped JAX), streams each chunk to Parquet and returns the
 table and its statistics. See docs/scale.md.
 """
 
-from .backends import DaskBackend, LocalBackend
-from .distributions import Choice, Dispersion, Grid, Integers, LogNormal, Normal, RunPlan, Uniform
-from .metrics import Metric, parse_metric
-from .runner import SweepResult, read_results, run_sweep, statistics
-from .scenario import EnvironmentSetup, Scenario, TrimSetup, TurbulenceSetup
-from .sweep import Sweep
+from airshipsim.scale.backends import DaskBackend, LocalBackend
+from airshipsim.scale.distributions import (
+    Choice,
+    Dispersion,
+    Grid,
+    Integers,
+    LogNormal,
+    Normal,
+    RunPlan,
+    Uniform,
+)
+from airshipsim.scale.metrics import Metric, parse_metric
+from airshipsim.scale.runner import SweepResult, read_results, run_sweep, statistics
+from airshipsim.scale.scenario import EnvironmentSetup, Scenario, TrimSetup, TurbulenceSetup
+from airshipsim.scale.sweep import Sweep
 
 __all__ = [
     "Choice",

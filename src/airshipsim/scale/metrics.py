@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import jax.numpy as jnp
 
-from ..analysis.output_error import STATE_CHANNELS, _channels
+from airshipsim.analysis.output_error import STATE_CHANNELS, _channels
 
 __all__ = ["Metric", "STATISTICS", "channel_table", "parse_metric"]
 

@@ -21,9 +21,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..io.atomic import write_bytes_atomic, write_text_atomic
-from .backends import as_backend
-from .sweep import Sweep
+from airshipsim.atomic import write_bytes_atomic, write_text_atomic
+from airshipsim.scale.backends import as_backend
+from airshipsim.scale.sweep import Sweep
 
 __all__ = ["run_sweep", "SweepResult", "statistics", "read_results", "QUANTILES"]
 

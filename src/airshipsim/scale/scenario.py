@@ -25,9 +25,10 @@ from dataclasses import dataclass
 import equinox as eqx
 import numpy as np
 
-from ..analysis.output_error import get_path, set_path
-from ..batch import stack_models, stack_trees
-from ..environment import (
+from airshipsim.analysis.output_error import get_path, set_path
+from airshipsim.build.model import build_model
+from airshipsim.core.controller import Controller
+from airshipsim.environment import (
     ConstantDensityAtmosphere,
     ConstantGravity,
     DrydenTurbulence,
@@ -36,12 +37,12 @@ from ..environment import (
     SteadyWind,
     SumWind,
 )
-from ..frames import euler_to_quat
-from ..inputs import Controller, InitialState, InputSchedule
-from ..model import build_model
-from ..simulate import METHODS, _steps
-from ..state import RIGID_BODY_LAYOUT
-from ..vehicle import SpecError, VehicleSpec
+from airshipsim.frames import euler_to_quat
+from airshipsim.sim.batch import stack_models, stack_trees
+from airshipsim.sim.inputs import InitialState, InputSchedule
+from airshipsim.sim.simulate import METHODS, _steps
+from airshipsim.state import RIGID_BODY_LAYOUT
+from airshipsim.vehicle import SpecError, VehicleSpec
 
 __all__ = [
     "Scenario",
@@ -170,7 +171,7 @@ class TrimSetup:
     turn_rate: float = 0.0
 
     def __post_init__(self):
-        from ..analysis.trim import KINDS
+        from airshipsim.analysis.trim import KINDS
 
         if self.kind not in KINDS:
             raise ValueError(f"TrimSetup.kind must be one of {KINDS}, got {self.kind!r}")
@@ -182,7 +183,7 @@ class TrimSetup:
 
     def solve(self, model, env):
         """``(x, u)`` of the trim, or ``None`` with the solver's message if there is none."""
-        from ..analysis.trim import trim
+        from airshipsim.analysis.trim import trim
 
         try:
             op = trim(
@@ -240,7 +241,7 @@ class Scenario:
 
     def __post_init__(self):
         if not isinstance(self.vehicle, VehicleSpec):
-            from ..vehicle import load_vehicle
+            from airshipsim.vehicle import load_vehicle
 
             object.__setattr__(self, "vehicle", load_vehicle(self.vehicle))
         if self.method not in METHODS:

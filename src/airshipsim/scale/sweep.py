@@ -21,11 +21,11 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ..integrators import advance, initial_carry
-from ..simulate import _settings
-from .distributions import Grid, RunPlan
-from .metrics import Metric, channel_names, channel_table
-from .scenario import ChunkInputs, Scenario
+from airshipsim.core.integrators import advance, initial_carry
+from airshipsim.scale.distributions import Grid, RunPlan
+from airshipsim.scale.metrics import Metric, channel_names, channel_table
+from airshipsim.scale.scenario import ChunkInputs, Scenario
+from airshipsim.sim.simulate import _settings
 
 __all__ = ["Sweep", "MEMORY_BUDGET"]
 
@@ -162,7 +162,7 @@ class Sweep:
 def _check_trim_plan(trim, plan):
     """The kinds a plan can draw (``trim.kind`` by grid or choice) are trim kinds, and each
     dispersed flight condition is used by one of them (``analysis.trim.CONDITIONS``)."""
-    from ..analysis.trim import CONDITIONS, KINDS
+    from airshipsim.analysis.trim import CONDITIONS, KINDS
 
     kinds = {trim.kind}
     for p in (*plan.grids, *plan.dispersions):
@@ -241,7 +241,7 @@ def _group(inputs, start, size):
 
 def _holds_environment(controller) -> bool:
     """Whether ``controller`` carries an ``Environment`` (fixed when it was built)."""
-    from ..environment import Environment
+    from airshipsim.environment import Environment
 
     is_env = lambda x: isinstance(x, Environment)
     leaves = jax.tree_util.tree_leaves(controller, is_leaf=is_env)

@@ -1,16 +1,22 @@
 """Vehicle descriptions: dataclasses, TOML files, mass properties."""
 
-from . import added_mass
-from .added_mass import (
+from airshipsim.vehicle import added_mass
+from airshipsim.vehicle.added_mass import (
     EllipsoidFactors,
     ellipsoid_added_mass,
     ellipsoid_factors,
     spheroid_factors,
     strip_theory_added_mass,
 )
-from .io import dump_vehicle, load_vehicle, load_vehicle_text, preset_names, save_vehicle
-from .mass import parallel_axis, rigid_body_properties
-from .spec import (
+from airshipsim.vehicle.io import (
+    dump_vehicle,
+    load_vehicle,
+    load_vehicle_text,
+    preset_names,
+    save_vehicle,
+)
+from airshipsim.vehicle.mass import parallel_axis, rigid_body_properties
+from airshipsim.vehicle.spec import (
     AddedMass,
     Ballast,
     Body,
@@ -28,7 +34,7 @@ from .spec import (
     Thruster,
     VehicleSpec,
 )
-from .validation import SpecError, VehicleFileError
+from airshipsim.vehicle.validation import SpecError, VehicleFileError
 
 __all__ = [
     "EllipsoidFactors",

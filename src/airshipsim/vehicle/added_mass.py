@@ -12,14 +12,14 @@ Numer. Algorithms 10, 13-26; Fossen (2021) *Handbook of Marine Craft Hydrodynami
 
 from __future__ import annotations
 
-from .lamb import (
+from airshipsim.vehicle.lamb import (
     EllipsoidFactors,
     ellipsoid_added_mass,
     ellipsoid_factors,
     spheroid_factors,
     tuckerman_coefficients,
 )
-from .strip_theory import cruciform_roll_factor, strip_theory_added_mass
+from airshipsim.vehicle.strip_theory import cruciform_roll_factor, strip_theory_added_mass
 
 __all__ = [
     "EllipsoidFactors",

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .validation import SpecError, as_choice, as_float, as_matrix, as_vector3
+from airshipsim.vehicle.validation import SpecError, as_choice, as_float, as_matrix, as_vector3
 
 __all__ = ["AddedMass", "ADDED_MASS_METHODS", "added_mass_matrix"]
 
@@ -107,13 +107,13 @@ def added_mass_matrix(spec):
         volume for ``"explicit"``, the centre of volume for ``"ellipsoid"``, the nose for
         ``"strip_theory"``.
     """
-    from ..environment.atmosphere import isa
+    from airshipsim.environment.atmosphere import isa
 
     table, env = spec.added_mass, spec.envelope
     if table.method == "explicit":
         point = table.point if table.point is not None else env.centre_of_volume
         return np.asarray(table.matrix, dtype=float), np.asarray(point, dtype=float)
-    from . import added_mass as am
+    from airshipsim.vehicle import added_mass as am
 
     density = float(isa(table.reference_altitude).density)
     hull = env.hull

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .validation import SpecError, as_choice, as_float, as_matrix, as_vector3
+from airshipsim.vehicle.validation import SpecError, as_choice, as_float, as_matrix, as_vector3
 
 __all__ = ["PolynomialAerodynamics", "POLYNOMIAL_CHANNELS", "DAMPING_AXES", "MAX_POWER"]
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .validation import SpecError, as_choice, as_float, as_vector3
+from airshipsim.vehicle.validation import SpecError, as_choice, as_float, as_vector3
 
 __all__ = [
     "ConstantDrag",
@@ -206,7 +206,7 @@ class SimpleAero:
             raise SpecError("aerodynamics", "parameters", "must be a table of model parameters")
         _set(self, "parameters", dict(self.parameters or {}))
         if self.point is not None:
-            from .validation import as_vector3
+            from airshipsim.vehicle.validation import as_vector3
 
             _set(self, "point", as_vector3("aerodynamics", "point", self.point))
         if self.controls and self.model not in ("coefficients", "derivatives"):

@@ -11,9 +11,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .fins import FIN_LAYOUTS, Fin, FinSet
-from .parts import Box, EllipsoidBody
-from .validation import SpecError, as_choice, as_float, as_vector3
+from airshipsim.vehicle.fins import FIN_LAYOUTS, Fin, FinSet
+from airshipsim.vehicle.parts import Box, EllipsoidBody
+from airshipsim.vehicle.validation import SpecError, as_choice, as_float, as_vector3
 
 __all__ = ["Fins", "Gondola", "Thruster", "Rotor", "Ballast", "Actuators", "GONDOLA_SHAPES"]
 

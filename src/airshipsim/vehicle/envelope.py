@@ -17,9 +17,16 @@ from functools import cached_property
 
 import numpy as np
 
-from .hulls import DoubleEllipsoid, Ellipsoid, ProlateSpheroid, Sphere
-from .profiles import ProfileHull, standard_hull
-from .validation import SpecError, as_choice, as_float, as_matrix, as_vector3, check_inertia
+from airshipsim.vehicle.hulls import DoubleEllipsoid, Ellipsoid, ProlateSpheroid, Sphere
+from airshipsim.vehicle.profiles import ProfileHull, standard_hull
+from airshipsim.vehicle.validation import (
+    SpecError,
+    as_choice,
+    as_float,
+    as_matrix,
+    as_vector3,
+    check_inertia,
+)
 
 __all__ = ["Envelope", "Gas", "SHAPES", "GASES", "MOLAR_MASS", "gas_density"]
 
@@ -98,7 +105,7 @@ class Gas:
 
     def density(self) -> float:
         """Gas density at the fill condition [kg/m^3]."""
-        from ..environment.atmosphere import isa
+        from airshipsim.environment.atmosphere import isa
 
         air = isa(self.altitude)
         pressure = float(air.pressure) + self.superpressure

@@ -17,16 +17,11 @@ from typing import NamedTuple
 import numpy as np
 from scipy import integrate
 
-from .hull_base import (
-    _finite,
-    _mass,
-    _nonnegative,
-    _positive,
-)
-from .hulls import Ellipsoid
-from .mass import parallel_axis
-from .parts import rotate_inertia
-from .validation import SpecError, as_choice, as_float
+from airshipsim.vehicle.hull_base import _finite, _mass, _nonnegative, _positive
+from airshipsim.vehicle.hulls import Ellipsoid
+from airshipsim.vehicle.mass import parallel_axis
+from airshipsim.vehicle.parts import rotate_inertia
+from airshipsim.vehicle.validation import SpecError, as_choice, as_float
 
 __all__ = ["Fin", "FinSet", "FinMass", "FIN_LAYOUTS"]
 

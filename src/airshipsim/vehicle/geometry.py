@@ -35,11 +35,11 @@ Utilities: ``solid_box_inertia``, ``thin_plate_inertia``, ``rotate_inertia``,
 
 from __future__ import annotations
 
-from .fins import FIN_LAYOUTS, Fin, FinMass, FinSet
-from .hull_base import AxisymmetricHull, HullIntegrals
-from .hulls import DoubleEllipsoid, Ellipsoid, ProlateSpheroid, Sphere
-from .mass import parallel_axis
-from .parts import (
+from airshipsim.vehicle.fins import FIN_LAYOUTS, Fin, FinMass, FinSet
+from airshipsim.vehicle.hull_base import AxisymmetricHull, HullIntegrals
+from airshipsim.vehicle.hulls import DoubleEllipsoid, Ellipsoid, ProlateSpheroid, Sphere
+from airshipsim.vehicle.mass import parallel_axis
+from airshipsim.vehicle.parts import (
     Box,
     EllipsoidBody,
     rotate_inertia,
@@ -47,7 +47,7 @@ from .parts import (
     solid_box_inertia,
     thin_plate_inertia,
 )
-from .profiles import GERTLER_PROFILES, GertlerHull, ProfileHull, standard_hull
+from airshipsim.vehicle.profiles import GERTLER_PROFILES, GertlerHull, ProfileHull, standard_hull
 
 __all__ = [
     "AxisymmetricHull",

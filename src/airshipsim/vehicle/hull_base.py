@@ -25,7 +25,7 @@ from typing import NamedTuple
 import numpy as np
 from scipy import integrate, optimize
 
-from .validation import SpecError, as_float
+from airshipsim.vehicle.validation import SpecError, as_float
 
 __all__ = ["AxisymmetricHull", "HullIntegrals"]
 

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import special
 
-from .hull_base import (
+from airshipsim.vehicle.hull_base import (
     PI,
     AxisymmetricHull,
     _mass,
@@ -18,7 +18,7 @@ from .hull_base import (
     _spheroid_area,
     _store,
 )
-from .validation import SpecError
+from airshipsim.vehicle.validation import SpecError
 
 __all__ = ["Sphere", "ProlateSpheroid", "DoubleEllipsoid", "Ellipsoid"]
 

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import tomli_w
 
-from .spec import (
+from airshipsim.vehicle.spec import (
     AERODYNAMIC_MODELS,
     Actuators,
     AddedMass,
@@ -31,7 +31,7 @@ from .spec import (
     Thruster,
     VehicleSpec,
 )
-from .validation import SpecError, VehicleFileError
+from airshipsim.vehicle.validation import SpecError, VehicleFileError
 
 __all__ = ["load_vehicle", "load_vehicle_text", "dump_vehicle", "save_vehicle", "preset_names"]
 
@@ -193,6 +193,6 @@ def dump_vehicle(spec: VehicleSpec) -> str:
 
 def save_vehicle(spec: VehicleSpec, path) -> Path:
     """Write a vehicle file atomically (temporary file in the same folder, then rename)."""
-    from ..io.atomic import write_text_atomic
+    from airshipsim.atomic import write_text_atomic
 
     return write_text_atomic(path, dump_vehicle(spec))

@@ -15,7 +15,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .validation import SpecError
+from airshipsim.vehicle.validation import SpecError
 
 __all__ = [
     "Part",
@@ -119,8 +119,8 @@ def ballonet_fill_air_density(spec):
     ``[pressure]`` set point, else 0), and at the ambient temperature of the fill altitude
     (``[gas] altitude``, else sea level), US 1976.
     """
-    from ..environment.atmosphere import isa
-    from .envelope import gas_density
+    from airshipsim.environment.atmosphere import isa
+    from airshipsim.vehicle.envelope import gas_density
 
     gas, pressure = spec.gas, spec.pressure
     altitude = gas.altitude if gas is not None else 0.0
@@ -141,7 +141,7 @@ def neutral_ballast_mass(spec, fixed=None):
         The envelope is too small: the vehicle is heavier than the air it displaces even
         without ballast. The message gives both masses.
     """
-    from ..environment.atmosphere import isa
+    from airshipsim.environment.atmosphere import isa
 
     fixed = _fixed_parts(spec) if fixed is None else fixed
     h = spec.ballast.neutral_altitude

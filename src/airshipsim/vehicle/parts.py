@@ -15,11 +15,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .hull_base import (
-    _positive,
-)
-from .hulls import Ellipsoid
-from .validation import as_float
+from airshipsim.vehicle.hull_base import _positive
+from airshipsim.vehicle.hulls import Ellipsoid
+from airshipsim.vehicle.validation import as_float
 
 __all__ = [
     "rotation_matrix",

@@ -10,14 +10,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import interpolate
 
-from .hull_base import (
-    PI,
-    AxisymmetricHull,
-    _nonnegative,
-    _positive,
-    _store,
-)
-from .validation import SpecError, as_float
+from airshipsim.vehicle.hull_base import PI, AxisymmetricHull, _nonnegative, _positive, _store
+from airshipsim.vehicle.validation import SpecError, as_float
 
 __all__ = ["ProfileHull", "GertlerHull", "GERTLER_PROFILES", "standard_hull"]
 

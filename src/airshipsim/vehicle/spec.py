@@ -12,12 +12,18 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, fields
 
-from .added_mass_spec import AddedMass
-from .aero_polynomial import PolynomialAerodynamics
-from .aero_spec import SIMPLE_MODELS, ConstantDrag, ControlSurfaces, HullFin, SimpleAero
-from .components import Actuators, Ballast, Fins, Gondola, Rotor, Thruster
-from .envelope import GASES, SHAPES, Envelope, Gas
-from .validation import (
+from airshipsim.vehicle.added_mass_spec import AddedMass
+from airshipsim.vehicle.aero_polynomial import PolynomialAerodynamics
+from airshipsim.vehicle.aero_spec import (
+    SIMPLE_MODELS,
+    ConstantDrag,
+    ControlSurfaces,
+    HullFin,
+    SimpleAero,
+)
+from airshipsim.vehicle.components import Actuators, Ballast, Fins, Gondola, Rotor, Thruster
+from airshipsim.vehicle.envelope import GASES, SHAPES, Envelope, Gas
+from airshipsim.vehicle.validation import (
     SpecError,
     as_choice,
     as_float,
@@ -25,7 +31,7 @@ from .validation import (
     as_vector3,
     check_inertia,
 )
-from .variable_mass_spec import (
+from airshipsim.vehicle.variable_mass_spec import (
     Ballonet,
     MovingMass,
     Payload,
@@ -379,7 +385,7 @@ class VehicleSpec:
 
     def check_total_inertia(self):
         """Raise if the parts do not add up to a positive-definite inertia about the CG."""
-        from .mass import rigid_body_properties
+        from airshipsim.vehicle.mass import rigid_body_properties
 
         _, _, inertia = rigid_body_properties(self)
         physical = not any(m.effective_inertia for m in self.masses)

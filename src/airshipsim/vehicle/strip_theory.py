@@ -10,8 +10,8 @@ import math
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from ..frames import transport_mass_matrix
-from .lamb import ellipsoid_factors, spheroid_factors
+from airshipsim.frames import transport_mass_matrix
+from airshipsim.vehicle.lamb import ellipsoid_factors, spheroid_factors
 
 __all__ = ["cruciform_roll_factor", "strip_theory_added_mass"]
 

@@ -11,7 +11,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .validation import SpecError, as_choice, as_float, as_matrix, as_vector3, check_inertia
+from airshipsim.vehicle.validation import (
+    SpecError,
+    as_choice,
+    as_float,
+    as_matrix,
+    as_vector3,
+    check_inertia,
+)
 
 __all__ = [
     "Tank",

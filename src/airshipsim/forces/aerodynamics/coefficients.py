@@ -57,9 +57,9 @@ import equinox as eqx
 import jax
 import jax.numpy as jnp
 
-from ...frames import transport_wrench
-from ..context import FlightState, air_velocity_at
-from .common import air_data, as_vector3, check_index, input_value
+from airshipsim.forces.aerodynamics.common import air_data, as_vector3, check_index, input_value
+from airshipsim.forces.context import FlightState, air_velocity_at
+from airshipsim.frames import transport_wrench
 
 __all__ = ["CoefficientAero", "COEFFICIENT_NAMES"]
 

@@ -31,7 +31,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ...frames import dot
+from airshipsim.frames import dot
 
 __all__ = [
     "AirData",

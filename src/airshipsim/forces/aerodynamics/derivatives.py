@@ -38,9 +38,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ...frames import matvec, transport_wrench
-from ..context import FlightState, air_velocity_at
-from .common import (
+from airshipsim.forces.aerodynamics.common import (
     air_data,
     as_vector3,
     check_index,
@@ -48,6 +46,8 @@ from .common import (
     input_value,
     wind_to_body,
 )
+from airshipsim.forces.context import FlightState, air_velocity_at
+from airshipsim.frames import matvec, transport_wrench
 
 __all__ = ["DerivativeAero", "COEFFICIENTS", "VARIABLES", "derivative_names"]
 

@@ -37,9 +37,9 @@ import equinox as eqx
 import jax
 import jax.numpy as jnp
 
-from ...environment.wind import SteadyWind
-from ...frames import dot, matvec
-from ..context import FlightState, air_velocities_at, air_velocity_at
+from airshipsim.environment.wind import SteadyWind
+from airshipsim.forces.context import FlightState, air_velocities_at, air_velocity_at
+from airshipsim.frames import dot, matvec
 
 __all__ = ["HullAero", "FinAero", "SurfaceAero", "GondolaAero", "stall_factor"]
 

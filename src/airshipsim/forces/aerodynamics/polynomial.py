@@ -41,10 +41,10 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ...frames import matvec, transport_wrench
-from ...vehicle.aero_polynomial import DAMPING_AXES, MAX_POWER, POLYNOMIAL_CHANNELS
-from ..context import FlightState, air_velocity_at
-from .common import air_data, as_vector3, check_positive, wind_to_body
+from airshipsim.forces.aerodynamics.common import air_data, as_vector3, check_positive, wind_to_body
+from airshipsim.forces.context import FlightState, air_velocity_at
+from airshipsim.frames import matvec, transport_wrench
+from airshipsim.vehicle.aero_polynomial import DAMPING_AXES, MAX_POWER, POLYNOMIAL_CHANNELS
 
 __all__ = ["PolynomialAero", "fade", "monomials"]
 

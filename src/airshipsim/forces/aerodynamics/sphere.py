@@ -32,9 +32,9 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ...frames import transport_wrench
-from ..context import FlightState, air_velocity_at
-from .common import as_vector3, check_positive, safe_norm
+from airshipsim.forces.aerodynamics.common import as_vector3, check_positive, safe_norm
+from airshipsim.forces.context import FlightState, air_velocity_at
+from airshipsim.frames import transport_wrench
 
 __all__ = [
     "SphereAero",

@@ -37,9 +37,9 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ...frames import transport_wrench
-from ..context import FlightState, air_velocity_at
-from .common import air_data, as_vector3, check_positive
+from airshipsim.forces.aerodynamics.common import air_data, as_vector3, check_positive
+from airshipsim.forces.context import FlightState, air_velocity_at
+from airshipsim.frames import transport_wrench
 
 __all__ = [
     "TableAero",

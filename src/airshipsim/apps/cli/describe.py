@@ -1,0 +1,64 @@
+"""``airshipsim presets``, ``check`` and ``describe``: what a vehicle file builds."""
+
+from __future__ import annotations
+
+import typer
+
+from airshipsim.apps.cli.common import app, fail
+
+
+@app.command()
+def presets():
+    """List the bundled vehicles."""
+    import airshipsim as asim
+
+    for name in asim.preset_names():
+        typer.echo(name)
+
+
+@app.command()
+def check(vehicle: str = typer.Argument(..., help="Vehicle TOML file or preset name.")):
+    """Validate VEHICLE and print its mass properties about the body origin."""
+    _describe(vehicle, sources=False)
+
+
+@app.command()
+def describe(vehicle: str = typer.Argument(..., help="Vehicle TOML file or preset name.")):
+    """Mass, volume, buoyancy, heaviness, CG, inertia, added mass, inputs and sources."""
+    _describe(vehicle, sources=True)
+
+
+def _describe(vehicle, sources):
+    import numpy as np
+
+    import airshipsim as asim
+
+    try:
+        spec = asim.load_vehicle(vehicle)
+        model = asim.build_model(spec)
+    except (asim.VehicleFileError, asim.SpecError) as exc:
+        fail(str(exc))
+    rho0 = float(asim.isa(0.0).density)
+    np.set_printoptions(precision=5, suppress=True)
+    typer.echo(f"{spec.name}: origin {spec.body.origin}")
+    typer.echo(f"  mass {float(model.mass):.6g} kg, CG {np.asarray(model.r_g)} m from the origin")
+    typer.echo(
+        f"  volume {float(model.volume):.6g} m^3, sea-level buoyancy "
+        f"{rho0 * float(model.volume):.6g} kg"
+    )
+    if sources:
+        for h in (0.0, 500.0, 1000.0):
+            typer.echo(f"  heaviness W - B at {h:g} m: {float(asim.heaviness(model, h)):.6g} N")
+        typer.echo(f"  inertia about the CG [kg m^2]:\n{np.asarray(model.inertia_g)}")
+        typer.echo(f"  added mass M_A [kg, kg m, kg m^2]:\n{np.asarray(model.M_A)}")
+    forces = ", ".join(f.name for f in model.forces) or "none"
+    typer.echo(f"  force models: {forces}; inputs: {', '.join(model.input_names) or 'none'}")
+    extra = model.layout.names[13:]
+    if extra:
+        values = np.asarray(model.initial_extra)
+        shown = ", ".join(f"{n} = {v:.6g}" for n, v in zip(extra, values, strict=True))
+        typer.echo(f"  extra states (initial): {shown}")
+    typer.echo(f"  M_RB + M_A [kg, kg m, kg m^2]:\n{np.asarray(model.mass_matrix)}")
+    if sources:
+        for key, value in (spec.source or {"source": "none given"}).items():
+            typer.echo(f"  source.{key}: {value}")

@@ -1,0 +1,54 @@
+"""Fleet view: seed 000's mission 1 (five airships, hallway, waypoint), animated top-down."""
+
+from __future__ import annotations
+
+from dash import Input, Output, State
+
+from airshipsim.apps.gui import figures, forms
+from airshipsim.apps.gui.jobs import job_options, start_job
+from airshipsim.apps.gui.messages import guarded, ok
+
+__all__ = ["register", "run_mission"]
+
+MAX_DURATION = 200.0  # [s] longest mission the GUI runs (the paper's run is 100 s)
+
+
+def run_mission(set_progress, duration):
+    """``(figure, message)`` of mission 1 flown for ``duration`` [s]."""
+    from airshipsim.papers.cases import seed000
+
+    start_job(set_progress, 0, 2)
+    duration = forms.number(
+        duration, "fleet duration [s]", low=0.0, low_open=True, high=MAX_DURATION
+    )
+    fleet, contacts = seed000.mission1(duration=duration)
+    set_progress(("1", "2"))
+    summary = seed000.mission_summary(fleet, contacts)
+    waypoint = seed000.MISSION1_WAYPOINT
+    figure = figures.fleet_animation(
+        fleet, walls_east=(0.0, -seed000.HALLWAY_WIDTH), waypoint_ne=(waypoint[0], -waypoint[1])
+    )
+    set_progress(("2", "2"))
+    arrived = sum(t is not None for t in summary["arrival_times"])
+    first = summary["first_contact_time"]
+    contact = "no contact" if first is None else f"first contact at {first:.2f} s"
+    message = ok(
+        f"mission 1, {fleet.n_vehicles} airships, {duration:g} s: {contact}, "
+        f"{summary['contacts']} airship-airship contacts, {arrived} of {fleet.n_vehicles} "
+        f"within 1 m of the waypoint, closest to a wall {summary['min_wall_clearance']:.3f} m"
+    )
+    return figure, message
+
+
+def register(app):
+    """Attach the fleet callback to ``app``."""
+
+    @app.callback(
+        output=[Output("fleet-figure", "figure"), Output("fleet-message", "children")],
+        inputs=dict(clicks=Input("fleet-button", "n_clicks")),
+        state=dict(duration=State("fleet-duration", "value")),
+        **job_options("fleet"),
+    )
+    @guarded(2, 1)
+    def run_fleet(set_progress, clicks, duration):
+        return run_mission(set_progress, duration)

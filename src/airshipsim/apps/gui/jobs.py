@@ -1,0 +1,76 @@
+"""Long runs as Dash background callbacks: progress bar, cancel button, status line.
+
+A background callback runs in its own process (``DiskcacheManager``); ``Cancel`` kills that
+process, which stops a compiled JAX run too. The process starts from a fresh interpreter
+(``spawn``, set in ``app.create_app``), so the persistent JAX compilation cache is switched on
+in each job (``start_job``) and repeated runs skip compilation.
+"""
+
+from __future__ import annotations
+
+import math
+
+from dash import Input, Output, State
+
+__all__ = ["job_options", "start_job", "field_states", "setup_states", "model_and_setup", "POLL_MS"]
+
+POLL_MS = 400  # [ms] how often the page asks a job for its progress and result
+
+
+def job_options(prefix: str) -> dict:
+    """``app.callback`` keywords of a background job driven by the ``prefix`` controls."""
+    return dict(
+        background=True,
+        running=[
+            (Output(f"{prefix}-button", "disabled"), True, False),
+            (Output(f"{prefix}-cancel", "disabled"), False, True),
+            (Output(f"{prefix}-status", "children"), "running...", ""),
+        ],
+        cancel=[Input(f"{prefix}-cancel", "n_clicks")],
+        progress=[Output(f"{prefix}-progress", "value"), Output(f"{prefix}-progress", "max")],
+        interval=POLL_MS,
+        prevent_initial_call=True,
+    )
+
+
+def start_job(set_progress, done=0, total=100):
+    """Set the bar and switch on the compilation cache in the job's process."""
+    from airshipsim.apps.cli.common import enable_compilation_cache
+
+    set_progress((str(done), str(total)))
+    enable_compilation_cache()
+
+
+def field_states(prefix: str, fields) -> dict:
+    """``{key: State("<prefix>-<key>", "value")}`` of a layout field table."""
+    return {k: State(f"{prefix}-{k}", "value") for k in fields}
+
+
+def setup_states() -> dict:
+    """States of the vehicle, environment and start forms (``model_and_setup``'s inputs)."""
+    from airshipsim.apps.gui.layout import ENV_FIELDS, INITIAL_FIELDS
+
+    return dict(
+        vehicle_text=State("vehicle-text", "data"),
+        params=State("vehicle-params", "data"),
+        env=field_states("env", ENV_FIELDS),
+        init=field_states("init", INITIAL_FIELDS),
+    )
+
+
+def model_and_setup(vehicle_text, params, env_form, init_form, duration):
+    """``(model, environment, initial state)`` from the vehicle, environment and start forms."""
+    import airshipsim as asim
+    from airshipsim.apps.gui import forms
+
+    if not vehicle_text:
+        raise forms.FormError("vehicle: choose a preset or upload a vehicle file first")
+    spec = forms.edited_spec(vehicle_text, params)
+    initial = forms.parse_initial(init_form)
+    env = forms.parse_environment(
+        env_form,
+        altitude=-float(initial.position_n[2]),
+        duration=duration,
+        heading_deg=math.degrees(initial.euler[2]),
+    )
+    return asim.build_model(spec), env, initial

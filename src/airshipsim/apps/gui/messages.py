@@ -1,0 +1,54 @@
+"""Errors as messages in the page, never a server traceback to the user.
+
+``guarded(outputs, message)`` wraps a callback: a bad input (any ``ValueError``: the forms'
+``FormError``, ``SpecError``, ``VehicleFileError``, ``TrimError``, the API's argument
+checks) becomes its message in the view's message area and leaves the other outputs as they
+are. Anything else is a bug: it is logged with its traceback on the server (so tests see it)
+and the page says so in one line.
+"""
+
+from __future__ import annotations
+
+import functools
+import logging
+
+from dash import html, no_update
+from dash.exceptions import PreventUpdate
+
+__all__ = ["guarded", "ok", "error", "LOG"]
+
+LOG = logging.getLogger("airshipsim.apps.gui")
+
+
+def ok(text):
+    """A success message."""
+    return html.Div(text, className="ok")
+
+
+def error(text):
+    """An error message (``className="error"``: red in the page, found by the tests)."""
+    return html.Div(text, className="error")
+
+
+def guarded(n_outputs: int, message: int):
+    """Decorator: exceptions of the callback become ``error(...)`` in output ``message``."""
+
+    def decorate(fn):
+        @functools.wraps(fn)
+        def wrapper(*args, **kwargs):
+            try:
+                return fn(*args, **kwargs)
+            except PreventUpdate:
+                raise
+            except ValueError as exc:
+                text = str(exc)
+            except Exception as exc:  # a bug: logged in full, one line in the page
+                LOG.exception("unexpected error in %s", fn.__name__)
+                text = f"internal error ({type(exc).__name__}: {exc}); see the server log"
+            out = [no_update] * n_outputs
+            out[message] = error(text)
+            return out
+
+        return wrapper
+
+    return decorate

@@ -1,0 +1,12 @@
+"""Gymnasium environments: station keeping in turbulence and waypoint following.
+
+``AirshipEnv(task)`` is one airship; ``AirshipVectorEnv(num_envs, task)`` steps a batch in
+one ``jit(vmap(...))`` call. ``Task`` configures both (``airshipsim.apps.gym.task`` documents
+observation, action, reward, termination and truncation). Needs ``gymnasium`` (extra
+``gym``). See docs/gym.md.
+"""
+
+from airshipsim.apps.gym.env import AirshipEnv, AirshipVectorEnv
+from airshipsim.apps.gym.task import Task
+
+__all__ = ["AirshipEnv", "AirshipVectorEnv", "Task"]

@@ -1,0 +1,138 @@
+"""``build_model(spec) -> Model``: everything derivable from the vehicle description, computed once.
+
+Mass properties about the body origin, ``M_RB`` with the CG offset, ``M_A`` transported to the
+origin, the inverse of ``M_RB + M_A``, the force models, actuator lags and the varying-mass
+module, assembled into the frozen ``Model`` the right-hand side reads.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import jax.numpy as jnp
+import numpy as np
+
+from airshipsim.build.aerodynamics import aerodynamic_modules
+from airshipsim.build.propulsion import propulsion_modules
+from airshipsim.frames import transport_mass_matrix
+from airshipsim.core.model import Lags, Model, ModelOptions, rigid_body_mass_matrix
+from airshipsim.state import RIGID_BODY_LAYOUT, StateLayout
+from airshipsim.build.variable_mass import variable_mass_module
+from airshipsim.vehicle.added_mass_spec import added_mass_matrix
+from airshipsim.vehicle.mass import origin_in_datum, rigid_body_properties
+from airshipsim.vehicle.spec import VehicleSpec
+from airshipsim.vehicle.validation import SpecError
+
+__all__ = ["build_model"]
+
+
+def _actuator_lags(spec, input_names):
+    table = spec.actuators
+    if table is None:
+        return None, ()
+    for name in table.time_constants:
+        if name not in input_names:
+            raise SpecError(
+                "actuators",
+                f"time_constants.{name}",
+                f"no such input; the inputs are {list(input_names)}",
+            )
+    names = [n for n in input_names if n in table.time_constants]
+    lags = Lags(
+        tau=jnp.asarray([table.time_constants[n] for n in names]),
+        rate=jnp.asarray([table.rate_limits.get(n, np.inf) for n in names]),
+        input_index=tuple(input_names.index(n) for n in names),
+    )
+    return lags, (("actuators", len(names), tuple(f"actuator_{n}" for n in names)),)
+
+
+
+
+def build_model(
+    spec: VehicleSpec | str,
+    *,
+    options: ModelOptions | None = None,
+    extra_forces: Sequence = (),
+    input_names: Sequence[str] = (),
+) -> Model:
+    """Build the simulation model of a vehicle.
+
+    Parameters
+    ----------
+    spec : VehicleSpec or str
+        A vehicle description, or a preset name / TOML path for ``load_vehicle``.
+    options : ModelOptions, optional
+        Named simplifications; default keeps every term.
+    extra_forces : sequence of force models
+        Additional contributions, e.g. ``ExternalWrench(fn)``; each is called with the
+        ``FlightState`` and returns a body wrench about the origin [N, N m].
+    input_names : sequence of str
+        Names of extra inputs for ``extra_forces``, appended after the vehicle's own inputs
+        (control surfaces); their indices in ``u`` start at ``len(vehicle inputs)``.
+
+    Returns
+    -------
+    Model
+
+    Raises
+    ------
+    SpecError
+        ``M_RB + M_A`` is not positive definite.
+    """
+    if isinstance(spec, str | bytes) or hasattr(spec, "__fspath__"):
+        from airshipsim.vehicle.io import load_vehicle
+
+        spec = load_vehicle(spec)
+    mass, cg, inertia_g = rigid_body_properties(spec)
+    origin = origin_in_datum(spec, cg)
+    env = spec.envelope
+    volume = env.displaced_volume if env is not None else 0.0
+    centre = env.centre_of_volume if env is not None else cg
+    r_b = centre - origin
+    M_A = np.zeros((6, 6))
+    if spec.added_mass is not None:
+        M_A_point, point = added_mass_matrix(spec)
+        M_A = np.asarray(transport_mass_matrix(np.asarray(M_A_point), point - origin))
+    forces, vehicle_inputs = aerodynamic_modules(spec, origin, centre, M_A)
+    thrusters, thrust_inputs = propulsion_modules(spec, origin, len(vehicle_inputs))
+    forces = forces + thrusters
+    vehicle_inputs = tuple(vehicle_inputs) + thrust_inputs
+    n_rigid = RIGID_BODY_LAYOUT.size
+    n_lagged = len(spec.actuators.time_constants) if spec.actuators is not None else 0
+    variable_mass, mass_inputs, mass_states, mass_x0 = variable_mass_module(
+        spec, origin, r_b, forces, len(vehicle_inputs), n_rigid + n_lagged
+    )
+    vehicle_inputs = vehicle_inputs + mass_inputs
+    forces.extend(extra_forces)
+    names = [getattr(f, "name", type(f).__name__) for f in forces]
+    if len(set(names)) != len(names):
+        raise ValueError(f"force models need distinct names, got {names}")
+    M_RB = np.asarray(rigid_body_mass_matrix(mass, cg - origin, inertia_g))
+    try:
+        np.linalg.cholesky(M_RB + M_A)
+    except np.linalg.LinAlgError:
+        raise SpecError("added_mass", "matrix", "M_RB + M_A is not positive definite") from None
+    all_inputs = tuple(vehicle_inputs) + tuple(input_names)
+    lags, lag_blocks = _actuator_lags(spec, all_inputs)
+    mass_blocks = (("mass", len(mass_states), mass_states),) if mass_states else ()
+    layout = StateLayout((*RIGID_BODY_LAYOUT.blocks, *lag_blocks, *mass_blocks))
+    initial_extra = np.concatenate([np.zeros(n_lagged), np.asarray(mass_x0, dtype=float)])
+    return Model(
+        mass=jnp.asarray(mass),
+        r_g=jnp.asarray(cg - origin),
+        inertia_g=jnp.asarray(inertia_g),
+        volume=jnp.asarray(volume),
+        r_b=jnp.asarray(r_b),
+        M_A=jnp.asarray(M_A),
+        M_RB=jnp.asarray(M_RB),
+        M_inv=jnp.asarray(np.linalg.inv(M_RB + M_A)),
+        origin_datum=jnp.asarray(origin),
+        forces=tuple(forces),
+        name=spec.name,
+        options=options or ModelOptions(),
+        input_names=all_inputs,
+        layout=layout,
+        actuators=lags,
+        variable_mass=variable_mass,
+        initial_extra=jnp.asarray(initial_extra),
+    )

@@ -1,0 +1,301 @@
+"""THE right-hand side: ``derivatives(t, x, u, model, env) -> x_dot`` (DESIGN.md §4).
+
+Equations of motion about the body origin, in body axes (Fossen 2021, eq. 6.1 and 10.x with
+relative velocity; Gomes & Ramos 1998 for airships)::
+
+    (M_RB + M_A) nu_dot = - C_RB(nu) nu - C_A(nu_r) nu_r + tau_static + tau_forces
+                          + tau_fluid_acceleration
+    p_n_dot  = R_nb nu[:3]
+    q_nb_dot = 0.5 q_nb ⊗ [0, omega]
+
+with ``nu_r = nu - nu_c``, ``nu_c = [R_nb.T v_wind_n, 0]``. The added-mass force reacts to
+the acceleration relative to the air, ``M_A (nu_dot - nu_c_dot)``, where
+``nu_c_dot = [R_nb.T (dv/dt + J p_dot) - omega x v_c_b, 0]`` is the exact rate of the
+body-axis wind met along the body's path (``J`` the wind's spatial gradient); ``M_A nu_c_dot``
+is therefore moved to the right-hand side together with the Froude-Krylov force
+``rho V Dv/Dt`` (``tau_fluid_acceleration``, ``Dv/Dt`` the air particle's acceleration). A
+body with the density and mass distribution of air then moves exactly with any uniform,
+time-varying wind.
+
+Planar restriction (``ModelOptions(planar=True)``, seed 000's 3-DOF model): the same wrenches,
+with the motion constrained to the horizontal plane. ``w = p = q = 0`` and the attitude stays
+level; the constraint forces (``Z, L, M``: the vertical force balance and the roll/pitch
+moments) do no work, so the planar accelerations solve the reduced system
+``M_PP [u, v, r]_dot = tau_P`` on the rows and columns ``(u, v, r)`` of ``M_RB + M_A``
+(d'Alembert), and ``w_dot = p_dot = q_dot = 0``. When ``M`` does not couple the plane to the
+other axes (CG and centre of added mass on the body z axis at the origin's height), this is
+the 6-DOF solution with the ``w, p, q`` rows zeroed. A planar state must be level and have
+``w = p = q = 0`` (``require_planar``); it then stays so exactly.
+
+Extra wrench: ``derivatives(..., tau_extra)`` adds a body wrench about the origin to the sum,
+labelled ``interaction`` in ``wrenches``: the hook through which a fleet feeds inter-vehicle
+forces (contacts) computed from all vehicles' states into every RK4 stage (``fleet.py``).
+
+Assumptions: flat, non-rotating earth (NED is inertial); rigid body; the air is an ideal fluid
+for the added-mass terms; air data, gravity and wind are uniform over the vehicle and sampled at
+the centre of volume (the CG for a vehicle without envelope).
+"""
+
+from __future__ import annotations
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from airshipsim.environment.wind import SteadyWind
+from airshipsim.forces.aerostatics import buoyancy_wrench, fluid_acceleration_wrench, gravity_wrench
+from airshipsim.forces.context import FlightState
+from airshipsim.frames import dot, matvec, quat_rate, quat_to_dcm, skew
+from airshipsim.state import RIGID_BODY_LAYOUT
+
+__all__ = [
+    "derivatives",
+    "wrenches",
+    "mass_state",
+    "flight_state",
+    "coriolis_matrix",
+    "coriolis_force",
+    "planar_accelerations",
+    "solve_3x3",
+    "require_planar",
+    "PLANAR_DOF",
+]
+
+PLANAR_DOF = (0, 1, 5)  # u, v, r: the velocities of the planar 3-DOF model (seed 000)
+
+
+def coriolis_matrix(M, nu):
+    """Kirchhoff Coriolis-centripetal matrix of a symmetric 6x6 mass matrix.
+
+    ``C(nu) = [[0, -S(M11 v + M12 w)], [-S(M11 v + M12 w), -S(M21 v + M22 w)]]``
+    (Fossen 2021, Theorem 3.2 / eq. 6.43). It is skew-symmetric, so ``nu @ C(nu) @ nu == 0``:
+    the Coriolis terms do no work. Used for both ``C_RB(nu)`` and ``C_A(nu_r)``.
+    """
+    p1 = M[:3, :3] @ nu[:3] + M[:3, 3:] @ nu[3:]
+    p2 = M[3:, :3] @ nu[:3] + M[3:, 3:] @ nu[3:]
+    zero = jnp.zeros((3, 3))
+    return jnp.block([[zero, -skew(p1)], [-skew(p1), -skew(p2)]])
+
+
+def coriolis_force(M, nu):
+    """``C(nu) @ nu`` without forming the matrix: ``[w x p1, v x p1 + w x p2]``.
+
+    ``p1 = M11 v + M12 w`` is the linear and ``p2 = M21 v + M22 w`` the angular momentum
+    (Kirchhoff impulse) of the mass matrix ``M`` at the body velocity ``nu`` [m/s, rad/s].
+    """
+    p = matvec(M, nu)
+    u, v, w, wp, wq, wr = (nu[i] for i in range(6))
+    a, b, c, d, e, f = (p[i] for i in range(6))
+    # [w x p1, v x p1 + w x p2], componentwise so that it fuses into one kernel
+    return jnp.stack(
+        [
+            wq * c - wr * b,
+            wr * a - wp * c,
+            wp * b - wq * a,
+            v * c - w * b + wq * f - wr * e,
+            w * a - u * c + wr * d - wp * f,
+            u * b - v * a + wp * e - wq * d,
+        ]
+    )
+
+
+def flight_state(t, x, u, model, env):
+    """The shared ``FlightState`` and the wind terms at one instant.
+
+    Returns
+    -------
+    state : FlightState
+    nu_c_dot : jax.Array, shape (6,)
+        Rate of the body-axis wind velocity met by the centre of volume,
+        ``[R_nb.T (dv/dt + J p_dot) - omega x v_c_b, 0]``.
+    a_wind_b : jax.Array, shape (3,)
+        Acceleration of the air, body axes [m/s^2].
+    """
+    lay = model.layout
+    if model.actuators is not None:
+        u = model.actuators.effective_inputs(u, x[lay.slice("actuators")])
+    if model.variable_mass is not None:
+        u = model.variable_mass.effective_inputs(u, x)
+    p_n = x[lay.slice("p_n")]
+    q_nb = x[lay.slice("q_nb")]
+    nu = x[lay.slice("nu")]
+    R_nb = quat_to_dcm(q_nb)
+    # The environment is sampled at the centre of volume: a material point, so the motion
+    # does not depend on the choice of body origin (tested), and the point where the air
+    # data of an airship are referenced.
+    p_b_n = p_n + matvec(R_nb, model.r_b)
+    altitude = -p_b_n[2]
+    air = env.atmosphere(altitude)
+    g = env.gravity(altitude)
+    v_wind_n, a_wind_n = env.wind(t, p_b_n)
+    v_c_b = matvec(R_nb.T, v_wind_n)
+    a_wind_b = matvec(R_nb.T, a_wind_n)
+    nu_r = nu - jnp.concatenate([v_c_b, jnp.zeros(3)])
+    # The wind the body meets changes along its own path: dv/dt + J p_dot (Thomasson 2000).
+    # For a uniform field this is the air's acceleration a_wind; SteadyWind skips the jvp.
+    if isinstance(env.wind, SteadyWind):
+        seen_n = jnp.zeros(3)
+    else:
+        p_b_dot_n = matvec(R_nb, nu[:3] + jnp.cross(nu[3:], model.r_b))
+        seen_n = env.wind.rate_along(t, p_b_n, p_b_dot_n)
+    nu_c_dot = jnp.concatenate([matvec(R_nb.T, seen_n) - jnp.cross(nu[3:], v_c_b), jnp.zeros(3)])
+    state = FlightState(t, x, u, R_nb, nu, nu_r, air, g, altitude, p_n, env)
+    return state, nu_c_dot, a_wind_b
+
+
+def planar_accelerations(M, tau):
+    """``nu_dot`` of the planar restriction: ``M_PP [u, v, r]_dot = tau_P``, the rest zero.
+
+    Parameters
+    ----------
+    M : (6, 6) mass matrix ``M_RB + M_A`` about the origin [kg, kg m, kg m^2]
+    tau : (6,) total body wrench about the origin [N, N m]
+
+    Returns
+    -------
+    jax.Array, shape (6,)
+        ``[u_dot, v_dot, 0, 0, 0, r_dot]`` [m/s^2, rad/s^2].
+    """
+    P = np.asarray(PLANAR_DOF)
+    a = solve_3x3(M[np.ix_(P, P)], tau[P])
+    return jnp.zeros(6, dtype=a.dtype).at[P].set(a)
+
+
+def solve_3x3(A, b):
+    """``A^-1 b`` of a non-singular 3x3 system by Cramer's rule.
+
+    Elementwise arithmetic only, so that under ``vmap`` over thousands of vehicles it fuses
+    into one loop instead of a batched LU factorization (which cost 60x more on a CPU at
+    N = 1000, bench/fleet.py). ``x_k = det(A with column k replaced by b) / det A``, the
+    determinants as triple products of the columns ``c0 . (c1 x c2)``.
+    """
+    c0, c1, c2 = A[:, 0], A[:, 1], A[:, 2]
+    c12 = jnp.cross(c1, c2)
+    det = dot(c0, c12)
+    dots = [dot(b, c12), dot(c0, jnp.cross(b, c2)), dot(c0, jnp.cross(c1, b))]
+    return jnp.stack(dots) / det
+
+
+def require_planar(x, where: str = "initial state") -> None:
+    """Raise ``ValueError`` unless ``x`` is a planar state: level (roll = pitch = 0, i.e.
+    ``q1 = q2 = 0``) with ``w = p = q = 0`` (to 1e-12)."""
+    x = np.asarray(x, dtype=float)
+    q0, nu0 = RIGID_BODY_LAYOUT.slice("q_nb").start, RIGID_BODY_LAYOUT.slice("nu").start
+    names = ("q1", "q2", "w", "p", "q")
+    values = x[[q0 + 1, q0 + 2, nu0 + 2, nu0 + 3, nu0 + 4]]
+    bad = [f"{n} = {v:.3g}" for n, v in zip(names, values, strict=True) if abs(v) > 1e-12]
+    if bad:
+        raise ValueError(
+            f"{where}: a planar model needs a level attitude and w = p = q = 0, got "
+            + ", ".join(bad)
+        )
+
+
+def _evaluate(t, x, u, model, env, tau_extra=None):
+    """Every wrench of the momentum equation and, with varying mass, the ``MassState``."""
+    s, nu_c_dot, a_wind_b = flight_state(t, x, u, model, env)
+    vm = model.variable_mass
+    if vm is None:
+        ms = None
+        mass, r_g, M_RB = model.mass, model.r_g, model.M_RB
+    else:
+        ms = vm.evaluate(x, s.u, model, s.air, s.nu, s.nu[:3] - s.nu_r[:3])
+        mass, r_g, M_RB = ms.mass, ms.r_g, ms.M_RB
+    tau = {
+        "gravity": gravity_wrench(mass, r_g, s.g, s.R_nb),
+        "buoyancy": buoyancy_wrench(s.air.density, model.volume, model.r_b, s.g, s.R_nb),
+    }
+    if model.options.fluid_acceleration:
+        tau["fluid_acceleration"] = fluid_acceleration_wrench(
+            s.air.density, model.volume, model.r_b, a_wind_b
+        ) + matvec(model.M_A, nu_c_dot)
+    for force in model.forces:
+        tau[force.name] = force(s)
+    tau["coriolis_rigid_body"] = -coriolis_force(M_RB, s.nu)
+    coriolis_A = -coriolis_force(model.M_A, s.nu_r)
+    if not model.options.munk_moment:
+        v_r = s.nu_r[:3]
+        munk = jnp.cross(matvec(model.M_A[:3, :3], v_r), v_r)  # (M_A11 v_r) x v_r
+        coriolis_A = coriolis_A - jnp.concatenate([jnp.zeros(3), munk])
+    tau["coriolis_added_mass"] = coriolis_A
+    if ms is not None:
+        tau.update(ms.tau)
+    if tau_extra is not None:
+        tau["interaction"] = jnp.asarray(tau_extra, dtype=float).reshape(6)
+    return tau, ms
+
+
+def wrenches(t, x, u, model, env, tau_extra=None):
+    """Every contribution to the right-hand side of the momentum equation [N, N m].
+
+    Returns
+    -------
+    dict of str to jax.Array, shape (6,)
+        Body-axis wrenches about the origin: ``gravity``, ``buoyancy``,
+        ``fluid_acceleration`` (Froude-Krylov + added-mass reaction to the air's
+        acceleration), one per force model, and the inertial terms ``coriolis_rigid_body``
+        (``-C_RB(nu) nu``) and ``coriolis_added_mass`` (``-C_A(nu_r) nu_r``, Munk moment
+        included unless ``options.munk_moment`` is off). With varying mass also
+        ``mass_rate`` (``-M_RB_dot nu``), ``momentum_flux`` and ``moving_masses``
+        (``variable_mass.py``). With ``tau_extra`` also ``interaction``.
+    """
+    return _evaluate(t, x, u, model, env, tau_extra)[0]
+
+
+def mass_state(t, x, u, model, env):
+    """The ``MassState`` (mass, CG, ``M_RB``, superpressure ...) of a varying-mass vehicle."""
+    if model.variable_mass is None:
+        raise ValueError(f"vehicle {model.name!r} has no varying mass")
+    return _evaluate(t, x, u, model, env)[1]
+
+
+def derivatives(t, x, u, model, env, tau_extra=None):
+    """State derivative ``x_dot`` of the vehicle: the only right-hand side in airshipsim.
+
+    Parameters
+    ----------
+    t : float
+        Time [s].
+    x : jax.Array, shape (n_x,)
+        State ``[p_n (m), q_nb (-), nu (m/s, rad/s), actuators]`` (see ``model.layout``).
+    u : jax.Array, shape (n_u,)
+        Inputs (actuator commands).
+    model : Model
+        The vehicle (``build_model``).
+    env : Environment
+        Atmosphere, gravity and wind.
+    tau_extra : jax.Array, shape (6,), optional
+        Additional body wrench about the origin [N, N m], e.g. a fleet's contact forces on
+        this vehicle; ``None`` adds nothing.
+
+    Returns
+    -------
+    jax.Array, shape (n_x,)
+        ``[p_n_dot (m/s), q_nb_dot (1/s), nu_dot (m/s^2, rad/s^2), extra]``.
+
+    Notes
+    -----
+    Pure: no mutation, no randomness, no I/O, no value-dependent Python branching. The
+    quaternion is not renormalized here; the integrators do it after each step. With
+    ``model.options.planar`` the accelerations are those of the planar restriction
+    (``planar_accelerations``, module docstring).
+    """
+    tau, ms = _evaluate(t, x, u, model, env, tau_extra)
+    total = jax.tree_util.tree_reduce(jnp.add, list(tau.values()))
+    lay = model.layout
+    q_nb = x[lay.slice("q_nb")]
+    nu = x[lay.slice("nu")]
+    if model.options.planar:
+        M = model.mass_matrix if ms is None else ms.M_RB + model.M_A
+        nu_dot = planar_accelerations(M, total)
+    elif ms is None:
+        nu_dot = matvec(model.M_inv, total)
+    else:  # the mass matrix changes: solved at every call
+        nu_dot = jnp.linalg.solve(ms.M_RB + model.M_A, total)
+    R_nb = quat_to_dcm(q_nb)
+    parts = [matvec(R_nb, nu[:3]), quat_rate(q_nb, nu[3:]), nu_dot]
+    if model.actuators is not None:
+        parts.append(model.actuators.rates(u, x[lay.slice("actuators")]))
+    if ms is not None:
+        parts.append(ms.x_dot)
+    return jnp.concatenate(parts)

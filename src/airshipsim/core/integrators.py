@@ -1,0 +1,264 @@
+"""Integrators over ``derivatives``: fixed-step RK4, forward Euler and adaptive Runge-Kutta.
+
+Forward Euler (``method="euler"``, first order) is a named simplification kept only to
+reproduce codes that use it (seed 000's ``Drag.m``, ``Rotation.m``, ``Contact.m`` step 0.01 s).
+
+Both advance the state over one simulation step ``dt`` with the input held constant (zero-
+order hold) and renormalize the quaternion afterwards. The whole run is one ``lax.scan``
+inside one ``jit``: ``advance`` is pure and serves one vehicle, a ``vmap`` batch and gradients.
+
+Divergence: after every step the new state is checked; the first non-finite component (or one
+beyond its divergence limit, see ``StateLayout.divergence_scales``) freezes the run and records
+the step and the state index, which ``simulate`` turns into a status message.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import partial
+
+import diffrax
+import jax.numpy as jnp
+from jax import lax
+
+from airshipsim.core.dynamics import derivatives
+from airshipsim.frames import dot
+
+__all__ = [
+    "rk4",
+    "rk4_step",
+    "euler_step",
+    "adaptive_step",
+    "normalize_quaternion",
+    "initial_carry",
+    "advance",
+    "RunSettings",
+    "ADAPTIVE_SOLVERS",
+]
+
+ADAPTIVE_SOLVERS = {
+    "dopri5": diffrax.Dopri5,
+    "adaptive": diffrax.Dopri5,
+    "dopri8": diffrax.Dopri8,
+    "tsit5": diffrax.Tsit5,
+}
+
+
+def normalize_quaternion(x, model):
+    """``x`` with its attitude quaternion scaled to unit norm (after every step)."""
+    sl = model.layout.slice("q_nb")
+    q = x[sl]
+    return x.at[sl].set(q / jnp.sqrt(dot(q, q)))
+
+
+def rk4(f, t, x, dt):
+    """One classical fourth-order Runge-Kutta step of ``x_dot = f(t, x)`` [state at t + dt].
+
+    ``x`` may be one vehicle's state or a whole fleet's ``(N, n_x)``: every stage then
+    evaluates all vehicles together (a synchronous update, ``fleet.py``).
+    """
+    k1 = f(t, x)
+    k2 = f(t + 0.5 * dt, x + 0.5 * dt * k1)
+    k3 = f(t + 0.5 * dt, x + 0.5 * dt * k2)
+    k4 = f(t + dt, x + dt * k3)
+    return x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+
+
+def rk4_step(t, x, u, dt, model, env):
+    """One classical fourth-order Runge-Kutta step of ``derivatives`` [state at t + dt]."""
+    x_new = rk4(lambda tt, xx: derivatives(tt, xx, u, model, env), t, x, dt)
+    return x_new, jnp.asarray(True)
+
+
+def euler_step(t, x, u, dt, model, env):
+    """One forward Euler step ``x + dt f(t, x)`` of ``derivatives`` [state at t + dt]."""
+    return x + dt * derivatives(t, x, u, model, env), jnp.asarray(True)
+
+
+def adaptive_step(
+    t, x, u, dt, model, env, *, solver="dopri5", rtol=1e-8, atol=1e-10, max_steps=100_000
+):
+    """Advance over ``[t, t + dt]`` with an embedded Runge-Kutta pair and PID step control.
+
+    Returns the state at ``t + dt`` and whether the solver succeeded.
+    """
+    term = diffrax.ODETerm(lambda tt, y, args: derivatives(tt, y, u, model, env))
+    sol = diffrax.diffeqsolve(
+        term,
+        ADAPTIVE_SOLVERS[solver](),
+        t0=t,
+        t1=t + dt,
+        dt0=None,
+        y0=x,
+        stepsize_controller=diffrax.PIDController(rtol=rtol, atol=atol),
+        saveat=diffrax.SaveAt(t1=True),
+        max_steps=max_steps,
+        throw=False,
+    )
+    ok = sol.result == diffrax.RESULTS.successful
+    return sol.ys[-1], ok
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    """Static settings of a run (hashable: a change recompiles, as a shape would).
+
+    Attributes
+    ----------
+    n_saves : number of saved samples after the initial state
+    save_every : steps between saved samples
+    method : ``"rk4"``, ``"euler"`` or a key of ``ADAPTIVE_SOLVERS``
+    rtol, atol : tolerances of the adaptive methods
+    max_steps : step limit of the adaptive solver per interval
+    divergence_limit : limit on state magnitudes, times ``layout.divergence_scales``
+    control_every : steps per controller sample (``controller.dt / dt``)
+    """
+
+    n_saves: int
+    save_every: int = 1
+    method: str = "rk4"
+    rtol: float = 1e-8
+    atol: float = 1e-10
+    max_steps: int = 100_000
+    divergence_limit: float = 1e8
+    control_every: int = 1
+
+    def __post_init__(self):
+        if self.method not in FIXED_STEP and self.method not in ADAPTIVE_SOLVERS:
+            allowed = [*FIXED_STEP, *ADAPTIVE_SOLVERS]
+            raise ValueError(f"method must be one of {allowed}, got {self.method!r}")
+
+    def step_function(self):
+        """``(t, x, u, dt, model, env) -> (x_next, ok)`` of the method."""
+        if self.method in FIXED_STEP:
+            return FIXED_STEP[self.method]
+        return partial(
+            adaptive_step,
+            solver=self.method,
+            rtol=self.rtol,
+            atol=self.atol,
+            max_steps=self.max_steps,
+        )
+
+
+FIXED_STEP = {"rk4": rk4_step, "euler": euler_step}
+
+
+def initial_carry(model, x0, controller):
+    """Loop state at the start: ``(x, controller state, held input, fail step, fail index,
+    rejected state)``."""
+    c_state = None if controller is None else controller.init(x0)
+    minus_one = jnp.asarray(-1)
+    return (x0, c_state, jnp.zeros(model.n_inputs), minus_one, minus_one, jnp.zeros_like(x0))
+
+
+def advance(carry, first_step, model, env, t0, dt, schedule, controller, settings):
+    """Integrate ``n_saves * save_every`` steps from global step ``first_step``; pure.
+
+    Parameters
+    ----------
+    carry : loop state from ``initial_carry`` or a previous ``advance``
+    first_step : index of the first step (``t = t0 + i dt``)
+    model, env : Model, Environment
+    t0, dt : start time of step 0 and step length [s]
+    schedule : callable ``t -> u`` or None (used when there is no controller)
+    controller : Controller or None; called every ``settings.control_every`` steps
+    settings : RunSettings
+
+    Returns
+    -------
+    carry : loop state after the last step; ``carry[3]`` is the failed step (-1 if none:
+        for a solver failure the step itself, for a divergence the last step of the first
+        block of ``save_every`` steps that ended beyond the limits), ``carry[4]`` 0 for a bad
+        state and -1 for a solver failure, ``carry[5]`` the rejected state
+    xs : (n_saves, n_x) state at the end of each block of ``save_every`` steps
+    us : (n_saves, n_u) input applied from the start of each block
+    """
+    n_u = model.n_inputs
+    step_fn = settings.step_function()
+    limits = settings.divergence_limit * jnp.asarray(model.layout.divergence_scales)
+    adaptive = settings.method not in FIXED_STEP
+
+    def one_step(carry, i):
+        x, c_state, u_held, fail_step, fail_index, fail_x = carry
+        t = t0 + i * dt
+        if controller is None:
+            u = jnp.zeros(n_u) if schedule is None else schedule(t)
+        else:
+            c_state, u = lax.cond(
+                i % settings.control_every == 0,
+                lambda: controller.step(c_state, t, x),
+                lambda: (c_state, u_held),
+            )
+        u = jnp.asarray(u, dtype=float).reshape(n_u)
+        x_new, ok = step_fn(t, x, u, dt, model, env)
+        x_new = normalize_quaternion(x_new, model)
+        if adaptive:  # a failed solve is flagged here; divergence is found after the loop
+            failed_now = (fail_step < 0) & ~ok
+            fail_index = jnp.where(failed_now, -1, fail_index)
+            fail_x = jnp.where(failed_now, x_new, fail_x)
+            fail_step = jnp.where(failed_now, i, fail_step)
+            x_new = jnp.where(fail_step >= 0, x, x_new)
+        return (x_new, c_state, u, fail_step, fail_index, fail_x), u
+
+    def one_save(carry, j):
+        steps = first_step + j * settings.save_every + jnp.arange(settings.save_every)
+        carry, us = lax.scan(one_step, carry, steps)
+        return carry, (carry[0], us[0])
+
+    def save_pack(carry, saves):
+        return lax.scan(one_save, carry, saves)
+
+    x_start = carry[0]
+    pack = _saves_per_pack(carry[0].shape[-1], n_u, settings.n_saves)
+    n_packed = settings.n_saves // pack * pack
+    carry, (xs, us) = lax.scan(save_pack, carry, jnp.arange(n_packed).reshape(-1, pack))
+    xs, us = xs.reshape(n_packed, *xs.shape[2:]), us.reshape(n_packed, *us.shape[2:])
+    if n_packed < settings.n_saves:
+        carry, (xs_rest, us_rest) = lax.scan(
+            one_save, carry, jnp.arange(n_packed, settings.n_saves)
+        )
+        xs, us = jnp.concatenate([xs, xs_rest]), jnp.concatenate([us, us_rest])
+    return _first_divergence(carry, xs, us, x_start, first_step, limits, settings.save_every)
+
+
+SEQUENTIAL_BUFFER_BYTES = 512
+
+
+def _saves_per_pack(n_x, n_u, n_saves):
+    """Saved samples written per iteration of the outer loop.
+
+    XLA's CPU runtime runs a loop body thunk by thunk in order only if every buffer it
+    touches is at most 512 bytes (``ThunkExecutor``'s sequential threshold); otherwise it
+    schedules the ~100 small kernels of an RK4 step as a task graph, which costs about 1.5 us
+    a step. Writing each step into the whole output array made every step pay that; the
+    samples are therefore collected in packs of at most 512 bytes (4 states of the 13-state
+    rigid body) by an inner loop, and the outer loop, which runs once per pack, copies each
+    pack into the output: 1.4x the steps/s of the full uett model saving every step
+    (``bench/single.py``), bit for bit the same states.
+    """
+    per_sample = 8 * max(n_x, n_u, 1)
+    return int(max(1, min(SEQUENTIAL_BUFFER_BYTES // per_sample, n_saves)))
+
+
+def _first_divergence(carry, xs, us, x_start, first_step, limits, save_every):
+    """Find the first saved state beyond the limits (or NaN) and freeze the run before it.
+
+    Checking the saved states once after the loop instead of every step inside it takes a
+    reduction and three selects out of each step (1.6x faster RK4 for the uett preset,
+    bench/single.py). A divergence is located to its block of ``save_every`` steps; the
+    states after it keep the last good saved state, as before.
+    """
+    x, c_state, u_held, fail_step, fail_index, fail_x = carry
+    bad = ~jnp.all(jnp.abs(xs) <= limits, axis=1)  # False for NaN too
+    k = jnp.argmax(bad)
+    diverged = jnp.any(bad) & (fail_step < 0)
+    rejected = xs[k]
+    last_good = jnp.where(k > 0, xs[jnp.maximum(k - 1, 0)], x_start)
+    rows = jnp.arange(xs.shape[0])
+    xs = jnp.where(diverged & (rows >= k)[:, None], last_good, xs)
+    fail_step = jnp.where(diverged, first_step + (k + 1) * save_every - 1, fail_step)
+    fail_index = jnp.where(diverged, 0, fail_index)
+    fail_x = jnp.where(diverged, rejected, fail_x)
+    x = jnp.where(diverged, last_good, x)
+    return (x, c_state, u_held, fail_step, fail_index, fail_x), xs, us

@@ -1,0 +1,189 @@
+"""``Model``: the frozen JAX pytree the right-hand side reads (built by ``build_model``).
+
+It holds the mass properties about the body origin, ``M_RB`` with the CG offset, ``M_A``
+about the origin, the inverse of ``M_RB + M_A`` and the force models. ``Model.replace``
+rebuilds the derived matrices from changed primitive parameters with JAX, so gradients
+with respect to mass, CG or inertia flow through it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import equinox as eqx
+import jax
+import jax.numpy as jnp
+
+from airshipsim.core.variable_mass import VariableMass
+from airshipsim.frames import array_module, transport_mass_matrix
+from airshipsim.state import RIGID_BODY_LAYOUT, StateLayout
+
+__all__ = ["Lags", "Model", "ModelOptions", "rigid_body_mass_matrix"]
+
+
+class ModelOptions(eqx.Module):
+    """Named simplifications (DESIGN.md §4). The defaults keep every physical term.
+
+    Attributes
+    ----------
+    munk_moment : bool
+        Keep the ideal-fluid moment ``v_r x (M_A11 v_r)`` of ``C_A`` (keep on; removing it
+        is the classic way to hide an unstable hull, STYLE.md example 5).
+    fluid_acceleration : bool
+        Keep the Froude-Krylov force ``rho V a_wind`` and the added-mass reaction to the
+        acceleration of the air in unsteady wind.
+    planar : bool
+        Restrict the motion to the horizontal plane (seed 000's 3-DOF model ``x, y, psi;
+        u, v, r``): the same wrenches, ``w = p = q = 0`` and a level attitude, the vertical
+        force balance and the roll/pitch moments taken by the constraint
+        (``dynamics.planar_accelerations``). Off by default.
+    """
+
+    munk_moment: bool = eqx.field(static=True, default=True)
+    fluid_acceleration: bool = eqx.field(static=True, default=True)
+    planar: bool = eqx.field(static=True, default=False)
+
+
+def rigid_body_mass_matrix(mass, r_g, inertia_g):
+    """Generalized rigid-body mass matrix ``M_RB`` about the origin (Fossen 2021, eq. 3.44).
+
+    Parameters
+    ----------
+    mass : float
+        Total mass [kg].
+    r_g : array_like, shape (3,)
+        CG relative to the origin, body axes [m].
+    inertia_g : array_like, shape (3, 3)
+        Inertia tensor about the CG [kg m^2].
+
+    Returns
+    -------
+    array, shape (6, 6)
+        ``[[m I, -m S(r_g)], [m S(r_g), I_g - m S(r_g)^2]]`` [kg, kg m, kg m^2]; a NumPy
+        array when no argument is a JAX array (``frames.skew``).
+    """
+    xp = array_module(mass, r_g, inertia_g)
+    zero = xp.zeros((3, 3))
+    M_cg = xp.block([[mass * xp.eye(3), zero], [zero, xp.asarray(inertia_g)]])
+    return transport_mass_matrix(M_cg, xp.asarray(r_g))
+
+
+class Lags(eqx.Module):
+    """First-order actuator lags with rate limits: ``a_dot = clip((c - a)/tau, -rate, rate)``.
+
+    Attributes
+    ----------
+    input_index : static tuple of the lagged inputs' indices in ``u``
+    tau : time constants [s]
+    rate : rate limits [input unit / s] (inf where none)
+    """
+
+    tau: jax.Array
+    rate: jax.Array
+    input_index: tuple = eqx.field(static=True)
+
+    def effective_inputs(self, u, a):
+        """The inputs the force models see: the actuator positions ``a`` replace commands."""
+        return u.at[jnp.asarray(self.input_index)].set(a)
+
+    def rates(self, u, a):
+        """``a_dot`` [input unit / s]."""
+        command = u[jnp.asarray(self.input_index)]
+        return jnp.clip((command - a) / self.tau, -self.rate, self.rate)
+
+
+class Model(eqx.Module):
+    """A vehicle ready for simulation: numbers are pytree leaves, choices are static.
+
+    Attributes
+    ----------
+    name : str
+        Vehicle name.
+    mass : jax.Array
+        Total mass including the lifting gas [kg].
+    r_g : jax.Array, shape (3,)
+        CG relative to the body origin, body axes [m].
+    inertia_g : jax.Array, shape (3, 3)
+        Inertia tensor about the CG [kg m^2].
+    volume : jax.Array
+        Displaced (envelope) volume [m^3]; 0 without an envelope.
+    r_b : jax.Array, shape (3,)
+        Centre of buoyancy relative to the origin [m].
+    M_A : jax.Array, shape (6, 6)
+        Added-mass matrix about the origin (Fossen sign, PSD).
+    M_RB : jax.Array, shape (6, 6)
+        Rigid-body mass matrix about the origin.
+    M_inv : jax.Array, shape (6, 6)
+        Inverse of ``M_RB + M_A``, computed once (the mass matrix is never lagged).
+    origin_datum : jax.Array, shape (3,)
+        Position of the body origin in the vehicle's datum frame [m].
+    forces : tuple
+        Force models, each ``f(FlightState) -> (6,)`` wrench about the origin.
+    options : ModelOptions
+        Named simplifications.
+    layout : StateLayout
+        State-vector layout.
+    input_names : tuple of str
+        Names of the input vector components.
+    actuators : Lags or None
+        First-order lags of some inputs, whose positions are extra states.
+    variable_mass : VariableMass or None
+        Tanks, payloads, ballonets and moving masses; ``mass``, ``r_g``, ``inertia_g`` and
+        ``M_RB`` are then those at the initial values of the ``mass`` state block.
+    initial_extra : jax.Array
+        Default values of the states after the rigid-body ones (actuators start at 0, the
+        mass block at the vehicle file's values).
+    """
+
+    mass: jax.Array
+    r_g: jax.Array
+    inertia_g: jax.Array
+    volume: jax.Array
+    r_b: jax.Array
+    M_A: jax.Array
+    M_RB: jax.Array
+    M_inv: jax.Array
+    origin_datum: jax.Array
+    forces: tuple
+    name: str = eqx.field(static=True, default="vehicle")
+    options: ModelOptions = ModelOptions()
+    layout: StateLayout = eqx.field(static=True, default=RIGID_BODY_LAYOUT)
+    input_names: tuple = eqx.field(static=True, default=())
+    actuators: Lags | None = None
+    variable_mass: VariableMass | None = None
+    initial_extra: jax.Array = eqx.field(default_factory=lambda: jnp.zeros(0))
+
+    @property
+    def mass_matrix(self):
+        """``M_RB + M_A`` about the origin, shape (6, 6)."""
+        return self.M_RB + self.M_A
+
+    @property
+    def n_states(self) -> int:
+        """Length of the state vector."""
+        return self.layout.size
+
+    @property
+    def n_inputs(self) -> int:
+        """Length of the input vector."""
+        return len(self.input_names)
+
+    def with_options(self, **changes) -> Model:
+        """A copy with changed ``ModelOptions`` fields, e.g. ``model.with_options(planar=True)``."""
+        return dataclasses.replace(self, options=dataclasses.replace(self.options, **changes))
+
+    def replace(self, **changes) -> Model:
+        """A copy with changed fields (mass, r_g, inertia_g, volume, r_b, M_A, forces...).
+
+        ``M_RB`` and ``M_inv`` are recomputed from the mass primitives, with JAX when a
+        primitive is a JAX array or a tracer, so this is differentiable and traceable (e.g. a
+        gradient with respect to ``mass``).
+        """
+        derived = {"M_RB", "M_inv"} & set(changes)
+        if derived:
+            raise TypeError(f"Model.replace: {sorted(derived)} are derived; change the primitives")
+        new = dataclasses.replace(self, **changes)
+        M_RB = rigid_body_mass_matrix(new.mass, new.r_g, new.inertia_g)
+        return dataclasses.replace(new, M_RB=M_RB, M_inv=jnp.linalg.inv(M_RB + new.M_A))
+
+

@@ -1,0 +1,299 @@
+"""Mass that changes in flight: tanks, payloads, ballonets, lifting gas, moving masses.
+
+The vehicle is the material inside its outer surface (a control volume moving with the body).
+Its generalized momentum about the origin is ``h = M_RB(x) nu + h_rel`` with ``h_rel`` that of
+the internal masses moving relative to the body. Kirchhoff's equations for it give
+(Thomson 1986 §7; Bestaoui & Kuhlmann 2010, eqs. 14-15, completed)::
+
+    (M_RB(x) + M_A) nu_dot = tau - C_RB(nu; M_RB(x)) nu - C_A(nu_r) nu_r
+                             - M_RB_dot nu                       ("mass_rate", the paper's m')
+                             + sum_k mdot_in_k [v_a; r_k x v_a]
+                             - sum_k mdot_out_k (U_k nu + [v_e; r_k x v_e])   ("momentum_flux")
+                             - sum_j m_j [a_j; r_j x a_j]         ("moving_masses")
+
+``U_k`` is the mass matrix per kilogram of element ``k`` (tank, ballonet, gas with its
+inertia) about the origin, so ``M_RB_dot nu = sum_k mdot_k U_k nu``: mass leaving carries the
+momentum it had in the element (for fuel, vented air and leaking gas), plus a tank's jet
+``v_e`` (``exit_velocity``); air a blower draws in arrives with the ambient air's velocity
+``v_a`` (a ram drag). Without the flux term the paper's
+``m' V`` terms would mean that the mass leaving stops dead in the earth frame; with it, mass
+leaving with the local body velocity exerts no force at all, and the whole system's momentum
+balance holds (tested). ``a_j = 2 omega x r_j' + r_j''`` is the Coriolis plus relative
+acceleration of a moving point mass ``m_j`` (the dNG/dt terms the paper omitted: the mass
+matrix ``M_RB(x)`` follows ``r_j`` and its rate is in this term).
+
+Assumptions: the envelope is taut, its volume fixed; gas and ballonet air are at the ambient
+temperature at the centre of volume (no superheat); flows are the capacities times the inputs,
+independent of the pressure difference; a ballonet's air sits at a fixed point.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import equinox as eqx
+import jax
+import jax.numpy as jnp
+
+from airshipsim.frames import force_wrench, matvec, transport_mass_matrix
+
+__all__ = ["VariableMass", "Tanks", "PressureSystem", "MovingMasses", "MassState"]
+
+
+def _point_mass_matrix(mass, r):
+    """6x6 mass matrix about the origin of a point mass at ``r`` [m]."""
+    M_P = jnp.diag(jnp.concatenate([jnp.full(3, 1.0), jnp.zeros(3)])) * mass
+    return transport_mass_matrix(M_P, r)
+
+
+def _flux_wrench(mdot, r, v):
+    """``mdot [v, r x v]`` for each of ``n`` flows: mdot (n,), r (n, 3), v (n, 3)."""
+    return jnp.sum(jax.vmap(lambda m, p, w: force_wrench(m * w, p))(mdot, r, v), axis=0)
+
+
+class MassState(NamedTuple):
+    """The mass distribution and its rates at one instant (body axes, about the origin)."""
+
+    mass: jax.Array  # [kg]
+    r_g: jax.Array  # (3,) CG [m]
+    M_RB: jax.Array  # (6, 6)
+    tau: dict  # "mass_rate", "momentum_flux", "moving_masses" wrenches [N, N m]
+    x_dot: jax.Array  # rates of the "mass" state block
+    superpressure: jax.Array  # [Pa] (0 without a pressure system)
+
+
+class Tanks(eqx.Module):
+    """Tanks drained at ``burn_rate + sfc * sum |T|`` of the thrusters they feed [kg/s]."""
+
+    burn_rate: jax.Array  # (n,)
+    sfc: jax.Array  # (n,)
+    exit_velocity: jax.Array  # (n, 3)
+    feeds: tuple  # per tank, a tuple of forces.propulsion.Thruster
+
+    def rates(self, m, u):
+        """``mdot`` (n,) [kg/s], zero once a tank is dry."""
+        draw = [
+            self.burn_rate[i] + self.sfc[i] * sum((jnp.abs(t.thrust(u)) for t in fed), 0.0)
+            for i, fed in enumerate(self.feeds)
+        ]
+        return jnp.where(m > 0.0, -jnp.stack(draw), 0.0)
+
+    def starve(self, u, m):
+        """Inputs with the thrust commands of dry tanks' thrusters set to zero."""
+        for i, fed in enumerate(self.feeds):
+            for t in fed:
+                u = u.at[t.input_index].set(jnp.where(m[i] > 0.0, u[t.input_index], 0.0))
+        return u
+
+
+class PressureSystem(eqx.Module):
+    """Envelope gas and ballonet air: ideal-gas pressure, regulator, blowers, valves, relief.
+
+    ``p_gas = (m_gas R_gas + sum m_air R_air) T / V``; superpressure ``dp = p_gas - p_amb``.
+    The regulator asks for ``mdot_air = -(dp - dp_set) V / (tau R_air T)`` in all, shared by
+    capacity; with the blower and valve inputs, each ballonet's net flow is clipped to
+    ``[-valve_flow rho_air_in, blower_flow rho_amb]``, to zero when it is empty (outflow) or full
+    (inflow). The gas relief valve vents ``relief_flow`` at the gas density, opening linearly
+    over 10 % above ``relief_superpressure``.
+    """
+
+    volume: jax.Array  # envelope volume [m^3]
+    R_gas: jax.Array  # specific gas constant of the lifting gas [J/(kg K)]
+    volume_max: jax.Array  # (n,) ballonet capacities [m^3]
+    blower_flow: jax.Array  # (n,) [m^3/s]
+    valve_flow: jax.Array  # (n,) [m^3/s]
+    set_point: jax.Array  # [Pa] (unused without regulator)
+    tau: jax.Array  # [s]
+    leak_rate: jax.Array  # [kg/s]
+    relief_pressure: jax.Array  # [Pa]
+    relief_flow: jax.Array  # [m^3/s]
+    R_air: jax.Array  # specific gas constant of air [J/(kg K)]
+    regulated: bool = eqx.field(static=True)
+    relief: bool = eqx.field(static=True)
+    blower_index: tuple = eqx.field(static=True)
+    valve_index: tuple = eqx.field(static=True)
+
+    def superpressure(self, m_gas, m_air, air):
+        """Gas pressure above ambient [Pa]."""
+        p = (m_gas * self.R_gas + jnp.sum(m_air) * self.R_air) * air.temperature / self.volume
+        return p - air.pressure
+
+    def ballonet_volumes(self, m_gas, m_air, air):
+        """Air volume of each ballonet [m^3]."""
+        p = air.pressure + self.superpressure(m_gas, m_air, air)
+        return m_air * self.R_air * air.temperature / p
+
+    def equilibrium_air(self, m_gas, air):
+        """Ballonet air [kg] (n,) that holds the set point, shared by capacity, within [0, full].
+
+        ``p = p_amb + dp_set``: the gas takes ``m_gas R_gas T / p``, the air the rest of the
+        envelope, at density ``p / (R_air T)``.
+        """
+        p = air.pressure + self.set_point
+        T = air.temperature
+        v_air = jnp.clip(self.volume - m_gas * self.R_gas * T / p, 0.0, jnp.sum(self.volume_max))
+        return v_air * self.volume_max / jnp.sum(self.volume_max) * p / (self.R_air * T)
+
+    def rates(self, m_gas, m_air, u, air):
+        """``(mdot_gas, mdot_in (n,), mdot_out (n,), superpressure)`` [kg/s, Pa]."""
+        T = air.temperature
+        dp = self.superpressure(m_gas, m_air, air)
+        rho_in = (air.pressure + dp) / (self.R_air * T)
+        blow_max = self.blower_flow * air.density
+        vent_max = self.valve_flow * rho_in
+        net = jnp.zeros_like(m_air)
+        if self.blower_index:
+            net = net + jnp.clip(u[jnp.asarray(self.blower_index)], 0.0, 1.0) * blow_max
+            net = net - jnp.clip(u[jnp.asarray(self.valve_index)], 0.0, 1.0) * vent_max
+        if self.regulated:
+            share = self.volume_max / jnp.sum(self.volume_max)
+            net = net - share * (dp - self.set_point) * self.volume / (self.tau * self.R_air * T)
+        net = jnp.clip(net, -vent_max, blow_max)
+        full = m_air * self.R_air * T / (air.pressure + dp) >= self.volume_max
+        mdot_in = jnp.where(full, 0.0, jnp.maximum(net, 0.0))
+        mdot_out = jnp.where(m_air > 0.0, jnp.maximum(-net, 0.0), 0.0)
+        mdot_gas = -self.leak_rate
+        if self.relief:
+            band = jnp.maximum(0.1 * self.relief_pressure, 1.0)
+            opening = jnp.clip((dp - self.relief_pressure) / band, 0.0, 1.0)
+            v_gas = self.volume - jnp.sum(m_air) * self.R_air * T / (air.pressure + dp)
+            mdot_gas = mdot_gas - opening * self.relief_flow * m_gas / v_gas
+        mdot_gas = jnp.where(m_gas > 0.0, mdot_gas, 0.0)
+        return mdot_gas, mdot_in, mdot_out, dp
+
+
+class MovingMasses(eqx.Module):
+    """Point masses moving relative to the body (positions body axes, about the origin).
+
+    Servo drive: states ``d`` (displacement from the nominal position) and ``d'``;
+    ``d'' = w^2 (clip(d_cmd) - d) - 2 zeta w d'``. Input drive: ``d, d', d''`` are inputs.
+    """
+
+    mass: jax.Array  # (n,) [kg]
+    r0: jax.Array  # (n, 3) nominal positions [m]
+    omega: jax.Array  # (n,) [rad/s]
+    zeta: jax.Array  # (n,)
+    lo: jax.Array  # (n, 3) command limits of d [m]
+    hi: jax.Array  # (n, 3)
+    servo: tuple = eqx.field(static=True)  # per mass: True for a servo, False for inputs
+    input_index: tuple = eqx.field(static=True)  # per mass: first input index
+
+    @property
+    def n_states(self) -> int:
+        """Servo masses have 6 states each."""
+        return 6 * sum(self.servo)
+
+    def kinematics(self, x_m, u):
+        """``(d, d', d'')`` each (n, 3), and the servo states' rates (6 per servo mass)."""
+        d, v, a, rates = [], [], [], []
+        k = 0
+        for j, servo in enumerate(self.servo):
+            i = self.input_index[j]
+            if servo:
+                dj, vj = x_m[k : k + 3], x_m[k + 3 : k + 6]
+                k += 6
+                cmd = jnp.clip(u[i : i + 3], self.lo[j], self.hi[j])
+                aj = self.omega[j] ** 2 * (cmd - dj) - 2.0 * self.zeta[j] * self.omega[j] * vj
+                rates.extend([vj, aj])
+            else:
+                dj, vj, aj = u[i : i + 3], u[i + 3 : i + 6], u[i + 6 : i + 9]
+            d.append(dj)
+            v.append(vj)
+            a.append(aj)
+        rate = jnp.concatenate(rates) if rates else jnp.zeros(0)
+        return jnp.stack(d), jnp.stack(v), jnp.stack(a), rate
+
+    def wrench(self, r, v_rel, a_rel, omega):
+        """``-sum m_j [a_j, r_j x a_j]``, ``a_j = 2 omega x r_j' + r_j''`` [N, N m]."""
+        a = 2.0 * jnp.cross(omega, v_rel) + a_rel
+        return -_flux_wrench(self.mass, r, a)
+
+
+class VariableMass(eqx.Module):
+    """All changing mass of a vehicle, relative to the model's initial mass properties.
+
+    ``Model.mass``, ``r_g`` and ``M_RB`` describe the vehicle at ``m0`` (the state block's
+    defaults): ``M_RB(x) = Model.M_RB + sum (m_k - m0_k) U_k + ...`` with ``U_k`` the mass
+    matrix per kilogram of element ``k`` about the origin.
+
+    State block ``mass``: tank masses, ballonet air masses, the lifting gas mass (with a
+    pressure system), then 6 states per servo-driven moving mass.
+    """
+
+    r_e: jax.Array  # (n_e, 3) element positions: tanks, ballonets, gas at the CB [m]
+    U: jax.Array  # (n_e, 6, 6) mass matrix per kg about the origin
+    m0: jax.Array  # (n_e,) initial masses [kg]
+    U_payload: jax.Array  # (n_p, 6, 6) payload mass matrices about the origin
+    payload_mass: jax.Array  # (n_p,)
+    payload_r: jax.Array  # (n_p, 3)
+    tanks: Tanks | None
+    pressure: PressureSystem | None
+    moving: MovingMasses | None
+    n_tanks: int = eqx.field(static=True)
+    n_ballonets: int = eqx.field(static=True)
+    payload_index: tuple = eqx.field(static=True)
+    block: tuple = eqx.field(static=True)  # (start, stop) of the "mass" block in x
+
+    @property
+    def n_elements(self) -> int:
+        """Number of fixed-place elements of varying mass."""
+        return self.m0.shape[0]
+
+    def effective_inputs(self, u, x):
+        """Thrust commands of thrusters fed by dry tanks set to zero."""
+        if self.tanks is None:
+            return u
+        return self.tanks.starve(u, x[slice(*self.block)][: self.n_tanks])
+
+    def evaluate(self, x, u, model, air, nu, v_wind_b):
+        """The ``MassState`` at state ``x``, inputs ``u`` and air data ``air``."""
+        xm = x[slice(*self.block)]
+        m_e = xm[: self.n_elements]
+        x_moving = xm[self.n_elements :]
+        released = u[jnp.asarray(self.payload_index, dtype=int)]
+        attached = 1.0 - jnp.clip(released, 0.0, 1.0)
+        dm = m_e - self.m0
+        dm_p = attached - 1.0
+        mass = model.mass + jnp.sum(dm) + jnp.sum(dm_p * self.payload_mass)
+        first = model.mass * model.r_g + matvec(self.r_e.T, dm)
+        first = first + matvec(self.payload_r.T, dm_p * self.payload_mass)
+        M_RB = model.M_RB + jnp.einsum("k,kij->ij", dm, self.U)
+        M_RB = M_RB + jnp.einsum("k,kij->ij", dm_p, self.U_payload)
+        omega = nu[3:]
+        mdot_in = jnp.zeros(self.n_elements)
+        mdot_out = jnp.zeros(self.n_elements)
+        v_exit = jnp.zeros((self.n_elements, 3))
+        superpressure = jnp.zeros(())
+        nt, nb = self.n_tanks, self.n_ballonets
+        if self.tanks is not None:
+            mdot_out = mdot_out.at[:nt].set(-self.tanks.rates(m_e[:nt], u))
+            v_exit = v_exit.at[:nt].set(self.tanks.exit_velocity)
+        if self.pressure is not None:
+            m_air, m_gas = m_e[nt : nt + nb], m_e[nt + nb]
+            g_dot, b_in, b_out, superpressure = self.pressure.rates(m_gas, m_air, u, air)
+            mdot_in = mdot_in.at[nt : nt + nb].set(b_in)
+            mdot_out = mdot_out.at[nt : nt + nb].set(b_out).at[nt + nb].set(-g_dot)
+        mdot = mdot_in - mdot_out
+        # Outflow carries the momentum of the element it leaves (per kg: U_k nu) plus its
+        # jet; inflow is ambient air, moving with the wind.
+        v_in = jnp.broadcast_to(v_wind_b, (self.n_elements, 3))
+        tau = {
+            "mass_rate": -matvec(jnp.einsum("k,kij->ij", mdot, self.U), nu),
+            "momentum_flux": _flux_wrench(mdot_in, self.r_e, v_in)
+            - matvec(jnp.einsum("k,kij->ij", mdot_out, self.U), nu)
+            - _flux_wrench(mdot_out, self.r_e, v_exit),
+        }
+        rates = [mdot]
+        if self.moving is not None:
+            mm = self.moving
+            d, v_rel, a_rel, servo_rates = mm.kinematics(x_moving, u)
+            r = mm.r0 + d
+            M_RB = M_RB + sum(
+                _point_mass_matrix(mm.mass[j], r[j]) - _point_mass_matrix(mm.mass[j], mm.r0[j])
+                for j in range(mm.mass.shape[0])
+            )
+            mass_moved = matvec(d.T, mm.mass)
+            first = first + mass_moved
+            tau["moving_masses"] = mm.wrench(r, v_rel, a_rel, omega)
+            rates.append(servo_rates)
+        return MassState(mass, first / mass, M_RB, tau, jnp.concatenate(rates), superpressure)

@@ -1,0 +1,3 @@
+"""Many vehicles in one compiled loop: the fleet simulation, its contacts and broad phase, its
+trajectory, summaries and plots.
+"""

@@ -1,0 +1,2 @@
+"""The seed papers' case studies (``cases``) and the HTML report that reruns them (``report``).
+"""

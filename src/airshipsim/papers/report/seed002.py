@@ -1,0 +1,156 @@
+"""Seed 002 (UETT): level trim, the modes table beside the paper's, the three input
+responses (EQUATIONS.md 002.3)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from airshipsim.papers.report.registry import (
+    Row,
+    SectionResult,
+    png,
+    section,
+    shared_value,
+    subplots,
+)
+from airshipsim.papers.report.seed001 import _eigen_figure
+
+
+def _point(shared):
+    from airshipsim.papers.cases.seed002 import uett_operating_point
+
+    return shared_value({} if shared is None else shared, "uett 8.3", uett_operating_point)
+
+
+@section("seed002-trim", "002", "UETT level trim at 67 m", "tests/test_uett_modes.py")
+def uett_trim(fast=False, shared=None):
+    model, env, op = _point(shared)
+    v = op.variables
+    rows = [
+        Row("weight W = m g", 273.81, float(model.mass) * 9.8, "N", tolerance="Table 1"),
+        Row(
+            "buoyancy B = rho g V",
+            273.81,
+            1.225 * 9.8 * float(model.volume),
+            "N",
+            tolerance="Table 1",
+        ),
+        Row(
+            "trim airspeed",
+            None,
+            8.3,
+            "m/s",
+            note="not stated; 8.3 m/s is what the paper's surge eigenvalue implies (002.3)",
+        ),
+        Row("pitch angle theta", None, float(np.degrees(v["theta"])), "deg"),
+        Row("elevator", None, float(np.degrees(v["elevator"])), "deg"),
+        Row("thrust per thruster", None, float(v["thrust"]), "N"),
+        Row("trim residual norm", None, float(op.residual_norm), tolerance="< 1e-9"),
+    ]
+    return SectionResult(
+        rows, [], ["; ".join(" ".join(line.split()) for line in op.summary().splitlines())]
+    )
+
+
+@section(
+    "seed002-modes",
+    "002",
+    "UETT modes beside the paper's eigenvalue table",
+    "tests/test_uett_modes.py",
+)
+def uett_modes(fast=False, shared=None):
+    from airshipsim.papers.cases.seed002 import uett_mode_comparison
+
+    table = uett_mode_comparison(point=_point(shared))
+    rows = [
+        Row(r.mode, complex(r.paper), complex(r.ours), "1/s", note=r.paper_implies)
+        for r in table.itertuples()
+    ]
+    figure = _eigen_figure(
+        [(r.mode, r.paper, r.ours) for r in table.itertuples()], "Seed 002: UETT eigenvalues"
+    )
+    notes = [
+        "The preset does not reproduce the paper's modes: the paper's parameter set is "
+        "inconsistent (002.4) and it leaves out terms (roll: no added inertia and no M_RB "
+        "coupling). The last column gives what the paper's eigenvalue implies (docs/linear.md)."
+    ]
+    return SectionResult(rows, [("Eigenvalues: paper (x) and airshipsim (o)", figure)], notes)
+
+
+_FACTS = {
+    "elevator pulse": [
+        ("peak pitch change [deg]", None, "> 1 deg"),
+        ("final pitch change [deg]", "θ returns to its initial value", "|Δθ(end)| < 0.05 deg"),
+    ],
+    "rudder input": [
+        ("heading change at the end [deg]", None, "|Δψ| > 10 deg"),
+        ("heading drift over the last 5 s [deg]", "ψ stays at a new value", "< 0.01 deg"),
+        ("final yaw rate [deg/s]", "r returns to 0", "|r| < 0.01 deg/s"),
+        (
+            "bank angle spread late in the input [deg]",
+            "constant bank during the input",
+            "spread < 10 % of the bank",
+        ),
+        ("bank angle late in the input [deg]", "banks during the input", "|bank| > 1 deg"),
+    ],
+    "thrust step": [
+        (
+            "transient pitch peak [deg]",
+            "a pitch (pendulum) swing",
+            "nose up, decays by over half; within 5 % of the linearization",
+        ),
+        ("time of the pitch peak [s]", None, "within 5 % of the linearization"),
+        ("pitch change at the end [deg]", None, ""),
+    ],
+}
+
+
+def _response_figure(traj, linear, title):
+    fig, axes = subplots(4, 1, figsize=(6.5, 7.0), sharex=True)
+    for ax, c, unit in zip(
+        axes, ("theta", "phi", "psi", "r"), ("deg", "deg", "deg", "deg/s"), strict=True
+    ):
+        ax.plot(traj.time, np.degrees(traj[c]), "C0-", label="nonlinear")
+        ax.plot(traj.time, np.degrees(traj[c][0] + linear[c]), "C1--", label="linearized")
+        ax.set_ylabel(f"{c} [{unit}]")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize="small")
+    axes[0].set_title(title)
+    axes[-1].set_xlabel("time [s]")
+    return png(fig)
+
+
+@section(
+    "seed002-responses",
+    "002",
+    "UETT responses to an elevator pulse, a rudder input and a thrust step",
+    "tests/test_seed002_responses.py",
+)
+def uett_responses(fast=False, shared=None):
+    from airshipsim.papers.cases.seed002_responses import (
+        RESPONSES,
+        linear_response,
+        response_metrics,
+        uett_input_response,
+    )
+
+    rows, figures, notes = [], [], []
+    point = _point(shared)
+    for name in RESPONSES:
+        traj, point, spec = uett_input_response(name, point)
+        metrics = response_metrics(name, traj, point, spec)
+        for key, fact, tolerance in _FACTS[name]:
+            linear = metrics.get(f"linear model: {key}")
+            note = "" if linear is None else f"linearization: {linear:.4g}"
+            rows.append(Row(f"{name}: {key}", fact, metrics[key], tolerance=tolerance, note=note))
+        length = "held" if not np.isfinite(spec.length) else f"for {spec.length:g} s"
+        amount = spec.amount if spec.group == "thrust" else np.degrees(spec.amount)
+        unit = "N per thruster" if spec.group == "thrust" else "deg"
+        notes.append(f"{name}: {spec.group} +{amount:g} {unit} from {spec.start:g} s, {length}.")
+        linear = linear_response(name, point, traj.time)
+        figures.append((name, _response_figure(traj, linear, f"UETT: {name}")))
+    notes.append(
+        "The paper's input amplitudes and durations were lost (002.3): these are assumed, and "
+        "the paper's facts are qualitative."
+    )
+    return SectionResult(rows, figures, notes)

@@ -1,0 +1,3 @@
+"""Running a model: ``simulate`` and ``integrate``, batches, initial states, input schedules and
+the ``Trajectory`` they return.
+"""

@@ -1,0 +1,131 @@
+"""Initial states and input schedules for ``simulate``."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import equinox as eqx
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from airshipsim.core.dynamics import require_planar
+from airshipsim.frames import euler_to_quat, quat_normalize
+from airshipsim.state import RIGID_BODY_LAYOUT
+
+__all__ = ["InitialState", "InputSchedule"]
+
+
+@dataclass(frozen=True)
+class InitialState:
+    """Initial condition of the body origin.
+
+    Attributes
+    ----------
+    position_n : (3,) position of the body origin in NED [m]; altitude is ``-down``.
+    euler : (3,) ZYX Euler angles roll, pitch, yaw [rad]; ignored if ``quaternion`` is given.
+    velocity_b : (3,) body velocity of the origin relative to the earth [m/s].
+    rates_b : (3,) body angular rates p, q, r [rad/s].
+    quaternion : (4,) optional attitude ``q_nb`` (scalar first), normalized on use.
+    extra : dict, optional
+        Values of states after the rigid-body ones by name (``model.layout.names``), e.g.
+        ``{"mass_fuel": 12.0, "actuator_thrust_port": 1.5}``; the others take the model's
+        defaults (``model.initial_extra``: actuators 0, masses as in the vehicle file).
+    """
+
+    position_n: tuple = (0.0, 0.0, 0.0)
+    euler: tuple = (0.0, 0.0, 0.0)
+    velocity_b: tuple = (0.0, 0.0, 0.0)
+    rates_b: tuple = (0.0, 0.0, 0.0)
+    quaternion: tuple | None = None
+    extra: dict | None = None
+
+    def __post_init__(self):
+        for name, n in (("position_n", 3), ("euler", 3), ("velocity_b", 3), ("rates_b", 3)):
+            value = np.asarray(getattr(self, name), dtype=float)
+            if value.shape != (n,) or not np.all(np.isfinite(value)):
+                raise ValueError(f"InitialState.{name} must be {n} finite numbers, got {value}")
+        if self.quaternion is not None:
+            q = np.asarray(self.quaternion, dtype=float)
+            if q.shape != (4,) or not np.all(np.isfinite(q)) or np.linalg.norm(q) == 0:
+                raise ValueError(f"InitialState.quaternion must be 4 finite numbers, not 0: {q}")
+
+    def to_state(self, model) -> jax.Array:
+        """State vector ``x0`` for ``model`` (extra states, if any, start at zero)."""
+        rigid = self.rigid_state()
+        x0 = jnp.concatenate([rigid, jnp.asarray(self.extra_state(model))])
+        if model.options.planar:
+            require_planar(x0, "InitialState")
+        return x0
+
+    def rigid_state(self) -> jax.Array:
+        """``[p_n, q_nb, nu]`` (13,): the rigid-body part of ``to_state``, for any model."""
+        if self.quaternion is not None:
+            q = quat_normalize(jnp.asarray(self.quaternion, dtype=float))
+        else:
+            q = euler_to_quat(*jnp.asarray(self.euler, dtype=float))
+        return jnp.concatenate(
+            [
+                jnp.asarray(self.position_n, dtype=float),
+                q,
+                jnp.asarray(self.velocity_b, dtype=float),
+                jnp.asarray(self.rates_b, dtype=float),
+            ]
+        )
+
+    def extra_state(self, model) -> np.ndarray:
+        """The states after the rigid body (actuators, masses): the model's initial values,
+        overridden by ``extra``."""
+        n_rigid = RIGID_BODY_LAYOUT.size
+        extra = np.zeros(model.n_states - n_rigid)
+        defaults = np.asarray(model.initial_extra, dtype=float)
+        extra[: defaults.shape[0]] = defaults
+        names = model.layout.names[n_rigid:]
+        for name, value in (self.extra or {}).items():
+            if name not in names:
+                raise ValueError(
+                    f"InitialState.extra: no state {name!r}; the extra states are {list(names)}"
+                )
+            extra[names.index(name)] = float(value)
+        return extra
+
+
+class InputSchedule(eqx.Module):
+    """Inputs as a time table held constant between rows (zero-order hold).
+
+    ``u(t) = values[k]`` for ``times[k] <= t < times[k+1]``; before ``times[0]`` the first
+    row, after the last time the last row.
+
+    Parameters
+    ----------
+    times : (K,) strictly increasing [s]
+    values : (K, n_u) input rows [units of each input]
+    """
+
+    times: jax.Array
+    values: jax.Array
+
+    def __init__(self, times, values):
+        times = np.asarray(times, dtype=float).reshape(-1)
+        values = np.asarray(values, dtype=float)
+        if values.ndim == 1:
+            values = values.reshape(len(times), -1)
+        if values.shape[0] != times.shape[0] or times.size == 0:
+            raise ValueError(
+                f"InputSchedule: {times.size} times but {values.shape[0]} rows of values"
+            )
+        if np.any(np.diff(times) <= 0) or not np.all(np.isfinite(times)):
+            raise ValueError("InputSchedule: times must be finite and strictly increasing")
+        if not np.all(np.isfinite(values)):
+            raise ValueError("InputSchedule: values must be finite")
+        self.times = jnp.asarray(times)
+        self.values = jnp.asarray(values)
+
+    @property
+    def n_inputs(self) -> int:
+        """Number of inputs per row."""
+        return self.values.shape[1]
+
+    def __call__(self, t):
+        k = jnp.clip(jnp.searchsorted(self.times, t, side="right") - 1, 0, self.times.size - 1)
+        return self.values[k]

@@ -1,0 +1,371 @@
+"""``simulate`` and ``integrate``: whole runs inside one ``jit`` + ``lax.scan``.
+
+Input semantics (both methods): the input is sampled at the start of every step ``dt`` and
+held over it (zero-order hold). A controller runs every ``controller.dt`` (a multiple of
+``dt``) and its output is held in between. With an adaptive method, ``dt`` is the output and
+input-sampling interval; inside it the solver picks its own steps to meet ``rtol``/``atol``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import warnings
+from collections import OrderedDict
+from collections.abc import Callable
+
+import equinox as eqx
+import jax.numpy as jnp
+import numpy as np
+
+from airshipsim.build.model import build_model
+from airshipsim.core.controller import Controller
+from airshipsim.core.integrators import ADAPTIVE_SOLVERS, RunSettings, advance, initial_carry
+from airshipsim.core.model import Model
+from airshipsim.environment.environment import Environment
+from airshipsim.sim.inputs import InitialState, InputSchedule
+from airshipsim.sim.trajectory import SimulationStatus, Trajectory
+
+__all__ = ["simulate", "integrate", "METHODS", "SimulationDivergedWarning"]
+
+METHODS = ("rk4", *ADAPTIVE_SOLVERS)  # the general methods; ``"euler"`` only reproduces codes
+
+
+class SimulationDivergedWarning(RuntimeWarning):
+    """A run stopped early because a state became non-finite or too large."""
+
+
+@eqx.filter_jit
+def _advance_jit(carry, first_step, model, env, t0, dt, schedule, controller, settings):
+    return advance(carry, first_step, model, env, t0, dt, schedule, controller, settings)
+
+
+_PER_MODEL = OrderedDict()  # (id(model), kind) -> (model, compiled function)
+_PER_MODEL_SIZE = 16
+
+
+def per_model(model, kind, factory):
+    """A function compiled for one model object, cached for the last 16 (model, kind) pairs."""
+    key = (id(model), kind)
+    entry = _PER_MODEL.get(key)
+    if entry is not None and entry[0] is model:
+        _PER_MODEL.move_to_end(key)
+        return entry[1]
+    function = factory(model)
+    _PER_MODEL[key] = (model, function)
+    if len(_PER_MODEL) > _PER_MODEL_SIZE:
+        _PER_MODEL.popitem(last=False)
+    return function
+
+
+def specialized_advance(model):
+    """``advance`` compiled with ``model``'s numbers as constants.
+
+    XLA then folds the geometry (strip stations, fin normals, mass matrix) into the kernels:
+    about 2x faster for the full aerodynamic model (``bench/single.py``). One compilation per
+    model object; ``integrate`` and parameter batches keep the model traced, so gradients and
+    vmaps over parameters are unaffected.
+    """
+
+    def factory(model):
+        @eqx.filter_jit
+        def run(carry, first_step, env, t0, dt, schedule, controller, settings):
+            return advance(carry, first_step, model, env, t0, dt, schedule, controller, settings)
+
+        return run
+
+    return per_model(model, "advance", factory)
+
+
+_SEEN = OrderedDict()  # id(model) -> model, models simulated once (for compile_model=None)
+
+
+def _loop_for(model, compile_model):
+    """The loop to run ``model`` with: model-specialized or traced (``compile_model``)."""
+    if compile_model is None:
+        if per_model_cached(model, "advance") or _SEEN.get(id(model)) is model:
+            compile_model = True
+        else:
+            _SEEN[id(model)] = model
+            if len(_SEEN) > _PER_MODEL_SIZE:
+                _SEEN.popitem(last=False)
+    if compile_model:
+        return specialized_advance(model)
+
+    def traced(carry, first_step, env, t0, dt, schedule, controller, settings):
+        return _advance_jit(carry, first_step, model, env, t0, dt, schedule, controller, settings)
+
+    return traced
+
+
+def per_model_cached(model, kind) -> bool:
+    """Whether a function for this model object and kind is compiled already."""
+    entry = _PER_MODEL.get((id(model), kind))
+    return entry is not None and entry[0] is model
+
+
+def _as_model(vehicle) -> Model:
+    return vehicle if isinstance(vehicle, Model) else build_model(vehicle)
+
+
+def _as_schedule(inputs, model):
+    if inputs is None or isinstance(inputs, InputSchedule):
+        schedule = inputs
+    elif callable(inputs):
+        return inputs
+    else:
+        values = np.asarray(inputs, dtype=float).reshape(1, -1)
+        schedule = InputSchedule([0.0], values)
+    if schedule is not None and schedule.n_inputs != model.n_inputs:
+        raise ValueError(
+            f"inputs have {schedule.n_inputs} columns but the model has {model.n_inputs} "
+            f"inputs {list(model.input_names)}"
+        )
+    return schedule
+
+
+def _steps(duration, dt, save_every, controller):
+    for name, value in (("duration", duration), ("dt", dt)):
+        if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+            raise ValueError(f"{name} must be a positive finite number of seconds, got {value!r}")
+    n_steps = int(round(duration / dt))
+    if abs(n_steps * dt - duration) > 1e-9 * max(duration, 1.0):
+        raise ValueError(f"duration {duration} s is not a whole number of steps dt = {dt} s")
+    if not isinstance(save_every, int) or save_every < 1 or n_steps % save_every:
+        raise ValueError(
+            f"save_every must be a positive integer dividing the {n_steps} steps, got {save_every}"
+        )
+    if controller is not None:
+        if not isinstance(controller, Controller):
+            raise TypeError("controller must be an airshipsim.Controller (init, step, dt)")
+        ratio = controller.dt / dt
+        if controller.dt <= 0 or abs(ratio - round(ratio)) > 1e-9 * ratio or round(ratio) < 1:
+            raise ValueError(f"controller.dt = {controller.dt} s must be a multiple of dt = {dt} s")
+    return n_steps
+
+
+def _settings(n_steps, dt, controller, save_every, *options) -> RunSettings:
+    """Static run settings; ``dt`` must be concrete to count steps per controller sample."""
+    control_every = 1 if controller is None else max(1, int(round(controller.dt / float(dt))))
+    return RunSettings(n_steps // save_every, save_every, *options, control_every)
+
+
+def run_status(model, t0, dt, carry, limit):
+    """Status of a run from the final loop state ``carry`` of ``advance``.
+
+    When the rejected state is non-finite, the state that drove the blow-up is the one that
+    was closest to its divergence limit in the last good state.
+    """
+    fail_step, fail_index = int(carry[3]), int(carry[4])
+    fail_x, last_x = np.asarray(carry[5]), np.asarray(carry[0])
+    if fail_step < 0:
+        return SimulationStatus(ok=True)
+    t_fail = t0 + fail_step * dt
+    if fail_index < 0:
+        return SimulationStatus(
+            False,
+            f"solver failed in the step from t = {t_fail:.6g} s (step size or step count limit)",
+            t_fail,
+            None,
+        )
+    bounds = limit * np.asarray(model.layout.divergence_scales)
+    names = model.layout.names
+    excess = np.where(np.isfinite(fail_x), np.abs(fail_x) / bounds, np.inf)
+    fail_index = int(np.argmax(excess))
+    if np.isfinite(fail_x[fail_index]):
+        name, value = names[fail_index], fail_x[fail_index]
+        what = f"state '{name}' became {value:.6g}, beyond ±{bounds[fail_index]:g}"
+    else:
+        k = int(np.argmax(np.abs(last_x) / bounds))
+        name = names[k]
+        what = (
+            f"the state became non-finite; '{name}' was nearest its limit "
+            f"({last_x[k]:.6g} of ±{bounds[k]:g})"
+        )
+    return SimulationStatus(
+        False, f"diverged in the step from t = {t_fail:.6g} s: {what}", t_fail, name
+    )
+
+
+def simulate(
+    vehicle,
+    duration: float,
+    dt: float = 0.01,
+    initial: InitialState | None = None,
+    inputs=None,
+    controller: Controller | None = None,
+    env: Environment | None = None,
+    method: str = "rk4",
+    *,
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+    save_every: int = 1,
+    t0: float = 0.0,
+    max_steps: int = 100_000,
+    divergence_limit: float = 1e8,
+    progress: Callable[[float], None] | None = None,
+    compile_model: bool | None = None,
+) -> Trajectory:
+    """Simulate one vehicle.
+
+    Parameters
+    ----------
+    vehicle : Model, VehicleSpec or str
+        The vehicle (a model, a description, a preset name or a TOML path).
+    duration : float
+        Simulated time [s]; a whole number of steps ``dt``.
+    dt : float
+        Step [s] (RK4) or output/input-sampling interval (adaptive methods).
+    initial : InitialState, optional
+        Initial condition; default at rest at the origin, level.
+    inputs : InputSchedule, array_like (n_u,), callable ``t -> u``, or None
+        Open-loop inputs (zero-order hold at the step start); ignored with a controller.
+    controller : Controller, optional
+        Closed-loop controller with its own state, run every ``controller.dt``.
+    env : Environment, optional
+        Atmosphere, gravity and wind; default US 1976, 9.80665 m/s^2, calm.
+    method : str
+        ``"rk4"`` (fixed step), ``"euler"`` (forward Euler, only to reproduce codes that use
+        it) or ``"dopri5"`` / ``"adaptive"``, ``"dopri8"``, ``"tsit5"``.
+    rtol, atol : float
+        Tolerances of the adaptive methods.
+    save_every : int
+        Save one sample every this many steps.
+    t0 : float
+        Start time [s].
+    max_steps : int
+        Step limit of the adaptive solver per interval ``dt``.
+    divergence_limit : float
+        A state component beyond this magnitude, scaled per state by
+        ``layout.divergence_scales`` (default: 1e8 m, 1e5 m/s, 1e4 rad/s), stops the run.
+    compile_model : bool, optional
+        Compile the model's numbers into the kernel (about 2x faster for the full
+        aerodynamic model, one compilation per model object). ``None`` (default) does so from
+        the second run of the same model object on, so a sweep over many models does not
+        recompile while repeated runs get the speed; ``True`` always, ``False`` never.
+    progress : callable, optional
+        Called with the fraction done (0..1) between chunks of the run (the CLI's bar).
+
+    Returns
+    -------
+    Trajectory
+        ``status.ok`` is False and the history ends at the last good sample if the run
+        diverged; a ``SimulationDivergedWarning`` is issued as well.
+    """
+    model = _as_model(vehicle)
+    env = env if env is not None else Environment()
+    initial = initial if initial is not None else InitialState()
+    n_steps = _steps(duration, dt, save_every, controller)
+    schedule = None if controller is not None else _as_schedule(inputs, model)
+    x0 = initial.to_state(model)
+    n_saves = n_steps // save_every
+    settings = _settings(
+        n_steps, dt, controller, save_every, method, rtol, atol, max_steps, divergence_limit
+    )
+    chunks = _chunk_sizes(n_saves) if progress is not None else [n_saves]
+    carry = initial_carry(model, x0, controller)
+    t0_, dt_ = jnp.asarray(float(t0)), jnp.asarray(float(dt))
+    xs_parts, us_parts, done = [], [], 0
+    loop = _loop_for(model, compile_model)
+    for size in chunks:
+        carry, xs, us = loop(
+            carry,
+            jnp.asarray(done * save_every),
+            env,
+            t0_,
+            dt_,
+            schedule,
+            controller,
+            dataclasses.replace(settings, n_saves=size),
+        )
+        xs_parts.append(np.asarray(xs))
+        us_parts.append(np.asarray(us))
+        done += size
+        if progress is not None:
+            progress(done / n_saves)
+        if int(carry[3]) >= 0:
+            break
+    if int(carry[3]) >= 0 and int(carry[4]) == 0 and save_every > 1 and controller is None:
+        carry = _refine_divergence(model, loop, carry, env, t0_, dt_, schedule, settings)
+    return _trajectory(model, env, x0, carry, xs_parts, us_parts, t0, dt, settings)
+
+
+def _refine_divergence(model, loop, carry, env, t0, dt, schedule, settings):
+    """Rerun the block that diverged step by step from its last good state: the exact step
+    and the state that ran away (the loop itself checks only the saved states)."""
+    start = int(carry[3]) - settings.save_every + 1
+    fine = dataclasses.replace(settings, save_every=1, n_saves=settings.save_every)
+    redo, _, _ = loop(
+        initial_carry(model, carry[0], None), jnp.asarray(start), env, t0, dt, schedule, None, fine
+    )
+    return (redo[0], *carry[1:3], *redo[3:])  # the last good step names the runaway state
+
+
+def integrate(
+    model: Model,
+    x0,
+    n_steps: int,
+    dt,
+    *,
+    env: Environment | None = None,
+    inputs=None,
+    controller: Controller | None = None,
+    method: str = "rk4",
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+    save_every: int = 1,
+    t0=0.0,
+    max_steps: int = 100_000,
+    divergence_limit: float = 1e8,
+):
+    """The pure JAX core of ``simulate``: differentiable, traceable by ``jit`` and ``vmap``.
+
+    Parameters
+    ----------
+    model : Model
+    x0 : (n_x,) initial state (``InitialState.to_state(model)``)
+    n_steps : int
+        Number of steps (static: a duration becomes a step count).
+    dt, t0 : step and start time [s]; may be traced.
+    env, inputs, controller, method, rtol, atol, save_every, max_steps, divergence_limit
+        As in ``simulate``.
+
+    Returns
+    -------
+    xs : jax.Array, shape (n_steps // save_every + 1, n_x)
+        States at ``t0 + k save_every dt``; after a divergence they stay at the last good one.
+    us : jax.Array, shape (n_steps // save_every, n_u)
+        Input applied from the start of each saved interval.
+    fail_step : jax.Array
+        -1, or the step at which the run diverged.
+    """
+    env = env if env is not None else Environment()
+    schedule = None if controller is not None else _as_schedule(inputs, model)
+    settings = _settings(
+        n_steps, dt, controller, save_every, method, rtol, atol, max_steps, divergence_limit
+    )
+    carry = initial_carry(model, x0, controller)
+    t0, dt = jnp.asarray(t0, dtype=float), jnp.asarray(dt, dtype=float)
+    carry, xs, us = advance(carry, 0, model, env, t0, dt, schedule, controller, settings)
+    return jnp.concatenate([jnp.asarray(x0)[None, :], xs], axis=0), us, carry[3]
+
+
+def _chunk_sizes(n_saves, target=50):
+    size = max(1, n_saves // target)
+    sizes = [size] * (n_saves // size)
+    if n_saves % size:
+        sizes.append(n_saves % size)
+    return sizes
+
+
+def _trajectory(model, env, x0, carry, xs_parts, us_parts, t0, dt, settings):
+    xs = np.concatenate([np.asarray(x0)[None, :], *xs_parts], axis=0)
+    us = np.concatenate(us_parts, axis=0)
+    us = np.concatenate([us, us[-1:]], axis=0) if len(us) else np.zeros((1, model.n_inputs))
+    status = run_status(model, t0, dt, carry, settings.divergence_limit)
+    if not status.ok:
+        keep = int(carry[3]) // settings.save_every + 1
+        xs, us = xs[:keep], us[:keep]
+        warnings.warn(status.message, SimulationDivergedWarning, stacklevel=3)
+    time = t0 + dt * settings.save_every * np.arange(len(xs))
+    return Trajectory(time, xs, us, model, env, status)

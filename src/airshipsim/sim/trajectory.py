@@ -1,0 +1,197 @@
+"""Simulation results: named channels, status, DataFrame, CSV and Parquet export.
+
+Channels (SI, radians): ``time``; ``north``, ``east``, ``down`` [m] of the body origin,
+``altitude`` [m] (``-down``); ``q0..q3``; ``phi``, ``theta``, ``psi`` [rad] (ZYX Euler);
+``u, v, w`` [m/s], ``p, q, r`` [rad/s]; ``airspeed`` [m/s], ``dynamic_pressure`` [Pa],
+``alpha``, ``beta`` [rad];
+``input_<name>`` per input; and, per force contribution, ``<name>_X, _Y, _Z`` [N] and
+``<name>_L, _M, _N`` [N m] in body axes about the body origin. With varying mass also
+``mass`` [kg], ``cg_x, cg_y, cg_z`` [m] (body axes, from the origin) and, with a pressure
+system, ``superpressure`` [Pa]. All come from the same ``dynamics`` the integrator used.
+"""
+
+from __future__ import annotations
+
+import io as _io
+from dataclasses import dataclass
+
+import equinox as eqx
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from airshipsim.atomic import atomic_path, write_text_atomic
+from airshipsim.core.dynamics import flight_state, mass_state, wrenches
+from airshipsim.frames import quat_to_euler
+
+__all__ = ["SimulationStatus", "Trajectory", "output_channels", "WRENCH_AXES"]
+
+WRENCH_AXES = ("X", "Y", "Z", "L", "M", "N")
+MASS_CHANNELS = ("mass", "cg_x", "cg_y", "cg_z", "superpressure")
+
+
+@dataclass(frozen=True)
+class SimulationStatus:
+    """How a run ended.
+
+    Attributes
+    ----------
+    ok : bool
+        True if every step succeeded.
+    message : str
+        ``"completed"`` or what failed, when and in which state.
+    failed_time : float or None
+        Start time of the step that failed [s].
+    failed_state : str or None
+        Name of the first state component that became non-finite or too large.
+    """
+
+    ok: bool
+    message: str = "completed"
+    failed_time: float | None = None
+    failed_state: str | None = None
+
+
+def output_channels(t, x, u, model, env):
+    """All named output channels at one instant (see module docstring)."""
+    s, _, _ = flight_state(t, x, u, model, env)
+    lay = model.layout
+    out = {name: x[i] for i, name in enumerate(lay.names)}
+    out["altitude"] = -x[lay.slice("p_n")][2]
+    euler = quat_to_euler(x[lay.slice("q_nb")])
+    out.update(phi=euler[0], theta=euler[1], psi=euler[2])
+    v_r = s.nu_r[:3]
+    airspeed = jnp.sqrt(v_r @ v_r)
+    out["airspeed"] = airspeed
+    out["dynamic_pressure"] = 0.5 * s.air.density * airspeed**2
+    out["alpha"] = jnp.arctan2(v_r[2], v_r[0])
+    out["beta"] = jnp.where(airspeed > 0, jnp.arcsin(v_r[1] / jnp.maximum(airspeed, 1e-300)), 0.0)
+    for i, name in enumerate(model.input_names):
+        out[f"input_{name}"] = u[i]
+    if model.variable_mass is not None:
+        ms = mass_state(t, x, u, model, env)
+        out["mass"] = ms.mass
+        out.update(cg_x=ms.r_g[0], cg_y=ms.r_g[1], cg_z=ms.r_g[2])
+        if model.variable_mass.pressure is not None:
+            out["superpressure"] = ms.superpressure
+    for name, tau in wrenches(t, x, u, model, env).items():
+        for axis, value in zip(WRENCH_AXES, tau, strict=True):
+            out[f"{name}_{axis}"] = value
+    return out
+
+
+@eqx.filter_jit
+def _channels(ts, xs, us, model, env):
+    return jax.vmap(output_channels, in_axes=(0, 0, 0, None, None))(ts, xs, us, model, env)
+
+
+def _ordered(names, model):
+    """Channel order: states, derived kinematics, air data, inputs, then wrenches by axis."""
+    first = [*model.layout.names, "altitude", "phi", "theta", "psi", "airspeed"]
+    first += ["dynamic_pressure", "alpha", "beta"]
+    first += [f"input_{name}" for name in model.input_names]
+    first += [n for n in MASS_CHANNELS if n in names]
+    rest = sorted({n.rsplit("_", 1)[0] for n in names if n not in first})
+    return first + [f"{group}_{axis}" for group in rest for axis in WRENCH_AXES]
+
+
+class ChannelAccess:
+    """Named channels from ``self._all()`` (a dict computed once): ``names`` and ``[name]``."""
+
+    @property
+    def names(self) -> list[str]:
+        """Names of all channels."""
+        return list(self._all())
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        channels = self._all()
+        if name not in channels:
+            raise KeyError(f"no channel {name!r}; channels are {list(channels)}")
+        return channels[name]
+
+
+class Trajectory(ChannelAccess):
+    """A simulated time history with named channels: ``traj["altitude"]``, ``traj.time``.
+
+    Attributes
+    ----------
+    time : numpy.ndarray, shape (N,)
+        Sample times [s].
+    states : numpy.ndarray, shape (N, n_x)
+        State vectors (``model.layout``).
+    inputs : numpy.ndarray, shape (N, n_u)
+        Input applied from each sample time.
+    status : SimulationStatus
+        How the run ended; a failed run is truncated at the last good sample.
+    model : Model
+        The vehicle model that produced it.
+    """
+
+    def __init__(self, time, states, inputs, model, env, status=None):
+        self.time = np.asarray(time, dtype=float)
+        self.states = np.asarray(states, dtype=float)
+        self.inputs = np.asarray(inputs, dtype=float).reshape(len(self.time), -1)
+        self.model = model
+        self.env = env
+        self.status = status or SimulationStatus(ok=True)
+        self._channels = None
+
+    def _all(self):
+        if self._channels is None:
+            values = _channels(
+                jnp.asarray(self.time),
+                jnp.asarray(self.states),
+                jnp.asarray(self.inputs),
+                self.model,
+                self.env,
+            )
+            self._channels = {"time": self.time}
+            for name in _ordered(values, self.model):
+                self._channels[name] = np.asarray(values[name])
+        return self._channels
+
+    def __len__(self) -> int:
+        return len(self.time)
+
+    def __repr__(self) -> str:
+        span = f"{self.time[0]:g}..{self.time[-1]:g} s" if len(self) else "empty"
+        return (
+            f"Trajectory({self.model.name!r}, {len(self)} samples, {span}, {self.status.message})"
+        )
+
+    def point_position_n(self, r_datum) -> np.ndarray:
+        """NED position history [m] of a material point given in the datum frame [m]."""
+        from airshipsim.frames import quat_to_dcm
+
+        r_b = jnp.asarray(r_datum, dtype=float) - self.model.origin_datum
+        lay = self.model.layout
+        R = jax.vmap(quat_to_dcm)(jnp.asarray(self.states[:, lay.slice("q_nb")]))
+        return self.states[:, lay.slice("p_n")] + np.asarray(R @ r_b)
+
+    def to_dataframe(self):
+        """All channels as a pandas DataFrame indexed by row, with a ``time`` column [s]."""
+        import pandas as pd
+
+        return pd.DataFrame(self._all())
+
+    def to_csv(self, path):
+        """Write all channels to CSV atomically; returns the path."""
+        buffer = _io.StringIO()
+        self.to_dataframe().to_csv(buffer, index=False, float_format="%.17g")
+        return write_text_atomic(path, buffer.getvalue())
+
+    def to_parquet(self, path):
+        """Write all channels to Parquet atomically (status and vehicle in the metadata)."""
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        table = pa.Table.from_pandas(self.to_dataframe(), preserve_index=False)
+        meta = dict(table.schema.metadata or {})
+        meta.update(
+            {
+                b"airshipsim.vehicle": self.model.name.encode(),
+                b"airshipsim.status": self.status.message.encode(),
+            }
+        )
+        table = table.replace_schema_metadata(meta)
+        return atomic_path(path, lambda p: pq.write_table(table, p))

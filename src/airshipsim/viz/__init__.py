@@ -1,0 +1,2 @@
+"""Figures and animations of trajectories (matplotlib, plotly).
+"""
