@@ -7,7 +7,7 @@ air at sea level), and in ``neutral_air`` rest is an exact equilibrium.
 ``uett_steady`` solves ``u_dot = w_dot = q_dot = 0`` by Newton's method for the pitch angle,
 the heave velocity and the (equal) thrust of the two propellers at a given forward speed,
 control surfaces neutral, in the paper's constant air (rho = 1.225 kg/m^3, g = 9.8 m/s^2,
-EQUATIONS.md 002.4 item 5). The result is a steady straight flight (climbing slightly): the
+docs/papers 002.4 item 5). The result is a steady straight flight (climbing slightly): the
 body velocities and attitude are constant and only the position integrates, so the
 deviations obey the linear model exactly to first order.
 """

@@ -1,7 +1,7 @@
 """Added-mass factors and matrices (``airshipsim.vehicle.added_mass``).
 
 Every test states its tolerance and where the expected value comes from. Sources:
-EQUATIONS.md 001.1 (Lamb / Tuckerman, Tri-Turbofan numbers), 003.1 (strip theory with fins);
+docs/papers 001.1 (Lamb / Tuckerman, Tri-Turbofan numbers), 003.1 (strip theory with fins);
 Lamb (1932) §373; closed forms re-evaluated here in 60-digit ``decimal`` arithmetic.
 """
 
@@ -26,7 +26,7 @@ RHO = 1.225
 
 
 def lamb_decimal(fineness):
-    """Textbook closed form (EQUATIONS.md 001.1) in 60-digit decimal arithmetic."""
+    """Textbook closed form (docs/papers 001.1) in 60-digit decimal arithmetic."""
     getcontext().prec = 60
     f = Decimal(fineness)  # the exact binary value of the float
     one, two = Decimal(1), Decimal(2)
@@ -57,7 +57,7 @@ def test_spheroid_factors_match_closed_form(fineness):
 
 
 def test_lamb_table_fineness_4():
-    """Lamb's table (EQUATIONS.md 001.1): k1 = 0.0816, k2 = 0.8598, k' = 0.6079, printed digits."""
+    """Lamb's table (docs/papers 001.1): k1 = 0.0816, k2 = 0.8598, k' = 0.6079, printed digits."""
     k1, k2, k_rot = spheroid_factors(4.0)
     assert (round(k1, 4), round(k2, 4), round(k_rot, 4)) == (0.0816, 0.8598, 0.6079)
 
@@ -157,7 +157,7 @@ def test_sphere_and_oblate_cases():
 
 
 def test_tri_turbofan_hull():
-    """Seed 001 hull a, b, c = 22, 12.75, 10.5 in (EQUATIONS.md 001.1), printed digits.
+    """Seed 001 hull a, b, c = 22, 12.75, 10.5 in (docs/papers 001.1), printed digits.
 
     In Frye's pairing (b = 12.75 in along y) the k's are as printed. With the physical axes
     (12.75 in is the half-height, along z in FRD) the y and z values swap.

@@ -20,7 +20,7 @@ from test_aero_simple import flight_state
 
 RHO = 1.2187  # [kg/m^3], the RGBlimp tests' density
 
-# The RGBlimp polynomials (../shared/reference/rgblimp/README.md), as (c, i, j) terms.
+# The RGBlimp polynomials (data/reference/rgblimp/README.md), as (c, i, j) terms.
 RGBLIMP_TERMS = {
     "D": [(0.2425, 0, 0), (4.4195, 2, 0), (7.5080, 0, 2)],
     "S": [(0.0083, 0, 0), (-0.0744, 2, 0), (-2.1140, 0, 1)],

@@ -29,14 +29,14 @@ from airshipsim.forces.aerodynamics.tables import AeroTableError, TableAero
 from airshipsim.forces.context import FlightState
 from test_vehicle_parts import SPHERE_000
 
-RHO = 1.225  # [kg/m^3], seed 000 (EQUATIONS 000.2)
+RHO = 1.225  # [kg/m^3], seed 000 (docs/papers 000.2)
 FT = 0.3048  # [m] exactly
 SLUG = 14.5939029  # [kg]
 SLUG_FT2 = 1.35581795  # [kg m^2]
 
-# Seed 000 micro-airship (EQUATIONS 000.2), shared with tests/test_vehicle_parts.py.
-C_D_000 = 0.125  # EQUATIONS 000.2
-C_NR_000 = 0.023  # EQUATIONS 000.2 / 000.4 (the code's value; the paper prints 0.23)
+# Seed 000 micro-airship (docs/papers 000.2), shared with tests/test_vehicle_parts.py.
+C_D_000 = 0.125  # docs/papers 000.2
+C_NR_000 = 0.023  # docs/papers 000.2 / 000.4 (the code's value; the paper prints 0.23)
 
 # Neutral buoyancy by taking gravity out; constant density 1.225 as in the paper.
 ENV_000 = asim.Environment(
@@ -141,7 +141,7 @@ def analytic_push(t, v0, m_total, volume):
 
 
 def test_sphere_push_test_matches_analytic_deceleration():
-    """Seed 000 push test (EQUATIONS 000.1 "Parameter-estimation procedure" 1, eqs 4 and 6):
+    """Seed 000 push test (docs/papers 000.1 "Parameter-estimation procedure" 1, eqs 4 and 6):
     1-D free deceleration of the micro-airship, A = 1/2 rho Vol ([added_mass] ellipsoid), v0
     = 0.774 m/s (000.3 R0-3). Position and speed match the analytic solution to 1e-6 relative
     at every 0.01 s sample up to 10 s (RK4, dt = 0.01 s; measured 2.5e-14 and 3.8e-15).
@@ -161,7 +161,7 @@ def test_sphere_push_test_matches_analytic_deceleration():
 
 
 def test_sphere_push_test_reproduces_the_printed_distance():
-    """EQUATIONS 000.3 R0-3: x(2.16 s) = 1.552 m with C_D = 0.125 and the code's apparent mass
+    """docs/papers 000.3 R0-3: x(2.16 s) = 1.552 m with C_D = 0.125 and the code's apparent mass
     A = (8/3)(b/2)^3 = 0.29996 (taken as kg). What we find (analytic and simulated agree to
     3e-14 m): with v0 = 0.774 m/s, x(2.16) = 1.55092 m, i.e. 1.551; with the unrounded
     quadratic-fit speed 2.54 ft/s = 2.54/3.28 = 0.774390 m/s (the code's ft/m factor),
@@ -192,14 +192,14 @@ def test_sphere_push_test_reproduces_the_printed_distance():
 
 
 def test_sphere_spin_down_matches_analytic():
-    """EQUATIONS 000.1 eq (8), spin test after thrust cut-off: (I + R) r' = -1/2 rho
+    """docs/papers 000.1 eq (8), spin test after thrust cut-off: (I + R) r' = -1/2 rho
     Vol^(5/3) C_nr |r| r, so r(t) = r0 / (1 + c r0 t) with c = 1/2 rho Vol^(5/3) C_nr / (I + R)
     (R = 0 for a sphere). Matches the simulation to 1e-6 relative at every sample over 20 s,
     both senses of rotation (RK4, dt = 0.01 s; measured 8.0e-14)."""
     model, volume = sphere_000_model('method = "ellipsoid"')
     inertia = float(model.M_RB[5, 5] + model.M_A[5, 5])
     assert float(model.M_A[5, 5]) == 0.0
-    assert inertia == pytest.approx(0.017226, rel=1e-4)  # EQUATIONS 000.2
+    assert inertia == pytest.approx(0.017226, rel=1e-4)  # docs/papers 000.2
     c = 0.5 * RHO * volume ** (5.0 / 3.0) * C_NR_000 / inertia
     for r0 in (0.8, -0.8):
         initial = asim.InitialState(rates_b=(0.0, 0.0, r0))
@@ -314,7 +314,7 @@ HULL = dict(
 
 
 def expected_mueller(c, alpha, beta, qbar, de=0.0, dr=0.0, da=0.0, axial_beta=True):
-    """EQUATIONS 001.1 expansion written out with ``math`` (second implementation)."""
+    """docs/papers 001.1 expansion written out with ``math`` (second implementation)."""
     g = lambda k: c.get(k, 0.0)
     sa, sb = math.sin(alpha), math.sin(beta)
     axial = math.sin(2 * alpha) * math.sin(alpha / 2)
@@ -388,7 +388,7 @@ def test_coefficient_hand_value():
     x_ref=st.floats(-2.0, 2.0),
 )
 def test_coefficient_roll_symmetry_in_forward_flight(alpha, speed, x_ref):
-    """EQUATIONS 002.1: with C_Y_i = C_Z_i and C_N_i = -C_M_i, a 90 deg roll maps the
+    """docs/papers 002.1: with C_Y_i = C_Z_i and C_N_i = -C_M_i, a 90 deg roll maps the
     incidence (u, 0, w) onto the sideslip (u, w, 0): X equal, Y(beta) = Z(alpha),
     N(beta) = -M(alpha), the other components zero; r_ref on the hull axis. 1e-12 relative
     (to the largest component). Holds for u > 0 only (module docstring: backwards flight

@@ -404,7 +404,7 @@ def test_range_ends_are_accepted_and_traced_values_are_not_checked():
 
 
 def test_seed002_flight_condition_at_67_m():
-    """EQUATIONS.md 002.1 (VERIFIED-NUM): at h = 67 m, T = 287.714 K, P = 100522.7 Pa,
+    """docs/papers 002.1 (VERIFIED-NUM): at h = 67 m, T = 287.714 K, P = 100522.7 Pa,
     rho = 1.21714 kg/m^3, a = 340.035 m/s, from the troposphere formulas with R = 287.05 and
     gamma = 1.4; each to its last printed digit. US 1976's R = 8314.32/28.9644 = 287.0531
     J/(kg K) raises a by the factor sqrt(287.0531/287.05) (+0.0018 m/s)."""

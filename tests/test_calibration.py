@@ -46,7 +46,7 @@ def wall_grid():
 
 
 def test_wall_grid_search_returns_the_papers_k_and_c_exactly(wall_grid):
-    """EQUATIONS.md 000.3 R0-4: getKC.m's grid [5, 7]^2 step 0.05 with the Contact.m model
+    """docs/papers 000.3 R0-4: getKC.m's grid [5, 7]^2 step 0.05 with the Contact.m model
     (Euler 0.01 s, its apparent mass, calibration law) gives k = 5.95, c = 5.90 exactly. The
     library's cost (WallContact in the 6-DOF model, contact.k / contact.c as scenario
     parameters) equals the NumPy transcription at grid points to 1e-12 m^2 (rounding)."""
@@ -172,7 +172,7 @@ def test_cli_bad_configs_exit_2_naming_file_table_and_key(tmp_path, body, messag
 @pytest.mark.parametrize("flag", ["--as-coded", "--library"])
 def test_cli_calibration_flags_beside_a_config_are_refused(flag):
     """--as-coded/--library choose the paper code's or the library's model for the bundled
-    calibrations; beside a configuration they used to be dropped without a word."""
+    calibrations; beside a configuration they are refused, not dropped without a word."""
     out = CliRunner().invoke(
         app, ["fit", str(Path(__file__).parents[1] / "examples" / "fit_seed000_push.toml"), flag]
     )

@@ -112,8 +112,8 @@ def test_fleet_scenario_writes_trajectories_and_summary(tmp_path):
 
 
 def test_bad_inputs_found_in_review_get_one_line_errors(tmp_path):
-    """Session 13's CLI review: each of these used to end in a traceback or a misleading
-    message; now one line naming the option or key, exit code 2."""
+    """Bad inputs a CLI review found: each gets one line naming the option or key, exit code 2,
+    not a traceback or a misleading message."""
     broken = tmp_path / "v.toml"
     broken.write_text('name = "x"\n[body\n')
     result = runner.invoke(app, ["simulate", str(broken), "--duration", "1"])

@@ -198,7 +198,7 @@ def test_bad_input_fails_cleanly(args, message, tmp_path):
 
 def test_run_options_beside_a_scenario_file_are_refused(tmp_path):
     """A scenario file sets its own duration, step, state and air: --duration or --wind next
-    to it used to be dropped without a word; now they are named and nothing runs."""
+    to it is named and nothing runs, rather than dropped without a word."""
     scenario = tmp_path / "s.toml"
     scenario.write_text('vehicle = "spheroid"\nduration = 1.0\n[output]\npath = "run.csv"\n')
     result = airshipsim("simulate", scenario, "--duration", "0.5", "--wind", "3", "0", "0")

@@ -270,7 +270,8 @@ def test_a_sweep_of_a_scenario_file_flies_what_simulate_flies(tmp_path, extra):
 def test_a_referenced_scenario_file_keeps_its_own_folder_and_names(tmp_path):
     """A vehicle file named in a referenced scenario file is found beside that file (not
     beside the sweep), and errors in it name that file and its own tables."""
-    from airshipsim.config.sweep import SweepFileError, load_sweep
+    from airshipsim.config.sweep import load_sweep
+    from airshipsim.config.tables import ScenarioError
 
     sub = tmp_path / "sub"
     sub.mkdir()
@@ -279,7 +280,7 @@ def test_a_referenced_scenario_file_keeps_its_own_folder_and_names(tmp_path):
     (tmp_path / "mc.toml").write_text(SWEEP_OF_FILE.replace("run.toml", "sub/run.toml"))
     assert load_sweep(tmp_path / "mc.toml").scenario.vehicle.name == "micro_sphere"
     (sub / "run.toml").write_text(RUN.replace("gravity = 0.0", "gravity = 0.0\nwindd = 1"))
-    with pytest.raises(SweepFileError) as info:
+    with pytest.raises(ScenarioError) as info:
         load_sweep(tmp_path / "mc.toml")
     assert str(info.value).startswith(f"{sub / 'run.toml'}: [environment] windd: unknown key")
 
@@ -287,7 +288,8 @@ def test_a_referenced_scenario_file_keeps_its_own_folder_and_names(tmp_path):
 def test_sweep_refuses_what_would_mislead_a_velocity_hold(tmp_path):
     """A velocity hold measures airspeed in the environment it was built with: dispersing
     the wind under it is refused; a missing key is named once (no doubled prefix)."""
-    from airshipsim.config.sweep import SweepFileError, load_sweep
+    from airshipsim.config.sweep import load_sweep
+    from airshipsim.config.tables import ScenarioError
 
     hold = (
         '[[controller]]\ntype = "velocity_hold"\ninputs = ["thrust_left", "thrust_right"]\n'
@@ -296,11 +298,11 @@ def test_sweep_refuses_what_would_mislead_a_velocity_hold(tmp_path):
     (tmp_path / "run.toml").write_text(RUN + hold)
     grid = '[[grid]]\npath = "environment.wind[0]"\nvalues = [0.0, 0.2]\n'
     (tmp_path / "mc.toml").write_text(SWEEP_OF_FILE + grid)
-    with pytest.raises(SweepFileError, match="measures in the nominal environment"):
+    with pytest.raises(ScenarioError, match="measures in the nominal environment"):
         load_sweep(tmp_path / "mc.toml")
     (tmp_path / "run.toml").write_text(RUN.replace("duration = 6.0\n", ""))
     (tmp_path / "mc.toml").write_text(SWEEP_OF_FILE)
-    with pytest.raises(SweepFileError) as info:
+    with pytest.raises(ScenarioError) as info:
         load_sweep(tmp_path / "mc.toml")
     assert str(info.value) == f"{tmp_path / 'run.toml'}: [top level] duration: missing"
 

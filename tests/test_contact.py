@@ -1,7 +1,7 @@
 """Contact physics: laws, geometry, wrenches, broad phase, and seed 000's wall-collision test.
 
 Every test names its source and tolerance. References are independent of the library's JAX
-code: a NumPy transcription of seed 000's ``Contact.m`` (EQUATIONS.md 000.1), SciPy
+code: a NumPy transcription of seed 000's ``Contact.m`` (docs/papers 000.1), SciPy
 integrations, the closed-form linear spring-damper, and hand-computed geometry.
 """
 
@@ -35,7 +35,7 @@ from airshipsim.forces.contact_geometry import (
     stack_shapes,
 )
 
-# Seed 000 (EQUATIONS.md 000.2, Contact.m): the code's ft/m and geometry.
+# Seed 000 (docs/papers 000.2, Contact.m): the code's ft/m and geometry.
 B_000 = (38 / 12) / 3.28  # diameter [m]
 R_000 = B_000 / 2  # 0.48272 m, micro_sphere's radius
 VOL_000 = math.pi * B_000**3 / 6  # [m^3]
@@ -100,7 +100,7 @@ def euler_with_library(law, added_mass, t_end=2.5, dt=0.01):
 
 
 def test_r04_paper_figures_with_the_code_integrator():
-    """R0-4 (EQUATIONS 000.3): with Contact.m's own integrator (Euler 0.01 s) and apparent mass
+    """R0-4 (docs/papers 000.3): with Contact.m's own integrator (Euler 0.01 s) and apparent mass
     (8/3)(b/2)^3, contact after 0.37 s and 16.6 cm maximum penetration (to the printed 1 mm);
     the library's seed laws reproduce the NumPy transcription to 1e-12 m (rounding)."""
     a_code = 8 / 3 * R_000**3  # the code's "apparent mass", a volume (000.4 item 3)
@@ -267,7 +267,7 @@ def test_kelvin_voigt_head_on_momentum_and_restitution():
 
 
 def test_seed_laws_in_pairs_use_half_the_overlap_and_the_full_rate():
-    """EQUATIONS 000.1 eq 10: delta = (2R - rho)/2 and delta'_n = dv . e_p (full); force on i
+    """docs/papers 000.1 eq 10: delta = (2R - rho)/2 and delta'_n = dv . e_p (full); force on i
     is (k delta + c |delta'_n|) e_p; seed000_calibration damps only while compressing."""
     shapes = stack_shapes([sphere_shape(0.5), sphere_shape(0.5)])
     p = jnp.array([[0.0, 0, 0], [0.9, 0, 0]])  # overlap 0.1 m
@@ -286,7 +286,7 @@ def test_seed_laws_in_pairs_use_half_the_overlap_and_the_full_rate():
 
 
 def test_seed_law_pair_friction_and_spin_moment_follow_eq_10():
-    """EQUATIONS 000.1 eq 10 for a sliding, spinning pair at an oblique line of centres, both
+    """docs/papers 000.1 eq 10 for a sliding, spinning pair at an oblique line of centres, both
     bodies yawed: e_p = (p_i - p_j)/rho, e_t = e_p turned +90 deg (e_p x e_t > 0 about z),
     contact point -(rho/2) e_p from i, v_p = v + r z x r_cp, dv = v_p,j - v_p,i; force on i
     (k delta + c|dv . e_p|) e_p + c (dv . e_t) e_t in NED, N = F_t rho / 2 with

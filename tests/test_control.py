@@ -2,7 +2,7 @@
 
 Every test names its source and tolerance. Reference answers are derived here by hand or
 computed independently with NumPy / SciPy (transfer functions, matrix exponentials, the
-Riccati equation solved on paper); the seed-000 targets are EQUATIONS.md 000.3.
+Riccati equation solved on paper); the seed-000 targets are docs/papers 000.3.
 """
 
 import math
@@ -34,12 +34,12 @@ from airshipsim.control import (
 from airshipsim.frames import euler_to_quat
 from airshipsim.sim.trajectory import output_channels
 
-# Seed 000 (EQUATIONS 000.2): planar flight with weight and buoyancy both off, rho = 1.225.
+# Seed 000 (docs/papers 000.2): planar flight with weight and buoyancy both off, rho = 1.225.
 ENV_000 = asim.Environment(
     gravity=asim.ConstantGravity(0.0), atmosphere=asim.ConstantDensityAtmosphere(1.225)
 )
 PAIR = ("thrust_left", "thrust_right")
-ARM = (5 / 12) / 3.28  # d [m], EQUATIONS 000.2
+ARM = (5 / 12) / 3.28  # d [m], docs/papers 000.2
 WRENCH_INPUTS = ("X", "Y", "Z", "L", "M", "N")
 
 

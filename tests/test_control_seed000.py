@@ -1,6 +1,6 @@
-"""Seed 000's PD waypoint controller on the micro_sphere preset (EQUATIONS 000.1 eq. 12).
+"""Seed 000's PD waypoint controller on the micro_sphere preset (docs/papers 000.1 eq. 12).
 
-The targets are EQUATIONS.md 000.3 R0-5 to R0-7, with the figures of the Python port of the
+The targets are docs/papers 000.3 R0-5 to R0-7, with the figures of the Python port of the
 paper's code quoted there; docs/control.md tabulates the measured values
 (``docs/scripts/seed000_control.py``). Every test names its source and tolerance.
 """
@@ -72,7 +72,8 @@ def test_r0_5_pure_yaw_step_to_45_deg(sphere):
     # overshoot < 5 deg and |psi(10 s) - 45 deg| < 0.5 deg. No translation: k_p = 0 and a
     # waypoint 1e5 m away at a paper bearing of +45 deg (NED -45 deg), whose bearing moves by
     # < 1e-5 rad while the sphere drifts (yaw is decoupled from translation for a sphere).
-    # The port in EQUATIONS reports 4.4 deg overshoot with the [0, T_max] clip and 44.58 deg
+    # The port of the paper's code (docs/papers 000.3) reports 4.4 deg overshoot with the
+    # [0, T_max] clip and 44.58 deg
     # at 10 s, 98 % at 3.7-3.9 s; without the lower clip (Controller_Tuning.m) 0.56 deg and
     # 44.99 deg. The yaw dynamics (I, C_nr, d, T_max) are the paper's, so both variants are
     # reproduced to the port's printed digits (tolerance: half a unit of the last digit,

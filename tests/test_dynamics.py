@@ -1,4 +1,6 @@
-"""Invariants of the right-hand side (DESIGN.md §8, STYLE.md §4.7).
+"""Invariants of the right-hand side (docs/verification.md).
+
+Every test checks a number (docs/architecture.md, Tests).
 
 Each test names its independent answer: an algebraic identity (skew-symmetry), an analytic
 solution (Munk moment, static equilibrium) or a symmetry of the physics.
@@ -48,7 +50,7 @@ def test_mass_matrices_symmetric_and_total_positive_definite(seed):
 
 
 def test_rigid_body_mass_matrix_matches_seed_003_generalized_mass():
-    # Seed 003 eq. (16), M_d about the nose with NG = (x_g, 0, z_g) (EQUATIONS.md 003.1).
+    # Seed 003 eq. (16), M_d about the nose with NG = (x_g, 0, z_g) (docs/papers 003.1).
     m, x_g, z_g = 7.0, -1.3, 0.4
     I_G = np.array([[3.0, 0.0, -0.1], [0.0, 5.0, 0.0], [-0.1, 0.0, 4.0]])
     M = np.asarray(asim.model.rigid_body_mass_matrix(m, jnp.array([x_g, 0.0, z_g]), I_G))

@@ -91,7 +91,7 @@ def test_parameters_the_data_cannot_separate_are_reported():
 
 
 def test_seed000_push_test_from_its_video_data():
-    """EQUATIONS.md 000.1 Drag.m: 21 marker times, initial speed from the quadratic fit
+    """docs/papers 000.1 Drag.m: 21 marker times, initial speed from the quadratic fit
     (0.774 m/s, 000.3 R0-3). The least-squares C_D is 0.136 with a 95 % interval of about
     0.105-0.167 that contains the paper's 0.125; at 0.125 the model overshoots the last
     marker by 2.8 cm (R0-3: 1.552 m against 1.524 m), which is why the data prefer more drag.
@@ -115,7 +115,7 @@ def test_seed000_push_test_from_its_video_data():
 def test_seed000_spin_test_gives_t_max_and_c_nr_and_rejects_0_23():
     """Rotation.m's video (9 quarter turns, thruster on for 7.94 s): T_max = 0.041 N (95 %
     0.036-0.045: contains the paper's 0.045) and C_nr = 0.019 (95 % about 0.015-0.023: near
-    EQUATIONS.md 000.3 R0-2's grid optimum 0.020, far from the printed 0.23). With C_nr = 0.23
+    docs/papers 000.3 R0-2's grid optimum 0.020, far from the printed 0.23). With C_nr = 0.23
     the damping stops the spin: the cost is hundreds of times larger (R0-2: 219 vs 0.75)."""
     from airshipsim.papers.cases.seed000 import PLANAR as planar
     from airshipsim.papers.cases.seed000 import fit_spin, spin_record

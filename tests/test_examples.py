@@ -1,4 +1,4 @@
-"""Every script in examples/ runs (smoke tests are allowed here only, STYLE.md 4.7)."""
+"""Every script in examples/ runs (smoke tests live here only: docs/architecture.md, Tests)."""
 
 import runpy
 import sys

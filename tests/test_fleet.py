@@ -1,6 +1,6 @@
 """Fleets (``simulate_fleet``) and the planar 3-DOF restriction (``ModelOptions(planar=True)``).
 
-Sources: seed 000 (EQUATIONS.md 000.1 eqs. 4-8 and the fleet loop of ``BLIMPAGE.m``:
+Sources: seed 000 (docs/papers 000.1 eqs. 4-8 and the fleet loop of ``BLIMPAGE.m``:
 synchronous RK4 at dt = 0.01 s); the micro_sphere preset (docs/presets.md). Each test states
 its tolerance and why.
 """
@@ -193,7 +193,7 @@ def test_planar_stays_level_with_gravity_while_6dof_rises(sphere, planar):
 
 
 def test_planar_state_obeys_seed_000_equations(planar):
-    # EQUATIONS 000.1 eqs. 4-8 by hand (A = B, R = 0, in NED/FRD: the paper's z-up signs
+    # docs/papers 000.1 eqs. 4-8 by hand (A = B, R = 0, in NED/FRD: the paper's z-up signs
     # flipped as in waypoint.py): (m + A) u' = X + (m + A) r v, (m + A) v' = Y - (m + A) r u,
     # I r' = N, X = T_l + T_r - 1/2 rho V Vol^(2/3) C_D u, Y = -1/2 rho V Vol^(2/3) C_D v,
     # N = d (T_l - T_r) - 1/2 rho Vol^(5/3) C_nr |r| r. Gravity on: ignored by the plane.

@@ -11,7 +11,8 @@ from PIL import Image
 from typer.testing import CliRunner
 
 from airshipsim.apps.cli import app
-from airshipsim.config.fleet import ScenarioFileError, load_scenario, scenario_names
+from airshipsim.config.fleet import load_scenario, scenario_names
+from airshipsim.config.tables import ScenarioError
 from airshipsim.fleet.summary import contact_events, wall_depths
 from airshipsim.papers.cases.seed000 import MISSION1_START, MISSION1_WAYPOINT, mission2
 
@@ -39,7 +40,7 @@ waypoints_each = [[[5.0, -1.0]], [[0.5, 1.0]]]
 
 
 def test_bundled_scenarios_hold_the_papers_numbers():
-    """seed000-mission1 is EQUATIONS.md 000.2 (start positions, waypoint (11, 2.5), hallway
+    """seed000-mission1 is docs/papers 000.2 (start positions, waypoint (11, 2.5), hallway
     walls at y = 0 and 5, k, c) in NED (north = x, east = -y); mission 2's waypoints are
     linear in x from -1 to 21 m; room-1000 has 1,000 airships inside the room, none in an
     obstacle, all 2 m apart."""
@@ -79,7 +80,7 @@ def test_bad_scenario_files_name_file_table_and_key(tmp_path, old, new, where):
     path = tmp_path / "bad.toml"
     assert old in SMALL
     path.write_text(SMALL.replace(old, new, 1))
-    with pytest.raises(ScenarioFileError) as info:
+    with pytest.raises(ScenarioError) as info:
         load_scenario(path)
     assert str(info.value).startswith(f"{path}: ") and where in str(info.value)
     result = runner.invoke(app, ["fleet", str(path), "--out", str(tmp_path / "out")])

@@ -47,11 +47,11 @@ def generic(hull, name, *args):
 # ---------------------------------------------------------------------------- UETT (seed 002)
 
 UETT = DoubleEllipsoid(3.9, 5.1, 1.1)
-X0 = 6.43  # EQUATIONS 002.2 Table 3: end of the potential-flow region [m aft of the nose]
+X0 = 6.43  # docs/papers 002.2 Table 3: end of the potential-flow region [m aft of the nose]
 
 
 def test_uett_volume_centre_reference_area():
-    # EQUATIONS 002.2: Vol = (2/3) pi b^2 (a1 + a2) = 22.808 m^3, CV 4.350 m aft of the nose,
+    # docs/papers 002.2: Vol = (2/3) pi b^2 (a1 + a2) = 22.808 m^3, CV 4.350 m aft of the nose,
     # S_h = Vol^(2/3) = 8.04 (8.0425) m^2.
     h = UETT
     assert h.volume == pytest.approx(2 / 3 * PI * 1.1**2 * 9.0, rel=1e-14)
@@ -59,7 +59,7 @@ def test_uett_volume_centre_reference_area():
     assert h.centre_of_volume == pytest.approx(4.350, abs=1e-12)
     assert h.reference_area == pytest.approx(8.0425, abs=5e-5)
     assert (h.length, h.max_diameter) == (9.0, 2.2)
-    assert h.fineness == pytest.approx(4.09, abs=5e-3)  # EQUATIONS 002.2 comparison table
+    assert h.fineness == pytest.approx(4.09, abs=5e-3)  # docs/papers 002.2 comparison table
     # the closed forms agree with the quadrature (exact for the piecewise-polynomial r^2)
     assert generic(h, "volume") == pytest.approx(h.volume, rel=1e-13)
     assert generic(h, "centre_of_volume") == pytest.approx(h.centre_of_volume, rel=1e-13)
@@ -68,7 +68,7 @@ def test_uett_volume_centre_reference_area():
 
 
 def test_uett_hull_integrals_I1_I3():
-    # EQUATIONS 002.2 Table 4: I1 = 0.3564, I3 = -0.1758 at x0 = 6.43 m; 0.5 % tolerance (the
+    # docs/papers 002.2 Table 4: I1 = 0.3564, I3 = -0.1758 at x0 = 6.43 m; 0.5 % tolerance (the
     # notes report the computed I3 as -0.1762, 0.2 % from the printed value).
     hi = UETT.hull_integrals(X0)
     assert hi.I1 == pytest.approx(0.3564, rel=5e-3)
@@ -101,7 +101,7 @@ def test_hull_integrals_are_kept_per_hull_and_station():
 
 
 def test_uett_J1_J2_are_the_geometric_values_not_the_papers():
-    # EQUATIONS 002.2 / 002.4 item 6: the paper's J1 = 0.9315 and J2 = -0.1086 are NOT
+    # docs/papers 002.2 / 002.4 item 6: the paper's J1 = 0.9315 and J2 = -0.1086 are NOT
     # reproducible from this geometry. The [x0, L] integrals of the definitions give
     # J1 = 0.433 and J2 = +0.151, and those are what this code must return.
     hi = UETT.hull_integrals(X0)
@@ -120,7 +120,7 @@ def test_uett_J1_J2_are_the_geometric_values_not_the_papers():
 
 
 def test_uett_solid_inertia():
-    # EQUATIONS 002.2 Table 1: J_x = (2/5) m b^2 = 11.6513 kg m^2 with m = 24.073 kg.
+    # docs/papers 002.2 Table 1: J_x = (2/5) m b^2 = 11.6513 kg m^2 with m = 24.073 kg.
     m = 24.073
     inertia = UETT.solid_inertia(m)
     assert inertia[0, 0] == pytest.approx(11.6513, abs=1e-4)
@@ -141,7 +141,7 @@ def test_hull_integral_limits():
     assert atL.I1 == pytest.approx(0.0, abs=1e-15)
     assert atL.I3 == pytest.approx(-h.volume / (sh * L), rel=1e-12)
     assert atL.J1 == 0.0 and atL.J2 == 0.0
-    # ∫_0^L 2r ds/S_h = 1.934 (EQUATIONS 002.2, the "not reproducible" note)
+    # ∫_0^L 2r ds/S_h = 1.934 (docs/papers 002.2, the "not reproducible" note)
     assert at0.J1 == pytest.approx(1.934, abs=5e-4)
 
 
@@ -149,7 +149,7 @@ def test_hull_integral_limits():
 
 
 def test_seed000_sphere():
-    # EQUATIONS 000.2: b = 38 in = (38/12)/3.28 m (the code uses 3.28 ft/m) = 0.96545 m,
+    # docs/papers 000.2: b = 38 in = (38/12)/3.28 m (the code uses 3.28 ft/m) = 0.96545 m,
     # Vol = 0.47118 m^3 (paper 0.4712), m = 0.18 Vol + 0.1 = 0.18481 kg, I = (2/5) m r^2 =
     # 0.017226 kg m^2 (paper 0.0172).
     s = Sphere((38 / 12) / 3.28)

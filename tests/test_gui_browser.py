@@ -10,7 +10,7 @@ installs it (``.ci/run``); a missing browser fails the suite.
 Independent answers checked here: the number of samples and the final time follow from the
 duration and step alone (``duration / dt + 1``); a calm-air run of the neutrally buoyant
 ``spheroid`` (sized for neutral buoyancy at sea level) at rest at 0 m stays there (static
-equilibrium, DESIGN.md §8; to 1 mm, the rounding of the preset's mass); the modes of the
+equilibrium, docs/verification.md; to 1 mm, the rounding of the preset's mass); the modes of the
 ``tri_turbofan`` trim are the ones ``asim.modes`` gives for the same trim called directly (the
 same names in the same order); the record comparison's RMS errors are the ones
 ``analysis.compare`` gives on the same file and column map (to 1e-3 relative: the table shows

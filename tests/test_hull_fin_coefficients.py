@@ -2,7 +2,7 @@
 
 The tests above the force level (test_hull_fin.py) check symmetry, stability and kinematics;
 these check the numbers: the hull integrals of the UETT double ellipsoid in closed form,
-seed 002's derived coefficients (EQUATIONS.md 002.2), the hull force and moment at incidence
+seed 002's derived coefficients (docs/papers 002.2), the hull force and moment at incidence
 against the formulas of 002.1, and the Helmbold, Glauert and Jones-DeLaurier defaults by hand.
 """
 
@@ -17,7 +17,7 @@ import airshipsim as asim
 from airshipsim.build.hull_fin import default_x0, flap_effectiveness, helmbold_lift_slope
 from airshipsim.vehicle.validation import VehicleFileError
 
-# UETT (EQUATIONS.md 002.2): double ellipsoid a1 = 3.9, a2 = 5.1, b = 1.1 m; x0 = 6.43 m;
+# UETT (docs/papers 002.2): double ellipsoid a1 = 3.9, a2 = 5.1, b = 1.1 m; x0 = 6.43 m;
 # Table 4: k1 = 0.085, k2 = 0.865, eta_k = 1.19, C_Dh0 = 0.025, C_Dch = 0.5.
 A1, A2, B, X0 = 3.9, 5.1, 1.1, 6.43
 K_H = (0.865 - 0.085) * 1.19
@@ -58,12 +58,12 @@ def _hull(model):
 
 
 def test_closed_form_hull_integrals_reproduce_table_4():
-    """I1 and I3 to the digits of Table 4 (EQUATIONS 002.2 verified I1 to 4 digits, I3 to
-    0.2 %: computed -0.1762 with x_m = 4.35 m); J1 is the 0.433 EQUATIONS computes, not the
+    """I1 and I3 to the digits of Table 4 (docs/papers 002.2 verified I1 to 4 digits, I3 to
+    0.2 %: computed -0.1762 with x_m = 4.35 m); J1 is the 0.433 docs/papers 002.2 computes, not the
     paper's irreproducible 0.9315."""
     c = _closed_forms()
     assert c["x_m"] == pytest.approx(4.35, abs=1e-12)
-    assert c["I1"] == pytest.approx(0.3564, abs=1e-4)  # EQUATIONS: computed 0.3563-0.3564
+    assert c["I1"] == pytest.approx(0.3564, abs=1e-4)  # docs/papers 002.2: computed 0.3563-0.3564
     assert c["I3"] == pytest.approx(-0.1758, rel=3e-3)
     assert c["J1"] == pytest.approx(0.433, abs=5e-4)
 
@@ -71,7 +71,7 @@ def test_closed_form_hull_integrals_reproduce_table_4():
 def test_uett_hull_coefficients_are_table_4s(uett):
     """``K_h I1 S_h`` and ``K_h I3 S_h L`` from the model against the closed forms with Table
     4's k1, k2 (1e-4: the model integrates the hull section numerically) and against
-    EQUATIONS 002.2's derived 2.660 m^2 and -11.80 m^3 (the latter from the printed
+    docs/papers 002.2's derived 2.660 m^2 and -11.80 m^3 (the latter from the printed
     I3 = -0.1758, 0.2 % from the exact one: 0.4 %)."""
     hull, c = _hull(uett), _closed_forms()
     K_h_I1_S_h = float(hull.K_h_I1_S_h)
@@ -88,7 +88,7 @@ def test_uett_hull_coefficients_are_table_4s(uett):
 
 def test_uett_hull_wrench_at_incidence_follows_eq_002_1(uett):
     """Z and M of ``aero_hull`` at alpha = 10 deg, V = 8.3 m/s, no rotation, calm air, against
-    EQUATIONS 002.1 with the closed-form integrals::
+    docs/papers 002.1 with the closed-form integrals::
 
         Z = -q [K_h I1 S_h cos(a/2) sin 2a + C_Dch J1 S_h sin a |sin a|]
         M = q [-K_h I3 S_h L cos(a/2) sin 2a - C_Dch J2 S_h L sin a |sin a|] - (m33 - m11) u w
@@ -116,7 +116,7 @@ def test_uett_hull_wrench_at_incidence_follows_eq_002_1(uett):
 
 
 def test_hull_k1_k2_default_to_lamb_and_are_checked(uett):
-    """Without ``hull_k1``/``hull_k2`` the factors are Lamb's at the hull's fineness (EQUATIONS
+    """Without ``hull_k1``/``hull_k2`` the factors are Lamb's at the hull's fineness (docs/papers
     002.2: 0.0790, 0.8636 at L/d = 4.09, printed to 4 digits); ``k2 < k1`` and one of the
     two alone are refused, and the message names the file and the key."""
     text = _uett_text()

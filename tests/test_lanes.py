@@ -126,7 +126,7 @@ def test_a_shared_traced_table_is_read_without_splitting_it(rng, monkeypatch):
     """A table shared by all lanes and traced (a fleet's sphere centres inside the jitted
     loop) is read as one array at the lanes' indices: only the indices become elements.
     Splitting the centres of 10,000 airships into 30,000 traced slices made the fleet
-    benchmark trace for minutes (session 11). Same results as ``vmap``, exactly (reads)."""
+    benchmark trace for minutes. Same results as ``vmap``, exactly (reads)."""
     from airshipsim.lanes import interpret
 
     split = []

@@ -390,7 +390,7 @@ def test_actuator_states_follow_the_rigid_body_ones():
 
 
 def test_a_trim_result_is_linearized_in_the_air_it_was_trimmed_in():
-    """DESIGN.md §6: ``op = trim(..., env=env)``, then ``linearize(model, op)``: the wind of
+    """docs/architecture.md: ``op = trim(..., env=env)``, then ``linearize(model, op)``: the wind of
     the trim, not calm air (which would leave a residual acceleration and false modes)."""
     import airshipsim as asim
 

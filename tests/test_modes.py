@@ -20,7 +20,7 @@ from steady_states import UETT_ENV, neutral_air, uett_steady
 
 STILL_AIR = neutral_air(asim.build_model("spheroid"))
 
-# Seed 001 (Frye et al. 2007), EQUATIONS.md 001.3 R1-1: the printed longitudinal A (states u,
+# Seed 001 (Frye et al. 2007), docs/papers 001.3 R1-1: the printed longitudinal A (states u,
 # w, q, theta) and B (thrust), from airshipsim.papers.cases.seed001 (the report shows the same).
 SEED_A = PAPER_A
 
@@ -71,7 +71,7 @@ def test_seed001_eigenvalues_and_names():
 
 def test_seed001_pi_velocity_hold():
     """R1-3: with thrust entering only the u equation, V_ref = 3 gives u(5) = 1.76,
-    u(10) = 2.64, u(15) = 3.03, u(30) = 3.16: EQUATIONS.md computed them from the u-only
+    u(10) = 2.64, u(15) = 3.03, u(30) = 3.16: docs/papers 001.3 computes them from the u-only
     model to 2 decimals (half a unit, 0.005, here with a margin of 1e-4), and Fig. 7 agrees.
     With the full B the loop is unstable, pole +0.275 (printed to 3 decimals: 5e-4),
     because the steady-state gain from thrust to u is negative (docs/linear.md)."""
@@ -161,7 +161,7 @@ def uett():
 
 def test_uett_mode_names_in_steady_flight(uett):
     """UETT in steady flight at 8.3 m/s (the trim speed implied by the paper's surge mode,
-    EQUATIONS.md 002.3): the rules give the paper's mode set, surge, heave, pendulum;
+    docs/papers 002.3): the rules give the paper's mode set, surge, heave, pendulum;
     sideslip subsidence, yaw subsidence, roll oscillation, and the yaw subsidence is the
     faster of the two (as in every airship of table 002.3). The full model's modes are the
     union of the two sub-models' (exact decoupling at zero sideslip: 1e-10)."""

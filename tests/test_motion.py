@@ -189,7 +189,7 @@ def test_rk4_agrees_with_the_adaptive_method(spheroid_model):
 
 
 def test_a_body_of_air_moves_with_any_uniform_unsteady_wind():
-    # DESIGN.md §4: density and mass distribution of air (m = rho V, CG at CB) in a
+    # docs/theory.md: density and mass distribution of air (m = rho V, CG at CB) in a
     # spatially uniform, time-varying wind: it moves exactly with the air. Constant density
     # so that climbing with the air does not change rho.
     rho = 1.225

@@ -1,5 +1,5 @@
 """The bundled presets of the seed papers (docs/presets.md): each loads, builds and carries
-its sources, and reproduces the paper's numbers (EQUATIONS.md 000.2, 001.2, 002.2, 003.1)
+its sources, and reproduces the paper's numbers (docs/papers 000.2, 001.2, 002.2, 003.1)
 with the corrections its [source] table documents.
 
 Tolerances are half a unit of the last printed digit of the paper's value unless a comment
@@ -96,7 +96,7 @@ def test_describe_prints_mass_properties_and_sources(name):
 
 
 def test_micro_sphere_mass_inertia_volume_and_buoyancy():
-    # EQUATIONS 000.2: Vol = 0.4712 m^3, m = 0.18 Vol + 0.1 = 0.1848 kg, I = 0.0172 kg m^2.
+    # docs/papers 000.2: Vol = 0.4712 m^3, m = 0.18 Vol + 0.1 = 0.1848 kg, I = 0.0172 kg m^2.
     model = asim.build_model("micro_sphere")
     volume = math.pi * ((38 / 12) / 3.28) ** 3 / 6  # b = 38 in with the code's 3.28 ft/m
     assert float(model.volume) == pytest.approx(0.4712, abs=5e-5)
@@ -196,7 +196,7 @@ def test_tri_turbofan_cg_keeps_a_x_and_corrects_the_sign_of_a_z():
 
 
 def test_tri_turbofan_added_mass_uses_the_physical_axes():
-    # EQUATIONS 001.1: k = 0.2234, 0.5735, 0.8279 for (a, b, c) = (22, 12.75, 10.5) in. With
+    # docs/papers 001.1: k = 0.2234, 0.5735, 0.8279 for (a, b, c) = (22, 12.75, 10.5) in. With
     # 12.75 in the half-height (z) and 10.5 in the half-width (y), y gets 0.8279 and z
     # 0.5735 (docs/added_mass.md); the scaling to 6 ft^3 keeps the factors.
     model = asim.build_model("tri_turbofan")
@@ -210,7 +210,7 @@ def test_tri_turbofan_added_mass_uses_the_physical_axes():
     [("starboard", 0.0080, -0.0048), ("port", 0.0080, -0.0048), ("vertical", 0.0099, -0.0026)],
 )
 def test_tri_turbofan_fan_levels_are_table_v(fan, forward_lb, reverse_lb):
-    # Table V (EQUATIONS 001.2); the levels in the file have 6-7 digits: rel 2e-6.
+    # Table V (docs/papers 001.2); the levels in the file have 6-7 digits: rel 2e-6.
     model = asim.build_model("tri_turbofan")
     d_y, d_z = 0.4583 * FT, 1.0729 * FT  # fan arms from the CV (001.2)
     full = float(next(f for f in model.forces if f.name == f"thruster_{fan}").max_thrust)
@@ -230,7 +230,7 @@ def test_tri_turbofan_fan_levels_are_table_v(fan, forward_lb, reverse_lb):
 
 UETT_ENV = asim.Environment(
     atmosphere=asim.ConstantDensityAtmosphere(1.225), gravity=asim.ConstantGravity(9.8)
-)  # the paper's tables use rho = 1.225, g = 9.8 (EQUATIONS 002.4 item 5)
+)  # the paper's tables use rho = 1.225, g = 9.8 (docs/papers 002.4 item 5)
 
 
 def test_uett_weight_equals_buoyancy_273_81_newton():

@@ -1,5 +1,5 @@
 """Propulsion force models (thrusters, vectored pairs, rotors) and their build-time mixers,
-checked against the seed equations (/work/shared/seeds/EQUATIONS.md 000.1 eq. 5, 001.1/001.2,
+checked against the seed equations (docs/papers 000.1 eq. 5, 001.1/001.2,
 002.1 "Propulsion F_p", 003.1 eq. 26) and against hand computations."""
 
 import jax
@@ -41,12 +41,12 @@ def state(u):
     )
 
 
-# Seed 001 geometry (EQUATIONS 001.2: d_z = 0.3270 m, d_y = 0.1397 m); d_x is not given.
+# Seed 001 geometry (docs/papers 001.2: d_z = 0.3270 m, d_y = 0.1397 m); d_x is not given.
 DX, DY, DZ = 0.25, 0.1397, 0.3270
 
 
 def gomes_pair(limits=(-np.pi, np.pi)):
-    """Gomes' pair (EQUATIONS 002.1): u = [T_s, T_p, mu]. Gomes' d_x is the distance aft of
+    """Gomes' pair (docs/papers 002.1): u = [T_s, T_p, mu]. Gomes' d_x is the distance aft of
     the CV, so both thrusters sit at x = -d_x; starboard at y = +d_y, port at y = -d_y."""
     common = dict(direction=(1, 0, 0), vector_axis=(0, 1, 0), vector_index=2)
     return PropulsionSet(
@@ -76,7 +76,7 @@ def gomes_formula(Ts, Tp, mu):
     [(1.0, 1.0, 0.0), (2.0, 0.5, 0.3), (0.2, 3.0, -0.7), (1.5, 0.0, np.pi / 2), (4.0, 2.5, 2.0)],
 )
 def test_vectored_pair_matches_gomes_propulsion(Ts, Tp, mu):
-    # EQUATIONS 002.1 "Propulsion F_p" (Gomes 1998), all six components, to 1e-12.
+    # docs/papers 002.1 "Propulsion F_p" (Gomes 1998), all six components, to 1e-12.
     tau = gomes_pair()(state([Ts, Tp, mu]))
     np.testing.assert_allclose(tau, gomes_formula(Ts, Tp, mu), rtol=0, atol=1e-12)
 
@@ -92,7 +92,7 @@ def test_vectored_pair_under_jit_and_vmap():
 
 
 def test_seed_001_fan_forward_reverse_levels_and_saturation():
-    # EQUATIONS 001.2 Table V: T_s, T_p forward +0.03559 N, reverse -0.02135 N.
+    # docs/papers 001.2 Table V: T_s, T_p forward +0.03559 N, reverse -0.02135 N.
     fwd, rev = 0.03559, -0.02135
     fan = Thruster(
         (0, DY, DZ), (1, 0, 0), 0, max_thrust=fwd, min_thrust=rev, reverse_gain=-rev / fwd
@@ -111,7 +111,7 @@ def test_seed_001_fan_forward_reverse_levels_and_saturation():
 
 
 def test_seed_000_thruster_has_no_reverse():
-    # EQUATIONS 000.1 eq. (5): 0 <= T <= T_max (default min_thrust = 0).
+    # docs/papers 000.1 eq. (5): 0 <= T <= T_max (default min_thrust = 0).
     t = Thruster((0, 0, 0), (1, 0, 0), 0, max_thrust=0.5)
     assert [float(t.thrust(jnp.array([c]))) for c in (-1.0, 0.2, 9.0)] == [0.0, 0.2, 0.5]
 
@@ -152,7 +152,7 @@ def test_rotor_thrust_and_reaction_torque_hand_values():
 
 
 def test_quad_allocation_is_equation_26_in_frd():
-    # EQUATIONS 003.1 eq. (26) with rotor 1 front, 2 left, 3 back, 4 right, thrust up.
+    # docs/papers 003.1 eq. (26) with rotor 1 front, 2 left, 3 back, 4 right, thrust up.
     k_f, k_q, l = 3e-5, 6e-7, 0.8
     f = np.array([1.0, 2.0, 3.5, 0.5])
     U, L, M, N = quad_rotor_allocation(l, k_f, k_q) @ f
@@ -233,7 +233,7 @@ def test_gradients_of_thrust_are_finite_and_exact():
     fan = Thruster((0, 0, 0), (1, 0, 0), 0, max_thrust=2.0, min_thrust=-1.0, reverse_gain=0.5)
     dT = jax.grad(lambda c: fan.thrust(jnp.array([c])))
     assert [float(dT(c)) for c in (0.5, -0.5, 3.0, -5.0)] == [1.0, 0.5, 0.0, 0.0]
-    # d X / d mu of the Gomes pair = -(Ts + Tp) sin mu (EQUATIONS 002.1)
+    # d X / d mu of the Gomes pair = -(Ts + Tp) sin mu (docs/papers 002.1)
     pair = gomes_pair()
     g = jax.grad(lambda u: pair(state(u))[0])(jnp.array([1.0, 2.0, 0.4]))
     assert np.all(np.isfinite(g))
@@ -246,7 +246,7 @@ def test_gradients_of_thrust_are_finite_and_exact():
 
 
 def test_differential_pair_mixing_inverts_equation_5():
-    # EQUATIONS 000.1 eq. (5), d = 0.12703 m: T1 left at y = -d, T2 right at y = +d. In FRD
+    # docs/papers 000.1 eq. (5), d = 0.12703 m: T1 left at y = -d, T2 right at y = +d. In FRD
     # N = d (T1 - T2); seed 000's counter-clockwise N_T = d (T2 - T1) is its negative.
     d, X, N = 0.12703, 0.05, 0.002
     t1, t2 = differential_pair_mixing(X, N, d, max_thrust=0.1)

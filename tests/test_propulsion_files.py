@@ -55,7 +55,7 @@ def test_inputs_follow_the_file(model):
 
 
 def test_vectored_pair_matches_the_gomes_formulas(model):
-    # EQUATIONS 002.1 with d_x measured aft of the centre of volume, port at y = -d_y:
+    # docs/papers 002.1 with d_x measured aft of the centre of volume, port at y = -d_y:
     # X = (Ts+Tp) cos mu, Z = -(Ts+Tp) sin mu, L = (Tp-Ts) sin mu d_y,
     # M = (Ts+Tp)(d_z cos mu - d_x sin mu), N = (Tp-Ts) cos mu d_y.
     d_x, d_y, d_z = 0.4, 1.3, 1.1

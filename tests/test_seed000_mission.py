@@ -15,7 +15,7 @@ def run():
 
 
 def test_mission1_matches_the_papers_timeline(run):
-    """EQUATIONS.md 000.3 R0-8: first contact at 18.3 +- 2 s with the airships near x = -5 m;
+    """docs/papers 000.3 R0-8: first contact at 18.3 +- 2 s with the airships near x = -5 m;
     first arrivals within 1 m between 50 and 60 s (port of the code: 53.1-57.1 s); all
     eventually reach the waypoint (the port's last, B5, at 95 s of the 100)."""
     fleet, summary = run

@@ -1,4 +1,4 @@
-"""Seed 002's qualitative time-response facts (EQUATIONS.md 002.3) on the UETT, with the
+"""Seed 002's qualitative time-response facts (docs/papers 002.3) on the UETT, with the
 assumed inputs of airshipsim.papers.cases.seed002_responses (the report shows the same numbers)."""
 
 from __future__ import annotations

@@ -1,5 +1,5 @@
 """Seed 003 (MC500): hover on the rotors and the rotor yaw manoeuvre, against analytic answers
-and the linearization (the paper has structural tests only, EQUATIONS.md 003.3). The report
+and the linearization (the paper has structural tests only, docs/papers 003.3). The report
 shows the same numbers (airshipsim.papers.report.seed003)."""
 
 from __future__ import annotations

@@ -11,12 +11,12 @@ import pytest
 import airshipsim as asim
 from airshipsim.analysis import TrimError, TrimVariable, trim
 
-# The UETT tables use rho = 1.225 kg/m^3 and g = 9.8 m/s^2 (EQUATIONS.md 002.2): with them the
+# The UETT tables use rho = 1.225 kg/m^3 and g = 9.8 m/s^2 (docs/papers 002.2): with them the
 # preset is neutrally buoyant (B = W = 273.81 N).
 UETT_ENV = asim.Environment(
     atmosphere=asim.ConstantDensityAtmosphere(1.225), gravity=asim.ConstantGravity(9.8)
 )
-# Seed 000 is planar: no vertical equation (EQUATIONS.md 000.4), so gravity is off.
+# Seed 000 is planar: no vertical equation (docs/papers 000.4), so gravity is off.
 PLANAR = asim.Environment(
     atmosphere=asim.ConstantDensityAtmosphere(1.225), gravity=asim.ConstantGravity(0.0)
 )
@@ -197,7 +197,7 @@ def test_trim_variable_groups_and_results(uett):
 
 
 def test_trim_takes_a_spec_or_a_preset_name_like_linearize():
-    """DESIGN.md §6: ``asim.trim(spec_or_model, ...)``; a name or a spec is built first."""
+    """docs/architecture.md: ``asim.trim(spec_or_model, ...)``; a name or a spec is built first."""
     by_model = asim.trim(asim.build_model("uett"), airspeed=8.3, altitude=67.0)
     for vehicle in ("uett", asim.load_vehicle("uett")):
         op = asim.trim(vehicle, airspeed=8.3, altitude=67.0)

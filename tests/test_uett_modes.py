@@ -1,4 +1,4 @@
-"""Seed 002: the UETT's named modes beside the paper's eigenvalue table (EQUATIONS.md 002.3)."""
+"""Seed 002: the UETT's named modes beside the paper's eigenvalue table (docs/papers 002.3)."""
 
 from __future__ import annotations
 
@@ -40,7 +40,7 @@ def test_table_is_the_linearization_of_the_trim(table):
 def test_the_paper_roll_frequency_is_its_impossible_roll_inertia(table):
     """W BG / |lambda|^2 of the paper's roll mode recovers its printed J_x = 11.65 kg m^2 (to
     1.5 %, the printed digits of a_z and W), i.e. the paper left out the added roll inertia and
-    the M_RB coupling (EQUATIONS.md 002.3 consistency check, 002.4)."""
+    the M_RB coupling (docs/papers 002.3 consistency check, 002.4)."""
     text = table.set_index("mode").loc["roll pendulum", "paper_implies"]
     implied = float(text.split("=")[1].split()[0])
     np.testing.assert_allclose(implied, 11.65, rtol=0.015)

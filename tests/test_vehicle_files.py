@@ -1,5 +1,5 @@
 """Vehicle files: round trip, mass properties, and one clear message per mistake that names
-the file, the table and the key (DESIGN.md §7, §10)."""
+the file, the table and the key (docs/vehicles.md, docs/architecture.md)."""
 
 import dataclasses
 

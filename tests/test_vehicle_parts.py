@@ -51,7 +51,7 @@ neutral_altitude = 67.0
 
 
 def test_double_ellipsoid_envelope_places_the_centre_of_volume():
-    # EQUATIONS 002.2: V = (2/3) pi b^2 (a1 + a2) = 22.808 m^3, CV 4.350 m aft of the nose.
+    # docs/papers 002.2: V = (2/3) pi b^2 (a1 + a2) = 22.808 m^3, CV 4.350 m aft of the nose.
     spec = asim.load_vehicle_text(UETT)
     env = spec.envelope
     assert env.displaced_volume == pytest.approx(2 / 3 * np.pi * 1.1**2 * 9.0, rel=1e-12)
@@ -134,7 +134,7 @@ inertia = [[0.00932088, 0.0, 0.0], [0.0, 0.00932088, 0.0], [0.0, 0.0, 0.00932088
 
 
 def test_seed_000_sphere_mass_volume_and_inertia():
-    # EQUATIONS 000.2: b = 38 in = (38/12)/3.28 m, Vol 0.47118 m^3, m = 0.18 Vol + 0.1
+    # docs/papers 000.2: b = 38 in = (38/12)/3.28 m, Vol 0.47118 m^3, m = 0.18 Vol + 0.1
     # = 0.18481 kg, I = (2/5) m (b/2)^2 = 0.017226 kg m^2 (the paper prints 0.4712, 0.1848,
     # 0.0172). The 0.1 kg of structure is spread as a uniform sphere, as the paper assumes.
     model = asim.build_model(asim.load_vehicle_text(SPHERE_000))
@@ -209,7 +209,7 @@ def test_ellipsoid_method_reproduces_the_explicit_spheroid_preset():
 
 def test_sphere_added_mass_is_half_the_displaced_air():
     # Potential flow: 0.5 rho V for a sphere (Lamb 1932 §92); seed 000's "0.30 kg" is
-    # (8/3)(b/2)^3, a volume without rho (EQUATIONS 000.4, docs/added_mass.md).
+    # (8/3)(b/2)^3, a volume without rho (docs/papers 000.4, docs/added_mass.md).
     model = asim.build_model(
         asim.load_vehicle_text(_with_added_mass(SPHERE_000, 'method = "ellipsoid"'))
     )

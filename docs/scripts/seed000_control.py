@@ -5,8 +5,8 @@ Prints the table of docs/control.md. Run from the repository root:
     python docs/scripts/seed000_control.py
 
 Each case runs twice: with the preset (added mass 1/2 rho Vol = 0.2886 kg) and with the
-paper's code value (8/3)(b/2)^3 = 0.29996 kg (EQUATIONS 000.4 item 3), which the Python
-port behind EQUATIONS 000.3 used.
+paper's code value (8/3)(b/2)^3 = 0.29996 kg (docs/papers 000.4 item 3), which the Python port
+behind docs/papers 000.3 used.
 """
 
 from __future__ import annotations

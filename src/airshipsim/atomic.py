@@ -1,7 +1,7 @@
 """Atomic file output: write to a temporary file in the target folder, then rename.
 
 An interrupted run leaves either the old file or the complete new one, never half a file
-(DESIGN.md §10). ``os.replace`` is atomic on POSIX and Windows within one file system.
+(docs/architecture.md). ``os.replace`` is atomic on POSIX and Windows within one file system.
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """Frames and rotations: quaternions, direction cosine matrices, Euler angles, transport.
 
-Conventions (DESIGN.md §3):
+Conventions (docs/conventions.md):
 
 - quaternions are scalar-first Hamilton quaternions ``q = [w, x, y, z]``;
 - ``R_nb`` maps body (FRD) coordinates to NED: ``v_n = R_nb @ v_b``;

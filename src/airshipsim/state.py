@@ -1,6 +1,6 @@
 """The state-vector layout, defined once and used by the RHS, results, plots and GUI.
 
-``x = [p_n(3), q_nb(4), nu(6), extra states]`` (DESIGN.md §3): position of the body origin in
+``x = [p_n(3), q_nb(4), nu(6), extra states]`` (docs/conventions.md): position of the body origin in
 NED [m], attitude quaternion body to NED (scalar first) [-], body velocities of the origin
 relative to the earth ``[u, v, w]`` [m/s] and body rates ``[p, q, r]`` [rad/s].
 """

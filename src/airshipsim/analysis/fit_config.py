@@ -193,7 +193,8 @@ def _contact(file, table):
 
 def load_fit_config(path) -> FitConfig:
     """Parse and check a fit configuration (see the module docstring)."""
-    import airshipsim as asim
+    from airshipsim.environment import ConstantDensityAtmosphere, ConstantGravity, Environment
+    from airshipsim.vehicle import load_vehicle
 
     file = Path(path)
     try:
@@ -207,7 +208,7 @@ def load_fit_config(path) -> FitConfig:
     if "vehicle" not in doc:
         raise ConfigError(file, "", "vehicle", "is required (a preset name or a vehicle file)")
     try:
-        spec = asim.load_vehicle(doc["vehicle"], base=base)
+        spec = load_vehicle(doc["vehicle"], base=base)
     except (ValueError, OSError) as exc:
         raise ConfigError(file, "", "vehicle", str(exc)) from None
     method = doc.get("method", "gradient")
@@ -231,11 +232,11 @@ def load_fit_config(path) -> FitConfig:
     env = dict(doc.get("environment", {}))
     _check_keys(file, "environment", env, {"density", "gravity"})
     if env:
-        options["env"] = asim.Environment(
-            atmosphere=asim.ConstantDensityAtmosphere(
+        options["env"] = Environment(
+            atmosphere=ConstantDensityAtmosphere(
                 _number(file, "environment", "density", env.get("density", 1.225), True)
             ),
-            gravity=asim.ConstantGravity(
+            gravity=ConstantGravity(
                 _number(file, "environment", "gravity", env.get("gravity", 9.80665))
             ),
         )

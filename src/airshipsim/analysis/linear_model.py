@@ -13,7 +13,7 @@ import numpy as np
 
 __all__ = ["LinearModel", "LONGITUDINAL_STATES", "LATERAL_STATES"]
 
-# Classical sub-models (Gomes 1998; EQUATIONS.md 002.1). ``altitude`` is ``h = -down``.
+# Classical sub-models (Gomes 1998; docs/papers 002.1). ``altitude`` is ``h = -down``.
 LONGITUDINAL_STATES = ("u", "w", "q", "theta", "altitude")
 LATERAL_STATES = ("v", "p", "r", "phi", "psi")
 # The rigid-body names of the "euler" form; states after them (actuators, mass) are "extra".

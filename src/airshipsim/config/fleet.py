@@ -14,8 +14,8 @@ A scenario file declares, in NED (north, east, down) [m] and SI units::
                    heading [deg], waypoints (shared) or waypoints_each (one list per airship)
                    or random_waypoints = {lo, hi, seed}, collision_radius [m]
 
-Every airship flies seed 000's ``WaypointPD`` law to its waypoints (EQUATIONS.md 000.1 eq. 12).
-``load_scenario`` validates everything; a bad file raises ``ScenarioFileError`` whose message
+Every airship flies seed 000's ``WaypointPD`` law to its waypoints (docs/papers 000.1 eq. 12).
+``load_scenario`` validates everything; a bad file raises ``ScenarioError`` whose message
 names the file, the table and the key. ``run_scenario`` flies it and ``scenario_summary``
 gives the figures of ``summary.json``. Bundled scenarios live in ``airshipsim/scenarios``.
 """
@@ -30,11 +30,11 @@ from pathlib import Path
 
 import numpy as np
 
+from airshipsim.config.tables import ScenarioError
 from airshipsim.vehicle.validation import SpecError, as_choice, as_float, as_matrix
 
 __all__ = [
     "Scenario",
-    "ScenarioFileError",
     "load_scenario",
     "run_scenario",
     "scenario_names",
@@ -58,14 +58,6 @@ _WALL_KEYS = {
     "floor": ("altitude",),
     "ceiling": ("altitude",),
 }
-
-
-class ScenarioFileError(ValueError):
-    """An invalid scenario file: ``file: [table] key: problem``."""
-
-    def __init__(self, source: str, error):
-        self.source, self.error = source, error
-        super().__init__(f"{source}: {error}")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -116,23 +108,23 @@ def load_scenario(name_or_path) -> Scenario:
     path = Path(name_or_path)
     if path.suffix != ".toml" and not path.exists():
         if str(name_or_path) not in scenario_names():
-            raise ScenarioFileError(
-                str(name_or_path),
+            raise ScenarioError(
                 f"no such file and no bundled scenario of that name ({scenario_names()})",
+                str(name_or_path),
             )
         path = Path(str(resources.files("airshipsim") / "scenarios" / f"{name_or_path}.toml"))
     try:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
-        raise ScenarioFileError(str(path), f"cannot read: {exc.strerror}") from None
+        raise ScenarioError(f"cannot read: {exc.strerror}", str(path)) from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise ScenarioFileError(str(path), f"not valid TOML: {exc}") from None
+        raise ScenarioError(f"not valid TOML: {exc}", str(path)) from None
     try:
         return _scenario(data, path)
     except SpecError as exc:
-        raise ScenarioFileError(str(path), exc) from None
+        raise ScenarioError(str(exc), str(path)) from None
 
 
 def _table(data, name, array=False):
@@ -309,19 +301,23 @@ def _group(g, k, path):
 
 def run_scenario(scenario: Scenario):
     """Fly a scenario: ``(FleetTrajectory, FleetContacts)``."""
-    import airshipsim as asim
+    from airshipsim.build.model import build_model
     from airshipsim.control import WaypointPD
+    from airshipsim.core.model import ModelOptions
+    from airshipsim.environment import ConstantDensityAtmosphere, ConstantGravity, Environment
     from airshipsim.fleet.contacts import FleetContacts
+    from airshipsim.fleet.simulate import simulate_fleet
     from airshipsim.forces.contact import ContactParameters
     from airshipsim.forces.contact_geometry import make_walls, sphere_shape, stack_shapes
+    from airshipsim.sim.inputs import InitialState
 
-    options = asim.ModelOptions(planar=scenario.planar)
-    built = {v: asim.build_model(v, options=options) for v in sorted(set(scenario.vehicles))}
+    options = ModelOptions(planar=scenario.planar)
+    built = {v: build_model(v, options=options) for v in sorted(set(scenario.vehicles))}
     models = [built[v] for v in scenario.vehicles]
     model = models[0] if len(built) == 1 else models
-    env = asim.Environment(
-        gravity=asim.ConstantGravity(scenario.gravity),
-        atmosphere=asim.ConstantDensityAtmosphere(scenario.density),
+    env = Environment(
+        gravity=ConstantGravity(scenario.gravity),
+        atmosphere=ConstantDensityAtmosphere(scenario.density),
     )
     kw = dict(scenario.contact)
     params = ContactParameters(**{k: kw.pop(k) for k in ("law", "k", "c", "mu", "v_eps")})
@@ -335,12 +331,12 @@ def run_scenario(scenario: Scenario):
     controllers = [
         WaypointPD(m, w, dt=scenario.dt) for m, w in zip(models, scenario.waypoints, strict=True)
     ]
-    template = np.asarray(asim.InitialState().to_state(models[0]))
+    template = np.asarray(InitialState().to_state(models[0]))
     initial = np.tile(template, (len(models), 1))  # level, at rest; rows of model.layout
     initial[:, 0:2] = scenario.positions
     initial[:, 3] = np.cos(0.5 * scenario.headings)  # q_nb of a yaw psi: [cos psi/2, 0, 0, sin]
     initial[:, 6] = np.sin(0.5 * scenario.headings)
-    fleet = asim.simulate_fleet(
+    fleet = simulate_fleet(
         model, scenario.duration, scenario.dt, initial, controllers, env, contacts,
         scenario.save_every, coupling=scenario.coupling,
     )  # fmt: skip

@@ -46,13 +46,19 @@ Every error is a ``ScenarioError`` that names the file, the table and the key.
 
 from __future__ import annotations
 
-import math
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
+from airshipsim.config.tables import (  # noqa: F401  (ScenarioError is public here)
+    ScenarioError,
+    read_controller,
+    read_environment,
+    read_initial,
+    read_number,
+    read_schedule,
+    read_table,
+)
 from airshipsim.sim.simulate import METHODS
 
 __all__ = ["Scenario", "ScenarioError", "load_scenario", "run_scenario"]
@@ -69,12 +75,8 @@ _TOP = {
     "output",
     "save_every",
 }
-_HOLDS = ("velocity_hold", "heading_hold", "altitude_hold")
 _OUTPUTS = ("path", "plot", "view", "gif", "html")
 
-
-class ScenarioError(ValueError):
-    """A scenario file that cannot be read or built; the message names file, table and key."""
 
 
 @dataclass(frozen=True)
@@ -94,204 +96,11 @@ class Scenario:
     outputs: dict
 
 
-def _number(table, key, where, default=None, positive=False):
-    value = table.get(key, default)
-    if value is None:
-        raise ScenarioError(f"{where}: missing key {key!r}")
-    if not isinstance(value, int | float) or isinstance(value, bool) or not math.isfinite(value):
-        raise ScenarioError(f"{where}.{key}: expected a number, got {value!r}")
-    if positive and not value > 0:
-        raise ScenarioError(f"{where}.{key}: must be > 0, got {value}")
-    return float(value)
-
-
-def _vector(table, key, where, default):
-    value = table.get(key, default)
-    try:
-        out = np.asarray(value, dtype=float).reshape(3)
-    except (TypeError, ValueError):
-        raise ScenarioError(f"{where}.{key}: expected 3 numbers, got {value!r}") from None
-    if not np.all(np.isfinite(out)):
-        raise ScenarioError(f"{where}.{key}: must be finite, got {value!r}")
-    return out
-
-
-def _table(data, key, where):
-    value = data.get(key, {})
-    if not isinstance(value, dict):
-        raise ScenarioError(f"{where}: [{key}] must be a table")
-    return value
-
-
-def _environment(data, where):
-    """``(environment, steady environment)``: the second without gust and turbulence, for a
-    trimmed start (the trim flies the steady air; the run then meets the gusts)."""
-    import airshipsim as asim
-
-    t = _table(data, "environment", where)
-    w = f"{where} [environment]"
-    unknown = set(t) - {"density", "gravity", "wind", "gust", "turbulence"}
-    if unknown:
-        raise ScenarioError(f"{w}: unknown keys {sorted(unknown)}")
-    atmosphere = (
-        asim.ConstantDensityAtmosphere(_number(t, "density", w, positive=True))
-        if "density" in t
-        else asim.StandardAtmosphere()
-    )
-    gravity = asim.ConstantGravity(_number(t, "gravity", w)) if "gravity" in t else None
-    winds = [asim.SteadyWind(list(_vector(t, "wind", w, (0.0, 0.0, 0.0))))]
-    try:
-        if "gust" in t:
-            winds.append(asim.DiscreteGust(**_table(t, "gust", w)))
-        if "turbulence" in t:
-            winds.append(_turbulence(dict(_table(t, "turbulence", w))))
-    except ScenarioError:
-        raise
-    except (TypeError, ValueError) as exc:
-        raise ScenarioError(f"{w}: {exc}") from None
-    kwargs = {"atmosphere": atmosphere}
-    if gravity is not None:
-        kwargs["gravity"] = gravity
-    wind = winds[0] if len(winds) == 1 else asim.SumWind(winds)
-    return asim.Environment(wind=wind, **kwargs), asim.Environment(wind=winds[0], **kwargs)
-
-
-def _turbulence(table):
-    """``DrydenTurbulence.sample(**table)``; ``offset`` [m] (where along the field the run
-    starts, as in sweep files) becomes the field's origin ``-offset e``."""
-    import airshipsim as asim
-
-    seed = table.get("seed")
-    if seed is not None and (not isinstance(seed, int) or isinstance(seed, bool)):
-        raise ValueError(f"turbulence.seed: must be an integer, got {seed!r}")
-    for key in ("length", "altitude", "heading_deg", "offset"):
-        value = table.get(key, 0.0)
-        number = isinstance(value, int | float) and not isinstance(value, bool)
-        if not number or not math.isfinite(value):
-            raise ValueError(f"turbulence.{key}: must be a finite number, got {value!r}")
-    offset = table.pop("offset", None)
-    if offset is not None:
-        if "origin" in table:
-            raise ValueError("give the turbulence an offset or an origin, not both")
-        table["origin"] = asim.DrydenTurbulence.origin_at(offset, table.get("heading_deg", 0.0))
-    return asim.DrydenTurbulence.sample(**table)
-
-
-def _initial(data, model, steady_env, where):
-    import airshipsim as asim
-
-    t = _table(data, "initial", where)
-    w = f"{where} [initial]"
-    if "trim" in t:
-        if len(t) > 1:
-            raise ScenarioError(
-                f"{w}: give a trim or a state, not both ({sorted(set(t) - {'trim'})})"
-            )
-        spec = dict(t["trim"]) if isinstance(t["trim"], dict) else None
-        if spec is None:
-            raise ScenarioError(f"{w}.trim: must be a table, e.g. {{ kind = 'level' }}")
-        kind = spec.pop("kind", "level")
-        try:
-            op = asim.trim(model, kind, env=steady_env, **spec)  # TrimError: the caller's
-        except TypeError as exc:
-            raise ScenarioError(f"{w}.trim: {exc}") from None
-        return op.initial_state(model), np.asarray(op.u)
-    unknown = set(t) - {"altitude", "position_n", "euler_deg", "velocity_b", "rates_b"}
-    if unknown:
-        raise ScenarioError(f"{w}: unknown keys {sorted(unknown)}")
-    if "altitude" in t and "position_n" in t:
-        raise ScenarioError(f"{w}: give altitude or position_n, not both")
-    position = _vector(t, "position_n", w, (0.0, 0.0, -_number(t, "altitude", w, 0.0)))
-    initial = asim.InitialState(
-        position_n=tuple(position),
-        euler=tuple(np.deg2rad(_vector(t, "euler_deg", w, (0.0, 0.0, 0.0)))),
-        velocity_b=tuple(_vector(t, "velocity_b", w, (0.0, 0.0, 0.0))),
-        rates_b=tuple(_vector(t, "rates_b", w, (0.0, 0.0, 0.0))),
-    )
-    return initial, np.zeros(model.n_inputs)
-
-
-def _numbers(value, where):
-    """``value`` (a number or a list of them) as a 1-D float array, or a ScenarioError."""
-    try:
-        return np.asarray(value, dtype=float).reshape(-1)
-    except (TypeError, ValueError):
-        raise ScenarioError(
-            f"{where}: must be a number or a list of numbers, got {value!r}"
-        ) from None
-
-
-def _schedule(data, model, u0, where):
-    import airshipsim as asim
-
-    t = _table(data, "inputs", where)
-    w = f"{where} [inputs]"
-    if not t:
-        return u0
-    unknown = set(t) - {"times", *model.input_names}
-    if unknown:
-        raise ScenarioError(
-            f"{w}: unknown inputs {sorted(unknown)}; {model.name} has {list(model.input_names)}"
-        )
-    times = _numbers(t.get("times", [0.0]), f"{w}.times")
-    values = np.tile(u0, (times.size, 1))
-    for name in model.input_names:
-        if name in t:
-            column = _numbers(t[name], f"{w}.{name}")
-            if column.size not in (1, times.size):
-                raise ScenarioError(f"{w}.{name}: {column.size} values for {times.size} times")
-            values[:, model.input_names.index(name)] = column
-    try:
-        return asim.InputSchedule(times, values)
-    except ValueError as exc:
-        raise ScenarioError(f"{w}: {exc}") from None
-
-
-def _controller(data, model, env, u0, dt, where):
-    import airshipsim as asim
-
-    entries = data.get("controller", [])
-    if not entries:
-        return None
-    if not isinstance(entries, list):
-        raise ScenarioError(f"{where}: write the controller as [[controller]] tables")
-    holds = []
-    for k, entry in enumerate(entries):
-        w = f"{where} [[controller]] {k + 1}"
-        if not isinstance(entry, dict):
-            raise ScenarioError(f"{w}: must be a table, got {entry!r}")
-        unknown = set(entry) - {"type", "inputs", "reference", "pid"}
-        if unknown:
-            raise ScenarioError(f"{w}: unknown keys {sorted(unknown)}")
-        kind = entry.get("type")
-        if kind not in _HOLDS:
-            raise ScenarioError(f"{w}.type: must be one of {_HOLDS}, got {kind!r}")
-        cls = {
-            "velocity_hold": asim.VelocityHold,
-            "heading_hold": asim.HeadingHold,
-            "altitude_hold": asim.AltitudeHold,
-        }[kind]
-        extra = {"env": env} if kind == "velocity_hold" else {}
-        if not isinstance(entry.get("pid", {}), dict):
-            raise ScenarioError(f"{w}.pid: must be a table, e.g. {{ kp = 1.0 }}")
-        try:
-            pid = asim.PID(**entry.get("pid", {}))
-            holds.append(
-                cls(model, pid, entry["inputs"], _number(entry, "reference", w), dt=dt, **extra)
-            )
-        except ScenarioError:
-            raise
-        except KeyError as exc:
-            raise ScenarioError(f"{w}: missing key {exc}") from None
-        except (TypeError, ValueError) as exc:
-            raise ScenarioError(f"{w}: {exc}") from None
-    return asim.Autopilot(holds, u0)
-
-
 def load_scenario(path) -> Scenario:
     """Read and build a scenario file (raises ``ScenarioError``, ``VehicleFileError``,
     ``SpecError`` or ``TrimError``, each naming what is wrong)."""
-    import airshipsim as asim
+    from airshipsim.build.model import build_model
+    from airshipsim.vehicle import load_vehicle
 
     path = Path(path)
     where = str(path)
@@ -310,16 +119,16 @@ def load_scenario(path) -> Scenario:
         raise ScenarioError(f"{where}: unknown keys {sorted(unknown)}")
     if not isinstance(data.get("vehicle"), str):
         raise ScenarioError(f"{where}: 'vehicle' must name a preset or a vehicle file")
-    model = asim.build_model(asim.load_vehicle(data["vehicle"], base=path.parent))
-    duration = _number(data, "duration", where, positive=True)
-    dt = _number(data, "dt", where, 0.01, positive=True)
-    env, steady_env = _environment(data, where)
-    initial, u0 = _initial(data, model, steady_env, where)
-    inputs = _schedule(data, model, u0, where)
-    controller = _controller(data, model, env, u0, dt, where)
+    model = build_model(load_vehicle(data["vehicle"], base=path.parent))
+    duration = read_number(data, "duration", where, positive=True)
+    dt = read_number(data, "dt", where, 0.01, positive=True)
+    env, steady_env = read_environment(data, where)
+    initial, u0 = read_initial(data, model, steady_env, where)
+    inputs = read_schedule(data, model, u0, where)
+    controller = read_controller(data, model, env, u0, dt, where)
     if controller is not None and "inputs" in data:
         raise ScenarioError(f"{where}: give [inputs] or [[controller]], not both")
-    out = _table(data, "output", where)
+    out = read_table(data, "output", where)
     bad = set(out) - set(_OUTPUTS)
     if bad:
         raise ScenarioError(f"{where} [output]: unknown keys {sorted(bad)}; use {_OUTPUTS}")
@@ -347,14 +156,14 @@ def load_scenario(path) -> Scenario:
 
 def run_scenario(scenario: Scenario, progress=None):
     """Simulate a loaded scenario; returns the ``Trajectory`` (outputs are not written)."""
-    import airshipsim as asim
+    from airshipsim.sim.simulate import simulate
 
     kwargs = (
         {"controller": scenario.controller}
         if scenario.controller is not None
         else {"inputs": scenario.inputs}
     )
-    return asim.simulate(
+    return simulate(
         scenario.model,
         scenario.duration,
         scenario.dt,

@@ -37,14 +37,14 @@ from pathlib import Path
 import numpy as np
 
 from airshipsim.build.model import build_model
-from airshipsim.config.run import ScenarioError, _controller, _initial, _schedule
+from airshipsim.config.tables import ScenarioError, read_controller, read_initial, read_schedule
 from airshipsim.scale.distributions import DISTRIBUTIONS, Dispersion, Grid, RunPlan
 from airshipsim.scale.metrics import Metric, parse_metric
 from airshipsim.scale.scenario import EnvironmentSetup, Scenario, TrimSetup, TurbulenceSetup
 from airshipsim.scale.sweep import Sweep
 from airshipsim.sim.inputs import InitialState
 
-__all__ = ["SweepFileError", "load_sweep", "bundled_sweeps"]
+__all__ = ["bundled_sweeps", "load_sweep"]
 
 _KEYS = {
     "": {"scenario", "sweep", "dispersion", "grid"},
@@ -81,16 +81,6 @@ _NOT_IN_SWEEPS = {
 }
 
 
-class SweepFileError(ValueError):
-    """A bad sweep file: the message starts with the file, then ``[table] key``."""
-
-    def __init__(self, source, table, key, message):
-        self.source, self.table, self.key = source, table, key
-        where = (f"[{table}]" if table else "") + (f" {key}" if key else "")
-        where = where.strip()
-        super().__init__(f"{source}: {where}: {message}" if where else f"{source}: {message}")
-
-
 def bundled_sweeps() -> dict:
     """``{name: path}`` of the sweep files shipped with the package."""
     folder = resources.files("airshipsim.scale") / "examples"
@@ -102,19 +92,19 @@ def load_sweep(source, runs: int | None = None) -> Sweep:
 
     Raises
     ------
-    SweepFileError
+    ScenarioError
         The file is missing, is not TOML, or a table or key is unknown, missing or invalid.
     """
     bundled = bundled_sweeps()
     path = bundled.get(str(source), Path(source))
     if not path.exists():
-        raise SweepFileError(
-            source, "", "", f"no such file, nor a bundled sweep ({', '.join(sorted(bundled))})"
+        raise ScenarioError(
+            f"no such file, nor a bundled sweep ({', '.join(sorted(bundled))})", source
         )
     try:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
-        raise SweepFileError(path, "", "", f"not valid TOML: {exc}") from None
+        raise ScenarioError(f"not valid TOML: {exc}", path) from None
     return _Reader(path).sweep(data, runs)
 
 
@@ -126,8 +116,8 @@ class _Reader:
     def error(self, table, key, message):
         if self.scenario_file is not None and table.split(".")[0] == "scenario":
             table = table.partition(".")[2] or "top level"
-            return SweepFileError(self.scenario_file, table, key, message)
-        return SweepFileError(self.path, table, key, message)
+            return ScenarioError(message, self.scenario_file, table, key)
+        return ScenarioError(message, self.path, table, key)
 
     def table(self, data, name, required=False, keys=None):
         value = data.get(name.rsplit(".", 1)[-1], None)
@@ -294,7 +284,7 @@ class _Reader:
                 raise self.error("scenario", "inputs", "give [inputs] or [[controller]], not both")
             try:
                 built = env.build()
-                controller = _controller(s, model, built, np.asarray(inputs), dt, "")
+                controller = read_controller(s, model, built, np.asarray(inputs), dt, "")
             except (ScenarioError, ValueError, TypeError, AttributeError) as exc:
                 raise self.error("scenario.controller", "", str(exc).strip(" :")) from None
         try:
@@ -352,16 +342,16 @@ class _Reader:
 
     def initial_and_inputs(self, s, model, env):
         """The initial state and constant inputs, read as scenario files read them
-        (``scenario._initial`` over the steady air, ``scenario._schedule``)."""
+        (``tables.read_initial`` over the steady air, ``tables.read_schedule``)."""
         steady = env.steady().build()
         try:
-            state, u0 = _initial(s, model, steady, "")
+            state, u0 = read_initial(s, model, steady, "")
         except ScenarioError as exc:
             raise self.error("scenario.initial", "", str(exc).strip()) from None
         except Exception as exc:  # TrimError and bad trim conditions: name the table
             raise self.error("scenario.initial", "trim", f"trim failed: {exc}") from None
         try:
-            schedule = _schedule(s, model, np.asarray(u0, dtype=float), "")
+            schedule = read_schedule(s, model, np.asarray(u0, dtype=float), "")
         except (ScenarioError, ValueError) as exc:
             raise self.error("scenario.inputs", "", str(exc).strip()) from None
         values = schedule if isinstance(schedule, np.ndarray) else schedule.values[0]

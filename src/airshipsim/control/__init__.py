@@ -8,7 +8,7 @@ See docs/control.md.
 
 - ``pid``: ``PID`` (discrete, limits, anti-windup, filtered derivative) and ``PIDState``;
 - ``autopilots``: ``VelocityHold``, ``HeadingHold``, ``AltitudeHold`` and ``Autopilot``;
-- ``waypoint``: ``WaypointPD``, seed 000's PD waypoint law (EQUATIONS 000.1 eq. 12);
+- ``waypoint``: ``WaypointPD``, seed 000's PD waypoint law (docs/papers 000.1 eq. 12);
 - ``function``: ``FunctionController`` for a user's pure function;
 - ``lqr``: ``lqr_gain``, ``euler_state``, ``LQRController``, ``ScheduledLQR``.
 """

@@ -6,7 +6,7 @@ construction, static). A hold is a ``Controller`` by itself, giving a full input
 is zero outside its own inputs; ``Autopilot`` runs several controllers at one rate and sums
 their input vectors on top of constant trim inputs ``u_trim``.
 
-Conventions (DESIGN.md §3): NED, FRD body axes, ``psi`` nose-right positive, altitude
+Conventions (docs/conventions.md): NED, FRD body axes, ``psi`` nose-right positive, altitude
 ``h = -down`` of the body origin. Errors are ``reference - measurement`` (heading wrapped to
 [-pi, pi]), so a positive PID output asks for more speed, a right turn or a climb; the input
 gains carry the sign of each actuator's effect.

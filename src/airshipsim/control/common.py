@@ -1,6 +1,6 @@
 """Shared pieces of the controllers: angle wrapping, input lookup and the air-relative velocity.
 
-Conventions (DESIGN.md §3): NED earth axes, FRD body axes, yaw ``psi`` positive nose-right
+Conventions (docs/conventions.md): NED earth axes, FRD body axes, yaw ``psi`` positive nose-right
 (clockwise seen from above), SI units and radians.
 """
 
@@ -53,7 +53,7 @@ def wrap_angle(angle):
     Half a turn maps to ``+pi`` or ``-pi`` depending on the rounding of ``sin``; every
     other angle to its unique representative in (-pi, pi).
 
-    The wrap-safe heading error of seed 000 (EQUATIONS 000.1 eq. 12) is
+    The wrap-safe heading error of seed 000 (docs/papers 000.1 eq. 12) is
     ``wrap_angle(psi - psi_c)``; from 350 deg to 10 deg the error ``wrap(10 - 350)`` is +20 deg.
     """
     angle = jnp.asarray(angle, dtype=float)

@@ -1,4 +1,4 @@
-"""Seed 000's PD waypoint controller for a differential thruster pair (EQUATIONS 000.1 eq. 12).
+"""Seed 000's PD waypoint controller for a differential thruster pair (docs/papers 000.1 eq. 12).
 
 The paper (and its code ``blimpage/BLIMPAGE.m``, function ``Control``) is planar and z-up:
 ``x`` east-like, ``y`` to the left, yaw ``psi_p`` counter-clockwise, body ``y`` to the left,
@@ -54,7 +54,7 @@ from airshipsim.state import RIGID_BODY_LAYOUT
 
 __all__ = ["WaypointPD", "SEED_000_GAINS"]
 
-# EQUATIONS 000.2: k_p [N/(m/s)], k_pN [N m/rad], k_dN [N m s/rad], u_c [m/s], radius [m].
+# docs/papers 000.2: k_p [N/(m/s)], k_pN [N m/rad], k_dN [N m s/rad], u_c [m/s], radius [m].
 SEED_000_GAINS = {"k_p": 0.008, "k_pN": -0.009, "k_dN": -0.014, "u_c": 1.0, "radius": 1.0}
 
 
@@ -166,8 +166,8 @@ class WaypointPD(Controller):
             t_max = min(float(np.asarray(th.max_thrust)) for th in pair) if t_max is None else t_max
         # The waypoints are read at a traced index (``step``): a JAX array. Concrete gains
         # are NumPy scalars (``_gain``), leaves like JAX arrays (traced under ``jit``,
-        # stacked by ``simulate_fleet``) that cost no device transfer each: 2,000
-        # controllers took 11.9 s with ``jnp.asarray`` gains, 0.66 s now (session 12).
+        # stacked by ``simulate_fleet``) that cost no device transfer each (2,000 controllers
+        # build in 0.66 s, against 11.9 s with ``jnp.asarray`` gains).
         self.waypoints = jnp.asarray(waypoints)
         self.k_p, self.k_pN, self.k_dN = (_gain(g) for g in (k_p, k_pN, k_dN))
         self.u_c, self.radius, self.arm = _gain(u_c), _gain(radius), _gain(arm)

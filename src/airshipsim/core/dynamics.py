@@ -1,4 +1,4 @@
-"""THE right-hand side: ``derivatives(t, x, u, model, env) -> x_dot`` (DESIGN.md §4).
+"""THE right-hand side: ``derivatives(t, x, u, model, env) -> x_dot`` (docs/theory.md).
 
 Equations of motion about the body origin, in body axes (Fossen 2021, eq. 6.1 and 10.x with
 relative velocity; Gomes & Ramos 1998 for airships)::

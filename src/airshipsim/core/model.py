@@ -22,13 +22,14 @@ __all__ = ["Lags", "Model", "ModelOptions", "rigid_body_mass_matrix"]
 
 
 class ModelOptions(eqx.Module):
-    """Named simplifications (DESIGN.md §4). The defaults keep every physical term.
+    """Named simplifications (docs/theory.md). The defaults keep every physical term.
 
     Attributes
     ----------
     munk_moment : bool
         Keep the ideal-fluid moment ``v_r x (M_A11 v_r)`` of ``C_A`` (keep on; removing it
-        is the classic way to hide an unstable hull, STYLE.md example 5).
+        is the classic way to hide an unstable hull; a simplification is a named option,
+        never a deleted term).
     fluid_acceleration : bool
         Keep the Froude-Krylov force ``rho V a_wind`` and the added-mass reaction to the
         acceleration of the air in unsteady wind.

@@ -1,7 +1,7 @@
 """Wind fields: the velocity of the air at any time and place, with its derivatives.
 
 A wind is an ``equinox.Module`` implementing ``velocity(t, p_n) -> (3,)``, the velocity the
-air moves *with* at NED position ``p_n`` [m], NED axes [m/s] (DESIGN.md §3). The base class
+air moves *with* at NED position ``p_n`` [m], NED axes [m/s] (docs/conventions.md). The base class
 derives from it, by forward-mode autodiff (exact, no finite differences):
 
 - ``partial_t(t, p_n)``: the local rate ``dv/dt`` at a fixed point [m/s^2];

@@ -9,7 +9,7 @@ position. Inter-vehicle forces (contacts, tethers, ...) come from one callable
 
 that returns an extra body-axis wrench about each vehicle's origin [N, N m] computed from all
 vehicles' states; it enters ``derivatives`` as ``tau_extra``. The step is a synchronous RK4 of
-the whole fleet (seed 000's ``BLIMPAGE.m`` at dt = 0.01 s, EQUATIONS 000.1): every stage
+the whole fleet (seed 000's ``BLIMPAGE.m`` at dt = 0.01 s, docs/papers 000.1): every stage
 evaluates the interaction and all vehicles' derivatives on the stage states
 (``coupling="synchronous"``, the classical RK4 of the coupled system, fourth order, and for
 forces that are equal and opposite it keeps the total momentum's linear invariant exactly).

@@ -1,9 +1,9 @@
 """Aerostatics: weight at the CG, gross buoyancy and the fluid-acceleration force at the CB.
 
-Conventions (DESIGN.md §3): gross buoyancy ``B = rho(h) g V`` acts at the centre of buoyancy,
+Conventions (docs/conventions.md): gross buoyancy ``B = rho(h) g V`` acts at the centre of buoyancy,
 the lifting-gas mass is part of the vehicle mass. With ``e_d_b = R_nb.T @ [0, 0, 1]`` the
 earth-down unit vector in body axes, weight is ``m g e_d_b`` at ``r_g`` and buoyancy
-``-rho V g e_d_b`` at ``r_b``; their moments are ``r x F`` (Gomes 1998; EQUATIONS.md 001.1,
+``-rho V g e_d_b`` at ``r_b``; their moments are ``r x F`` (Gomes 1998; docs/papers 001.1,
 written with the correct, non-transposed DCM).
 """
 

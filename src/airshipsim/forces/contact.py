@@ -14,7 +14,7 @@ Contact laws (``ContactParameters.law``), as functions of the penetration depth 
     friction regularized by a linear saturation of the slip velocity,
     ``F_t = -mu F_n v_t / max(|v_t|, v_eps)``.
 ``"seed000"``
-    The fleet law of seed 000 exactly as coded in ``BLIMPAGE.m`` (Derivatives, EQUATIONS.md
+    The fleet law of seed 000 exactly as coded in ``BLIMPAGE.m`` (Derivatives, docs/papers
     000.1 eqs 10-11): ``F_n = k d + c |d_dot|`` and ``F_t = -c v_t``. Its quirks, kept:
 
     1. ``c |d_dot|`` is repulsive in both phases: it dissipates while compressing and pushes
@@ -91,7 +91,7 @@ class ContactParameters(eqx.Module):
 
     Attributes
     ----------
-    k : stiffness [N/m]; default 5.95, seed 000's wall-collision fit (EQUATIONS.md 000.2)
+    k : stiffness [N/m]; default 5.95, seed 000's wall-collision fit (docs/papers 000.2)
     c : damping [N s/m]; default 5.90, same fit
     mu : Coulomb friction coefficient [-] (``"kelvin_voigt"`` only); default 0, seed 000 has
         none (its tangential force is viscous)

@@ -22,7 +22,7 @@ World (``Walls``), all in NED [m]:
 Every primitive gives, for a sphere of centre ``c`` and radius ``r``, the penetration depth
 ``d = r - dist`` (positive in contact), the unit normal ``n`` pointing from the wall into the
 sphere and the contact point: the point of the wall's surface nearest the centre (seed 000's
-lever arm ``R_s - delta``, EQUATIONS.md 000.1).
+lever arm ``R_s - delta``, docs/papers 000.1).
 """
 
 from __future__ import annotations

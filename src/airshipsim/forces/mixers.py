@@ -29,7 +29,7 @@ def quad_rotors(
     Rotor 1 front ``(+l, 0)``, 2 left ``(0, -l)``, 3 back ``(-l, 0)``, 4 right ``(0, +l)``
     (x, y about ``centre``), all with ``axis = (0, 0, -1)`` (up in FRD); rotors 1 and 3 spin
     ``+1`` (counter-clockwise seen from above), 2 and 4 spin ``-1``. This is the layout in
-    which EQUATIONS 003.1 eq. (26) holds in FRD axes (see ``quad_rotor_allocation``).
+    which docs/papers 003.1 eq. (26) holds in FRD axes (see ``quad_rotor_allocation``).
 
     Parameters
     ----------
@@ -77,7 +77,7 @@ def quad_rotors(
 def quad_rotor_allocation(arm, k_f, k_q, layout="+"):
     """Allocation matrix ``B`` with ``[U, L, M, N] = B @ [f1, f2, f3, f4]``.
 
-    EQUATIONS 003.1 eq. (26) in FRD axes for the '+' layout of ``quad_rotors`` (rotor 1
+    docs/papers 003.1 eq. (26) in FRD axes for the '+' layout of ``quad_rotors`` (rotor 1
     front, 2 left, 3 back, 4 right, thrust up, spins +, -, +, -):
 
     ``U = f1 + f2 + f3 + f4`` (upward, so the body force is ``Z = -U``),
@@ -153,7 +153,7 @@ def quad_rotor_speeds(total_thrust, moments, k_f, k_q, arm, layout="+"):
 def differential_pair_mixing(force_x, yaw_moment, arm, max_thrust=np.inf, min_thrust=0.0):
     """Thrusts of a planar differential pair for a surge force and a yaw moment.
 
-    The pair of EQUATIONS 000.1 eq. (5): two forward thrusters at ``y = -arm`` (left, T1)
+    The pair of docs/papers 000.1 eq. (5): two forward thrusters at ``y = -arm`` (left, T1)
     and ``y = +arm`` (right, T2). In FRD axes ``X = T1 + T2`` and ``N = arm (T1 - T2)``
     (nose-right positive; seed 000's counter-clockwise ``N_T = d (T2 - T1)`` is ``-N``), so
 

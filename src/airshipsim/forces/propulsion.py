@@ -6,7 +6,7 @@ right, z down). The commands are read from the input vector ``s.u`` at static in
 model is pure ``jax.numpy`` and works under ``jit``, ``vmap`` and ``grad``; saturations are
 ``jnp.clip`` of the command (zero gradient outside the limits, one inside).
 
-The seed propulsion models (``/work/shared/seeds/EQUATIONS.md``) are all special cases:
+The seed propulsion models docs/papers are all special cases:
 
 - 000.1 eq. (5), the planar differential pair ``X_T = T1 + T2``, ``N_T = d (T2 - T1)``,
   ``0 <= T_k <= T_max``: two ``Thruster`` with ``direction = (1, 0, 0)`` at ``(0, -/+d, 0)``
@@ -96,7 +96,7 @@ class Thruster(eqx.Module):
     ``T = clip(reverse_gain * c, min_thrust, max_thrust)`` for ``c < 0``,
 
     so a reverse command ``-c`` gives ``-reverse_gain c`` (seed 001: a fan reverses at 0.6 of
-    its forward level, EQUATIONS 001.2 Table V). The thrust acts along the unit direction
+    its forward level, docs/papers 001.2 Table V). The thrust acts along the unit direction
     ``d = Rodrigues(direction, vector_axis, mu)`` with ``mu = clip(u[vector_index],
     *vector_limits)`` (fixed ``d = direction`` without vectoring), at ``position``:
 
@@ -224,7 +224,7 @@ class Thruster(eqx.Module):
 
 
 class Rotor(eqx.Module):
-    """A rotor commanded in angular speed: ``f = k_f w^2`` along its axis (EQUATIONS 003.1
+    """A rotor commanded in angular speed: ``f = k_f w^2`` along its axis (docs/papers 003.1
     eq. 26).
 
     ``w = clip(u[speed_index], 0, max_speed)`` [rad/s];

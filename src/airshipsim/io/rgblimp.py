@@ -1,11 +1,11 @@
 """RGBlimp motion-capture flights: read a flight, build the vehicle for it, replay it open loop.
 
 The files are those of the repository ``zhu-yj/ABNODE`` (folder ``data/``), described in
-``../shared/reference/rgblimp/README.md``: one header row, one row per sample at 60 Hz and no
-time column (``t = row / 60``); ``p_1..3`` the position in the motion-capture frame with z
-down (taken as NED), ``e_1..3`` roll, pitch, yaw (ZYX, radians), ``vb_1..3`` the body velocity,
-``wb_1..3`` the body rates, ``rb_series_1..3`` the gondola position in body axes and
-``Fl_series``, ``Fr_series`` the propeller thrusts [N], constant within a flight. Other
+``data/reference/rgblimp/README.md`` in the repository: one header row, one row per sample
+at 60 Hz and no time column (``t = row / 60``); ``p_1..3`` the position in the motion-capture
+frame with z down (taken as NED), ``e_1..3`` roll, pitch, yaw (ZYX, radians), ``vb_1..3``
+the body velocity, ``wb_1..3`` the body rates, ``rb_series_1..3`` the gondola position in body axes
+and ``Fl_series``, ``Fr_series`` the propeller thrusts [N], constant within a flight. Other
 columns (the authors' accelerations and model outputs) are kept in ``RGBlimpFlight.raw``.
 
 The replay uses the bundled ``rgblimp`` preset with the gondola moved to the flight's ``rb``,

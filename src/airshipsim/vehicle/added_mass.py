@@ -1,7 +1,7 @@
 """Added mass of airship hulls: Lamb / Tuckerman ellipsoid factors and strip theory with fins.
 
 Build-time NumPy/SciPy code (run once by ``build_model``, not in the JAX hot loop). Matrices are
-``M_A`` in the Fossen sign convention (DESIGN.md §3): symmetric positive semi-definite,
+``M_A`` in the Fossen sign convention (docs/conventions.md): symmetric positive semi-definite,
 ``M_A = -[[X_udot, ...], ...]``, body axes FRD, ``nu = [u, v, w, p, q, r]``, [kg, kg m, kg m^2].
 Methods, equations and their derivations: docs/added_mass.md.
 

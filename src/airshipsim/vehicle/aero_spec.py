@@ -2,7 +2,7 @@
 geometric aerodynamic model of ``forces/aerodynamics/hull_fin.py``.
 
 Defaults: the generic coefficients of Mueller, Paluszek & Zhao (2004) as tabulated for the
-UETT (EQUATIONS 002.2, Table 4); lift slopes and flap effectiveness from the fin geometry
+UETT (docs/papers 002.2, Table 4); lift slopes and flap effectiveness from the fin geometry
 unless given; efficiencies 1 (the UETT file sets the paper's 0.29 and 1.19).
 """
 
@@ -146,7 +146,7 @@ class ControlSurfaces:
     Attributes
     ----------
     mode : ``"mixed"``: inputs ``elevator``, ``rudder``, ``aileron`` [rad] (elevator trailing
-        edge down, rudder trailing edge left, aileron as in EQUATIONS 002.1);
+        edge down, rudder trailing edge left, aileron as in docs/papers 002.1);
         ``"individual"``: one input per fin surface, named after the fin [rad]
     max_deflection_deg : deflection limit of every surface [deg]
     """

@@ -5,7 +5,7 @@ added mass then follow from the geometry) or, as in the foundation, by an explic
 centre. The hull axis lies along the datum x axis; ``nose`` is the datum position of the nose
 tip, so the axis point at station ``s`` (aft of the nose) is ``nose - (s, 0, 0)``.
 
-Gas bookkeeping (DESIGN.md §3): buoyancy is gross, ``B = rho_air(h) g V``, and the lifting
+Gas bookkeeping (docs/conventions.md): buoyancy is gross, ``B = rho_air(h) g V``, and the lifting
 gas is part of the vehicle's mass, fixed once the envelope is filled (a sealed envelope of
 fixed volume).
 """

@@ -102,7 +102,7 @@ def _spheroid_area(a, b):
 
 
 class HullIntegrals(NamedTuple):
-    """Hull integrals of the Mueller / Jones-DeLaurier hull model (EQUATIONS 002.1).
+    """Hull integrals of the Mueller / Jones-DeLaurier hull model (docs/papers 002.1).
 
     Attributes
     ----------
@@ -293,7 +293,7 @@ class AxisymmetricHull:
         return float(value)
 
     def hull_integrals(self, x0):
-        """Hull integrals ``I1, I3, J1, J2`` of EQUATIONS 002.1 for a potential-flow end ``x0``.
+        """Hull integrals ``I1, I3, J1, J2`` of docs/papers 002.1 for a potential-flow end ``x0``.
 
         ``S_h = volume^(2/3)``, ``L = length``, ``x_m = centre_of_volume``; stations are aft of
         the nose, so ``(s - x_m)`` is positive aft of the CV. ``I3`` is evaluated in its

@@ -164,7 +164,7 @@ class ProlateSpheroid(AxisymmetricHull):
 
 @dataclass(frozen=True, init=False)
 class DoubleEllipsoid(AxisymmetricHull):
-    """Two half-spheroids joined at their common maximum section (UETT hull, EQUATIONS 002.2).
+    """Two half-spheroids joined at their common maximum section (UETT hull, docs/papers 002.2).
 
     The fore half has axial semi-axis ``fore_length`` (nose to maximum section) and the aft half
     ``aft_length`` (maximum section to tail). The UETT hull is

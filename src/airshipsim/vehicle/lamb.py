@@ -19,7 +19,7 @@ __all__ = [
     "ellipsoid_added_mass",
 ]
 
-# Series in e^2 of the prolate coefficients (EQUATIONS.md 001.1 expanded with
+# Series in e^2 of the prolate coefficients (docs/papers 001.1 expanded with
 # atanh(e) = sum e^(2n+1)/(2n+1)); 64 terms reach 1e-17 for e^2 < 0.5.
 _N = np.arange(1, 65, dtype=float)
 
@@ -41,7 +41,7 @@ def _horner(coef, x):
 
 
 def spheroid_factors(fineness):
-    """Lamb's added-mass factors of a prolate spheroid (Lamb 1932, §373; EQUATIONS.md 001.1).
+    """Lamb's added-mass factors of a prolate spheroid (Lamb 1932, §373; docs/papers 001.1).
 
     With ``e^2 = 1 - 1/f^2`` and ``L = atanh(e) = ln((1 + e) f)``::
 
@@ -126,7 +126,7 @@ def ellipsoid_factors(a, b, c):
 
     ``alpha0 = abc int_0^inf dl / ((a^2 + l) Delta) = (2/3) abc R_D(b^2, c^2, a^2)`` (Carlson's
     integral: robust for any axes, equal ones included), ``beta0``, ``gamma0`` cyclically, sum 2;
-    ``k_i = alpha_i / (2 - alpha_i)``. Rotation about x (EQUATIONS.md 001.1, sign-corrected)::
+    ``k_i = alpha_i / (2 - alpha_i)``. Rotation about x (docs/papers 001.1, sign-corrected)::
 
         e1 = (b^2 - c^2)/(b^2 + c^2),   k'_1 = e1^2 (gamma0 - beta0) / (2 e1 + (beta0 - gamma0))
 
@@ -175,7 +175,7 @@ def ellipsoid_factors(a, b, c):
 def tuckerman_coefficients(a, b, c):
     """``(alpha0, beta0, gamma0)`` by Tuckerman's incomplete elliptic integrals (NACA Rep. 210).
 
-    EQUATIONS.md 001.1 for ``A > B > C`` (sorted internally, mapped back to ``a, b, c``), with
+    docs/papers 001.1 for ``A > B > C`` (sorted internally, mapped back to ``a, b, c``), with
     ``sin(phi0) = sqrt(A^2 - C^2)/A`` and SciPy's parameter ``m = k_e^2 = (A^2-B^2)/(A^2-C^2)``::
 
         alpha0 = 2ABC (F - E) / [(A^2 - B^2) sqrt(A^2 - C^2)],   F, E = F(phi0|m), E(phi0|m)
@@ -214,7 +214,7 @@ def tuckerman_coefficients(a, b, c):
 
 
 def ellipsoid_added_mass(a, b, c, density):
-    """Diagonal 6x6 ``M_A`` of a triaxial ellipsoid about its centre (EQUATIONS.md 001.1).
+    """Diagonal 6x6 ``M_A`` of a triaxial ellipsoid about its centre (docs/papers 001.1).
 
     ``M_A = diag(K1, K2, K3, K'1, K'2, K'3)``, ``K_i = rho (4 pi/3) abc k_i``,
     ``K'_1 = rho (4 pi/3) abc (b^2 + c^2)/5 k'_1`` (cyclically); Frye's missing ``rho`` and his

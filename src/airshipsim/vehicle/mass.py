@@ -170,7 +170,7 @@ def parts(spec):
 def rigid_body_properties(spec):
     """Total mass [kg], CG in the datum frame [m] and inertia about the CG [kg m^2].
 
-    The lifting gas is included (DESIGN.md §3). ``[mass_properties]``, when present, replaces
+    The lifting gas is included (docs/conventions.md). ``[mass_properties]``, when present, replaces
     the sum of the parts.
     """
     if spec.mass_properties is not None:

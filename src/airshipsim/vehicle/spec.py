@@ -1,4 +1,4 @@
-"""Vehicle description: frozen, validated dataclasses, one per TOML table (DESIGN.md §7).
+"""Vehicle description: frozen, validated dataclasses, one per TOML table (docs/vehicles.md).
 
 All positions are given in the vehicle's *datum frame*: FRD axes (x forward along the hull
 axis, y starboard, z down) with its origin at any convenient point the file chooses (often the

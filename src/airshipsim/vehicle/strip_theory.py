@@ -58,7 +58,7 @@ def _k44(q):
 def cruciform_roll_factor(ratio):
     """Roll factor ``k44(R/b)`` of a 2-D circle of radius R with 4 fins of semi-span b.
 
-    ``m'_44 = (2/pi) k44 rho b^4`` per unit length (EQUATIONS.md 003.1; Bryson 1954), exact in
+    ``m'_44 = (2/pi) k44 rho b^4`` per unit length (docs/papers 003.1; Bryson 1954), exact in
     potential flow: ``zeta = z^2``, ``omega = zeta + R^4/zeta`` map the section onto a slit where
     the roll stream function is ``-|zeta|/2``; its Dirichlet energy is (docs/added_mass.md)
     ``k44 = int int d(x^2) d(y^2) ln|sin(th_x + th_y)/sin(th_x - th_y)|`` over the fin, ``th`` the
@@ -143,7 +143,7 @@ def strip_theory_added_mass(
 ):
     """Full 6x6 ``M_A`` of an axisymmetric hull with cruciform fins, by strip theory.
 
-    Seed 003 (EQUATIONS.md 003.1, eqs. 20-24). A slice at body ``x = s_ref - s`` moves with sway
+    Seed 003 (docs/papers 003.1, eqs. 20-24). A slice at body ``x = s_ref - s`` moves with sway
     ``v + r x`` and heave ``w - q x``: ``M22 = int m'22``, ``M26 = +int m'22 x``,
     ``M66 = int m'22 x^2``; ``M33 = int m'33``, ``M35 = -int m'33 x``, ``M55 = int m'33 x^2``.
 

@@ -55,26 +55,28 @@ def with_trim_options(command):
 
 
 def _environment(density, gravity):
-    import airshipsim as asim
+    from airshipsim.environment import ConstantDensityAtmosphere, ConstantGravity, Environment
 
     kwargs = {}
     if density is not None:
         if not (math.isfinite(density) and density > 0):
             fail(f"--density {density}: must be a positive number")
-        kwargs["atmosphere"] = asim.ConstantDensityAtmosphere(density)
+        kwargs["atmosphere"] = ConstantDensityAtmosphere(density)
     if gravity is not None:
         if not (math.isfinite(gravity) and gravity >= 0):
             fail(f"--gravity {gravity}: must be a number >= 0 [m/s^2]")
-        kwargs["gravity"] = asim.ConstantGravity(gravity)
-    return asim.Environment(**kwargs)
+        kwargs["gravity"] = ConstantGravity(gravity)
+    return Environment(**kwargs)
 
 
 def trimmed(
     vehicle, kind, airspeed, altitude, gamma_deg, turn_rate_deg, density, gravity, progress
 ):
     """``(model, env, TrimResult)``, or exit with the reason (2: bad input, 1: no trim)."""
-    import airshipsim as asim
+    from airshipsim.analysis import TrimError, trim
     from airshipsim.analysis.trim import KINDS
+    from airshipsim.build.model import build_model
+    from airshipsim.vehicle import SpecError, VehicleFileError, load_vehicle
 
     if kind not in KINDS:
         fail(f"--kind {kind}: trim: kind must be one of {', '.join(KINDS)}")
@@ -87,12 +89,12 @@ def trimmed(
     enable_compilation_cache()
     env = _environment(density, gravity)
     try:
-        model = asim.build_model(asim.load_vehicle(vehicle))
-    except (asim.VehicleFileError, asim.SpecError) as exc:
+        model = build_model(load_vehicle(vehicle))
+    except (VehicleFileError, SpecError) as exc:
         fail(str(exc))
     try:
         with spinner(f"trimming {model.name} ({kind})", progress):
-            op = asim.trim(
+            op = trim(
                 model,
                 kind,
                 airspeed=airspeed,
@@ -101,7 +103,7 @@ def trimmed(
                 turn_rate=math.radians(turn_rate_deg),
                 env=env,
             )
-    except asim.TrimError as exc:
+    except TrimError as exc:
         fail(f"{model.name}: {exc}", code=1)
     except ValueError as exc:
         fail(str(exc))
@@ -150,7 +152,7 @@ def trim(
 
 
 def _linear(form, subsystem, progress, **options):
-    import airshipsim as asim
+    from airshipsim.analysis import linearize
 
     if subsystem not in ("all", "longitudinal", "lateral"):
         fail(f"--subsystem {subsystem}: choose all, longitudinal or lateral")
@@ -159,7 +161,7 @@ def _linear(form, subsystem, progress, **options):
     model, env, op = trimmed(progress=progress, **options)
     try:
         with spinner(f"linearizing {model.name}", progress):
-            lin = asim.linearize(model, op, env=env, form=form)
+            lin = linearize(model, op, env=env, form=form)
     except ValueError as exc:
         fail(str(exc))
     if subsystem != "all":
@@ -193,10 +195,9 @@ def _print_linear(lin, airspeed, out, plot):
 def _print_modes(lin, airspeed, out, plot):
     import pandas as pd
 
-    import airshipsim as asim
-    from airshipsim.analysis import modes_table
+    from airshipsim.analysis import modes, modes_table
 
-    table = modes_table(asim.modes(lin), participation=False)
+    table = modes_table(modes(lin), participation=False)
     with pd.option_context("display.width", 160, "display.max_columns", 20):
         typer.echo(table.to_string(index=False))
     if out is not None:

@@ -36,7 +36,10 @@ def bench(
     """
     import numpy as np
 
-    import airshipsim as asim
+    from airshipsim.build.model import build_model
+    from airshipsim.sim.inputs import InitialState
+    from airshipsim.sim.simulate import simulate
+    from airshipsim.vehicle import SpecError, VehicleFileError, load_vehicle
 
     if not (math.isfinite(duration) and math.isfinite(dt) and 0 < dt <= duration):
         fail(f"--duration {duration} / --dt {dt}: need finite 0 < dt <= duration")
@@ -47,10 +50,10 @@ def bench(
         fail(f"--repeats {repeats}: must be at least 1")
     check_output_file(out)
     try:
-        model = asim.build_model(asim.load_vehicle(vehicle))
-    except (asim.VehicleFileError, asim.SpecError) as exc:
+        model = build_model(load_vehicle(vehicle))
+    except (VehicleFileError, SpecError) as exc:
         fail(str(exc))
-    initial = asim.InitialState(
+    initial = InitialState(
         position_n=[0.0, 0.0, -100.0], euler=[0.0, 0.17, 0.0], velocity_b=[2.0, 0.0, 0.0]
     )
     from rich.console import Console
@@ -62,7 +65,7 @@ def bench(
         task = bar.add_task(f"benchmark {model.name}", total=repeats + 1)
         for k in range(repeats + 1):
             start = time.perf_counter()
-            traj = asim.simulate(
+            traj = simulate(
                 model, duration, dt, initial=initial, save_every=save_every, compile_model=True
             )
             np.asarray(traj.states)

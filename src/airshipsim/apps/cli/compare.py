@@ -92,11 +92,12 @@ def compare(
 
       airshipsim compare run.csv spheroid --plot overlay.png
     """
-    import airshipsim as asim
     from airshipsim.analysis import compare as run_compare
     from airshipsim.analysis import plot_comparison
     from airshipsim.apps.cli.analysis import _environment
     from airshipsim.atomic import write_text_atomic
+    from airshipsim.build.model import build_model
+    from airshipsim.vehicle import SpecError, VehicleFileError, load_vehicle
 
     for path in (out, plot):
         if path is not None and not path.parent.exists():
@@ -108,8 +109,8 @@ def compare(
     enable_compilation_cache()
     flight = load_record_csv(record)
     try:
-        model = asim.build_model(asim.load_vehicle(vehicle))
-    except (asim.VehicleFileError, asim.SpecError) as exc:
+        model = build_model(load_vehicle(vehicle))
+    except (VehicleFileError, SpecError) as exc:
         fail(str(exc))
     env = _environment(density, gravity)
     try:

@@ -10,9 +10,9 @@ from airshipsim.apps.cli.common import app, fail
 @app.command()
 def presets():
     """List the bundled vehicles."""
-    import airshipsim as asim
+    from airshipsim.vehicle import preset_names
 
-    for name in asim.preset_names():
+    for name in preset_names():
         typer.echo(name)
 
 
@@ -31,14 +31,17 @@ def describe(vehicle: str = typer.Argument(..., help="Vehicle TOML file or prese
 def _describe(vehicle, sources):
     import numpy as np
 
-    import airshipsim as asim
+    from airshipsim.build.model import build_model
+    from airshipsim.environment import isa
+    from airshipsim.forces import heaviness
+    from airshipsim.vehicle import SpecError, VehicleFileError, load_vehicle
 
     try:
-        spec = asim.load_vehicle(vehicle)
-        model = asim.build_model(spec)
-    except (asim.VehicleFileError, asim.SpecError) as exc:
+        spec = load_vehicle(vehicle)
+        model = build_model(spec)
+    except (VehicleFileError, SpecError) as exc:
         fail(str(exc))
-    rho0 = float(asim.isa(0.0).density)
+    rho0 = float(isa(0.0).density)
     np.set_printoptions(precision=5, suppress=True)
     typer.echo(f"{spec.name}: origin {spec.body.origin}")
     typer.echo(f"  mass {float(model.mass):.6g} kg, CG {np.asarray(model.r_g)} m from the origin")
@@ -48,7 +51,7 @@ def _describe(vehicle, sources):
     )
     if sources:
         for h in (0.0, 500.0, 1000.0):
-            typer.echo(f"  heaviness W - B at {h:g} m: {float(asim.heaviness(model, h)):.6g} N")
+            typer.echo(f"  heaviness W - B at {h:g} m: {float(heaviness(model, h)):.6g} N")
         typer.echo(f"  inertia about the CG [kg m^2]:\n{np.asarray(model.inertia_g)}")
         typer.echo(f"  added mass M_A [kg, kg m, kg m^2]:\n{np.asarray(model.M_A)}")
     forces = ", ".join(f.name for f in model.forces) or "none"

@@ -26,12 +26,13 @@ def fleet(
     import json
 
     from airshipsim.atomic import write_text_atomic
-    from airshipsim.config.fleet import ScenarioFileError, load_scenario, run_scenario
+    from airshipsim.config.fleet import load_scenario, run_scenario
+    from airshipsim.config.tables import ScenarioError
     from airshipsim.fleet.summary import fleet_summary
 
     try:
         spec = load_scenario(scenario)
-    except ScenarioFileError as exc:
+    except ScenarioError as exc:
         fail(str(exc))
     if duration is not None:
         steps = round(duration / spec.dt) if 0 < duration < float("inf") else 0

@@ -57,17 +57,18 @@ def _write_outputs(traj, outputs):
 
 def simulate_scenario(path: Path, out, progress):
     """Load, simulate and write a scenario (``out`` overrides its ``[output] path``)."""
-    import airshipsim as asim
+    from airshipsim.analysis import TrimError
     from airshipsim.apps.cli.simulate import OUTPUT_SUFFIXES, run_with_progress
     from airshipsim.config.run import ScenarioError, load_scenario, run_scenario
+    from airshipsim.vehicle import SpecError, VehicleFileError
 
     enable_compilation_cache()
     try:
         with spinner(f"building {path.name}", progress):
             scenario = load_scenario(path)
-    except asim.TrimError as exc:  # the file is fine, the flight condition has no trim
+    except TrimError as exc:  # the file is fine, the flight condition has no trim
         fail(f"{path}: [initial] trim: {exc}", code=1)
-    except (ScenarioError, asim.VehicleFileError, asim.SpecError) as exc:
+    except (ScenarioError, VehicleFileError, SpecError) as exc:
         fail(str(exc))
     except ValueError as exc:
         fail(f"{path}: {exc}")

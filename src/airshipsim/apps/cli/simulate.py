@@ -56,8 +56,12 @@ def simulate(
     """
     import numpy as np
 
-    import airshipsim as asim
     from airshipsim.apps.cli.scenario import is_scenario, simulate_scenario
+    from airshipsim.build.model import build_model
+    from airshipsim.environment import Environment, SteadyWind
+    from airshipsim.sim.inputs import InitialState
+    from airshipsim.sim.simulate import simulate as simulate_model
+    from airshipsim.vehicle import SpecError, VehicleFileError, load_vehicle
 
     if is_scenario(vehicle):
         given = [
@@ -104,19 +108,19 @@ def simulate(
         fail(f"--out {out}: is a folder; give a file name")
     enable_compilation_cache()
     try:
-        model = asim.build_model(asim.load_vehicle(vehicle))
-    except (asim.VehicleFileError, asim.SpecError) as exc:
+        model = build_model(load_vehicle(vehicle))
+    except (VehicleFileError, SpecError) as exc:
         fail(str(exc))
-    initial = asim.InitialState(
+    initial = InitialState(
         position_n=[0.0, 0.0, -altitude],
         euler=list(np.deg2rad([roll_deg, pitch_deg, heading_deg])),
         velocity_b=[speed, 0.0, 0.0],
     )
-    env = asim.Environment(wind=asim.SteadyWind(list(wind)))
+    env = Environment(wind=SteadyWind(list(wind)))
     try:
         kwargs = dict(initial=initial, env=env, method=method, save_every=save_every)
         traj = run_with_progress(
-            lambda bar: asim.simulate(model, duration, dt, progress=bar, **kwargs),
+            lambda bar: simulate_model(model, duration, dt, progress=bar, **kwargs),
             duration,
             progress,
         )
@@ -133,10 +137,10 @@ def run_with_progress(run, duration, progress):
     silenced: the status says it."""
     import warnings
 
-    import airshipsim as asim
+    from airshipsim.sim.simulate import SimulationDivergedWarning
 
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", asim.SimulationDivergedWarning)
+        warnings.simplefilter("ignore", SimulationDivergedWarning)
         if not progress:
             return run(None)
         from rich.console import Console

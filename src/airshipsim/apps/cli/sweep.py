@@ -28,7 +28,8 @@ def sweep(
     Rerunning into the same OUT resumes: finished chunks are kept, the rest are run.
     """
     from airshipsim import scale
-    from airshipsim.config.sweep import SweepFileError, load_sweep
+    from airshipsim.config.sweep import load_sweep
+    from airshipsim.config.tables import ScenarioError
 
     if runs is not None and runs < 1:
         fail(f"--runs {runs}: must be at least 1")
@@ -39,7 +40,7 @@ def sweep(
     enable_compilation_cache()
     try:
         definition = load_sweep(source, runs=runs)
-    except SweepFileError as exc:
+    except ScenarioError as exc:
         fail(str(exc))
     out = out if out is not None else Path(definition.name)
     make_folder(out)

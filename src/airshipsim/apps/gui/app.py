@@ -39,9 +39,9 @@ def create_app(cache_dir: str | Path | None = None):
     import multiprocess
     from dash import Dash, DiskcacheManager
 
-    import airshipsim as asim
     from airshipsim.apps.gui import cb_fleet, cb_record, cb_run, cb_trim, cb_vehicle
     from airshipsim.apps.gui.layout import make_layout
+    from airshipsim.vehicle import preset_names
 
     # Jobs start from a fresh interpreter: forking this process, whose JAX runtime has
     # threads, can deadlock the child (JAX warns about os.fork for that reason).
@@ -54,7 +54,7 @@ def create_app(cache_dir: str | Path | None = None):
         background_callback_manager=manager,
         suppress_callback_exceptions=False,
     )
-    app.layout = make_layout(asim.preset_names())
+    app.layout = make_layout(preset_names())
     app.index_string = app.index_string.replace("</head>", f"<style>{STYLE}</style></head>")
     for view in (cb_vehicle, cb_run, cb_trim, cb_record, cb_fleet):
         view.register(app)

@@ -24,7 +24,7 @@ MAX_SAMPLES = 20_000  # largest number of samples a GUI run may ask for [-]
 
 def run_simulation(set_progress, vehicle_text, params, env, init, autopilot, table, run):
     """Build the run from the forms and simulate it, reporting progress (0..100)."""
-    import airshipsim as asim
+    from airshipsim.sim.simulate import SimulationDivergedWarning, simulate
 
     start_job(set_progress)
     duration = forms.number(run["duration"], "duration [s]", low=0.0, low_open=True)
@@ -38,8 +38,8 @@ def run_simulation(set_progress, vehicle_text, params, env, init, autopilot, tab
     controller = forms.parse_autopilot(autopilot, model, environment, dt)
     inputs = None if controller else forms.parse_schedule(table, model.input_names)
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", asim.SimulationDivergedWarning)
-        traj = asim.simulate(
+        warnings.simplefilter("ignore", SimulationDivergedWarning)
+        traj = simulate(
             model,
             duration,
             dt,

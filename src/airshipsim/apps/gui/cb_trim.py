@@ -21,7 +21,8 @@ __all__ = ["register", "trim_and_modes"]
 
 def trim_and_modes(set_progress, vehicle_text, params, env, init, trim):
     """``(summary, modes rows, message)`` of the trim asked for in the ``trim`` form."""
-    import airshipsim as asim
+    from airshipsim.analysis import linearize, modes
+    from airshipsim.analysis import trim as trim_model
     from airshipsim.analysis.trim import CONDITIONS
 
     start_job(set_progress, 0, 3)
@@ -39,9 +40,9 @@ def trim_and_modes(set_progress, vehicle_text, params, env, init, trim):
     }
     # the form's fields are labelled with the kinds that use them: pass those only
     conditions = {k: v for k, v in given.items() if k in CONDITIONS[kind]}
-    op = asim.trim(model, kind, altitude=altitude, env=environment, **conditions)
+    op = trim_model(model, kind, altitude=altitude, env=environment, **conditions)
     set_progress(("2", "3"))
-    mode_list = asim.modes(asim.linearize(model, op, env=environment))
+    mode_list = modes(linearize(model, op, env=environment))
     set_progress(("3", "3"))
     message = ok(f"{model.name}: {op.message}; {len(mode_list)} modes")
     return op.summary(), figures.modes_rows(mode_list), message

@@ -12,9 +12,9 @@ __all__ = ["register", "describe"]
 
 def describe(spec) -> str:
     """One line about a validated vehicle: name, states, mass [kg], volume [m^3], inputs."""
-    import airshipsim as asim
+    from airshipsim.build.model import build_model
 
-    model = asim.build_model(spec)
+    model = build_model(spec)
     parts = [f"{spec.name}: valid", f"{model.n_states} states"]
     parts += [f"mass {float(model.mass):.4g} kg", f"volume {float(model.volume):.4g} m^3"]
     parts.append(f"inputs {', '.join(model.input_names) or 'none'}")
@@ -42,9 +42,9 @@ def register(app):
             upload = None
         text = forms.vehicle_text(preset, upload, filename)
         spec = forms.load_spec(text, source=filename if upload else f"preset {preset}")
-        import airshipsim as asim
+        from airshipsim.build.model import build_model
 
-        names = asim.build_model(spec).input_names
+        names = build_model(spec).input_names
         columns = [{"name": c, "id": c} for c in ("time", *names)]
         rows = [{"time": 0.0, **dict.fromkeys(names, 0.0)}] if names else []
         return text, forms.key_parameters(spec), columns, rows, upload, ok(describe(spec))

@@ -4,7 +4,7 @@ Everything the page sends is text or a number that may be missing; each ``parse_
 checks its fields and raises ``FormError`` naming the field, the value and what is allowed,
 so the page can show it. Nothing here computes physics: it only builds ``VehicleSpec``,
 ``Environment``, ``InitialState``, ``InputSchedule`` and controllers through the public API.
-Degrees appear only here, at the boundary, with a ``_deg`` suffix (DESIGN.md §3).
+Degrees appear only here, at the boundary, with a ``_deg`` suffix (docs/conventions.md).
 """
 
 from __future__ import annotations
@@ -66,7 +66,10 @@ def decode_upload(contents: str, filename: str) -> bytes:
 
 def vehicle_text(preset: str | None, upload: str | None, filename: str | None) -> str:
     """Vehicle TOML text of an uploaded file, else of the chosen preset."""
-    import airshipsim as asim
+    from airshipsim.vehicle import (
+        dump_vehicle,
+        load_vehicle,
+    )
 
     if upload:
         try:
@@ -75,16 +78,20 @@ def vehicle_text(preset: str | None, upload: str | None, filename: str | None) -
             raise FormError(f"vehicle file {filename!r}: not UTF-8 text") from None
     if not preset:
         raise FormError("vehicle: choose a preset or upload a vehicle TOML file")
-    return asim.dump_vehicle(asim.load_vehicle(preset))
+    return dump_vehicle(load_vehicle(preset))
 
 
 def load_spec(text: str, source: str = "vehicle file"):
     """``load_vehicle_text`` with its errors as ``FormError``."""
-    import airshipsim as asim
+    from airshipsim.vehicle import (
+        SpecError,
+        VehicleFileError,
+        load_vehicle_text,
+    )
 
     try:
-        return asim.load_vehicle_text(text, source=source)
-    except (asim.VehicleFileError, asim.SpecError, ValueError) as exc:
+        return load_vehicle_text(text, source=source)
+    except (VehicleFileError, SpecError, ValueError) as exc:
         raise FormError(str(exc)) from None
 
 
@@ -116,8 +123,12 @@ def edited_spec(text: str, rows: list[dict] | None):
     The edited description is written back to TOML and loaded again, so every check of a
     vehicle file (masses, inertia, buoyancy) applies to the edit, with its message.
     """
-    import airshipsim as asim
     from airshipsim.analysis.estimation import set_path
+    from airshipsim.build.model import build_model
+    from airshipsim.vehicle import (
+        SpecError,
+        dump_vehicle,
+    )
 
     spec = load_spec(text)
     for row in rows or []:
@@ -128,10 +139,10 @@ def edited_spec(text: str, rows: list[dict] | None):
         except (ValueError, TypeError) as exc:
             raise FormError(f"{path}: {exc}") from None
     try:
-        asim.build_model(spec)
-    except (asim.SpecError, ValueError) as exc:
+        build_model(spec)
+    except (SpecError, ValueError) as exc:
         raise FormError(f"edited vehicle: {exc}") from None
-    return load_spec(asim.dump_vehicle(spec), source="edited vehicle")
+    return load_spec(dump_vehicle(spec), source="edited vehicle")
 
 
 def _vector(values, field, n=3):
@@ -148,15 +159,21 @@ def parse_environment(f: dict, *, altitude: float, duration: float, heading_deg:
     along ``heading_deg`` [deg] (the initial heading: the MIL model is one-dimensional, along
     the flight path), so a run at any heading flies through it.
     """
-    import airshipsim as asim
+    from airshipsim.environment import (
+        DiscreteGust,
+        DrydenTurbulence,
+        Environment,
+        SteadyWind,
+        SumWind,
+    )
 
-    winds = [asim.SteadyWind(_vector([f.get(k) for k in ("wind_n", "wind_e", "wind_d")], "wind"))]
+    winds = [SteadyWind(_vector([f.get(k) for k in ("wind_n", "wind_e", "wind_d")], "wind"))]
     if f.get("gust"):
         direction = _vector([f.get(f"gust_direction_{k}") for k in "ned"], "gust direction")
         if not any(direction):
             raise FormError("gust direction: must not be the zero vector")
         winds.append(
-            asim.DiscreteGust(
+            DiscreteGust(
                 number(f.get("gust_amplitude"), "gust amplitude [m/s]"),
                 number(f.get("gust_length"), "gust build-up length [m]", low=0.0, low_open=True),
                 direction,
@@ -170,7 +187,7 @@ def parse_environment(f: dict, *, altitude: float, duration: float, heading_deg:
         speed = number(f.get("dryden_speed"), "flight speed through the field [m/s]", low=0.0)
         try:
             winds.append(
-                asim.DrydenTurbulence.sample(
+                DrydenTurbulence.sample(
                     int(seed),
                     length=max(speed * duration, 1.0),
                     altitude=max(altitude, 1.0),
@@ -180,13 +197,13 @@ def parse_environment(f: dict, *, altitude: float, duration: float, heading_deg:
             )
         except ValueError as exc:
             raise FormError(f"turbulence: {exc}") from None
-    wind = winds[0] if len(winds) == 1 else asim.SumWind(winds)
-    return asim.Environment(wind=wind)
+    wind = winds[0] if len(winds) == 1 else SumWind(winds)
+    return Environment(wind=wind)
 
 
 def parse_initial(f: dict):
     """``InitialState`` from altitude [m], speed u [m/s], roll/pitch/heading [deg]."""
-    import airshipsim as asim
+    from airshipsim.sim.inputs import InitialState
 
     altitude = number(f.get("altitude"), "initial altitude [m]", low=0.0, high=80_000.0)
     euler_deg = [
@@ -195,7 +212,7 @@ def parse_initial(f: dict):
         number(f.get("heading_deg"), "heading [deg]", low=-360, high=360),
     ]
     speed = number(f.get("speed"), "initial speed u [m/s]", low=-200, high=200)
-    return asim.InitialState(
+    return InitialState(
         position_n=(0.0, 0.0, -altitude),
         euler=tuple(np.deg2rad(euler_deg)),
         velocity_b=(speed, 0.0, 0.0),
@@ -204,7 +221,7 @@ def parse_initial(f: dict):
 
 def parse_schedule(rows: list[dict] | None, input_names):
     """``InputSchedule`` from table rows ``{"time": t, name: value, ...}`` (None: no inputs)."""
-    import airshipsim as asim
+    from airshipsim.sim.inputs import InputSchedule
 
     if not input_names:
         return None
@@ -220,7 +237,7 @@ def parse_schedule(rows: list[dict] | None, input_names):
         for i, r in enumerate(rows)
     ]
     try:
-        return asim.InputSchedule(times, values)
+        return InputSchedule(times, values)
     except ValueError as exc:
         raise FormError(f"input table: {exc}") from None
 
@@ -249,7 +266,7 @@ def parse_autopilot(f: dict, model, env, dt: float):
     ``<hold>_inputs`` (``parse_gains``). The PID output is the input command before the
     gains; the autopilot runs at the simulation step ``dt`` around zero trim inputs.
     """
-    import airshipsim as asim
+    from airshipsim.control import PID, AltitudeHold, Autopilot, HeadingHold, VelocityHold
 
     names = model.input_names
     holds = []
@@ -260,17 +277,17 @@ def parse_autopilot(f: dict, model, env, dt: float):
             raise FormError(f"{hold} hold: the vehicle has no inputs to drive")
         ref = number(f.get(f"{hold}_reference"), f"{hold} hold reference [{unit}]")
         gains = [number(f.get(f"{hold}_{k}"), f"{hold} hold {k}") for k in ("kp", "ki", "kd")]
-        pid = asim.PID(*gains)
+        pid = PID(*gains)
         inputs = parse_gains(f.get(f"{hold}_inputs"), names, f"{hold} hold inputs")
         if hold == "velocity":
-            holds.append(asim.VelocityHold(model, pid, inputs, ref, env=env, dt=dt))
+            holds.append(VelocityHold(model, pid, inputs, ref, env=env, dt=dt))
         elif hold == "heading":
-            holds.append(asim.HeadingHold(model, pid, inputs, math.radians(ref), dt=dt))
+            holds.append(HeadingHold(model, pid, inputs, math.radians(ref), dt=dt))
         else:
-            holds.append(asim.AltitudeHold(model, pid, inputs, ref, dt=dt))
+            holds.append(AltitudeHold(model, pid, inputs, ref, dt=dt))
     if not holds:
         return None
-    return asim.Autopilot(holds, np.zeros(len(names)), dt=dt)
+    return Autopilot(holds, np.zeros(len(names)), dt=dt)
 
 
 def _pairs(text: str, field: str) -> dict:

@@ -60,8 +60,8 @@ def setup_states() -> dict:
 
 def model_and_setup(vehicle_text, params, env_form, init_form, duration):
     """``(model, environment, initial state)`` from the vehicle, environment and start forms."""
-    import airshipsim as asim
     from airshipsim.apps.gui import forms
+    from airshipsim.build.model import build_model
 
     if not vehicle_text:
         raise forms.FormError("vehicle: choose a preset or upload a vehicle file first")
@@ -73,4 +73,4 @@ def model_and_setup(vehicle_text, params, env_form, init_form, duration):
         duration=duration,
         heading_deg=math.degrees(initial.euler[2]),
     )
-    return asim.build_model(spec), env, initial
+    return build_model(spec), env, initial

@@ -57,7 +57,7 @@ for _hold, (_label, _ref, _kp, _ki, _kd) in _HOLDS.items():
     AUTOPILOT_FIELDS[f"{_hold}_kd"] = ("kd", _kd)
     AUTOPILOT_FIELDS[f"{_hold}_inputs"] = ("driven inputs (name: gain, ...)", "")
 
-# The RGBlimp files (../shared/reference/rgblimp): channel = column, inputs as input_<name>.
+# The RGBlimp files (data/reference/rgblimp): channel = column, inputs as input_<name>.
 RGBLIMP_COLUMNS = """\
 north = p_1
 east = p_2

@@ -1,7 +1,7 @@
 """Gymnasium environments over ``TaskDynamics``: one airship, or a batch stepped in JAX.
 
 ``AirshipEnv`` calls the task's ``step`` compiled with ``jit`` once per ``env.step`` (the
-interactive slow path of DESIGN.md §5). ``AirshipVectorEnv`` steps all ``num_envs`` airships
+interactive slow path of docs/architecture.md). ``AirshipVectorEnv`` steps all ``num_envs`` airships
 with one call of ``jit(vmap(step))`` and resets finished ones inside the same call
 (Gymnasium's next-step autoreset: the step after an episode ends returns the new episode's
 first observation with reward 0). Seeds: ``reset(seed=s)`` starts episode keys from

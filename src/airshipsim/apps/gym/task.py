@@ -26,7 +26,7 @@ Reward per step, with ``d`` the distance to the target [m] after the step::
 non-finite, ``d > max_distance``, ``|phi|`` or ``|theta| > max_tilt_deg``, or (waypoints)
 the last waypoint reached. Truncated: ``max_episode_steps`` steps.
 
-Reset: the trimmed state (``asim.trim``, level flight at ``airspeed`` and ``altitude`` in
+Reset: the trimmed state (``trim``, level flight at ``airspeed`` and ``altitude`` in
 calm air), displaced by ``N(0, initial_position_std^2)`` per axis [m] and with forward
 speed ``+ N(0, initial_speed_std^2)`` [m/s]; the flight starts at a uniform random place
 along one Dryden field sampled once from ``turbulence_seed``. Draws use ``jax.random`` from
@@ -184,17 +184,19 @@ class TaskDynamics(eqx.Module):
 @functools.lru_cache(maxsize=8)
 def _trimmed(vehicle, airspeed, altitude):
     """``(model, trimmed state)`` of level flight in calm air (shared by tasks)."""
-    import airshipsim as asim
+    from airshipsim.analysis import trim
+    from airshipsim.build.model import build_model
 
-    model = asim.build_model(vehicle)
-    op = asim.trim(model, "level", airspeed=airspeed, altitude=altitude)
+    model = build_model(vehicle)
+    op = trim(model, "level", airspeed=airspeed, altitude=altitude)
     return model, np.asarray(op.x, dtype=float)
 
 
 @functools.lru_cache(maxsize=8)
 def task_dynamics(task: Task) -> TaskDynamics:
     """Model, trim, environment and limits of ``task`` (built once per task)."""
-    import airshipsim as asim
+    from airshipsim.analysis import input_limits
+    from airshipsim.environment import DrydenTurbulence, Environment, SteadyWind, SumWind
 
     model, x = _trimmed(task.vehicle, task.airspeed, task.altitude)
     x = x.copy()
@@ -203,15 +205,15 @@ def task_dynamics(task: Task) -> TaskDynamics:
         wind_n = (-task.airspeed, 0.0, 0.0) if task.mode == "station_keeping" else (0.0, 0.0, 0.0)
     R_nb = np.asarray(quat_to_dcm(jnp.asarray(x[3:7])))
     x[7:10] += R_nb.T @ np.asarray(wind_n, dtype=float)  # same airspeed, ground speed shifted
-    wind = asim.SteadyWind(list(wind_n))
+    wind = SteadyWind(list(wind_n))
     period = 1.0
     if task.turbulence is not None:  # 4 km of field: 8 min of flight at 8.3 m/s
-        field = asim.DrydenTurbulence.sample(
+        field = DrydenTurbulence.sample(
             task.turbulence_seed, 4000.0, task.altitude, severity=task.turbulence
         )
-        wind, period = asim.SumWind((wind, field)), float(field.period)
-    env = asim.Environment(wind=wind)
-    limits = asim.analysis.input_limits(model)
+        wind, period = SumWind((wind, field)), float(field.period)
+    env = Environment(wind=wind)
+    limits = input_limits(model)
     low = np.array([limits[n][0] for n in model.input_names])
     high = np.array([limits[n][1] for n in model.input_names])
     if not (np.all(np.isfinite(low)) and np.all(np.isfinite(high))):

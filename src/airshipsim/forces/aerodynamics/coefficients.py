@@ -1,6 +1,6 @@
 """Coefficient-expansion hull aerodynamics (Mueller et al. 2004 structure), seeds 001 and 002.
 
-EQUATIONS.md 001.1 "Aerodynamics" (SEED, structure only) prints, with ``qbar = 1/2 rho V^2``,
+docs/papers 001.1 "Aerodynamics" (SEED, structure only) prints, with ``qbar = 1/2 rho V^2``,
 ``alpha = atan(w/u)``, ``beta = asin(v/V)`` and ``[X, Y, Z, L, M, N] = qbar [...]``::
 
     C_X = C_X1 cos^2(a) cos^2(b) + C_X2 [sin(2a) sin(a/2) + sin(2b) sin(b/2)]
@@ -10,14 +10,14 @@ EQUATIONS.md 001.1 "Aerodynamics" (SEED, structure only) prints, with ``qbar = 1
     C_M = C_M1 cos(a/2) sin(2a) + C_M2 sin(2a) + C_M3 sin(a) sin|a|
     C_N = C_N1 cos(b/2) sin(2b) + C_N2 sin(2b) + C_N3 sin(b) sin|b|
 
-The ``sin(2b) sin(b/2)`` axial term is Mueller's full form (EQUATIONS 001.1 last note, and the
+The ``sin(2b) sin(b/2)`` axial term is Mueller's full form (docs/papers 001.1 last note, and the
 002.1 reconstruction); Frye's printed 001 omits it (``axial_sideslip_term=False``). As
-EQUATIONS 001.4 item 10 and "Reference areas" note, the printed ``Vol^(2/3)`` cannot make the
+docs/papers 001.4 item 10 and "Reference areas" note, the printed ``Vol^(2/3)`` cannot make the
 moments dimensionally right, so here, as in the 002 model, the coefficients are DIMENSIONAL:
 the ``qbar`` factor is the only one, forces take coefficients in m^2 and moments in m^3.
 ``sin(x) sin|x| = sin(x) |sin(x)|`` on the ranges used (``|alpha| <= pi``, ``|beta| <= pi/2``).
 
-Control surfaces (EQUATIONS 002.1 "Control-surface forces"): ``C_Y4 delta_r``,
+Control surfaces (docs/papers 002.1 "Control-surface forces"): ``C_Y4 delta_r``,
 ``C_Z4 delta_e``, ``C_L4 delta_a``, ``C_M4 delta_e``, ``C_N4 delta_r`` (index 4 = control,
 as in Mueller's list), the deflections [rad] read from the input vector ``s.u`` at static
 indices.

@@ -1,6 +1,6 @@
 """Shared helpers of the aerodynamic models: air data, safe norms, input lookup, validation.
 
-Conventions (DESIGN.md §3): FRD body axes, SI units and radians.
+Conventions (docs/conventions.md): FRD body axes, SI units and radians.
 
 - airspeed ``V = |v_r|`` [m/s], ``v_r`` the velocity of the body point relative to the air;
 - angle of attack ``alpha = atan2(w_r, u_r)`` in (-pi, pi] (flying backwards gives

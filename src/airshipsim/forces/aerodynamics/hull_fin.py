@@ -1,7 +1,7 @@
 """Hull, fin, gondola and control-surface aerodynamics from geometry (seed 002, Mueller 2004).
 
 The semi-empirical model of Jones & DeLaurier (1983) as used by Mueller, Paluszek & Zhao
-(2004), Li, Nahon & Sharf (2011) and the UETT paper (EQUATIONS 002.1), written so that every
+(2004), Li, Nahon & Sharf (2011) and the UETT paper (docs/papers 002.1), written so that every
 part sees its own air-relative velocity ``v + omega x r - v_wind(r)``:
 
 - hull, potential flow (at the centre of volume, incidence ``alpha``, ``beta`` of the hull):
@@ -14,7 +14,7 @@ part sees its own air-relative velocity ``v + omega x r - v_wind(r)``:
   ``"added_mass"`` keeps the ideal moment and adds nothing;
 - hull, viscous crossflow ``dF = -1/2 rho C_Dch 2 r(s) |v_perp(s)| v_perp(s) ds`` integrated
   over ``[x0, L]`` with the local velocity at each station: uniform flow gives the
-  ``C_Dch J1`` and ``J2`` terms of EQUATIONS 002.1; rates give hull damping; a wind gradient
+  ``C_Dch J1`` and ``J2`` terms of docs/papers 002.1; rates give hull damping; a wind gradient
   along the hull gives its moment;
 - each fin at its aerodynamic centre, local incidence ``a_f = atan2(v.n, |v.x|)``: normal
   force ``-q_f A [a_L eta_f 1/2 sin 2a_f sigma + C_Dcf sin a_f |sin a_f|]`` along the fin
@@ -28,7 +28,7 @@ part sees its own air-relative velocity ``v + omega x r - v_wind(r)``:
 Fin normal ``n = x_b x e_r`` for the outward radial direction ``e_r``: ``+y`` for the top fin,
 ``+z`` for the starboard fin. Surface mixing from elevator (trailing edge down), rudder
 (trailing edge left) and aileron commands: ``delta_i = c_e delta_e + c_r delta_r + delta_a``
-with ``c_e = n . z_b`` and ``c_r = -n . y_b`` (EQUATIONS 002.1, control-surface forces).
+with ``c_e = n . z_b`` and ``c_r = -n . y_b`` (docs/papers 002.1, control-surface forces).
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """Spherical micro-airship aerodynamics of seed 000: isotropic drag and spin damping.
 
-Seed 000 (EQUATIONS.md 000.1, eqs 6-8, sourced from ``cmontalvo251/aerospace/blimpage``):
+Seed 000 (docs/papers 000.1, eqs 6-8, sourced from ``cmontalvo251/aerospace/blimpage``):
 
 - eq (6)-(7): ``X_a = -1/2 rho V Vol^(2/3) C_D u``, ``Y_a = -1/2 rho V Vol^(2/3) C_D v``: drag
   parallel to the air-relative velocity, no side force or lift. Here in 3-D:
@@ -124,7 +124,7 @@ def _log_re_table(drag_curve):
 class SphereAero(eqx.Module):
     """Seed 000 sphere aerodynamics: isotropic quadratic drag and quadratic spin damping.
 
-    ``F = -1/2 rho |v_r| Vol^(2/3) C_D v_r`` (EQUATIONS 000.1 eqs 6-7 in 3-D) at ``r_point``,
+    ``F = -1/2 rho |v_r| Vol^(2/3) C_D v_r`` (docs/papers 000.1 eqs 6-7 in 3-D) at ``r_point``,
     ``N = -1/2 rho Vol^(5/3) C_nr |r| r`` (eq 8) about the body z axis (and the same law for
     ``p`` about x and ``q`` about y when ``spin_damping_all_axes``). ``v_r`` is the velocity
     of ``r_point`` relative to the air, the wind sampled there (``air_velocity_at``); ``rho``
@@ -139,7 +139,7 @@ class SphereAero(eqx.Module):
         Constant C_D on ``Vol^(2/3)`` [-] (seed 000: 0.125); may be None with a drag curve
         (it is not used then).
     yaw_damping_coefficient : float
-        C_nr [-] (seed 000: 0.023 in the code, 0.23 in the paper; EQUATIONS 000.4).
+        C_nr [-] (seed 000: 0.023 in the code, 0.23 in the paper; docs/papers 000.4).
     drag_curve : (Re, C_D) arrays or (n, 2) array, optional
         C_D on ``Vol^(2/3)`` against the Reynolds number; interpolated linearly in log Re and
         clamped to the end values. Default None: constant ``drag_coefficient``.
@@ -191,7 +191,7 @@ class SphereAero(eqx.Module):
 
     @property
     def diameter(self):
-        """Sphere diameter ``D = (6 Vol / pi)^(1/3)`` [m] (EQUATIONS 000.1 eq 9)."""
+        """Sphere diameter ``D = (6 Vol / pi)^(1/3)`` [m] (docs/papers 000.1 eq 9)."""
         return (6.0 * self.volume / jnp.pi) ** (1.0 / 3.0)
 
     def drag_coefficient_at(self, reynolds):
@@ -212,7 +212,7 @@ class SphereAero(eqx.Module):
             c_d = self.drag_coefficient
         else:
             c_d = self.drag_coefficient_at(rho * speed * self.diameter / s.air.viscosity)
-        # EQUATIONS 000.1 eqs (6)-(7): F = -1/2 rho V Vol^(2/3) C_D v_r.
+        # docs/papers 000.1 eqs (6)-(7): F = -1/2 rho V Vol^(2/3) C_D v_r.
         F_b = -0.5 * rho * speed * self.volume ** (2.0 / 3.0) * c_d * v_r
         # Eq (8): -1/2 rho Vol^(5/3) C_nr |omega_i| omega_i, about z (all axes if asked).
         omega = s.nu_r[3:]

@@ -1,7 +1,8 @@
 """RGBlimp: aerodynamic and damping parameters fitted on some flights, the others predicted.
 
 The ``rgblimp`` preset carries the authors' published parameters (README of
-``../shared/reference/rgblimp``). ``fit_rgblimp`` estimates a subset of them (``PARAMETERS``:
+``data/reference/rgblimp`` in the repository). ``fit_rgblimp`` estimates a subset of them
+(``PARAMETERS``:
 the zero-incidence drag and lift, the lift slope, the pitch moment and its slope, the pitch
 and yaw rate dampings) by output error on the positions and the attitude of the training
 flights over their first ``window`` seconds, each flight with its own gondola position
@@ -75,11 +76,11 @@ def fit_rgblimp(folder, train=TRAIN, added_mass="none", window=5.0, parameters=P
 
     Returns ``(FitResult, fitted spec)``.
     """
-    import airshipsim as asim
     from airshipsim.analysis.estimation import Parameter, fit, set_path
     from airshipsim.io.rgblimp import rgblimp_environment, rgblimp_vehicle
+    from airshipsim.vehicle import load_vehicle
 
-    spec = asim.load_vehicle("rgblimp")
+    spec = load_vehicle("rgblimp")
     if added_mass == "lamb":
         spec = lamb_added_mass(spec)
     elif added_mass != "none":

@@ -1,4 +1,4 @@
-"""Seed 000's fleet missions (BLIMPAGE.m, EQUATIONS.md 000.2) and, re-exported, its
+"""Seed 000's fleet missions (BLIMPAGE.m, docs/papers 000.2) and, re-exported, its
 calibrations (``seed000_calibration``)."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ import numpy as np
 __all__ = ["mission1", "mission2", "mission_summary"]  # and, re-exported, the calibrations
 
 
-# Mission 1 (BLIMPAGE.m; EQUATIONS.md 000.2): five airships at rest in the 5 m hallway, all to
+# Mission 1 (BLIMPAGE.m; docs/papers 000.2): five airships at rest in the 5 m hallway, all to
 # the waypoint (11, 2.5). The paper is z-up (x along the hallway, y across): north = x,
 # east = -y, so the walls are at east = 0 and east = -5.
 MISSION1_START = ((-9.5, 4.5), (-9.0, 3.5), (-9.5, 2.5), (-9.0, 1.5), (-9.5, 0.5))  # (x, y) [m]

@@ -1,11 +1,11 @@
-"""Seed 000's calibrations from its video tables (EQUATIONS.md 000.1): push, spin, wall.
+"""Seed 000's calibrations from its video tables (docs/papers 000.1): push, spin, wall.
 
 The tables are bundled as CSV files in ``airshipsim/data/seed000`` (``video_table``).
 
 The push test: the sphere is pushed and coasts along a line of floor markers 0.25 ft apart;
 the video gives the time at each marker (``Drag.m``). The paper starts its simulation from the
 slope of a quadratic fitted to x(t) and tunes C_D; its "2.5" initial velocity is ft/s (0.774
-m/s, EQUATIONS.md 000.3 R0-3).
+m/s, docs/papers 000.3 R0-3).
 """
 
 from __future__ import annotations
@@ -51,11 +51,11 @@ def video_table(name):
 
 
 def PLANAR():
-    """Seed 000's air (rho 1.225) with gravity off: its model is planar (EQUATIONS.md 000.4)."""
-    import airshipsim as asim
+    """Seed 000's air (rho 1.225) with gravity off: its model is planar (docs/papers 000.4)."""
+    from airshipsim.environment import ConstantDensityAtmosphere, ConstantGravity, Environment
 
-    return asim.Environment(
-        atmosphere=asim.ConstantDensityAtmosphere(1.225), gravity=asim.ConstantGravity(0.0)
+    return Environment(
+        atmosphere=ConstantDensityAtmosphere(1.225), gravity=ConstantGravity(0.0)
     )
 
 
@@ -74,7 +74,7 @@ def push_record(initial_speed=None):
     for c in ("east", "down", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"):
         data[c] = 0.0
     data.loc[0, "u"] = quadratic_initial_speed() if initial_speed is None else initial_speed
-    return FlightRecord("seed000-push", data, "EQUATIONS.md 000.1, Drag.m")
+    return FlightRecord("seed000-push", data, "docs/papers 000.1, Drag.m")
 
 
 def quadratic_initial_speed(table="push"):
@@ -100,10 +100,10 @@ def _physics(spec, as_coded):
 
 def push_problem(as_coded=False, initial_speed=None):
     """``(spec, record, parameters, options)`` of the push test: C_D in [0.01, 2] on x(t)."""
-    import airshipsim as asim
     from airshipsim.analysis.estimation import Parameter
+    from airshipsim.vehicle import load_vehicle
 
-    spec, options = _physics(asim.load_vehicle("micro_sphere"), as_coded)
+    spec, options = _physics(load_vehicle("micro_sphere"), as_coded)
     par = Parameter("aerodynamics[0].parameters.drag_coefficient", 0.01, 2.0, start=0.3)
     return spec, push_record(initial_speed), [par], {**options, "channels": ("north",)}
 
@@ -127,16 +127,16 @@ def spin_record():
     for c in ("north", "east", "down", "phi", "theta", "u", "v", "w", "p", "q", "r"):
         data[c] = 0.0
     data["input_thrust_left"] = np.where(t < SPIN_ON - 1e-9, 1.0, 0.0)
-    return FlightRecord("seed000-spin", data, "EQUATIONS.md 000.1, Rotation.m")
+    return FlightRecord("seed000-spin", data, "docs/papers 000.1, Rotation.m")
 
 
 def spin_problem(as_coded=False):
     """``(spec, record, parameters, options)`` of the spin test: the left thruster's ``T_max``
     and ``C_nr`` on the heading (the right thruster is off throughout)."""
-    import airshipsim as asim
     from airshipsim.analysis.estimation import Parameter
+    from airshipsim.vehicle import load_vehicle
 
-    spec, options = _physics(asim.load_vehicle("micro_sphere"), as_coded)
+    spec, options = _physics(load_vehicle("micro_sphere"), as_coded)
     pars = [
         Parameter("thrusters[0].max_thrust", 0.005, 0.2, start=0.03),
         Parameter("aerodynamics[0].parameters.yaw_damping_coefficient", 0.001, 1.0, start=0.1),
@@ -169,12 +169,12 @@ def wall_record():
     for c in ("east", "down", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"):
         data[c] = 0.0
     data.loc[0, "u"] = float(np.mean(np.diff(x[:5]) / np.diff(t[:5])))
-    return FlightRecord("seed000-wall", data, "EQUATIONS.md 000.1, Contact.m")
+    return FlightRecord("seed000-wall", data, "docs/papers 000.1, Contact.m")
 
 
 def code_added_mass(spec):
     """``spec`` with Contact.m's "apparent mass" (8/3)(b/2)^3 = 0.29996 in surge, sway and heave
-    (a volume used as a mass, EQUATIONS.md 000.4 item 3) instead of the potential-flow 0.2886 kg."""
+    (a volume used as a mass, docs/papers 000.4 item 3) instead of the potential-flow 0.2886 kg."""
     import dataclasses
 
     from airshipsim.vehicle.added_mass_spec import AddedMass
@@ -203,11 +203,11 @@ def wall_problem(as_coded=True):
     at 0.01 s and the preset's 0.2886 kg. The cost is ``sum (x_video - x_sim)^2`` at the video
     times (``Contact.m`` multiplies it by constants, which does not move the optimum).
     """
-    import airshipsim as asim
     from airshipsim.analysis.estimation import Parameter
     from airshipsim.forces.contact import ContactParameters
+    from airshipsim.vehicle import load_vehicle
 
-    spec, options = _physics(asim.load_vehicle("micro_sphere"), as_coded)
+    spec, options = _physics(load_vehicle("micro_sphere"), as_coded)
     contact = ContactParameters(k=6.0, c=6.0, law="seed000_calibration")
     pars = [Parameter("contact.k", 5.0, 7.0), Parameter("contact.c", 5.0, 7.0)]
     options.update(channels=("north",), scenario={"contact": contact}, forces=wall_forces)

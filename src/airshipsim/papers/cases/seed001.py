@@ -2,7 +2,7 @@
 hold of its Fig. 6-7, and the ``tri_turbofan`` preset's own longitudinal modes.
 
 The paper prints the longitudinal ``A`` (states u, w, q, theta) and ``B`` (thrust) of its
-linearization (EQUATIONS.md 001.3 R1-1, row 3 restored). ``paper_linear_model`` is that
+linearization (docs/papers 001.3 R1-1, row 3 restored). ``paper_linear_model`` is that
 model; ``modes`` names its eigenvalues. The PI hold ``delta_T = 10 e + 0.75 int e``,
 ``e = V_ref - u`` (Fig. 6), converges only when thrust enters the u equation alone (R1-3,
 docs/linear.md). The preset has no aerodynamics (the paper does not print its coefficients),
@@ -25,7 +25,7 @@ __all__ = [
     "preset_longitudinal_modes",
 ]
 
-# EQUATIONS.md 001.3 R1-1: A (u, w, q, theta) and B (thrust) as printed.
+# docs/papers 001.3 R1-1: A (u, w, q, theta) and B (thrust) as printed.
 PAPER_A = (
     (-0.0409, 0.0, 0.0, -9.8693),
     (0.0, -36.8383, -0.8930, 0.0),
@@ -40,7 +40,7 @@ PAPER_EIGENVALUES = {
     "pitch subsidence": complex(-33.1484, 0.0),
     "pitch pendulum": complex(-3.2608, 1.0651),
 }
-# Fig. 7 read at 5, 10, 15, 30 s [in/s] (EQUATIONS.md R1-3: "about 3 within 15 s").
+# Fig. 7 read at 5, 10, 15, 30 s [in/s] (docs/papers 001.3, R1-3: "about 3 within 15 s").
 FIG7_READINGS = {5.0: 1.76, 10.0: 2.64, 15.0: 3.03, 30.0: 3.16}
 PI_GAINS = (10.0, 0.75)  # proportional, integral (Fig. 6)
 V_REF = 3.0  # [in/s]
@@ -76,10 +76,12 @@ def pi_velocity_hold(B=PAPER_B_U_ONLY, duration=30.0, n=3001):
 def preset_longitudinal_modes():
     """``(trim result, modes)`` of ``tri_turbofan`` hovering at sea level in the paper's air,
     linearized and restricted to (u, w, q, theta) like the printed ``A``."""
-    import airshipsim as asim
+    from airshipsim.analysis import linearize, modes, trim
+    from airshipsim.build.model import build_model
+    from airshipsim.environment import ConstantDensityAtmosphere, Environment
 
-    model = asim.build_model("tri_turbofan")
-    env = asim.Environment(atmosphere=asim.ConstantDensityAtmosphere(ATMOSPHERE_RHO))
-    op = asim.trim(model, "hover", altitude=0.0, env=env)
-    lin = asim.linearize(model, op, env=env).subsystem(["u", "w", "q", "theta"])
-    return op, asim.modes(lin)
+    model = build_model("tri_turbofan")
+    env = Environment(atmosphere=ConstantDensityAtmosphere(ATMOSPHERE_RHO))
+    op = trim(model, "hover", altitude=0.0, env=env)
+    lin = linearize(model, op, env=env).subsystem(["u", "w", "q", "theta"])
+    return op, modes(lin)

@@ -1,7 +1,7 @@
 """Seed 002 (Wasim et al. 2025, UETT): trim, linear modes and the paper's eigenvalue table.
 
 ``uett_mode_comparison`` trims the ``uett`` preset in level flight, linearizes it, names its
-modes and sets them beside the paper's linearised-model eigenvalues (EQUATIONS.md 002.3, signs
+modes and sets them beside the paper's linearised-model eigenvalues (docs/papers 002.3, signs
 restored there), with the percentage differences and, per mode, the value of the parameter the
 paper does not give that its eigenvalue implies (docs/linear.md, "UETT against the paper").
 """
@@ -19,7 +19,7 @@ __all__ = [
     "uett_mode_comparison",
 ]
 
-# EQUATIONS.md 002.3, "UETT linearised model" column (minus signs and +- restored by position).
+# docs/papers 002.3, "UETT linearised model" column (minus signs and +- restored by position).
 UETT_PAPER_EIGENVALUES = {
     "surge": complex(-0.1012, 0.0),
     "heave": complex(-0.2106, 0.0),
@@ -29,16 +29,16 @@ UETT_PAPER_EIGENVALUES = {
     "roll pendulum": complex(-0.7400, 4.7032),
 }
 
-UETT_ALTITUDE = 67.0  # [m], EQUATIONS.md 002.1 "Atmosphere"
+UETT_ALTITUDE = 67.0  # [m], docs/papers 002.1 "Atmosphere"
 
 
 def uett_environment():
     """rho = 1.225 kg/m^3, g = 9.8 m/s^2: the values with which the paper's mass table balances
-    W = B (EQUATIONS.md 002.2)."""
-    import airshipsim as asim
+    W = B (docs/papers 002.2)."""
+    from airshipsim.environment import ConstantDensityAtmosphere, ConstantGravity, Environment
 
-    return asim.Environment(
-        atmosphere=asim.ConstantDensityAtmosphere(1.225), gravity=asim.ConstantGravity(9.8)
+    return Environment(
+        atmosphere=ConstantDensityAtmosphere(1.225), gravity=ConstantGravity(9.8)
     )
 
 
@@ -46,13 +46,14 @@ def uett_operating_point(airspeed=8.3, model=None):
     """``(model, env, trim result)`` of the UETT in level flight at 67 m.
 
     The paper does not state its trim speed; 8.3 m/s is the speed its surge eigenvalue implies
-    with C_X1 = -0.265 m^2 (EQUATIONS.md 002.3).
+    with C_X1 = -0.265 m^2 (docs/papers 002.3).
     """
-    import airshipsim as asim
+    from airshipsim.analysis import trim
+    from airshipsim.build.model import build_model
 
-    model = model or asim.build_model("uett")
+    model = model or build_model("uett")
     env = uett_environment()
-    op = asim.trim(model, "level", airspeed=airspeed, altitude=UETT_ALTITUDE, env=env)
+    op = trim(model, "level", airspeed=airspeed, altitude=UETT_ALTITUDE, env=env)
     return model, env, op
 
 
@@ -96,11 +97,11 @@ def uett_mode_comparison(airspeed=8.3, point=None):
     """
     import pandas as pd
 
-    import airshipsim as asim
+    from airshipsim.analysis import linearize, modes
 
     model, env, op = point or uett_operating_point(airspeed)
     found = {}
-    for mode in asim.modes(asim.linearize(model, op, env=env)):
+    for mode in modes(linearize(model, op, env=env)):
         if mode.name in UETT_PAPER_EIGENVALUES and mode.name not in found:
             found[mode.name] = mode.eigenvalue
     rows = []

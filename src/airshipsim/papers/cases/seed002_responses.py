@@ -1,4 +1,4 @@
-"""Seed 002's three input responses of the UETT (EQUATIONS.md 002.3, "qualitative time-response
+"""Seed 002's three input responses of the UETT (docs/papers 002.3, "qualitative time-response
 facts"): an elevator pulse, a rudder input held and removed, a thrust step.
 
 The paper's amplitudes and durations were lost in extraction, so they are **assumed** here
@@ -67,7 +67,8 @@ def uett_input_response(name, point=None, dt=0.01):
     """``(trajectory, point, Response)`` of the UETT for the input ``name`` of ``RESPONSES``;
     ``point`` is ``uett_operating_point()`` (computed if not given: pass it on to share one
     trim between the responses)."""
-    import airshipsim as asim
+    from airshipsim.sim.inputs import InputSchedule
+    from airshipsim.sim.simulate import simulate
 
     spec = RESPONSES[name]
     point = point or uett_operating_point()
@@ -76,10 +77,10 @@ def uett_input_response(name, point=None, dt=0.01):
     step = spec.amount * _gains(model, spec.group)
     end = spec.start + spec.length if math.isfinite(spec.length) else spec.duration
     # three rows for every input (one compiled kernel for the three runs)
-    schedule = asim.InputSchedule(
+    schedule = InputSchedule(
         [0.0, spec.start, end], np.stack([u0, u0 + step, u0 if end < spec.duration else u0 + step])
     )
-    traj = asim.simulate(
+    traj = simulate(
         model, spec.duration, dt, initial=op.initial_state(model), inputs=schedule, env=env
     )
     return traj, point, spec
@@ -122,11 +123,11 @@ def response_metrics(name, traj, point, spec):
 def linear_response(name, point, t):
     """The same input through the Euler-form linearization at the trim ``point``:
     ``{state: deviation}`` [SI] at the times ``t`` (a second method for small inputs)."""
-    import airshipsim as asim
+    from airshipsim.analysis import linearize
 
     model, env, op = point
     spec = RESPONSES[name]
-    lin = asim.linearize(model, op, env=env)
+    lin = linearize(model, op, env=env)
     on = (t >= spec.start) & (t < spec.start + spec.length)
     U = on[:, None] * (spec.amount * _gains(model, spec.group))[None, :]
     z, _ = lin.simulate(t - t[0], u=U)

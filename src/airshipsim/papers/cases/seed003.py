@@ -1,6 +1,6 @@
 """Seed 003 (Bestaoui & Kuhlmann 2010, MC500): hover on the four rotors and a rotor manoeuvre.
 
-The paper gives no numerical results, only structural properties (EQUATIONS.md 003.3), and
+The paper gives no numerical results, only structural properties (docs/papers 003.3), and
 no dimensions (the ``mc500`` preset is sized by assumption, docs/presets.md). What can be
 compared is physics against independent answers:
 
@@ -42,9 +42,9 @@ ROTORS = ("front", "left", "back", "right")
 
 def mc500_steady_spec():
     """The ``mc500`` preset with no fuel burn and no helium leak."""
-    import airshipsim as asim
+    from airshipsim.vehicle import load_vehicle
 
-    spec = asim.load_vehicle("mc500")
+    spec = load_vehicle("mc500")
     return dataclasses.replace(
         spec,
         tanks=(dataclasses.replace(spec.tanks[0], burn_rate=0.0),),
@@ -57,18 +57,21 @@ def mc500_hover(altitude=HOVER_ALTITUDE):
     excess weight [N], the front-back thrust difference and the CG's moment share [N]."""
     import jax.numpy as jnp
 
-    import airshipsim as asim
+    from airshipsim.analysis import trim
+    from airshipsim.build.model import build_model
+    from airshipsim.core.dynamics import mass_state
+    from airshipsim.environment import Environment, isa
 
-    model = asim.build_model(mc500_steady_spec())
-    op = asim.trim(model, "hover", altitude=altitude)
+    model = build_model(mc500_steady_spec())
+    op = trim(model, "hover", altitude=altitude)
     x = np.asarray(op.x)
     mass = float(model.mass) + float(np.sum(x[13:17] - np.asarray(model.initial_extra)))
-    rho = float(asim.isa(altitude - float(model.r_b[2])).density)
+    rho = float(isa(altitude - float(model.r_b[2])).density)
     excess = (mass - rho * float(model.volume)) * 9.80665
     speeds = np.array([op.variables[f"speed_{n}"] for n in ROTORS])
     thrust = ROTOR_KF * speeds**2
-    env = asim.Environment()
-    r_g = asim.dynamics.mass_state(0.0, jnp.asarray(x), jnp.asarray(op.u), model, env).r_g
+    env = Environment()
+    r_g = mass_state(0.0, jnp.asarray(x), jnp.asarray(op.u), model, env).r_g
     moment_share = mass * 9.80665 * float(r_g[0] - model.r_b[0]) / ROTOR_ARM
     numbers = {
         "rotor speeds [rad/s]": dict(zip(ROTORS, speeds.tolist(), strict=True)),
@@ -96,26 +99,30 @@ def mc500_yaw_manoeuvre(delta_speed=2.0, start=1.0, duration=60.0, dt=0.05, hove
     import jax
     import jax.numpy as jnp
 
-    import airshipsim as asim
+    from airshipsim.analysis import linearize
+    from airshipsim.core.dynamics import coriolis_force
+    from airshipsim.environment import Environment
+    from airshipsim.sim.inputs import InputSchedule
+    from airshipsim.sim.simulate import simulate
 
     model, op, _ = hover or mc500_hover()
     u0 = np.asarray(op.u)
     du = np.zeros_like(u0)
     for name, sign in zip(ROTORS, (1.0, -1.0, 1.0, -1.0), strict=True):
         du[model.input_names.index(f"speed_{name}")] = sign * delta_speed
-    schedule = asim.InputSchedule([0.0, start], np.stack([u0, u0 + du]))
-    env = asim.Environment()
-    traj = asim.simulate(
+    schedule = InputSchedule([0.0, start], np.stack([u0, u0 + du]))
+    env = Environment()
+    traj = simulate(
         model, duration, dt, initial=op.initial_state(model), inputs=schedule, env=env
     )
     t = traj.time
-    lin = asim.linearize(model, op, env=env)
+    lin = linearize(model, op, env=env)
     z, _ = lin.simulate(t - t[0], u=(t >= start)[:, None] * du[None, :])
     psi_linear = z[:, lin.state_names.index("psi")]
     M = jnp.asarray(model.mass_matrix)
     nu = jnp.asarray(traj.states[:, 7:13])
-    work = jax.vmap(lambda n: n @ asim.coriolis_force(M, n))(nu)
-    scale = jax.vmap(lambda n: jnp.linalg.norm(n) * jnp.linalg.norm(asim.coriolis_force(M, n)))(nu)
+    work = jax.vmap(lambda n: n @ coriolis_force(M, n))(nu)
+    scale = jax.vmap(lambda n: jnp.linalg.norm(n) * jnp.linalg.norm(coriolis_force(M, n)))(nu)
     relative = np.asarray(jnp.where(scale > 0, jnp.abs(work) / jnp.where(scale > 0, scale, 1.0), 0))
     numbers = {
         "heading change [deg]": float(np.degrees(np.unwrap(traj["psi"])[-1] - traj["psi"][0])),

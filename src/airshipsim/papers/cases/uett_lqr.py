@@ -32,14 +32,16 @@ def design_uett_lqr(airspeeds=(6.0, 8.3, 11.0), dt=0.01, air_data=None, hold=8.3
     sensor: the one the airship flies in); the design itself is in calm air. ``hold`` is the
     airspeed held [m/s]; the gains follow the measured airspeed.
     """
-    import airshipsim as asim
+    from airshipsim.analysis import input_limits, linearize
+    from airshipsim.build.model import build_model
+    from airshipsim.control import ScheduledLQR, lqr_gain
 
-    model = asim.build_model("uett")
+    model = build_model("uett")
     env = uett_environment()
     gains, z_ops, u_ops, ops = [], [], [], []
     for V in airspeeds:
         _, _, op = uett_operating_point(V, model)
-        lin = asim.linearize(model, op, env=env)
+        lin = linearize(model, op, env=env)
         sub = lin.subsystem(list(FEEDBACK_STATES))
         Q = np.diag([1.0 / _STATE_SCALE.get(n, _RATE_SCALE) ** 2 for n in FEEDBACK_STATES])
         R = np.diag(
@@ -48,15 +50,15 @@ def design_uett_lqr(airspeeds=(6.0, 8.3, 11.0), dt=0.01, air_data=None, hold=8.3
                 for n in model.input_names
             ]
         )
-        gains.append(asim.lqr_gain(sub.A, sub.B, Q, R))
+        gains.append(lqr_gain(sub.A, sub.B, Q, R))
         z_ops.append(lin.z0)
         u_ops.append(op.u)
         ops.append(op)
-    limits = asim.analysis.input_limits(model)
+    limits = input_limits(model)
     bounds = np.array(
         [[limits[n][0] for n in model.input_names], [limits[n][1] for n in model.input_names]]
     )
-    controller = asim.ScheduledLQR(
+    controller = ScheduledLQR(
         np.asarray(airspeeds),
         np.asarray(gains),
         np.asarray(z_ops),
@@ -73,10 +75,10 @@ def design_uett_lqr(airspeeds=(6.0, 8.3, 11.0), dt=0.01, air_data=None, hold=8.3
 
 def uett_gust_environment(amplitude=2.0, length=25.0, start_north=40.0):
     """Seed 002's air with a frozen 1 - cos gust of ``amplitude`` [m/s] from the north-west."""
-    import airshipsim as asim
+    from airshipsim.environment import DiscreteGust, Environment
 
     base = uett_environment()
-    gust = asim.DiscreteGust(
+    gust = DiscreteGust(
         amplitude,
         length,
         direction=(-1.0, 1.0, 0.0),  # air moving south-east: a head- and crosswind
@@ -84,18 +86,18 @@ def uett_gust_environment(amplitude=2.0, length=25.0, start_north=40.0):
         travel_direction=(1.0, 0.0, 0.0),
         start=(start_north, 0.0, 0.0),
     )
-    return asim.Environment(atmosphere=base.atmosphere, gravity=base.gravity, wind=gust)
+    return Environment(atmosphere=base.atmosphere, gravity=base.gravity, wind=gust)
 
 
 def fly_uett_gust(controlled=True, duration=60.0, dt=0.01):
     """``(trajectory, operating point)`` of the UETT flying north through the gust."""
-    import airshipsim as asim
+    from airshipsim.sim.simulate import simulate
 
     env = uett_gust_environment()
     model, controller, op = design_uett_lqr(dt=dt, air_data=env)
     initial = op.initial_state(model)
     if controlled:
-        traj = asim.simulate(model, duration, dt, initial=initial, controller=controller, env=env)
+        traj = simulate(model, duration, dt, initial=initial, controller=controller, env=env)
     else:
-        traj = asim.simulate(model, duration, dt, initial=initial, inputs=op.u, env=env)
+        traj = simulate(model, duration, dt, initial=initial, inputs=op.u, env=env)
     return traj, op

@@ -35,9 +35,9 @@ def build_report(path, fast=False, only=None, progress=None):
     """
     import warnings
 
-    import airshipsim as asim
     from airshipsim.atomic import write_text_atomic
     from airshipsim.papers.report.html import render
+    from airshipsim.sim.simulate import SimulationDivergedWarning
 
     keys = list(SECTIONS) if only is None else list(only)
     unknown = [k for k in keys if k not in SECTIONS]
@@ -51,7 +51,7 @@ def build_report(path, fast=False, only=None, progress=None):
         result, error = None, None
         try:
             with warnings.catch_warnings():
-                warnings.simplefilter("ignore", asim.SimulationDivergedWarning)
+                warnings.simplefilter("ignore", SimulationDivergedWarning)
                 result = SECTIONS[key].run(fast=fast, shared=shared)
         except Exception as exc:  # a failing case study is shown in the report
             error = f"{type(exc).__name__}: {exc}"

@@ -83,7 +83,7 @@ def render(done, fast, version):
 <h1>airshipsim: the seed papers reproduced</h1>
 <p class="meta">airshipsim {version}, Python {platform.python_version()}, built {when}
 in {total:.0f} s{" (fast: shorter runs)" if fast else ""}. Paper numbers and their readings:
-EQUATIONS.md (the recovered seed papers). "difference" is airshipsim minus paper.</p>
+the project's notes on the seed papers (docs/papers). "difference" is airshipsim minus paper.</p>
 {status}
 <ul>{index}</ul>
 {"".join(_section(d) for d in done)}

@@ -1,4 +1,4 @@
-"""Seed 000 (micro-airship fleet): the push and spin fits and mission 1 (EQUATIONS.md 000.3)."""
+"""Seed 000 (micro-airship fleet): the push and spin fits and mission 1 (docs/papers 000.3)."""
 
 from __future__ import annotations
 
@@ -10,18 +10,21 @@ from airshipsim.papers.report.registry import Row, SectionResult, png, section, 
 def _fitted(record_of, fit):
     """``(record, FitResult, trajectory)``: the fit of ``micro_sphere`` to a video record and
     the fitted model flown from the record's first sample with its inputs."""
-    import airshipsim as asim
     from airshipsim.analysis.estimation import set_path
+    from airshipsim.build.model import build_model
     from airshipsim.papers.cases.seed000 import PLANAR
+    from airshipsim.sim.inputs import InputSchedule
+    from airshipsim.sim.simulate import simulate
+    from airshipsim.vehicle import load_vehicle
 
     record, result = record_of(), fit()
-    spec = asim.load_vehicle("micro_sphere")
+    spec = load_vehicle("micro_sphere")
     for name, value in zip(result.names, result.estimate, strict=True):
         spec = set_path(spec, name, float(value))
-    model = asim.build_model(spec)
+    model = build_model(spec)
     t = record.time
-    schedule = asim.InputSchedule(t, record.inputs(model)) if model.n_inputs else None
-    traj = asim.simulate(
+    schedule = InputSchedule(t, record.inputs(model)) if model.n_inputs else None
+    traj = simulate(
         model, float(t[-1]), 0.01, initial=record.initial_state(), inputs=schedule, env=PLANAR()
     )
     return record, result, traj

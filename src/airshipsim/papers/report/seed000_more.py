@@ -1,4 +1,4 @@
-"""Seed 000: the wall calibration (contact k, c) and mission 2 (EQUATIONS.md 000.3 R0-4, R0-9)."""
+"""Seed 000: the wall calibration (contact k, c) and mission 2 (docs/papers 000.3 R0-4, R0-9)."""
 
 from __future__ import annotations
 
@@ -20,7 +20,7 @@ def wall_test(fast=False, shared=None):
     rows = []
     notes = [
         "The paper code's cost (forward Euler at 0.01 s, its apparent mass 0.29996 kg, squared "
-        "position errors at the 16 video marks, EQUATIONS.md 000.3 R0-4); k and c are "
+        "position errors at the 16 video marks, docs/papers 000.3 R0-4); k and c are "
         f"correlated ({fitted.correlation[0, 1]:+.2f}), so the optimum is shallow."
     ]
     figures = []

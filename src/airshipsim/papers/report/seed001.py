@@ -1,5 +1,5 @@
 """Seed 001 (Tri-Turbofan): the printed linear model, the preset's modes, the PI velocity
-hold (EQUATIONS.md 001.3)."""
+hold (docs/papers 001.3)."""
 
 from __future__ import annotations
 
@@ -45,14 +45,14 @@ def _eigen_figure(pairs, title):
     "tests/test_modes.py, tests/test_seed001_preset.py",
 )
 def linear_model(fast=False, shared=None):
-    import airshipsim as asim
+    from airshipsim.analysis import modes
     from airshipsim.papers.cases.seed001 import (
         PAPER_EIGENVALUES,
         paper_linear_model,
         preset_longitudinal_modes,
     )
 
-    found = {m.name: m.eigenvalue for m in asim.modes(paper_linear_model())}
+    found = {m.name: m.eigenvalue for m in modes(paper_linear_model())}
     rows = [
         Row(
             f"{name} (printed A)",

@@ -1,5 +1,5 @@
 """Seed 002 (UETT): level trim, the modes table beside the paper's, the three input
-responses (EQUATIONS.md 002.3)."""
+responses (docs/papers 002.3)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Seed 003 (MC500): hover on the rotors and a rotor yaw manoeuvre (EQUATIONS.md 003.3)."""
+"""Seed 003 (MC500): hover on the rotors and a rotor yaw manoeuvre (docs/papers 003.3)."""
 
 from __future__ import annotations
 

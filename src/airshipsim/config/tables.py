@@ -1,0 +1,249 @@
+"""What the run, fleet and sweep scenario readers share: the one error type and the readers of
+the tables a run scenario and a sweep's ``[scenario]`` have in common (``[environment]``,
+``[initial]``, ``[inputs]``, ``[[controller]]``).
+
+Every reader takes ``where``, the file (and table) being read, and raises ``ScenarioError``
+with a message that starts with it.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = [
+    "HOLDS",
+    "ScenarioError",
+    "read_controller",
+    "read_environment",
+    "read_initial",
+    "read_number",
+    "read_numbers",
+    "read_schedule",
+    "read_table",
+    "read_turbulence",
+    "read_vector",
+]
+
+HOLDS = ("velocity_hold", "heading_hold", "altitude_hold")
+
+
+class ScenarioError(ValueError):
+    """A run, fleet or sweep scenario file that cannot be read or built.
+
+    The message starts with the file, then ``[table] key`` where known: ``source``, ``table``
+    and ``key`` keep them ("" where not given).
+    """
+
+    def __init__(self, message: str, source: object = None, table: str = "", key: str = ""):
+        self.source, self.table, self.key = source, table, key
+        if source is not None:
+            where = ((f"[{table}]" if table else "") + (f" {key}" if key else "")).strip()
+            message = f"{source}: {where}: {message}" if where else f"{source}: {message}"
+        super().__init__(message)
+
+
+def read_number(table, key, where, default=None, positive=False):
+    value = table.get(key, default)
+    if value is None:
+        raise ScenarioError(f"{where}: missing key {key!r}")
+    if not isinstance(value, int | float) or isinstance(value, bool) or not math.isfinite(value):
+        raise ScenarioError(f"{where}.{key}: expected a number, got {value!r}")
+    if positive and not value > 0:
+        raise ScenarioError(f"{where}.{key}: must be > 0, got {value}")
+    return float(value)
+
+
+def read_vector(table, key, where, default):
+    value = table.get(key, default)
+    try:
+        out = np.asarray(value, dtype=float).reshape(3)
+    except (TypeError, ValueError):
+        raise ScenarioError(f"{where}.{key}: expected 3 numbers, got {value!r}") from None
+    if not np.all(np.isfinite(out)):
+        raise ScenarioError(f"{where}.{key}: must be finite, got {value!r}")
+    return out
+
+
+def read_table(data, key, where):
+    value = data.get(key, {})
+    if not isinstance(value, dict):
+        raise ScenarioError(f"{where}: [{key}] must be a table")
+    return value
+
+
+def read_environment(data, where):
+    """``(environment, steady environment)``: the second without gust and turbulence, for a
+    trimmed start (the trim flies the steady air; the run then meets the gusts)."""
+    from airshipsim.environment import (
+        ConstantDensityAtmosphere,
+        ConstantGravity,
+        DiscreteGust,
+        Environment,
+        StandardAtmosphere,
+        SteadyWind,
+        SumWind,
+    )
+
+    t = read_table(data, "environment", where)
+    w = f"{where} [environment]"
+    unknown = set(t) - {"density", "gravity", "wind", "gust", "turbulence"}
+    if unknown:
+        raise ScenarioError(f"{w}: unknown keys {sorted(unknown)}")
+    atmosphere = (
+        ConstantDensityAtmosphere(read_number(t, "density", w, positive=True))
+        if "density" in t
+        else StandardAtmosphere()
+    )
+    gravity = ConstantGravity(read_number(t, "gravity", w)) if "gravity" in t else None
+    winds = [SteadyWind(list(read_vector(t, "wind", w, (0.0, 0.0, 0.0))))]
+    try:
+        if "gust" in t:
+            winds.append(DiscreteGust(**read_table(t, "gust", w)))
+        if "turbulence" in t:
+            winds.append(read_turbulence(dict(read_table(t, "turbulence", w))))
+    except ScenarioError:
+        raise
+    except (TypeError, ValueError) as exc:
+        raise ScenarioError(f"{w}: {exc}") from None
+    kwargs = {"atmosphere": atmosphere}
+    if gravity is not None:
+        kwargs["gravity"] = gravity
+    wind = winds[0] if len(winds) == 1 else SumWind(winds)
+    return Environment(wind=wind, **kwargs), Environment(wind=winds[0], **kwargs)
+
+
+def read_turbulence(table):
+    """``DrydenTurbulence.sample(**table)``; ``offset`` [m] (where along the field the run
+    starts, as in sweep files) becomes the field's origin ``-offset e``."""
+    from airshipsim.environment import (
+        DrydenTurbulence,
+    )
+
+    seed = table.get("seed")
+    if seed is not None and (not isinstance(seed, int) or isinstance(seed, bool)):
+        raise ValueError(f"turbulence.seed: must be an integer, got {seed!r}")
+    for key in ("length", "altitude", "heading_deg", "offset"):
+        value = table.get(key, 0.0)
+        number = isinstance(value, int | float) and not isinstance(value, bool)
+        if not number or not math.isfinite(value):
+            raise ValueError(f"turbulence.{key}: must be a finite number, got {value!r}")
+    offset = table.pop("offset", None)
+    if offset is not None:
+        if "origin" in table:
+            raise ValueError("give the turbulence an offset or an origin, not both")
+        table["origin"] = DrydenTurbulence.origin_at(offset, table.get("heading_deg", 0.0))
+    return DrydenTurbulence.sample(**table)
+
+
+def read_initial(data, model, steady_env, where):
+    from airshipsim.analysis import trim
+    from airshipsim.sim.inputs import InitialState
+
+    t = read_table(data, "initial", where)
+    w = f"{where} [initial]"
+    if "trim" in t:
+        if len(t) > 1:
+            raise ScenarioError(
+                f"{w}: give a trim or a state, not both ({sorted(set(t) - {'trim'})})"
+            )
+        spec = dict(t["trim"]) if isinstance(t["trim"], dict) else None
+        if spec is None:
+            raise ScenarioError(f"{w}.trim: must be a table, e.g. {{ kind = 'level' }}")
+        kind = spec.pop("kind", "level")
+        try:
+            op = trim(model, kind, env=steady_env, **spec)  # TrimError: the caller's
+        except TypeError as exc:
+            raise ScenarioError(f"{w}.trim: {exc}") from None
+        return op.initial_state(model), np.asarray(op.u)
+    unknown = set(t) - {"altitude", "position_n", "euler_deg", "velocity_b", "rates_b"}
+    if unknown:
+        raise ScenarioError(f"{w}: unknown keys {sorted(unknown)}")
+    if "altitude" in t and "position_n" in t:
+        raise ScenarioError(f"{w}: give altitude or position_n, not both")
+    position = read_vector(t, "position_n", w, (0.0, 0.0, -read_number(t, "altitude", w, 0.0)))
+    initial = InitialState(
+        position_n=tuple(position),
+        euler=tuple(np.deg2rad(read_vector(t, "euler_deg", w, (0.0, 0.0, 0.0)))),
+        velocity_b=tuple(read_vector(t, "velocity_b", w, (0.0, 0.0, 0.0))),
+        rates_b=tuple(read_vector(t, "rates_b", w, (0.0, 0.0, 0.0))),
+    )
+    return initial, np.zeros(model.n_inputs)
+
+
+def read_numbers(value, where):
+    """``value`` (a number or a list of them) as a 1-D float array, or a ScenarioError."""
+    try:
+        return np.asarray(value, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        raise ScenarioError(
+            f"{where}: must be a number or a list of numbers, got {value!r}"
+        ) from None
+
+
+def read_schedule(data, model, u0, where):
+    from airshipsim.sim.inputs import InputSchedule
+
+    t = read_table(data, "inputs", where)
+    w = f"{where} [inputs]"
+    if not t:
+        return u0
+    unknown = set(t) - {"times", *model.input_names}
+    if unknown:
+        raise ScenarioError(
+            f"{w}: unknown inputs {sorted(unknown)}; {model.name} has {list(model.input_names)}"
+        )
+    times = read_numbers(t.get("times", [0.0]), f"{w}.times")
+    values = np.tile(u0, (times.size, 1))
+    for name in model.input_names:
+        if name in t:
+            column = read_numbers(t[name], f"{w}.{name}")
+            if column.size not in (1, times.size):
+                raise ScenarioError(f"{w}.{name}: {column.size} values for {times.size} times")
+            values[:, model.input_names.index(name)] = column
+    try:
+        return InputSchedule(times, values)
+    except ValueError as exc:
+        raise ScenarioError(f"{w}: {exc}") from None
+
+
+def read_controller(data, model, env, u0, dt, where):
+    from airshipsim.control import PID, AltitudeHold, Autopilot, HeadingHold, VelocityHold
+
+    entries = data.get("controller", [])
+    if not entries:
+        return None
+    if not isinstance(entries, list):
+        raise ScenarioError(f"{where}: write the controller as [[controller]] tables")
+    holds = []
+    for k, entry in enumerate(entries):
+        w = f"{where} [[controller]] {k + 1}"
+        if not isinstance(entry, dict):
+            raise ScenarioError(f"{w}: must be a table, got {entry!r}")
+        unknown = set(entry) - {"type", "inputs", "reference", "pid"}
+        if unknown:
+            raise ScenarioError(f"{w}: unknown keys {sorted(unknown)}")
+        kind = entry.get("type")
+        if kind not in HOLDS:
+            raise ScenarioError(f"{w}.type: must be one of {HOLDS}, got {kind!r}")
+        cls = {
+            "velocity_hold": VelocityHold,
+            "heading_hold": HeadingHold,
+            "altitude_hold": AltitudeHold,
+        }[kind]
+        extra = {"env": env} if kind == "velocity_hold" else {}
+        if not isinstance(entry.get("pid", {}), dict):
+            raise ScenarioError(f"{w}.pid: must be a table, e.g. {{ kp = 1.0 }}")
+        try:
+            pid = PID(**entry.get("pid", {}))
+            holds.append(
+                cls(model, pid, entry["inputs"], read_number(entry, "reference", w), dt=dt, **extra)
+            )
+        except ScenarioError:
+            raise
+        except KeyError as exc:
+            raise ScenarioError(f"{w}: missing key {exc}") from None
+        except (TypeError, ValueError) as exc:
+            raise ScenarioError(f"{w}: {exc}") from None
+    return Autopilot(holds, u0)
