@@ -24,7 +24,6 @@ relative below GM / (R + h)^2 = 32.1263131060 ft/s^2 with the README's GM and R;
 the residual falls to 5e-5 ft.
 """
 
-
 import jax
 import numpy as np
 import pandas as pd

@@ -16,7 +16,7 @@ from typer.testing import CliRunner
 import airshipsim as asim
 from airshipsim.apps.cli import app
 from airshipsim.core.dynamics import wrenches
-from airshipsim.forces.propulsion import quad_rotor_allocation
+from airshipsim.forces.mixers import quad_rotor_allocation
 from airshipsim.frames import transport_wrench
 from airshipsim.vehicle import SpecError, parallel_axis
 from airshipsim.vehicle.validation import check_inertia

@@ -21,7 +21,8 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from airshipsim.analysis.estimation import FitResult, _problem
+from airshipsim.analysis.estimation import FitResult, output_error_problem
+from airshipsim.constants import SCALE_FLOOR
 
 __all__ = ["fit_batch"]
 
@@ -49,7 +50,7 @@ def _affine_model(problem, theta0, lo, hi):
         for a, b, t in zip(leaves0, leaves[1], t_i, strict=True):
             if a.size == 0:
                 continue
-            scale = float(jnp.max(jnp.abs(b - a))) + 1e-300
+            scale = float(jnp.max(jnp.abs(b - a))) + SCALE_FLOOR
             if float(jnp.max(jnp.abs(b - (a + far * t)))) > 1e-5 * scale:
                 raise ValueError(
                     f"fit_batch: {par.path} does not enter the model affinely; use fit()"
@@ -83,7 +84,7 @@ def fit_batch(spec, records, parameters, *, iterations=30, **options):
     step left at the end is below 1e-3 standard errors)
     """
     records = list(records)
-    problem = _problem(spec, records[:1], parameters, dict(options))
+    problem = output_error_problem(spec, records[:1], parameters, dict(options))
     lo = np.array([p.lower for p in parameters], dtype=float)
     hi = np.array([p.upper for p in parameters], dtype=float)
     theta0 = np.array(

@@ -167,7 +167,7 @@ _PROBLEM_DOC = """    env : Environment
         ``contact.k``, a spec per record, ``"rk4"`` or ``"euler"``)"""
 
 
-def _problem(spec, records, parameters, options):
+def output_error_problem(spec, records, parameters, options):
     records = [records] if not isinstance(records, list | tuple) else list(records)
     return OutputError(
         spec, records, tuple(parameters), options.pop("env", None),
@@ -194,7 +194,7 @@ def fit(spec, records, parameters, *, starts=1, seed=0, **options):
         FitResult
     """
     tic = time.perf_counter()
-    problem = _problem(spec, records, parameters, dict(options))
+    problem = output_error_problem(spec, records, parameters, dict(options))
     lo = np.array([p.lower for p in parameters], dtype=float)
     hi = np.array([p.upper for p in parameters], dtype=float)
     first = np.array(
@@ -235,7 +235,7 @@ def grid_search(spec, records, parameters, grids, *, result=False, **options):
     {doc}
     """
     tic = time.perf_counter()
-    problem = _problem(spec, records, parameters, dict(options))
+    problem = output_error_problem(spec, records, parameters, dict(options))
     grids = tuple(np.asarray(g, dtype=float) for g in grids)
     mesh = np.meshgrid(*grids, indexing="ij")
     thetas = np.column_stack([m.ravel() for m in mesh])

@@ -73,7 +73,7 @@ def set_path(obj, path, value):
     return put(obj, tokens)
 
 
-def _channels(xs, lay, names):
+def saved_channels(xs, lay, names):
     """Channels of saved states (position, Euler angles, velocities, rates); the heading
     unwrapped (a spin compares turn by turn), as is the measured one."""
     from airshipsim.frames import quat_to_euler
@@ -194,7 +194,7 @@ class OutputError:
                 xs, _, _ = integrate(
                     m, x0, n, step, env=env, inputs=sched, save_every=1, method=method
                 )
-                return _channels(xs[rows], m.layout, channels)
+                return saved_channels(xs[rows], m.layout, channels)
 
             self._run[key] = run
         return self._run[key], x0, sched

@@ -367,7 +367,11 @@ def trim(
         t=t,
         tol=tol,
     )
-    message = failure_message(result, model, kind, variables, retry, airspeed)
+
+    def trims_at(v: float) -> bool:
+        return trim(model, kind, airspeed=v, raise_on_failure=False, **retry).success
+
+    message = failure_message(result, model, kind, variables, trims_at, airspeed)
     raise TrimError(message, dataclasses.replace(result, message=message))
 
 

@@ -27,8 +27,12 @@ def _unit(name):
     return ""
 
 
-def failure_message(result, model, kind, variables, retry, airspeed):
-    """The message of a failed trim: limits reached, residual left, largest airspeed."""
+def failure_message(result, model, kind, variables, trims_at, airspeed):
+    """The message of a failed trim: limits reached, residual left, largest airspeed.
+
+    ``trims_at(v)`` says whether the same trim succeeds at airspeed ``v`` [m/s] (the largest
+    such airspeed is searched for when the power ran out).
+    """
     condition = f"{kind} flight at {airspeed:g} m/s" if kind != "hover" else "hover"
     parts = [f"no trim for {condition} (residual {result.residual_norm:.3g})"]
     limits = input_limits(model)
@@ -55,19 +59,14 @@ def failure_message(result, model, kind, variables, retry, airspeed):
         parts.append(f"the free variables ({free}) cannot balance {shown}")
     message = "; ".join(parts)
     if saturated_power and kind != "hover":
-        v_max = _largest_airspeed(model, kind, airspeed, retry)
+        v_max = _largest_airspeed(trims_at, airspeed)
         if v_max is not None:
             message += f"; maximum {kind} airspeed is {v_max:.4g} m/s"
     return message
 
 
-def _largest_airspeed(model, kind, airspeed, retry, iterations=40):
+def _largest_airspeed(ok, airspeed, iterations=40):
     """Bisection on the airspeed between a trimmable fraction of it and it [m/s]."""
-
-    from airshipsim.analysis.trim import trim
-
-    def ok(v):
-        return trim(model, kind, airspeed=v, raise_on_failure=False, **retry).success
 
     low = next((f * airspeed for f in (0.5, 0.2, 0.05, 0.01) if ok(f * airspeed)), None)
     if low is None:

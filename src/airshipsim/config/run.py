@@ -78,7 +78,6 @@ _TOP = {
 _OUTPUTS = ("path", "plot", "view", "gif", "html")
 
 
-
 @dataclass(frozen=True)
 class Scenario:
     """A loaded scenario: what ``simulate`` needs and where to write (absolute paths)."""

@@ -20,6 +20,7 @@ import jax.numpy as jnp
 import numpy as np
 import scipy.linalg
 
+from airshipsim.constants import SCALE_FLOOR
 from airshipsim.control.common import AirVelocity, rigid_body_parts, wrap_angle
 from airshipsim.core.controller import Controller
 from airshipsim.environment.environment import Environment
@@ -93,7 +94,7 @@ def lqr_gain(A, B, Q, R) -> np.ndarray:
     for name, mat in (("Q", Q), ("R", R)):
         if not np.allclose(mat, mat.T, rtol=1e-10, atol=1e-12 * np.abs(mat).max()):
             raise ValueError(f"lqr_gain: {name} must be symmetric")
-    scale_q = max(np.abs(Q).max(), 1e-300)
+    scale_q = max(np.abs(Q).max(), SCALE_FLOOR)
     if np.linalg.eigvalsh(Q).min() < -1e-12 * scale_q:
         raise ValueError("lqr_gain: Q must be positive semi-definite")
     if np.linalg.eigvalsh(R).min() <= 0:

@@ -42,7 +42,6 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from airshipsim.environment.wind import SteadyWind
 from airshipsim.forces.aerostatics import buoyancy_wrench, fluid_acceleration_wrench, gravity_wrench
 from airshipsim.forces.context import FlightState
 from airshipsim.frames import dot, matvec, quat_rate, quat_to_dcm, skew
@@ -132,12 +131,9 @@ def flight_state(t, x, u, model, env):
     a_wind_b = matvec(R_nb.T, a_wind_n)
     nu_r = nu - jnp.concatenate([v_c_b, jnp.zeros(3)])
     # The wind the body meets changes along its own path: dv/dt + J p_dot (Thomasson 2000).
-    # For a uniform field this is the air's acceleration a_wind; SteadyWind skips the jvp.
-    if isinstance(env.wind, SteadyWind):
-        seen_n = jnp.zeros(3)
-    else:
-        p_b_dot_n = matvec(R_nb, nu[:3] + jnp.cross(nu[3:], model.r_b))
-        seen_n = env.wind.rate_along(t, p_b_n, p_b_dot_n)
+    # For a uniform field this is the air's acceleration a_wind (zero for a steady one).
+    p_b_dot_n = matvec(R_nb, nu[:3] + jnp.cross(nu[3:], model.r_b))
+    seen_n = env.wind.rate_along(t, p_b_n, p_b_dot_n)
     nu_c_dot = jnp.concatenate([matvec(R_nb.T, seen_n) - jnp.cross(nu[3:], v_c_b), jnp.zeros(3)])
     state = FlightState(t, x, u, R_nb, nu, nu_r, air, g, altitude, p_n, env)
     return state, nu_c_dot, a_wind_b

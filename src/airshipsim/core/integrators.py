@@ -16,8 +16,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import partial
+from typing import Any, NamedTuple
 
 import diffrax
+import jax
 import jax.numpy as jnp
 from jax import lax
 
@@ -25,6 +27,7 @@ from airshipsim.core.dynamics import derivatives
 from airshipsim.frames import dot
 
 __all__ = [
+    "LoopState",
     "rk4",
     "rk4_step",
     "euler_step",
@@ -144,12 +147,36 @@ class RunSettings:
 FIXED_STEP = {"rk4": rk4_step, "euler": euler_step}
 
 
-def initial_carry(model, x0, controller):
-    """Loop state at the start: ``(x, controller state, held input, fail step, fail index,
-    rejected state)``."""
+class LoopState(NamedTuple):
+    """State of the integration loop between steps (a pytree: ``lax.scan`` carries it).
+
+    Attributes
+    ----------
+    x : state vector of the last accepted step
+    controller_state : the controller's own state (None without a controller)
+    u_held : input applied at the last step, held between controller samples
+    fail_step : index of the failed step, -1 while none failed (for a solver failure the
+        step itself; for a divergence the last step of the first block of ``save_every``
+        steps that ended beyond the limits)
+    fail_index : 0 for a state beyond its limits, -1 for a solver failure
+    rejected_x : the rejected state of the failed step (zeros while none failed)
+    """
+
+    x: jax.Array
+    controller_state: Any
+    u_held: jax.Array
+    fail_step: jax.Array
+    fail_index: jax.Array
+    rejected_x: jax.Array
+
+
+def initial_carry(model, x0, controller) -> LoopState:
+    """Loop state at the start: nothing failed, zero inputs held."""
     c_state = None if controller is None else controller.init(x0)
     minus_one = jnp.asarray(-1)
-    return (x0, c_state, jnp.zeros(model.n_inputs), minus_one, minus_one, jnp.zeros_like(x0))
+    return LoopState(
+        x0, c_state, jnp.zeros(model.n_inputs), minus_one, minus_one, jnp.zeros_like(x0)
+    )
 
 
 def advance(carry, first_step, model, env, t0, dt, schedule, controller, settings):
@@ -167,10 +194,8 @@ def advance(carry, first_step, model, env, t0, dt, schedule, controller, setting
 
     Returns
     -------
-    carry : loop state after the last step; ``carry[3]`` is the failed step (-1 if none:
-        for a solver failure the step itself, for a divergence the last step of the first
-        block of ``save_every`` steps that ended beyond the limits), ``carry[4]`` 0 for a bad
-        state and -1 for a solver failure, ``carry[5]`` the rejected state
+    carry : ``LoopState`` after the last step (``fail_step``, ``fail_index`` and
+        ``rejected_x`` say whether and where it failed)
     xs : (n_saves, n_x) state at the end of each block of ``save_every`` steps
     us : (n_saves, n_u) input applied from the start of each block
     """
@@ -199,18 +224,18 @@ def advance(carry, first_step, model, env, t0, dt, schedule, controller, setting
             fail_x = jnp.where(failed_now, x_new, fail_x)
             fail_step = jnp.where(failed_now, i, fail_step)
             x_new = jnp.where(fail_step >= 0, x, x_new)
-        return (x_new, c_state, u, fail_step, fail_index, fail_x), u
+        return LoopState(x_new, c_state, u, fail_step, fail_index, fail_x), u
 
     def one_save(carry, j):
         steps = first_step + j * settings.save_every + jnp.arange(settings.save_every)
         carry, us = lax.scan(one_step, carry, steps)
-        return carry, (carry[0], us[0])
+        return carry, (carry.x, us[0])
 
     def save_pack(carry, saves):
         return lax.scan(one_save, carry, saves)
 
-    x_start = carry[0]
-    pack = _saves_per_pack(carry[0].shape[-1], n_u, settings.n_saves)
+    x_start = carry.x
+    pack = _saves_per_pack(carry.x.shape[-1], n_u, settings.n_saves)
     n_packed = settings.n_saves // pack * pack
     carry, (xs, us) = lax.scan(save_pack, carry, jnp.arange(n_packed).reshape(-1, pack))
     xs, us = xs.reshape(n_packed, *xs.shape[2:]), us.reshape(n_packed, *us.shape[2:])
@@ -261,4 +286,4 @@ def _first_divergence(carry, xs, us, x_start, first_step, limits, save_every):
     fail_index = jnp.where(diverged, 0, fail_index)
     fail_x = jnp.where(diverged, rejected, fail_x)
     x = jnp.where(diverged, last_good, x)
-    return (x, c_state, u_held, fail_step, fail_index, fail_x), xs, us
+    return LoopState(x, c_state, u_held, fail_step, fail_index, fail_x), xs, us

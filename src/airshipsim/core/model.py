@@ -186,5 +186,3 @@ class Model(eqx.Module):
         new = dataclasses.replace(self, **changes)
         M_RB = rigid_body_mass_matrix(new.mass, new.r_g, new.inertia_g)
         return dataclasses.replace(new, M_RB=M_RB, M_inv=jnp.linalg.inv(M_RB + new.M_A))
-
-

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import abc
 from collections.abc import Callable
+from typing import ClassVar
 
 import equinox as eqx
 import jax
@@ -25,7 +26,15 @@ __all__ = ["Wind", "SteadyWind", "UniformWind", "FunctionWind", "CALM"]
 
 
 class Wind(eqx.Module):
-    """Base class of wind fields: implement ``velocity(t, p_n)``."""
+    """Base class of wind fields: implement ``velocity(t, p_n)``.
+
+    Force models ask a field only through ``__call__`` (one point), ``velocities_at`` (many
+    points) and ``steady_uniform``; none of them looks at the type of the field.
+    """
+
+    #: The same velocity everywhere and at all times: the air velocity of any point of the body
+    #: then follows from the body's own velocity and rates, with no lookup per point.
+    steady_uniform: ClassVar[bool] = False
 
     @abc.abstractmethod
     def velocity(self, t, p_n):
@@ -55,6 +64,10 @@ class Wind(eqx.Module):
         v = jnp.asarray(self.velocity(t, p_n), dtype=float)
         return v, self.rate_along(t, p_n, v)
 
+    def velocities_at(self, t, points_n):
+        """Air velocities NED [m/s], shape (n, 3), at NED points ``points_n`` (n, 3) [m]."""
+        return jax.vmap(lambda p: self(t, p)[0])(jnp.asarray(points_n, dtype=float))
+
 
 class SteadyWind(Wind):
     """Constant, uniform wind.
@@ -71,11 +84,19 @@ class SteadyWind(Wind):
     def __init__(self, velocity_n=(0.0, 0.0, 0.0)):
         self.velocity_n = jnp.asarray(velocity_n, dtype=float).reshape(3)
 
+    steady_uniform: ClassVar[bool] = True
+
     def velocity(self, t, p_n):
         return self.velocity_n
 
+    def rate_along(self, t, p_n, p_dot_n):
+        return jnp.zeros(3)
+
     def __call__(self, t, p_n):
         return self.velocity_n, jnp.zeros(3)
+
+    def velocities_at(self, t, points_n):
+        return jnp.broadcast_to(self.velocity_n, jnp.shape(points_n))
 
 
 class FunctionWind(Wind):

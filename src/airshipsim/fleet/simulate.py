@@ -33,13 +33,13 @@ from jax import lax
 
 from airshipsim.core.controller import Controller
 from airshipsim.core.dynamics import derivatives, require_planar
-from airshipsim.core.integrators import normalize_quaternion, rk4
+from airshipsim.core.integrators import LoopState, normalize_quaternion, rk4
 from airshipsim.environment.environment import Environment
 from airshipsim.fleet.trajectory import FleetTrajectory
 from airshipsim.lanes import lane_vmap
 from airshipsim.sim.batch import stack_models, stack_trees
 from airshipsim.sim.inputs import InitialState
-from airshipsim.sim.simulate import SimulationDivergedWarning, _as_model, _steps, run_status
+from airshipsim.sim.simulate import SimulationDivergedWarning, as_model, run_status, step_count
 from airshipsim.sim.trajectory import SimulationStatus
 
 __all__ = ["simulate_fleet", "fleet_derivatives", "FleetTrajectory", "COUPLINGS"]
@@ -128,7 +128,7 @@ def _fleet_loop(X0, model, env, t0, dt, inputs, controller, interaction, setting
     prepare = getattr(interaction, "prepare", None)  # step-start data, e.g. a neighbour list
 
     def one_step(carry, i):
-        X, C, U_held, P = carry
+        X, C, U_held, P = carry  # states, controller states, held inputs, prepared data
         t = t0 + i * dt
         if controller is None:
             U = jnp.broadcast_to(jnp.zeros(n_u) if inputs is None else inputs(t), (n, n_u))
@@ -155,7 +155,8 @@ def _fleet_loop(X0, model, env, t0, dt, inputs, controller, interaction, setting
     def one_save(carry, j):
         steps = j * settings.save_every + jnp.arange(settings.save_every)
         carry, Us = lax.scan(one_step, carry, steps)
-        return carry, (carry[0], Us[0])
+        X, _, _, _ = carry
+        return carry, (X, Us[0])
 
     carry = (X0, C0, jnp.zeros((n, n_u)), None if prepare is None else prepare(X0))
     _, (Xs, Us) = lax.scan(one_save, carry, jnp.arange(settings.n_saves))
@@ -164,11 +165,11 @@ def _fleet_loop(X0, model, env, t0, dt, inputs, controller, interaction, setting
 
 def _models(models_or_model):
     if isinstance(models_or_model, list | tuple):
-        models = [_as_model(m) for m in models_or_model]
+        models = [as_model(m) for m in models_or_model]
         if not models:
             raise ValueError("simulate_fleet: the list of models is empty")
         return stack_models(models), models, True
-    model = _as_model(models_or_model)
+    model = as_model(models_or_model)
     return model, None, False
 
 
@@ -206,7 +207,7 @@ def _controllers(controllers, n, dt, duration, save_every):
     if batched and len(group) != n:
         raise ValueError(f"{n} vehicles but {len(group)} controllers")
     for c in group:
-        _steps(duration, dt, save_every, c)  # validates the type and controller.dt
+        step_count(duration, dt, save_every, c)  # validates the type and controller.dt
     controller = stack_trees(group, "controllers", "static fields or waypoint counts differ")
     controller = controller if batched else group[0]
     return controller, batched, max(1, int(round(group[0].dt / float(dt))))
@@ -290,7 +291,7 @@ def simulate_fleet(
     count = len(models) if models else 0
     X0 = _initial(initial_states, models, template, count)
     n = X0.shape[0]
-    n_steps = _steps(duration, dt, save_every, None)
+    n_steps = step_count(duration, dt, save_every, None)
     controller, batched_controller, control_every = _controllers(
         controllers, n, dt, duration, save_every
     )
@@ -328,7 +329,7 @@ def _check(states, us, models, t0, dt, save_every, limit):
     if not bad.any():
         return states, us, SimulationStatus(ok=True)
     k, i = (int(a[0]) for a in np.nonzero(bad))
-    carry = (states[max(k - 1, 0), i], None, None, k * save_every - 1, 0, states[k, i])
+    carry = LoopState(states[max(k - 1, 0), i], None, None, k * save_every - 1, 0, states[k, i])
     status = run_status(models[i], t0, dt, carry, limit)
     status = dataclasses.replace(status, message=f"vehicle {i}: {status.message}")
     warnings.warn(status.message, SimulationDivergedWarning, stacklevel=3)

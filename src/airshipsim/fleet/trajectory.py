@@ -19,7 +19,7 @@ from airshipsim.sim.trajectory import (
     ChannelAccess,
     SimulationStatus,
     Trajectory,
-    _ordered,
+    ordered_channels,
     output_channels,
 )
 
@@ -122,7 +122,7 @@ class FleetTrajectory(ChannelAccess):
                 self._batched,
             )
             self._channels = {"time": self.time}
-            for name in _ordered(values, self.model_of(0)):
+            for name in ordered_channels(values, self.model_of(0)):
                 self._channels[name] = np.asarray(values[name])
         return self._channels
 

@@ -1,7 +1,6 @@
 """Force models: each a pure function returning a body-axis wrench ``[X, Y, Z, L, M, N]``
 [N, N m] about the body origin."""
 
-from airshipsim.fleet.contacts import FleetContacts
 from airshipsim.forces.aerostatics import (
     buoyancy_wrench,
     fluid_acceleration_wrench,
@@ -50,7 +49,6 @@ __all__ = [
     "CollisionShapes",
     "ContactOverflowError",
     "ContactParameters",
-    "FleetContacts",
     "SpherePairs",
     "WallContact",
     "Walls",

@@ -77,10 +77,10 @@ def air_velocities_at(s: FlightState, r_b):
     In a steady uniform wind every point shares the centre-of-volume relative velocity, so
     ``v_r(P) = v_r(O) + omega x r`` with no wind lookups (the fast path of the hot loop).
     """
-    from airshipsim.environment.wind import SteadyWind
-
     r_b = jnp.asarray(r_b)
     omega = jnp.broadcast_to(s.nu[3:], r_b.shape)
-    if isinstance(s.env.wind, SteadyWind):
+    if s.env.wind.steady_uniform:
         return s.nu_r[:3] + jnp.cross(omega, r_b)
-    return jax.vmap(lambda r: air_velocity_at(s, r))(r_b)
+    points_n = s.p_n + r_b @ s.R_nb.T
+    v_wind_b = s.env.wind.velocities_at(s.t, points_n) @ s.R_nb
+    return s.nu[:3] + jnp.cross(omega, r_b) - v_wind_b

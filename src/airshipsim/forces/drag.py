@@ -11,6 +11,7 @@ import equinox as eqx
 import jax
 import jax.numpy as jnp
 
+from airshipsim.constants import SQRT_GUARD
 from airshipsim.forces.context import FlightState
 from airshipsim.frames import transport_wrench
 
@@ -36,6 +37,6 @@ class QuadraticDrag(eqx.Module):
         """Wrench about the origin [N, N m]."""
         v_r = s.nu_r[:3] + jnp.cross(s.nu_r[3:], self.r_point)
         # sqrt(|v|^2 + tiny) keeps the gradient finite at v = 0, where the force is 0 anyway.
-        speed = jnp.sqrt(v_r @ v_r + 1e-300)
+        speed = jnp.sqrt(v_r @ v_r + SQRT_GUARD)
         F_b = -0.5 * s.air.density * self.reference_area * self.drag_coefficient * speed * v_r
         return transport_wrench(jnp.concatenate([F_b, jnp.zeros(3)]), self.r_point)

@@ -38,12 +38,6 @@ import jax.numpy as jnp
 import numpy as np
 
 from airshipsim.forces.context import FlightState
-from airshipsim.forces.mixers import (
-    differential_pair_mixing,
-    quad_rotor_allocation,
-    quad_rotor_speeds,
-    quad_rotors,
-)
 from airshipsim.frames import dot, force_wrench
 
 __all__ = [
@@ -51,10 +45,6 @@ __all__ = [
     "Rotor",
     "PropulsionSet",
     "rodrigues",
-    "quad_rotors",
-    "quad_rotor_speeds",
-    "quad_rotor_allocation",
-    "differential_pair_mixing",
 ]
 
 

@@ -1,2 +1,1 @@
-"""The seed papers' case studies (``cases``) and the HTML report that reruns them (``report``).
-"""
+"""The seed papers' case studies (``cases``) and the HTML report that reruns them (``report``)."""

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import jax.numpy as jnp
 
-from airshipsim.analysis.output_error import STATE_CHANNELS, _channels
+from airshipsim.analysis.output_error import STATE_CHANNELS, saved_channels
 
 __all__ = ["Metric", "STATISTICS", "channel_table", "parse_metric"]
 
@@ -91,7 +91,7 @@ def channel_names(model):
 
 def channel_table(xs, us, model):
     """``{channel: (N,) array}`` of saved states ``xs`` (N, n_x) and inputs ``us`` (N, n_u)."""
-    columns = _channels(xs, model.layout, STATE_CHANNELS)
+    columns = saved_channels(xs, model.layout, STATE_CHANNELS)
     table = {name: columns[:, k] for k, name in enumerate(STATE_CHANNELS)}
     table["altitude"] = -table["down"]
     for k, name in enumerate(model.input_names):

@@ -40,7 +40,7 @@ from airshipsim.environment import (
 from airshipsim.frames import euler_to_quat
 from airshipsim.sim.batch import stack_models, stack_trees
 from airshipsim.sim.inputs import InitialState, InputSchedule
-from airshipsim.sim.simulate import METHODS, _steps
+from airshipsim.sim.simulate import METHODS, step_count
 from airshipsim.state import RIGID_BODY_LAYOUT
 from airshipsim.vehicle import SpecError, VehicleSpec
 
@@ -246,7 +246,7 @@ class Scenario:
             object.__setattr__(self, "vehicle", load_vehicle(self.vehicle))
         if self.method not in METHODS:
             raise ValueError(f"Scenario.method must be one of {METHODS}, got {self.method!r}")
-        _steps(self.duration, self.dt, self.save_every, self.controller)
+        step_count(self.duration, self.dt, self.save_every, self.controller)
         n_u = self.nominal_model().n_inputs
         if self.trim is not None:
             if self.initial != InitialState() or self.inputs is not None:

@@ -25,7 +25,7 @@ from airshipsim.core.integrators import advance, initial_carry
 from airshipsim.scale.distributions import Grid, RunPlan
 from airshipsim.scale.metrics import Metric, channel_names, channel_table
 from airshipsim.scale.scenario import ChunkInputs, Scenario
-from airshipsim.sim.simulate import _settings
+from airshipsim.sim.simulate import run_settings
 
 __all__ = ["Sweep", "MEMORY_BUDGET"]
 
@@ -189,7 +189,7 @@ def _make_kernel(scenario, metrics, batched, vmap_size):
     nominal = scenario.nominal_model()
     controller = scenario.controller
     n_steps = int(round(scenario.duration / scenario.dt))
-    settings = _settings(
+    settings = run_settings(
         n_steps, scenario.dt, controller, scenario.save_every, scenario.method,
         1e-8, 1e-10, 100_000, 1e8,
     )  # fmt: skip
@@ -204,7 +204,7 @@ def _make_kernel(scenario, metrics, batched, vmap_size):
         xs = jnp.concatenate([x0[None, :], xs])
         us = jnp.concatenate([us, us[-1:]])
         channels = channel_table(xs, us, model)
-        return [m.evaluate(time, channels) for m in metrics], carry[3]
+        return [m.evaluate(time, channels) for m in metrics], carry.fail_step
 
     @eqx.filter_jit
     def run(model, env, schedule, x0):

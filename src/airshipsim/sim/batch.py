@@ -13,18 +13,18 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from airshipsim.core.integrators import RunSettings, initial_carry
+from airshipsim.core.integrators import LoopState, RunSettings, initial_carry
 from airshipsim.core.model import Model
 from airshipsim.environment.environment import Environment
 from airshipsim.sim.inputs import InitialState
 from airshipsim.sim.simulate import (
-    _advance_jit,
-    _as_model,
-    _as_schedule,
-    _steps,
+    advance_jit,
+    as_model,
+    as_schedule,
     per_model,
     run_status,
     specialized_advance,
+    step_count,
 )
 from airshipsim.sim.trajectory import SimulationStatus, Trajectory
 
@@ -79,7 +79,7 @@ def _batch_jit(x0, model, env, dt, schedule, settings, batched_model, chunk_size
     def one(x0_i, params_i):
         model_i = eqx.combine(params_i, static)
         carry = initial_carry(model_i, x0_i, None)
-        return _advance_jit(
+        return advance_jit(
             carry, jnp.asarray(0), model_i, env, jnp.asarray(0.0), dt, schedule, None, settings
         )
 
@@ -209,13 +209,13 @@ def simulate_batch(
     """
     batched_model = isinstance(vehicle, list | tuple)
     if batched_model:
-        models = [_as_model(v) for v in vehicle]
+        models = [as_model(v) for v in vehicle]
         model, template = stack_models(models), models[0]
     else:
-        model = template = _as_model(vehicle)
+        model = template = as_model(vehicle)
     env = env if env is not None else Environment()
-    n_steps = _steps(duration, dt, save_every, None)
-    schedule = _as_schedule(inputs, template)
+    n_steps = step_count(duration, dt, save_every, None)
+    schedule = as_schedule(inputs, template)
     x0 = _initial_states(initial, template, len(vehicle) if batched_model else 1)
     if x0.ndim != 2 or x0.shape[1] != template.n_states:
         raise ValueError(f"initial states must have shape (B, {template.n_states}), got {x0.shape}")
@@ -239,9 +239,13 @@ def simulate_batch(
     completed = SimulationStatus(ok=True)
     statuses = [
         completed
-        if carry[3][i] < 0
+        if carry.fail_step[i] < 0
         else run_status(
-            template, 0.0, dt, [p if p is None else p[i] for p in carry], divergence_limit
+            template,
+            0.0,
+            dt,
+            LoopState(*(p if p is None else p[i] for p in carry)),
+            divergence_limit,
         )
         for i in range(xs.shape[0])
     ]

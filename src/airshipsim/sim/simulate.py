@@ -36,7 +36,7 @@ class SimulationDivergedWarning(RuntimeWarning):
 
 
 @eqx.filter_jit
-def _advance_jit(carry, first_step, model, env, t0, dt, schedule, controller, settings):
+def advance_jit(carry, first_step, model, env, t0, dt, schedule, controller, settings):
     return advance(carry, first_step, model, env, t0, dt, schedule, controller, settings)
 
 
@@ -93,7 +93,7 @@ def _loop_for(model, compile_model):
         return specialized_advance(model)
 
     def traced(carry, first_step, env, t0, dt, schedule, controller, settings):
-        return _advance_jit(carry, first_step, model, env, t0, dt, schedule, controller, settings)
+        return advance_jit(carry, first_step, model, env, t0, dt, schedule, controller, settings)
 
     return traced
 
@@ -104,11 +104,11 @@ def per_model_cached(model, kind) -> bool:
     return entry is not None and entry[0] is model
 
 
-def _as_model(vehicle) -> Model:
+def as_model(vehicle) -> Model:
     return vehicle if isinstance(vehicle, Model) else build_model(vehicle)
 
 
-def _as_schedule(inputs, model):
+def as_schedule(inputs, model):
     if inputs is None or isinstance(inputs, InputSchedule):
         schedule = inputs
     elif callable(inputs):
@@ -124,7 +124,7 @@ def _as_schedule(inputs, model):
     return schedule
 
 
-def _steps(duration, dt, save_every, controller):
+def step_count(duration, dt, save_every, controller):
     for name, value in (("duration", duration), ("dt", dt)):
         if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
             raise ValueError(f"{name} must be a positive finite number of seconds, got {value!r}")
@@ -144,20 +144,20 @@ def _steps(duration, dt, save_every, controller):
     return n_steps
 
 
-def _settings(n_steps, dt, controller, save_every, *options) -> RunSettings:
+def run_settings(n_steps, dt, controller, save_every, *options) -> RunSettings:
     """Static run settings; ``dt`` must be concrete to count steps per controller sample."""
     control_every = 1 if controller is None else max(1, int(round(controller.dt / float(dt))))
     return RunSettings(n_steps // save_every, save_every, *options, control_every)
 
 
 def run_status(model, t0, dt, carry, limit):
-    """Status of a run from the final loop state ``carry`` of ``advance``.
+    """Status of a run from the final ``LoopState`` of ``advance``.
 
     When the rejected state is non-finite, the state that drove the blow-up is the one that
     was closest to its divergence limit in the last good state.
     """
-    fail_step, fail_index = int(carry[3]), int(carry[4])
-    fail_x, last_x = np.asarray(carry[5]), np.asarray(carry[0])
+    fail_step, fail_index = int(carry.fail_step), int(carry.fail_index)
+    fail_x, last_x = np.asarray(carry.rejected_x), np.asarray(carry.x)
     if fail_step < 0:
         return SimulationStatus(ok=True)
     t_fail = t0 + fail_step * dt
@@ -252,14 +252,14 @@ def simulate(
         ``status.ok`` is False and the history ends at the last good sample if the run
         diverged; a ``SimulationDivergedWarning`` is issued as well.
     """
-    model = _as_model(vehicle)
+    model = as_model(vehicle)
     env = env if env is not None else Environment()
     initial = initial if initial is not None else InitialState()
-    n_steps = _steps(duration, dt, save_every, controller)
-    schedule = None if controller is not None else _as_schedule(inputs, model)
+    n_steps = step_count(duration, dt, save_every, controller)
+    schedule = None if controller is not None else as_schedule(inputs, model)
     x0 = initial.to_state(model)
     n_saves = n_steps // save_every
-    settings = _settings(
+    settings = run_settings(
         n_steps, dt, controller, save_every, method, rtol, atol, max_steps, divergence_limit
     )
     chunks = _chunk_sizes(n_saves) if progress is not None else [n_saves]
@@ -283,9 +283,10 @@ def simulate(
         done += size
         if progress is not None:
             progress(done / n_saves)
-        if int(carry[3]) >= 0:
+        if int(carry.fail_step) >= 0:
             break
-    if int(carry[3]) >= 0 and int(carry[4]) == 0 and save_every > 1 and controller is None:
+    diverged = int(carry.fail_step) >= 0 and int(carry.fail_index) == 0
+    if diverged and save_every > 1 and controller is None:
         carry = _refine_divergence(model, loop, carry, env, t0_, dt_, schedule, settings)
     return _trajectory(model, env, x0, carry, xs_parts, us_parts, t0, dt, settings)
 
@@ -293,12 +294,13 @@ def simulate(
 def _refine_divergence(model, loop, carry, env, t0, dt, schedule, settings):
     """Rerun the block that diverged step by step from its last good state: the exact step
     and the state that ran away (the loop itself checks only the saved states)."""
-    start = int(carry[3]) - settings.save_every + 1
+    start = int(carry.fail_step) - settings.save_every + 1
     fine = dataclasses.replace(settings, save_every=1, n_saves=settings.save_every)
     redo, _, _ = loop(
-        initial_carry(model, carry[0], None), jnp.asarray(start), env, t0, dt, schedule, None, fine
+        initial_carry(model, carry.x, None), jnp.asarray(start), env, t0, dt, schedule, None, fine
     )
-    return (redo[0], *carry[1:3], *redo[3:])  # the last good step names the runaway state
+    # the last good step names the runaway state
+    return redo._replace(controller_state=carry.controller_state, u_held=carry.u_held)
 
 
 def integrate(
@@ -340,14 +342,14 @@ def integrate(
         -1, or the step at which the run diverged.
     """
     env = env if env is not None else Environment()
-    schedule = None if controller is not None else _as_schedule(inputs, model)
-    settings = _settings(
+    schedule = None if controller is not None else as_schedule(inputs, model)
+    settings = run_settings(
         n_steps, dt, controller, save_every, method, rtol, atol, max_steps, divergence_limit
     )
     carry = initial_carry(model, x0, controller)
     t0, dt = jnp.asarray(t0, dtype=float), jnp.asarray(dt, dtype=float)
     carry, xs, us = advance(carry, 0, model, env, t0, dt, schedule, controller, settings)
-    return jnp.concatenate([jnp.asarray(x0)[None, :], xs], axis=0), us, carry[3]
+    return jnp.concatenate([jnp.asarray(x0)[None, :], xs], axis=0), us, carry.fail_step
 
 
 def _chunk_sizes(n_saves, target=50):
@@ -364,7 +366,7 @@ def _trajectory(model, env, x0, carry, xs_parts, us_parts, t0, dt, settings):
     us = np.concatenate([us, us[-1:]], axis=0) if len(us) else np.zeros((1, model.n_inputs))
     status = run_status(model, t0, dt, carry, settings.divergence_limit)
     if not status.ok:
-        keep = int(carry[3]) // settings.save_every + 1
+        keep = int(carry.fail_step) // settings.save_every + 1
         xs, us = xs[:keep], us[:keep]
         warnings.warn(status.message, SimulationDivergedWarning, stacklevel=3)
     time = t0 + dt * settings.save_every * np.arange(len(xs))

@@ -21,6 +21,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from airshipsim.atomic import atomic_path, write_text_atomic
+from airshipsim.constants import SCALE_FLOOR
 from airshipsim.core.dynamics import flight_state, mass_state, wrenches
 from airshipsim.frames import quat_to_euler
 
@@ -65,7 +66,9 @@ def output_channels(t, x, u, model, env):
     out["airspeed"] = airspeed
     out["dynamic_pressure"] = 0.5 * s.air.density * airspeed**2
     out["alpha"] = jnp.arctan2(v_r[2], v_r[0])
-    out["beta"] = jnp.where(airspeed > 0, jnp.arcsin(v_r[1] / jnp.maximum(airspeed, 1e-300)), 0.0)
+    out["beta"] = jnp.where(
+        airspeed > 0, jnp.arcsin(v_r[1] / jnp.maximum(airspeed, SCALE_FLOOR)), 0.0
+    )
     for i, name in enumerate(model.input_names):
         out[f"input_{name}"] = u[i]
     if model.variable_mass is not None:
@@ -85,7 +88,7 @@ def _channels(ts, xs, us, model, env):
     return jax.vmap(output_channels, in_axes=(0, 0, 0, None, None))(ts, xs, us, model, env)
 
 
-def _ordered(names, model):
+def ordered_channels(names, model):
     """Channel order: states, derived kinematics, air data, inputs, then wrenches by axis."""
     first = [*model.layout.names, "altitude", "phi", "theta", "psi", "airspeed"]
     first += ["dynamic_pressure", "alpha", "beta"]
@@ -146,7 +149,7 @@ class Trajectory(ChannelAccess):
                 self.env,
             )
             self._channels = {"time": self.time}
-            for name in _ordered(values, self.model):
+            for name in ordered_channels(values, self.model):
                 self._channels[name] = np.asarray(values[name])
         return self._channels
 

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from airshipsim.constants import SCALE_FLOOR
 from airshipsim.vehicle.validation import SpecError, as_choice, as_float, as_matrix, as_vector3
 
 __all__ = ["AddedMass", "ADDED_MASS_METHODS", "added_mass_matrix"]
@@ -82,7 +83,7 @@ class AddedMass:
             return
         _set(self, "matrix", as_matrix(t, "matrix", self.matrix, (6, 6)))
         M = np.asarray(self.matrix)
-        scale = max(float(np.max(np.abs(M))), 1e-300)
+        scale = max(float(np.max(np.abs(M))), SCALE_FLOOR)
         if not np.allclose(M, M.T, rtol=0.0, atol=1e-9 * scale):
             raise SpecError(t, "matrix", "added-mass matrix must be symmetric")
         smallest = float(np.linalg.eigvalsh(M)[0])

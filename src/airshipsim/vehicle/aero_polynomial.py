@@ -22,17 +22,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from airshipsim.forces.aerodynamics.polynomial import DAMPING_AXES, MAX_POWER, POLYNOMIAL_CHANNELS
 from airshipsim.vehicle.validation import SpecError, as_choice, as_float, as_matrix, as_vector3
 
-__all__ = ["PolynomialAerodynamics", "POLYNOMIAL_CHANNELS", "DAMPING_AXES", "MAX_POWER"]
+__all__ = ["PolynomialAerodynamics"]
 
-# Channel names per axes: forces first, then the moment components in the same axes.
-POLYNOMIAL_CHANNELS = {
-    "velocity": ("D", "S", "L", "M1", "M2", "M3"),
-    "body": ("X", "Y", "Z", "M1", "M2", "M3"),
-}
-DAMPING_AXES = ("body", "velocity")
-MAX_POWER = 12  # highest power of alpha or beta accepted (a sanity limit)
 
 _T = "aerodynamics"
 

@@ -17,7 +17,7 @@ from typing import NamedTuple
 import numpy as np
 from scipy import integrate
 
-from airshipsim.vehicle.hull_base import _finite, _mass, _nonnegative, _positive
+from airshipsim.vehicle.hull_base import finite_field, nonnegative_field, part_mass, positive_field
 from airshipsim.vehicle.hulls import Ellipsoid
 from airshipsim.vehicle.mass import parallel_axis
 from airshipsim.vehicle.parts import rotate_inertia
@@ -64,11 +64,11 @@ class Fin:
     root_le_station: float = 0.0
 
     def __post_init__(self):
-        _positive(self, "root_chord")
-        _nonnegative(self, "tip_chord")
-        _positive(self, "span")
-        _finite(self, "root_le_station")
-        if not abs(_finite(self, "sweep")) < math.pi / 2:
+        positive_field(self, "root_chord")
+        nonnegative_field(self, "tip_chord")
+        positive_field(self, "span")
+        finite_field(self, "root_le_station")
+        if not abs(finite_field(self, "sweep")) < math.pi / 2:
             raise SpecError("Fin", "sweep", f"must satisfy |sweep| < pi/2 rad, got {self.sweep}")
 
     @classmethod
@@ -186,7 +186,7 @@ class Fin:
         mass : float
             Fin mass [kg].
         """
-        sigma = _mass(self, mass) / self.area
+        sigma = part_mass(self, mass) / self.area
         x, w = np.polynomial.legendre.leggauss(8)
         b = self.span
         eta, w = 0.5 * b * (x + 1.0), 0.5 * b * w

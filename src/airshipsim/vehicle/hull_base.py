@@ -36,27 +36,27 @@ _GL_X, _GL_W = np.polynomial.legendre.leggauss(64)
 PI = math.pi
 
 
-def _store(obj, key, value):
+def store_field(obj, key, value):
     object.__setattr__(obj, key, value)
     return value
 
 
-def _positive(obj, key):
+def positive_field(obj, key):
     """Validate ``obj.key`` as a finite float > 0 and store it back as a float."""
     value = as_float(type(obj).__name__, key, getattr(obj, key), minimum=0, strictly=True)
-    return _store(obj, key, value)
+    return store_field(obj, key, value)
 
 
-def _nonnegative(obj, key):
+def nonnegative_field(obj, key):
     value = as_float(type(obj).__name__, key, getattr(obj, key), minimum=0)
-    return _store(obj, key, value)
+    return store_field(obj, key, value)
 
 
-def _finite(obj, key):
-    return _store(obj, key, as_float(type(obj).__name__, key, getattr(obj, key)))
+def finite_field(obj, key):
+    return store_field(obj, key, as_float(type(obj).__name__, key, getattr(obj, key)))
 
 
-def _mass(owner, mass):
+def part_mass(owner, mass):
     return as_float(type(owner).__name__, "mass", mass, minimum=0.0)
 
 
@@ -90,7 +90,7 @@ def _cached_hull_integrals(hull, x0):
     return hull._hull_integrals(x0)
 
 
-def _spheroid_area(a, b):
+def spheroid_area(a, b):
     """Surface area of a spheroid with axial semi-axis ``a`` and equatorial ``b`` [m^2]."""
     if math.isclose(a, b, rel_tol=1e-12):
         return 4.0 * PI * b * b
@@ -224,7 +224,7 @@ class AxisymmetricHull:
         numpy.ndarray, shape (3, 3)
             Diagonal inertia tensor about the centre of volume, body axes [kg m^2].
         """
-        rho = _mass(self, mass) / self.volume
+        rho = part_mass(self, mass) / self.volume
         sc = self.centre_of_volume
         ixx = rho * PI / 2.0 * self._integral(lambda s: self._r2(s) ** 2)
         iyy = (
@@ -274,7 +274,7 @@ class AxisymmetricHull:
         numpy.ndarray, shape (3, 3)
             Diagonal inertia tensor about the shell centroid, body axes [kg m^2].
         """
-        sigma = _mass(self, mass) / self.surface_area
+        sigma = part_mass(self, mass) / self.surface_area
         sc = self.shell_centroid
         ixx = self._integral(lambda s: self._area_density(s) * self._r2(s))
         iyy = self._integral(lambda s: self._area_density(s) * (self._r2(s) / 2 + (s - sc) ** 2))

@@ -13,10 +13,10 @@ from scipy import special
 from airshipsim.vehicle.hull_base import (
     PI,
     AxisymmetricHull,
-    _mass,
-    _positive,
-    _spheroid_area,
-    _store,
+    part_mass,
+    positive_field,
+    spheroid_area,
+    store_field,
 )
 from airshipsim.vehicle.validation import SpecError
 
@@ -36,7 +36,7 @@ class Sphere(AxisymmetricHull):
     diameter: float
 
     def __post_init__(self):
-        _positive(self, "diameter")
+        positive_field(self, "diameter")
 
     @property
     def length(self) -> float:
@@ -80,11 +80,11 @@ class Sphere(AxisymmetricHull):
 
     def solid_inertia(self, mass):
         """``(2/5) m r^2`` on the diagonal [kg m^2]."""
-        return 0.4 * _mass(self, mass) * (self.diameter / 2) ** 2 * np.eye(3)
+        return 0.4 * part_mass(self, mass) * (self.diameter / 2) ** 2 * np.eye(3)
 
     def shell_inertia(self, mass):
         """``(2/3) m r^2`` on the diagonal [kg m^2]."""
-        return (2.0 / 3.0) * _mass(self, mass) * (self.diameter / 2) ** 2 * np.eye(3)
+        return (2.0 / 3.0) * part_mass(self, mass) * (self.diameter / 2) ** 2 * np.eye(3)
 
 
 @dataclass(frozen=True)
@@ -103,8 +103,8 @@ class ProlateSpheroid(AxisymmetricHull):
     diameter: float
 
     def __post_init__(self):
-        _positive(self, "length")
-        _positive(self, "diameter")
+        positive_field(self, "length")
+        positive_field(self, "diameter")
         if self.diameter > self.length:
             raise SpecError(
                 type(self).__name__,
@@ -143,7 +143,7 @@ class ProlateSpheroid(AxisymmetricHull):
     @property
     def surface_area(self) -> float:
         """``2 pi b^2 (1 + a/(b e) asin e)``, ``e = sqrt(1 - b^2/a^2)`` [m^2]."""
-        return _spheroid_area(self.length / 2, self.diameter / 2)
+        return spheroid_area(self.length / 2, self.diameter / 2)
 
     @property
     def centre_of_volume(self) -> float:
@@ -157,7 +157,7 @@ class ProlateSpheroid(AxisymmetricHull):
 
     def solid_inertia(self, mass):
         """``Ixx = (2/5) m b^2``, ``Iyy = Izz = m (a^2 + b^2)/5`` [kg m^2]."""
-        m = _mass(self, mass)
+        m = part_mass(self, mass)
         a, b = self.length / 2, self.diameter / 2
         return np.diag([0.4 * m * b * b, m * (a * a + b * b) / 5, m * (a * a + b * b) / 5])
 
@@ -186,13 +186,13 @@ class DoubleEllipsoid(AxisymmetricHull):
     max_radius: float
 
     def __init__(self, fore_length, aft_length, radius):
-        _store(self, "fore_length", fore_length)
-        _store(self, "aft_length", aft_length)
-        _store(self, "max_radius", radius)
-        _positive(self, "fore_length")
-        _positive(self, "aft_length")
+        store_field(self, "fore_length", fore_length)
+        store_field(self, "aft_length", aft_length)
+        store_field(self, "max_radius", radius)
+        positive_field(self, "fore_length")
+        positive_field(self, "aft_length")
         try:
-            _positive(self, "max_radius")
+            positive_field(self, "max_radius")
         except SpecError as err:
             raise SpecError(type(self).__name__, "radius", err.problem) from None
 
@@ -235,7 +235,7 @@ class DoubleEllipsoid(AxisymmetricHull):
     def surface_area(self) -> float:
         """Half the areas of the two spheroids [m^2]."""
         b = self.max_radius
-        return 0.5 * (_spheroid_area(self.fore_length, b) + _spheroid_area(self.aft_length, b))
+        return 0.5 * (spheroid_area(self.fore_length, b) + spheroid_area(self.aft_length, b))
 
 
 @dataclass(frozen=True)
@@ -258,7 +258,7 @@ class Ellipsoid:
 
     def __post_init__(self):
         for key in ("a", "b", "c"):
-            _positive(self, key)
+            positive_field(self, key)
 
     @property
     def semi_axes(self):
@@ -314,7 +314,7 @@ class Ellipsoid:
 
     def solid_inertia(self, mass):
         """``m/5 diag(b^2 + c^2, a^2 + c^2, a^2 + b^2)`` about the centre [kg m^2]."""
-        m = _mass(self, mass)
+        m = part_mass(self, mass)
         a2, b2, c2 = self.a**2, self.b**2, self.c**2
         return m / 5.0 * np.diag([b2 + c2, a2 + c2, a2 + b2])
 
@@ -333,7 +333,7 @@ class Ellipsoid:
         n : int
             Gauss-Legendre nodes in ``u``; ``2n`` azimuth points.
         """
-        m = _mass(self, mass)
+        m = part_mass(self, mass)
         u, w = np.polynomial.legendre.leggauss(int(n))
         phi = np.linspace(0.0, 2.0 * PI, 2 * int(n), endpoint=False)
         U, PHI = np.meshgrid(u, phi, indexing="ij")

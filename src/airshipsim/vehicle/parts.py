@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from airshipsim.vehicle.hull_base import _positive
+from airshipsim.vehicle.hull_base import positive_field
 from airshipsim.vehicle.hulls import Ellipsoid
 from airshipsim.vehicle.validation import as_float
 
@@ -114,7 +114,7 @@ class _Dimensions:
 
     def __post_init__(self):
         for key in ("length", "width", "height"):
-            _positive(self, key)
+            positive_field(self, key)
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,13 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import interpolate
 
-from airshipsim.vehicle.hull_base import PI, AxisymmetricHull, _nonnegative, _positive, _store
+from airshipsim.vehicle.hull_base import (
+    PI,
+    AxisymmetricHull,
+    nonnegative_field,
+    positive_field,
+    store_field,
+)
 from airshipsim.vehicle.validation import SpecError, as_float
 
 __all__ = ["ProfileHull", "GertlerHull", "GERTLER_PROFILES", "standard_hull"]
@@ -73,10 +79,10 @@ class ProfileHull(AxisymmetricHull):
             raise SpecError(
                 name, "interpolation", f"must be 'pchip' or 'linear', got {self.interpolation!r}"
             )
-        _store(self, "stations", tuple(s.tolist()))
-        _store(self, "radii", tuple(r.tolist()))
-        _store(self, "_spline", spline)
-        _store(self, "_slope", spline.derivative())
+        store_field(self, "stations", tuple(s.tolist()))
+        store_field(self, "radii", tuple(r.tolist()))
+        store_field(self, "_spline", spline)
+        store_field(self, "_slope", spline.derivative())
 
     def _array(self, key):
         name = type(self).__name__
@@ -185,9 +191,9 @@ class GertlerHull(AxisymmetricHull):
     def __post_init__(self):
         name = type(self).__name__
         for key in ("length", "diameter", "m", "cp"):
-            _positive(self, key)
+            positive_field(self, key)
         for key in ("r0", "r1"):
-            _nonnegative(self, key)
+            nonnegative_field(self, key)
         for key in ("m", "cp"):
             if getattr(self, key) >= 1.0:
                 raise SpecError(name, key, f"must be < 1, got {getattr(self, key)}")
@@ -213,7 +219,7 @@ class GertlerHull(AxisymmetricHull):
                 f"give no valid profile: (r/D)^2 ranges over [{p.min():.4g}, {p.max():.4g}], "
                 f"outside [0, 1/4] (m={m}, r0={self.r0}, r1={self.r1}, cp={self.cp})",
             )
-        _store(self, "coefficients", tuple(coeffs.tolist()))
+        store_field(self, "coefficients", tuple(coeffs.tolist()))
 
     @property
     def _breaks(self):

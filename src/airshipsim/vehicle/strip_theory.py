@@ -10,6 +10,7 @@ import math
 import numpy as np
 from scipy.optimize import minimize_scalar
 
+from airshipsim.constants import SCALE_FLOOR
 from airshipsim.frames import transport_mass_matrix
 from airshipsim.vehicle.lamb import ellipsoid_factors, spheroid_factors
 
@@ -185,7 +186,11 @@ def strip_theory_added_mass(
         Symmetric positive semi-definite ``M_A`` about the reference point [kg, kg m, kg m^2].
     """
     L, rho, s_ref, eta = (float(v) for v in (length, density, s_ref, fin_efficiency))
-    for name, v, lo in (("length", L, 1e-300), ("density", rho, 0.0), ("fin_efficiency", eta, 0.0)):
+    for name, v, lo in (
+        ("length", L, SCALE_FLOOR),
+        ("density", rho, 0.0),
+        ("fin_efficiency", eta, 0.0),
+    ):
         if not (math.isfinite(v) and v >= lo):
             raise ValueError(f"{name} must be finite and {'> 0' if lo else '>= 0'}, got {v!r}")
     if not math.isfinite(s_ref):

@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 
+from airshipsim.constants import SCALE_FLOOR
+
 __all__ = [
     "SpecError",
     "VehicleFileError",
@@ -84,7 +86,7 @@ def check_inertia(table, key, inertia, *, allow_zero=False, physical=True):
     skips that test (an identified effective inertia that includes the air's inertia).
     """
     I = np.asarray(inertia, dtype=float)
-    scale = max(float(np.max(np.abs(I))), 1e-300)
+    scale = max(float(np.max(np.abs(I))), SCALE_FLOOR)
     if not np.allclose(I, I.T, rtol=0.0, atol=1e-9 * scale):
         raise SpecError(table, key, "inertia tensor must be symmetric")
     principal = np.linalg.eigvalsh(I)

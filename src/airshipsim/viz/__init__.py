@@ -1,2 +1,1 @@
-"""Figures and animations of trajectories (matplotlib, plotly).
-"""
+"""Figures and animations of trajectories (matplotlib, plotly)."""

@@ -54,7 +54,7 @@ def with_trim_options(command):
     return command
 
 
-def _environment(density, gravity):
+def options_environment(density, gravity):
     from airshipsim.environment import ConstantDensityAtmosphere, ConstantGravity, Environment
 
     kwargs = {}
@@ -87,7 +87,7 @@ def trimmed(
     if not -2000.0 <= altitude <= 86_000.0:
         fail(f"--altitude {altitude}: outside the US 1976 atmosphere (-2,000 to 86,000 m)")
     enable_compilation_cache()
-    env = _environment(density, gravity)
+    env = options_environment(density, gravity)
     try:
         model = build_model(load_vehicle(vehicle))
     except (VehicleFileError, SpecError) as exc:

@@ -71,3 +71,25 @@ def figure_suffix_problem(path) -> str | None:
     if suffix in formats:
         return None
     return f"the suffix must be one of {', '.join('.' + f for f in sorted(formats))}"
+
+
+OUTPUT_SUFFIXES = (".parquet", ".csv")  # trajectory files the CLI writes
+
+
+def run_with_progress(run, duration, progress):
+    """``run(callback)`` with a rich progress bar (or ``run(None)``), divergence warnings
+    silenced: the status says it."""
+    import warnings
+
+    from airshipsim.sim.simulate import SimulationDivergedWarning
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", SimulationDivergedWarning)
+        if not progress:
+            return run(None)
+        from rich.console import Console
+        from rich.progress import Progress
+
+        with Progress(console=Console(stderr=True), transient=True) as bar:
+            task = bar.add_task(f"simulating {duration:g} s", total=1.0)
+            return run(lambda f: bar.update(task, completed=f))

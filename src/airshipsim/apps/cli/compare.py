@@ -94,7 +94,7 @@ def compare(
     """
     from airshipsim.analysis import compare as run_compare
     from airshipsim.analysis import plot_comparison
-    from airshipsim.apps.cli.analysis import _environment
+    from airshipsim.apps.cli.analysis import options_environment
     from airshipsim.atomic import write_text_atomic
     from airshipsim.build.model import build_model
     from airshipsim.vehicle import SpecError, VehicleFileError, load_vehicle
@@ -112,7 +112,7 @@ def compare(
         model = build_model(load_vehicle(vehicle))
     except (VehicleFileError, SpecError) as exc:
         fail(str(exc))
-    env = _environment(density, gravity)
+    env = options_environment(density, gravity)
     try:
         with spinner(f"replaying {record.name} with {model.name}", progress):
             result = run_compare(model, flight, env=env, substeps=substeps)

@@ -8,7 +8,13 @@ from pathlib import Path
 
 import typer
 
-from airshipsim.apps.cli.common import enable_compilation_cache, fail, figure_suffix_problem
+from airshipsim.apps.cli.common import (
+    OUTPUT_SUFFIXES,
+    enable_compilation_cache,
+    fail,
+    figure_suffix_problem,
+    run_with_progress,
+)
 
 __all__ = ["is_scenario", "simulate_scenario", "spinner"]
 
@@ -58,7 +64,6 @@ def _write_outputs(traj, outputs):
 def simulate_scenario(path: Path, out, progress):
     """Load, simulate and write a scenario (``out`` overrides its ``[output] path``)."""
     from airshipsim.analysis import TrimError
-    from airshipsim.apps.cli.simulate import OUTPUT_SUFFIXES, run_with_progress
     from airshipsim.config.run import ScenarioError, load_scenario, run_scenario
     from airshipsim.vehicle import SpecError, VehicleFileError
 

@@ -11,10 +11,13 @@ from pathlib import Path
 
 import typer
 
-from airshipsim.apps.cli.common import app, enable_compilation_cache, fail
-
-OUTPUT_SUFFIXES = (".parquet", ".csv")
-
+from airshipsim.apps.cli.common import (
+    OUTPUT_SUFFIXES,
+    app,
+    enable_compilation_cache,
+    fail,
+    run_with_progress,
+)
 
 #: Options that describe the run of a vehicle; a scenario file sets these itself.
 VEHICLE_RUN_OPTIONS = (
@@ -130,22 +133,3 @@ def simulate(
     typer.echo(f"{model.name}: {traj.status.message}; {len(traj)} samples written to {out}")
     if not traj.status.ok:
         fail(f"{model.name}: {traj.status.message} (what was computed is written)", code=1)
-
-
-def run_with_progress(run, duration, progress):
-    """``run(callback)`` with a rich progress bar (or ``run(None)``), divergence warnings
-    silenced: the status says it."""
-    import warnings
-
-    from airshipsim.sim.simulate import SimulationDivergedWarning
-
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", SimulationDivergedWarning)
-        if not progress:
-            return run(None)
-        from rich.console import Console
-        from rich.progress import Progress
-
-        with Progress(console=Console(stderr=True), transient=True) as bar:
-            task = bar.add_task(f"simulating {duration:g} s", total=1.0)
-            return run(lambda f: bar.update(task, completed=f))

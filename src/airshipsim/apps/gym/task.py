@@ -149,7 +149,7 @@ class TaskDynamics(eqx.Module):
         carry, _, _ = advance(
             carry, jnp.asarray(0), self.model, env, t, jnp.asarray(dt), lambda _: u, None, settings
         )
-        x_new, diverged = carry[0], carry[3] >= 0
+        x_new, diverged = carry.x, carry.fail_step >= 0
         last = self.targets.shape[0] - 1
         p_target = self.targets[jnp.minimum(target, last)]
         d_before = jnp.linalg.norm(p_target - x[0:3])

@@ -33,4 +33,3 @@ __all__ = [
     "morrison_sphere_drag",
     "sphere_drag_curve",
 ]
-

@@ -37,7 +37,7 @@ import equinox as eqx
 import jax
 import jax.numpy as jnp
 
-from airshipsim.environment.wind import SteadyWind
+from airshipsim.constants import SQRT_GUARD
 from airshipsim.forces.context import FlightState, air_velocities_at, air_velocity_at
 from airshipsim.frames import dot, matvec
 
@@ -45,7 +45,7 @@ __all__ = ["HullAero", "FinAero", "SurfaceAero", "GondolaAero", "stall_factor"]
 
 
 def _speed(v):
-    return jnp.sqrt(dot(v, v) + 1e-300)
+    return jnp.sqrt(dot(v, v) + SQRT_GUARD)
 
 
 def stall_factor(v_axial, v_normal, alpha_stall):
@@ -71,14 +71,6 @@ def _wrenches(F, r):
 
 def _point_velocities(s, r):
     """Air-relative velocity components ``(vx, vy, vz)`` at body points ``r`` (n, 3) [m/s]."""
-    if isinstance(s.env.wind, SteadyWind):
-        v0, w = s.nu_r[:3], s.nu[3:]
-        rx, ry, rz = r[:, 0], r[:, 1], r[:, 2]
-        return (
-            v0[0] + w[1] * rz - w[2] * ry,
-            v0[1] + w[2] * rx - w[0] * rz,
-            v0[2] + w[0] * ry - w[1] * rx,
-        )
     v = air_velocities_at(s, r)
     return v[:, 0], v[:, 1], v[:, 2]
 
@@ -155,7 +147,7 @@ class HullAero(eqx.Module):
 
     def _crossflow(self, s, rho):
         _, vy, vz = _point_velocities(s, self.strip_r)
-        k = -0.5 * rho * self.strip_weight * jnp.sqrt(vy * vy + vz * vz + 1e-300)
+        k = -0.5 * rho * self.strip_weight * jnp.sqrt(vy * vy + vz * vz + SQRT_GUARD)
         return _wrenches((0.0 * vy, k * vy, k * vz), self.strip_r)
 
 
@@ -256,6 +248,6 @@ class GondolaAero(eqx.Module):
         rho = s.air.density
         r = self.r_g[None, :]
         vx, vy, vz = _point_velocities(s, r)
-        k = -0.5 * rho * self.cd_cross * jnp.sqrt(vy * vy + vz * vz + 1e-300)
+        k = -0.5 * rho * self.cd_cross * jnp.sqrt(vy * vy + vz * vz + SQRT_GUARD)
         F_axial = -0.5 * rho * self.cd_axial * self.area[0] * vx * jnp.abs(vx)
         return _wrenches((F_axial, k * self.area[1] * vy, k * self.area[2] * vz), r)

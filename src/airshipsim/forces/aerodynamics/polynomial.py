@@ -44,9 +44,23 @@ import numpy as np
 from airshipsim.forces.aerodynamics.common import air_data, as_vector3, check_positive, wind_to_body
 from airshipsim.forces.context import FlightState, air_velocity_at
 from airshipsim.frames import matvec, transport_wrench
-from airshipsim.vehicle.aero_polynomial import DAMPING_AXES, MAX_POWER, POLYNOMIAL_CHANNELS
 
-__all__ = ["PolynomialAero", "fade", "monomials"]
+__all__ = [
+    "DAMPING_AXES",
+    "MAX_POWER",
+    "POLYNOMIAL_CHANNELS",
+    "PolynomialAero",
+    "fade",
+    "monomials",
+]
+
+# Channel names per axes: forces first, then the moment components in the same axes.
+POLYNOMIAL_CHANNELS = {
+    "velocity": ("D", "S", "L", "M1", "M2", "M3"),
+    "body": ("X", "Y", "Z", "M1", "M2", "M3"),
+}
+DAMPING_AXES = ("body", "velocity")
+MAX_POWER = 12  # highest power of alpha or beta accepted (a sanity limit)
 
 
 def fade(airspeed, v_min):

@@ -54,9 +54,7 @@ def PLANAR():
     """Seed 000's air (rho 1.225) with gravity off: its model is planar (docs/papers 000.4)."""
     from airshipsim.environment import ConstantDensityAtmosphere, ConstantGravity, Environment
 
-    return Environment(
-        atmosphere=ConstantDensityAtmosphere(1.225), gravity=ConstantGravity(0.0)
-    )
+    return Environment(atmosphere=ConstantDensityAtmosphere(1.225), gravity=ConstantGravity(0.0))
 
 
 def push_record(initial_speed=None):

@@ -37,9 +37,7 @@ def uett_environment():
     W = B (docs/papers 002.2)."""
     from airshipsim.environment import ConstantDensityAtmosphere, ConstantGravity, Environment
 
-    return Environment(
-        atmosphere=ConstantDensityAtmosphere(1.225), gravity=ConstantGravity(9.8)
-    )
+    return Environment(atmosphere=ConstantDensityAtmosphere(1.225), gravity=ConstantGravity(9.8))
 
 
 def uett_operating_point(airspeed=8.3, model=None):

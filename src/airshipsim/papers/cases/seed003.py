@@ -112,9 +112,7 @@ def mc500_yaw_manoeuvre(delta_speed=2.0, start=1.0, duration=60.0, dt=0.05, hove
         du[model.input_names.index(f"speed_{name}")] = sign * delta_speed
     schedule = InputSchedule([0.0, start], np.stack([u0, u0 + du]))
     env = Environment()
-    traj = simulate(
-        model, duration, dt, initial=op.initial_state(model), inputs=schedule, env=env
-    )
+    traj = simulate(model, duration, dt, initial=op.initial_state(model), inputs=schedule, env=env)
     t = traj.time
     lin = linearize(model, op, env=env)
     z, _ = lin.simulate(t - t[0], u=(t >= start)[:, None] * du[None, :])

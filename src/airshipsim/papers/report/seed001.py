@@ -8,7 +8,7 @@ import numpy as np
 from airshipsim.papers.report.registry import Row, SectionResult, png, section, subplots
 
 
-def _eigen_figure(pairs, title):
+def eigen_figure(pairs, title):
     """Paper (crosses) and ours (circles) in the complex plane."""
     fig, ax = subplots(figsize=(7.5, 4.0))
     for k, (name, paper, ours) in enumerate(pairs):
@@ -82,7 +82,7 @@ def linear_model(fast=False, shared=None):
     )
     pairs = [(n, p, found.get(n)) for n, p in PAPER_EIGENVALUES.items()]
     pairs.append(("preset pendulum", None, pendulum.eigenvalue))
-    figure = _eigen_figure(pairs, "Seed 001: longitudinal eigenvalues")
+    figure = eigen_figure(pairs, "Seed 001: longitudinal eigenvalues")
     return SectionResult(rows, [("Eigenvalues: paper (x) and airshipsim (o)", figure)])
 
 

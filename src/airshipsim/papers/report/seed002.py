@@ -13,7 +13,7 @@ from airshipsim.papers.report.registry import (
     shared_value,
     subplots,
 )
-from airshipsim.papers.report.seed001 import _eigen_figure
+from airshipsim.papers.report.seed001 import eigen_figure
 
 
 def _point(shared):
@@ -66,7 +66,7 @@ def uett_modes(fast=False, shared=None):
         Row(r.mode, complex(r.paper), complex(r.ours), "1/s", note=r.paper_implies)
         for r in table.itertuples()
     ]
-    figure = _eigen_figure(
+    figure = eigen_figure(
         [(r.mode, r.paper, r.ours) for r in table.itertuples()], "Seed 002: UETT eigenvalues"
     )
     notes = [
