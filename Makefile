@@ -1,33 +1,54 @@
-# Quickstart targets: `make demo` and `make test` each create the virtual environment,
-# install airshipsim with what it needs, and run.
+# Quickstart: `make demo` and `make test` each create the virtual environment, install
+# airshipsim with what that target needs, and run. `make test-fast` is the edit loop.
 PYTHON ?= python3
 VENV ?= .venv
 BIN := $(VENV)/bin
-STAMP := $(VENV)/.installed-stamp
+DEV := $(VENV)/.installed-dev
+DEMO := $(VENV)/.installed-demo
+# JAX keeps compiled programs here between runs (tests, CLI): the second run compiles less.
+export JAX_COMPILATION_CACHE_DIR ?= $(CURDIR)/.cache/jax
 
-.PHONY: demo test lint bench clean
+.PHONY: demo test test-fast lint docs bench clean
 
-$(STAMP): pyproject.toml
+$(VENV)/bin/python:
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
+
+$(DEMO): pyproject.toml | $(VENV)/bin/python
+	$(BIN)/python -m pip install --quiet -e ".[report]"
+	touch $(DEMO)
+
+$(DEV): pyproject.toml | $(VENV)/bin/python
 	$(BIN)/python -m pip install --quiet -e ".[dev]"
-	touch $(STAMP)
+	touch $(DEV) $(DEMO)
 
 # demo: rerun every case study of the seed papers into one self-contained HTML file.
-demo: $(STAMP)
+demo: $(DEMO)
 	$(BIN)/airshipsim report --out out/report.html
 
-lint: $(STAMP)
-	$(BIN)/ruff check src tests bench examples
+# lint: style, the architecture (layers, no cycles, no private imports, annotations), types.
+lint: $(DEV)
+	$(BIN)/ruff check src tests bench examples docs/scripts tools
+	$(BIN)/ruff format --check src tests bench examples docs/scripts tools
+	$(BIN)/lint-imports
+	$(BIN)/python tools/check_architecture.py
+	$(BIN)/mypy
+
+docs: $(DEV)
+	$(BIN)/mkdocs build --strict --site-dir out/site
 
 # pytest exits 5 when it collects no test: reported, not hidden.
-test: $(STAMP) lint
+test: $(DEV) lint docs
 	$(BIN)/python -m pytest; rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "pytest collected no tests"; fi; exit $$rc
 
-bench: $(STAMP)
-	$(BIN)/python -m pip install --quiet -e ".[dev,bench]"
+# test-fast: everything but the tests marked slow (they still run in `make test`).
+test-fast: $(DEV)
+	$(BIN)/ruff check src tests
+	$(BIN)/python -m pytest -m "not slow"
+
+bench: $(DEV)
 	$(BIN)/python bench/single.py
 
 clean:
-	rm -rf $(VENV) out .pytest_cache
+	rm -rf $(VENV) out .pytest_cache .cache

@@ -1,4 +1,12 @@
-"""Shared fixtures. Hypothesis runs with a fixed seed (derandomize) so CI is repeatable."""
+"""Shared fixtures. Hypothesis runs with a fixed seed (derandomize) so CI is repeatable.
+
+JAX's persistent compilation cache (``.cache/jax`` in the repository, or
+``JAX_COMPILATION_CACHE_DIR``) lets a test file reuse what another file or worker compiled
+(``_release_compiled_code`` below empties the in-memory cache after each file).
+"""
+
+import os
+from pathlib import Path
 
 import jax
 import numpy as np
@@ -6,6 +14,13 @@ import pytest
 from hypothesis import settings
 
 import airshipsim as asim
+
+jax.config.update(
+    "jax_compilation_cache_dir",
+    os.environ.get("JAX_COMPILATION_CACHE_DIR", str(Path(__file__).parents[1] / ".cache" / "jax")),
+)
+jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.2)
+jax.config.update("jax_persistent_cache_min_entry_size_bytes", 0)
 
 settings.register_profile("airshipsim", derandomize=True, max_examples=60, deadline=None)
 settings.load_profile("airshipsim")

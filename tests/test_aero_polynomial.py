@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 import airshipsim as asim
+from airshipsim.core.dynamics import flight_state as dynamics_flight_state
 from airshipsim.forces.aerodynamics.polynomial import PolynomialAero, fade
 from test_aero_simple import flight_state
 
@@ -252,7 +253,7 @@ drag_coefficient = 0.3
     assert names[:4] == ["aero_polynomial", "aero_polynomial_2", "aero_wing", "aerodynamics"]
     x = jnp.asarray([0, 0, 0, 1, 0, 0, 0, 0.9, 0.1, 0.2, 0.1, 0.0, 0.3])
     tau = asim.wrenches(0.0, x, jnp.zeros(0), model, asim.Environment())
-    s = asim.dynamics.flight_state(0.0, x, jnp.zeros(0), model, asim.Environment())[0]
+    s = dynamics_flight_state(0.0, x, jnp.zeros(0), model, asim.Environment())[0]
     for force in model.forces:
         np.testing.assert_allclose(np.asarray(tau[force.name]), np.asarray(force(s)), atol=1e-15)
     assert np.abs(np.asarray(tau["aero_polynomial_2"])[1]) > 0.0

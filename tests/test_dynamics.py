@@ -15,6 +15,7 @@ from hypothesis.extra.numpy import arrays
 
 import airshipsim as asim
 from airshipsim import frames
+from airshipsim.core.model import rigid_body_mass_matrix
 from vehicles import random_added_mass, vehicle
 
 finite = st.floats(-20.0, 20.0, allow_nan=False)
@@ -53,7 +54,7 @@ def test_rigid_body_mass_matrix_matches_seed_003_generalized_mass():
     # Seed 003 eq. (16), M_d about the nose with NG = (x_g, 0, z_g) (docs/papers 003.1).
     m, x_g, z_g = 7.0, -1.3, 0.4
     I_G = np.array([[3.0, 0.0, -0.1], [0.0, 5.0, 0.0], [-0.1, 0.0, 4.0]])
-    M = np.asarray(asim.model.rigid_body_mass_matrix(m, jnp.array([x_g, 0.0, z_g]), I_G))
+    M = np.asarray(rigid_body_mass_matrix(m, jnp.array([x_g, 0.0, z_g]), I_G))
     NG = np.array([x_g, 0.0, z_g])
     I_N = I_G + m * (NG @ NG * np.eye(3) - np.outer(NG, NG))
     expected = np.array(

@@ -96,8 +96,8 @@ def test_seed000_push_test_from_its_video_data():
     0.105-0.167 that contains the paper's 0.125; at 0.125 the model overshoots the last
     marker by 2.8 cm (R0-3: 1.552 m against 1.524 m), which is why the data prefer more drag.
     The grid search at 0.005 steps agrees with the gradient fit to its step."""
-    from airshipsim.papers.cases.seed000 import PLANAR as planar
-    from airshipsim.papers.cases.seed000 import fit_push, push_record
+    from airshipsim.papers.cases.seed000_calibration import PLANAR as planar
+    from airshipsim.papers.cases.seed000_calibration import fit_push, push_record
 
     record = push_record()
     np.testing.assert_allclose(record["u"][0], 0.7741, atol=1e-4)
@@ -117,8 +117,8 @@ def test_seed000_spin_test_gives_t_max_and_c_nr_and_rejects_0_23():
     0.036-0.045: contains the paper's 0.045) and C_nr = 0.019 (95 % about 0.015-0.023: near
     docs/papers 000.3 R0-2's grid optimum 0.020, far from the printed 0.23). With C_nr = 0.23
     the damping stops the spin: the cost is hundreds of times larger (R0-2: 219 vs 0.75)."""
-    from airshipsim.papers.cases.seed000 import PLANAR as planar
-    from airshipsim.papers.cases.seed000 import fit_spin, spin_record
+    from airshipsim.papers.cases.seed000_calibration import PLANAR as planar
+    from airshipsim.papers.cases.seed000_calibration import fit_spin, spin_record
 
     result = fit_spin()
     (t_lo, t_hi), (c_lo, c_hi) = result.interval

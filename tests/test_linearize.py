@@ -20,6 +20,7 @@ from airshipsim.frames import (
     rotation_vector_to_quat,
     skew,
 )
+from airshipsim.sim.trajectory import output_channels
 from steady_states import UETT_ENV, neutral_air, uett_steady
 
 # Central differences: truncation h^2 |f'''| / 6 against rounding eps |f| / h is balanced at
@@ -139,7 +140,7 @@ def test_output_jacobians_equal_central_differences():
     def y(z, v):
         q = euler_to_quat(z[3], z[4], z[5])
         xz = jnp.concatenate([z[:3], q, z[6:]])
-        channels = asim.trajectory.output_channels(0.0, xz, v, model, WIND)
+        channels = output_channels(0.0, xz, v, model, WIND)
         return jnp.stack([channels[n] for n in outputs])
 
     y = jax.jit(y)

@@ -9,15 +9,13 @@ import pytest
 
 import airshipsim as asim
 from airshipsim.forces.context import FlightState
-from airshipsim.forces.propulsion import (
-    PropulsionSet,
-    Rotor,
-    Thruster,
+from airshipsim.forces.mixers import (
     differential_pair_mixing,
     quad_rotor_allocation,
     quad_rotor_speeds,
     quad_rotors,
 )
+from airshipsim.forces.propulsion import PropulsionSet, Rotor, Thruster
 
 G = 9.80665
 RHO = 1.225

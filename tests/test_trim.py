@@ -10,6 +10,7 @@ import pytest
 
 import airshipsim as asim
 from airshipsim.analysis import TrimError, TrimVariable, trim
+from airshipsim.core.dynamics import mass_state
 
 # The UETT tables use rho = 1.225 kg/m^3 and g = 9.8 m/s^2 (docs/papers 002.2): with them the
 # preset is neutrally buoyant (B = W = 273.81 N).
@@ -169,9 +170,7 @@ def test_heavy_quad_rotor_hover_has_the_analytic_rotor_speed():
     # (arm of the '+' layout), to the relative size of the tilt terms (1e-3).
     thrust = 0.01571 * speeds**2
     np.testing.assert_allclose(np.sum(thrust), excess, rtol=1e-9)
-    r_g = asim.dynamics.mass_state(
-        0.0, jnp.asarray(x), jnp.asarray(result.u), model, asim.Environment()
-    ).r_g
+    r_g = mass_state(0.0, jnp.asarray(x), jnp.asarray(result.u), model, asim.Environment()).r_g
     offset = float(r_g[0] - model.r_b[0])
     moment_share = mass * 9.80665 * offset / 9.0
     np.testing.assert_allclose(thrust[0] - thrust[2], moment_share, rtol=1e-3)

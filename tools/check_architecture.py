@@ -3,8 +3,9 @@
 1. No module inside the package imports the top-level ``airshipsim`` (its public API is for
    users; inside, each module imports what it uses from where it is defined).
 2. No private name (``_x``) is imported from, or read off, another module.
-3. No import cycle between modules (a package's ``__init__`` re-exporting its own modules does
-   not count: it is the package's table of contents).
+3. No import cycle between modules at run time (imports under ``TYPE_CHECKING`` are not run;
+   a package's ``__init__`` re-exporting its own modules does not count either: it is the
+   package's table of contents).
 4. Every public function, method and class is annotated: each parameter (but ``self``,
    ``cls``, ``*args`` and ``**kwargs``) and the return (but ``__init__``'s). Public means a
    name without a leading underscore, in a module and class without one (``__call__`` and
@@ -120,7 +121,7 @@ def _unannotated(path: Path) -> list[str]:
 
 
 def _cycles() -> list[str]:
-    graph = grimp.build_graph(PACKAGE)
+    graph = grimp.build_graph(PACKAGE, exclude_type_checking_imports=True)
     packages = {m for m in graph.modules if (ROOT.parent / m.replace(".", "/")).is_dir()}
 
     def edges(m: str) -> set[str]:

@@ -17,7 +17,7 @@ _UMASK = os.umask(0o022)  # read the process umask (os.umask only returns it by 
 os.umask(_UMASK)
 
 
-def atomic_path(path, writer: Callable[[Path], None]) -> Path:
+def atomic_path(path: str | os.PathLike[str], writer: Callable[[Path], object]) -> Path:
     """Call ``writer(tmp_path)`` then move ``tmp_path`` onto ``path``; clean up on failure.
 
     The file gets the permissions of the file it replaces, or those of any new file
@@ -45,11 +45,11 @@ def atomic_path(path, writer: Callable[[Path], None]) -> Path:
     return path
 
 
-def write_text_atomic(path, text: str) -> Path:
+def write_text_atomic(path: str | os.PathLike[str], text: str) -> Path:
     """Write ``text`` (UTF-8) to ``path`` atomically."""
     return atomic_path(path, lambda p: p.write_text(text, encoding="utf-8"))
 
 
-def write_bytes_atomic(path, data: bytes) -> Path:
+def write_bytes_atomic(path: str | os.PathLike[str], data: bytes) -> Path:
     """Write ``data`` to ``path`` atomically."""
     return atomic_path(path, lambda p: p.write_bytes(data))

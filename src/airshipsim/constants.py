@@ -5,6 +5,8 @@ gravity); these are not physics: they keep a square root differentiable at zero 
 relative test from dividing by zero, without moving any result that is not at that zero.
 """
 
+from __future__ import annotations
+
 __all__ = ["SCALE_FLOOR", "SQRT_GUARD"]
 
 #: Added to a squared speed before its square root [m^2/s^2]: ``sqrt(v.v + SQRT_GUARD)`` is

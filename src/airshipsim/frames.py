@@ -17,11 +17,22 @@ Wiley. Ch. 2 (kinematics), Sec. 3.3 (transport of the rigid-body mass matrix, eq
 Shepperd, S. W. (1978). Quaternion from rotation matrix. *J. Guidance and Control* 1(3).
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
+
+from types import ModuleType
+from typing import TYPE_CHECKING, cast, overload
 
 import jax
 import jax.numpy as jnp
 import numpy as np
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
 
 __all__ = [
     "array_module",
@@ -47,7 +58,7 @@ __all__ = [
 ]
 
 
-def dot(a, b):
+def dot(a: ArrayLike, b: ArrayLike) -> jax.Array:
     """``a . b`` over the last axis, written as a sum of products.
 
     Elementwise, so that under ``vmap`` XLA fuses it with its neighbours; ``jnp.sum(a * b)``
@@ -55,10 +66,10 @@ def dot(a, b):
     the same way, the sphere centres of 1,000 contacts took 7 us instead of 19, bench/fleet.py).
     """
     a, b = jnp.asarray(a), jnp.asarray(b)
-    return sum(a[..., k] * b[..., k] for k in range(a.shape[-1]))
+    return cast(jax.Array, sum(a[..., k] * b[..., k] for k in range(a.shape[-1])))
 
 
-def matvec(A, x):
+def matvec(A: Float[Array, "m n"], x: Float[Array, " n"]) -> Float[Array, " m"]:
     """``A @ x`` for a small matrix, written as a sum of scaled columns.
 
     Equal to ``A @ x``; the column sum is elementwise, so XLA fuses it with its neighbours
@@ -70,17 +81,23 @@ def matvec(A, x):
     A : array_like, shape (m, n)
     x : array_like, shape (n,)
     """
-    return sum(A[:, j] * x[j] for j in range(A.shape[1]))
+    return cast(jax.Array, sum(A[:, j] * x[j] for j in range(A.shape[1])))
 
 
-def array_module(*arrays):
+def array_module(*arrays: object) -> ModuleType:
     """``jax.numpy`` if an argument is a JAX array (or a tracer), else NumPy: the matrices
     that ``build_model`` assembles from plain numbers cost one eager XLA call per element
     otherwise (about 6 ms of a 19 ms UETT build)."""
     return jnp if any(isinstance(a, jax.Array) for a in arrays) else np
 
 
-def skew(v):
+@overload
+def skew(v: jax.Array) -> Float[Array, "3 3"]: ...
+@overload
+def skew(v: np.ndarray | Sequence[float]) -> Float[np.ndarray, "3 3"]: ...
+def skew(
+    v: jax.Array | np.ndarray | Sequence[float],
+) -> Float[Array, "3 3"] | Float[np.ndarray, "3 3"]:
     """Skew-symmetric cross-product matrix ``S(v)`` with ``S(v) @ a == cross(v, a)``.
 
     Parameters
@@ -105,7 +122,7 @@ def skew(v):
     )
 
 
-def quat_multiply(p, q):
+def quat_multiply(p: Float[Array, " 4"], q: Float[Array, " 4"]) -> Float[Array, " 4"]:
     """Hamilton product ``p ⊗ q`` of scalar-first quaternions (shape (4,))."""
     p0, p1, p2, p3 = p[0], p[1], p[2], p[3]
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -119,18 +136,18 @@ def quat_multiply(p, q):
     )
 
 
-def quat_conjugate(q):
+def quat_conjugate(q: Float[Array, " 4"]) -> Float[Array, " 4"]:
     """Conjugate (inverse of a unit quaternion) ``[w, -x, -y, -z]``."""
     return q * jnp.array([1.0, -1.0, -1.0, -1.0])
 
 
-def quat_normalize(q):
+def quat_normalize(q: Float[Array, " 4"]) -> Float[Array, " 4"]:
     """Unit quaternion with the sign chosen so that the scalar part is non-negative."""
     q = q / jnp.sqrt(dot(q, q))
     return jnp.where(q[0] < 0.0, -q, q)
 
 
-def quat_rate(q_nb, omega_b):
+def quat_rate(q_nb: Float[Array, " 4"], omega_b: Float[Array, " 3"]) -> Float[Array, " 4"]:
     """Quaternion kinematics ``q_dot = 0.5 * q ⊗ [0, omega_b]`` (Fossen 2021, eq. 2.82).
 
     Parameters
@@ -150,7 +167,7 @@ def quat_rate(q_nb, omega_b):
     return 0.5 * quat_multiply(q_nb, omega_q)
 
 
-def quat_to_dcm(q_nb):
+def quat_to_dcm(q_nb: Float[Array, " 4"]) -> Float[Array, "3 3"]:
     """Rotation matrix ``R_nb`` (body to NED) of a unit quaternion (Fossen 2021, eq. 2.72)."""
     w, x, y, z = q_nb[0], q_nb[1], q_nb[2], q_nb[3]
     return jnp.array(
@@ -162,7 +179,7 @@ def quat_to_dcm(q_nb):
     )
 
 
-def dcm_to_quat(R_nb):
+def dcm_to_quat(R_nb: Float[ArrayLike, "3 3"]) -> Float[Array, " 4"]:
     """Unit quaternion of a rotation matrix, by Shepperd's method (no singularity).
 
     The largest of ``(w, x, y, z)`` in magnitude is computed from the trace first, the others
@@ -184,7 +201,7 @@ def dcm_to_quat(R_nb):
     return quat_normalize(qs[k])
 
 
-def euler_to_quat(phi, theta, psi):
+def euler_to_quat(phi: ArrayLike, theta: ArrayLike, psi: ArrayLike) -> Float[Array, " 4"]:
     """Quaternion ``q_nb`` of ZYX Euler angles roll ``phi``, pitch ``theta``, yaw ``psi`` [rad]."""
     cphi, sphi = jnp.cos(phi / 2), jnp.sin(phi / 2)
     cth, sth = jnp.cos(theta / 2), jnp.sin(theta / 2)
@@ -199,7 +216,7 @@ def euler_to_quat(phi, theta, psi):
     )
 
 
-def quat_to_euler(q_nb):
+def quat_to_euler(q_nb: Float[Array, " 4"]) -> Float[Array, " 3"]:
     """ZYX Euler angles ``(phi, theta, psi)`` [rad] of a unit quaternion.
 
     ``theta`` lies in [-pi/2, pi/2], ``phi`` and ``psi`` in (-pi, pi]. At exactly
@@ -226,7 +243,7 @@ def quat_to_euler(q_nb):
 _SMALL_ANGLE_SQ = 1e-6
 
 
-def rotation_vector_to_quat(delta):
+def rotation_vector_to_quat(delta: Float[ArrayLike, " 3"]) -> Float[Array, " 4"]:
     """Unit quaternion ``exp(delta / 2)`` of a rotation vector (exponential map).
 
     ``[cos(|delta|/2), sin(|delta|/2) delta/|delta|]``: the rotation by the angle ``|delta|``
@@ -251,7 +268,7 @@ def rotation_vector_to_quat(delta):
     return jnp.concatenate([cos_half[None], sinc_half * delta])
 
 
-def quat_to_rotation_vector(q):
+def quat_to_rotation_vector(q: Float[ArrayLike, " 4"]) -> Float[Array, " 3"]:
     """Rotation vector ``delta`` with ``q = exp(delta / 2)`` (logarithmic map), ``|delta| <= pi``.
 
     ``q`` and ``-q`` give the same rotation vector (the sign with a non-negative scalar part is
@@ -281,7 +298,7 @@ def quat_to_rotation_vector(q):
     return 2.0 * ratio * v
 
 
-def euler_to_dcm(phi, theta, psi):
+def euler_to_dcm(phi: ArrayLike, theta: ArrayLike, psi: ArrayLike) -> Float[Array, "3 3"]:
     """Rotation matrix ``R_nb = R_z(psi) R_y(theta) R_x(phi)`` (Fossen 2021, eq. 2.18)."""
     cphi, sphi = jnp.cos(phi), jnp.sin(phi)
     cth, sth = jnp.cos(theta), jnp.sin(theta)
@@ -295,12 +312,18 @@ def euler_to_dcm(phi, theta, psi):
     )
 
 
-def dcm_to_euler(R_nb):
+def dcm_to_euler(R_nb: Float[ArrayLike, "3 3"]) -> Float[Array, " 3"]:
     """ZYX Euler angles ``(phi, theta, psi)`` [rad] of a rotation matrix (via the quaternion)."""
     return quat_to_euler(dcm_to_quat(R_nb))
 
 
-def transport_matrix(r):
+@overload
+def transport_matrix(r: jax.Array) -> Float[Array, "6 6"]: ...
+@overload
+def transport_matrix(r: np.ndarray | Sequence[float]) -> Float[np.ndarray, "6 6"]: ...
+def transport_matrix(
+    r: jax.Array | np.ndarray | Sequence[float],
+) -> Float[Array, "6 6"] | Float[np.ndarray, "6 6"]:
     """Velocity transformation ``H(r)``: ``nu_P = H(r) @ nu_O`` for the point ``P = O + r``.
 
     ``v_P = v_O + omega x r = v_O - S(r) omega``, so ``H(r) = [[I, -S(r)], [0, I]]``
@@ -318,7 +341,7 @@ def transport_matrix(r):
     return xp.vstack([top, bottom])
 
 
-def transport_wrench(tau_P, r):
+def transport_wrench(tau_P: Float[Array, " 6"], r: Float[ArrayLike, " 3"]) -> Float[Array, " 6"]:
     """Wrench about O equal to the wrench ``tau_P`` acting about ``P = O + r``.
 
     The force is unchanged; the moment gains ``r x F`` (``tau_O = H(r).T @ tau_P``).
@@ -334,7 +357,7 @@ def transport_wrench(tau_P, r):
     return jnp.concatenate([F, tau_P[3:] + jnp.cross(r, F)])
 
 
-def force_wrench(F, r):
+def force_wrench(F: Float[Array, " 3"], r: Float[Array, " 3"]) -> Float[Array, " 6"]:
     """Wrench about O of a force ``F`` [N] acting at ``r`` [m] (body axes): ``[F, r x F]``.
 
     Written as six scalars so that XLA fuses it with its neighbours.
@@ -351,7 +374,20 @@ def force_wrench(F, r):
     )
 
 
-def transport_mass_matrix(M_P, r):
+@overload
+def transport_mass_matrix(
+    M_P: jax.Array, r: jax.Array | np.ndarray | Sequence[float]
+) -> Float[Array, "6 6"]: ...
+@overload
+def transport_mass_matrix(M_P: np.ndarray, r: jax.Array) -> Float[Array, "6 6"]: ...
+@overload
+def transport_mass_matrix(
+    M_P: np.ndarray, r: np.ndarray | Sequence[float]
+) -> Float[np.ndarray, "6 6"]: ...
+def transport_mass_matrix(
+    M_P: Float[Array, "6 6"] | Float[np.ndarray, "6 6"],
+    r: jax.Array | np.ndarray | Sequence[float],
+) -> Float[Array, "6 6"] | Float[np.ndarray, "6 6"]:
     """Mass matrix about O of a 6x6 mass matrix ``M_P`` given about ``P = O + r``.
 
     Kinetic energy is invariant: ``0.5 nu_P.T M_P nu_P = 0.5 nu_O.T (H.T M_P H) nu_O``, so

@@ -8,8 +8,16 @@ relative to the earth ``[u, v, w]`` [m/s] and body rates ``[p, q, r]`` [rad/s].
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, TypeVar
+
+if TYPE_CHECKING:
+    import jax
+    import numpy as np
 
 __all__ = ["StateLayout", "RIGID_BODY_LAYOUT"]
+
+# A state array, JAX or NumPy: ``view`` returns slices of the same kind.
+_ArrayT = TypeVar("_ArrayT", "jax.Array", "np.ndarray")
 
 
 @dataclass(frozen=True)
@@ -41,19 +49,19 @@ class StateLayout:
         raise KeyError(f"no state block {block!r}; blocks are {[b for b, _, _ in self.blocks]}")
 
     @property
-    def names(self) -> tuple:
+    def names(self) -> tuple[str, ...]:
         """Name of every state component, in order."""
         return tuple(c for block in self.blocks for c in block[2])
 
     @property
-    def divergence_scales(self) -> tuple:
+    def divergence_scales(self) -> tuple[float, ...]:
         """Per-component scale of the divergence limit."""
         out = []
         for block in self.blocks:
             out.extend(block[3] if len(block) > 3 else (1.0,) * block[1])
         return tuple(out)
 
-    def view(self, x) -> dict:
+    def view(self, x: _ArrayT) -> dict[str, _ArrayT]:
         """Dict of the blocks of ``x`` (array slices; the last axis is the state axis)."""
         return {block[0]: x[..., self.slice(block[0])] for block in self.blocks}
 

@@ -6,6 +6,8 @@ right-hand side) with JAX; everything else here works on the resulting NumPy ``L
 (docs/trim.md, docs/linear.md).
 """
 
+from __future__ import annotations
+
 from airshipsim.analysis.compare import Comparison, compare, plot_comparison
 from airshipsim.analysis.estimation import FitResult, Parameter, fit, grid_search
 from airshipsim.analysis.limits import input_limits

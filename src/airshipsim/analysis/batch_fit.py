@@ -16,6 +16,8 @@ covariance ``s^2 (J^T J)^-1`` as ``estimation.summarize`` (same formula, same in
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import equinox as eqx
 import jax
 import jax.numpy as jnp
@@ -23,6 +25,14 @@ import numpy as np
 
 from airshipsim.analysis.estimation import FitResult, output_error_problem
 from airshipsim.constants import SCALE_FLOOR
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable, Sequence
+
+    from airshipsim.analysis.estimation import Parameter
+    from airshipsim.io.records import FlightRecord
+    from airshipsim.sim.inputs import InputSchedule
+    from airshipsim.vehicle.spec import VehicleSpec
 
 __all__ = ["fit_batch"]
 
@@ -67,7 +77,14 @@ def _affine_model(problem, theta0, lo, hi):
     return model
 
 
-def fit_batch(spec, records, parameters, *, iterations=30, **options):
+def fit_batch(
+    spec: VehicleSpec,
+    records: Iterable[FlightRecord],
+    parameters: Sequence[Parameter],
+    *,
+    iterations: int = 30,
+    **options: Any,
+) -> list[FitResult]:
     """Estimate ``parameters`` from each record separately, all at once (module docstring).
 
     Parameters
@@ -96,6 +113,8 @@ def fit_batch(spec, records, parameters, *, iterations=30, **options):
     for r in records[1:]:
         if r.time.shape != records[0].time.shape or np.any(r.time != records[0].time):
             raise ValueError(f"fit_batch: {r.name} has other sample times than {records[0].name}")
+    x0s: list[jax.Array] | jax.Array  # per record, then stacked
+    scheds: list[InputSchedule | None] | InputSchedule | None
     x0s, scheds = [], []
     for r in records:
         _, x0, sched = problem.simulation(base, r)

@@ -11,9 +11,19 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 import pandas as pd
+
+if TYPE_CHECKING:
+    from collections.abc import Mapping, Sequence
+    from pathlib import Path
+
+    from airshipsim.core.model import Model
+    from airshipsim.environment.environment import Environment
+    from airshipsim.io.records import FlightRecord
+    from airshipsim.sim.trajectory import Trajectory
 
 __all__ = ["Comparison", "compare", "plot_comparison", "DEFAULT_THRESHOLDS"]
 
@@ -35,17 +45,25 @@ class Comparison:
     trajectory: object
     record: object
 
-    def rmse(self, channel) -> float:
+    def rmse(self, channel: str) -> float:
         """RMS error of a channel over the record [SI]."""
         return float(self.table.loc[channel, "rmse"])
 
 
-def _error(channel, sim, meas):
+def _error(channel: str, sim: np.ndarray, meas: np.ndarray) -> np.ndarray:
     e = sim - meas
     return (e + np.pi) % (2 * np.pi) - np.pi if channel in _ANGLES else e
 
 
-def compare(model, record, env=None, channels=None, thresholds=None, substeps=1, method="rk4"):
+def compare(
+    model: Model,
+    record: FlightRecord,
+    env: Environment | None = None,
+    channels: Sequence[str] | None = None,
+    thresholds: Mapping[str, float] | None = None,
+    substeps: int = 1,
+    method: str = "rk4",
+) -> Comparison:
     """Replay ``record`` with ``model`` and tabulate the errors.
 
     Parameters
@@ -99,7 +117,11 @@ def compare(model, record, env=None, channels=None, thresholds=None, substeps=1,
     return Comparison(pd.DataFrame.from_dict(rows, orient="index"), traj, record)
 
 
-def plot_comparison(result: Comparison, path, channels=("north", "east", "down", "u", "v", "w")):
+def plot_comparison(
+    result: Comparison,
+    path: str | Path,
+    channels: Sequence[str] = ("north", "east", "down", "u", "v", "w"),
+) -> Path:
     """Flight against model, one panel per channel (as seed 001's figures 3-5), written
     atomically to ``path`` (format from the suffix)."""
     import matplotlib
@@ -109,7 +131,8 @@ def plot_comparison(result: Comparison, path, channels=("north", "east", "down",
 
     from airshipsim.viz.plots import save_figure
 
-    traj, record = result.trajectory, result.record
+    # Comparison declares its trajectory and record as objects
+    traj, record = cast("Trajectory", result.trajectory), cast("FlightRecord", result.record)
     fig, axes = plt.subplots(len(channels), 1, figsize=(7, 1.8 * len(channels)), sharex=True)
     for ax, c in zip(np.atleast_1d(axes), channels, strict=True):
         ax.plot(record.time - record.time[0], record[c], "k.", ms=2, label="flight")

@@ -22,11 +22,20 @@ from __future__ import annotations
 import time
 import warnings
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Literal, overload
 
 import numpy as np
 from scipy.optimize import least_squares
 
 from airshipsim.analysis.output_error import STATE_CHANNELS, OutputError, get_path, set_path
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    import numpy.typing as npt
+
+    from airshipsim.io.records import FlightRecord
+    from airshipsim.vehicle.spec import VehicleSpec
 
 __all__ = [
     "Parameter",
@@ -83,7 +92,7 @@ class FitResult:
     def as_dict(self) -> dict:
         """JSON-ready summary (non-finite numbers as None)."""
 
-        def num(x):
+        def num(x: float) -> float | None:
             return float(x) if np.isfinite(x) else None
 
         return {
@@ -118,7 +127,15 @@ class GridResult:
         return np.array([g[i] for g, i in zip(self.grids, index, strict=True)])
 
 
-def summarize(problem, theta, *, success=True, message="", method="gradient", wall_time=np.nan):
+def summarize(
+    problem: OutputError,
+    theta: Sequence[float] | np.ndarray,
+    *,
+    success: bool = True,
+    message: str = "",
+    method: str = "gradient",
+    wall_time: float = np.nan,
+) -> FitResult:
     """``FitResult`` at ``theta``: covariance ``s^2 (J^T J)^-1`` from the JAX Jacobian there,
     95 % intervals and correlation warnings (also for a grid optimum: linearized there)."""
     theta = np.asarray(theta, dtype=float)
@@ -167,7 +184,12 @@ _PROBLEM_DOC = """    env : Environment
         ``contact.k``, a spec per record, ``"rk4"`` or ``"euler"``)"""
 
 
-def output_error_problem(spec, records, parameters, options):
+def output_error_problem(
+    spec: VehicleSpec,
+    records: FlightRecord | list[FlightRecord] | tuple[FlightRecord, ...],
+    parameters: Sequence[Parameter],
+    options: dict[str, Any],
+) -> OutputError:
     records = [records] if not isinstance(records, list | tuple) else list(records)
     return OutputError(
         spec, records, tuple(parameters), options.pop("env", None),
@@ -176,7 +198,15 @@ def output_error_problem(spec, records, parameters, options):
     )  # fmt: skip
 
 
-def fit(spec, records, parameters, *, starts=1, seed=0, **options):
+def fit(
+    spec: VehicleSpec,
+    records: FlightRecord | list[FlightRecord] | tuple[FlightRecord, ...],
+    parameters: Sequence[Parameter],
+    *,
+    starts: int = 1,
+    seed: int | None = 0,
+    **options: Any,
+) -> FitResult:
     """Estimate ``parameters`` of ``spec`` from ``records`` by output error.
 
         Parameters
@@ -205,7 +235,7 @@ def fit(spec, records, parameters, *, starts=1, seed=0, **options):
         np.where(np.isfinite(lo) & np.isfinite(hi), rng.uniform(lo, hi), first)
         for _ in range(starts - 1)
     ]
-    best = None
+    best: Any = None  # scipy's OptimizeResult, set by the first start
     for x0 in points:
         sol = least_squares(
             problem.residuals,
@@ -222,7 +252,35 @@ def fit(spec, records, parameters, *, starts=1, seed=0, **options):
                      wall_time=elapsed)  # fmt: skip
 
 
-def grid_search(spec, records, parameters, grids, *, result=False, **options):
+@overload
+def grid_search(
+    spec: VehicleSpec,
+    records: FlightRecord | list[FlightRecord] | tuple[FlightRecord, ...],
+    parameters: Sequence[Parameter],
+    grids: Sequence[npt.ArrayLike],
+    *,
+    result: Literal[False] = False,
+    **options: Any,
+) -> tuple[np.ndarray, np.ndarray]: ...
+@overload
+def grid_search(
+    spec: VehicleSpec,
+    records: FlightRecord | list[FlightRecord] | tuple[FlightRecord, ...],
+    parameters: Sequence[Parameter],
+    grids: Sequence[npt.ArrayLike],
+    *,
+    result: Literal[True],
+    **options: Any,
+) -> tuple[FitResult, GridResult]: ...
+def grid_search(
+    spec: VehicleSpec,
+    records: FlightRecord | list[FlightRecord] | tuple[FlightRecord, ...],
+    parameters: Sequence[Parameter],
+    grids: Sequence[npt.ArrayLike],
+    *,
+    result: bool = False,
+    **options: Any,
+) -> tuple[np.ndarray, np.ndarray] | tuple[FitResult, GridResult]:
     """Cost ``sum r^2`` on the Cartesian grid of ``grids`` (one 1-D array per parameter), as
         seed 000's calibrations; the simulations of the grid points are vmapped in chunks.
 
@@ -250,4 +308,4 @@ def grid_search(spec, records, parameters, grids, *, result=False, **options):
 
 if fit.__doc__ is not None:  # python -OO strips docstrings
     fit.__doc__ = fit.__doc__.format(doc=_PROBLEM_DOC)
-    grid_search.__doc__ = grid_search.__doc__.format(doc=_PROBLEM_DOC)
+    grid_search.__doc__ = grid_search.__doc__.format(doc=_PROBLEM_DOC)  # type: ignore[union-attr]

@@ -12,14 +12,18 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
 
+if TYPE_CHECKING:
+    from airshipsim.analysis.estimation import FitResult, GridResult
+
 __all__ = ["write_report", "report_numbers"]
 
 
-def report_numbers(result, grid=None) -> dict:
+def report_numbers(result: FitResult, grid: GridResult | None = None) -> dict[str, Any]:
     """The report's numbers: ``result.as_dict()``, with the grid's shape and best point."""
     out = result.as_dict()
     if grid is not None:
@@ -100,7 +104,9 @@ def _cost_figure(grid):
     return fig
 
 
-def write_report(result, out_dir, grid=None):
+def write_report(
+    result: FitResult, out_dir: str | Path, grid: GridResult | None = None
+) -> tuple[dict[str, Path], dict[str, Any]]:
     """Write the tables and figures of ``result`` (a ``FitResult`` with its problem) to
     ``out_dir`` (created). Returns ``(figure paths {name: Path}, numbers dict)``."""
     from airshipsim.atomic import atomic_path, write_text_atomic

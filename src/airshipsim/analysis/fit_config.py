@@ -49,8 +49,15 @@ from __future__ import annotations
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable
+
+    from airshipsim.analysis.estimation import FitResult, GridResult
+    from airshipsim.vehicle.spec import VehicleSpec
 
 __all__ = ["ConfigError", "FitConfig", "load_fit_config", "run_fit_config"]
 
@@ -65,7 +72,7 @@ _CONTACT = {"k", "c", "mu", "law", "radius", "walls"}
 class ConfigError(ValueError):
     """A bad fit configuration: ``file: [table] key: problem``."""
 
-    def __init__(self, file, table, key, problem):
+    def __init__(self, file: str | Path, table: str, key: str, problem: str):
         where = f"[{table}]" if table else ""
         where = f"{where} {key}".strip() if key else where
         super().__init__(f"{file}: {where}: {problem}" if where else f"{file}: {problem}")
@@ -87,13 +94,13 @@ class FitConfig:
     report: Path | None
 
 
-def _check_keys(file, table, got, allowed):
+def _check_keys(file: Path, table: str, got: Iterable[str], allowed: set[str]) -> None:
     extra = sorted(set(got) - allowed)
     if extra:
         raise ConfigError(file, table, extra[0], f"unknown key (allowed: {sorted(allowed)})")
 
 
-def _number(file, table, key, value, positive=False):
+def _number(file: Path, table: str, key: str, value: object, positive: bool = False) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise ConfigError(file, table, key, f"must be a number, got {value!r}")
     if positive and not value > 0:
@@ -101,7 +108,7 @@ def _number(file, table, key, value, positive=False):
     return float(value)
 
 
-def _count(file, key, value):
+def _count(file: Path, key: str, value: object) -> int:
     """A whole number >= 1 (``substeps``, ``starts``)."""
     if isinstance(value, bool) or not isinstance(value, int) or value < 1:
         raise ConfigError(file, "", key, f"must be a whole number >= 1, got {value!r}")
@@ -191,7 +198,7 @@ def _contact(file, table):
     return {"contact": params}, forces
 
 
-def load_fit_config(path) -> FitConfig:
+def load_fit_config(path: str | Path) -> FitConfig:
     """Parse and check a fit configuration (see the module docstring)."""
     from airshipsim.environment import ConstantDensityAtmosphere, ConstantGravity, Environment
     from airshipsim.vehicle import load_vehicle
@@ -220,7 +227,7 @@ def load_fit_config(path) -> FitConfig:
         raise ConfigError(file, "parameters", "", "at least one [[parameters]] is required")
     records = [_record(file, base, i, t) for i, t in enumerate(doc["records"])]
     pairs = [_parameter(file, i, t, method) for i, t in enumerate(doc["parameters"])]
-    options = {"channels": tuple(doc.get("channels", ("north", "east", "down")))}
+    options: dict[str, Any] = {"channels": tuple(doc.get("channels", ("north", "east", "down")))}
     options["sigma"] = {k: _number(file, "", f"sigma.{k}", v, True) for k, v in
                         dict(doc.get("sigma", {})).items()}  # fmt: skip
     if "dt" in doc:
@@ -253,19 +260,20 @@ def load_fit_config(path) -> FitConfig:
     )  # fmt: skip
 
 
-def run_fit_config(config: FitConfig):
+def run_fit_config(config: FitConfig) -> tuple[FitResult, GridResult | None]:
     """``(FitResult, GridResult or None)`` of a parsed configuration."""
     from airshipsim.analysis.estimation import fit, grid_search
 
     try:
         if config.method == "grid":
+            # FitConfig declares spec as an object; grids are set for method "grid"
             return grid_search(
-                config.spec, config.records, config.parameters, config.grids, result=True,
-                **config.options,
+                cast("VehicleSpec", config.spec), config.records, config.parameters,
+                cast("tuple", config.grids), result=True, **config.options,
             )  # fmt: skip
         result = fit(
-            config.spec, config.records, config.parameters, starts=config.starts,
-            **config.options,
+            cast("VehicleSpec", config.spec), config.records, config.parameters,
+            starts=config.starts, **config.options,
         )  # fmt: skip
     except ValueError as exc:
         raise ConfigError(config.source, "parameters", "", str(exc)) from None

@@ -3,13 +3,18 @@
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from airshipsim.core.model import Model
+    from airshipsim.forces.propulsion import Thruster
 
 __all__ = ["input_limits"]
 
 
-def _thruster_command_limits(f):
+def _thruster_command_limits(f: Thruster) -> tuple[float, float]:
     if f.curve_command is not None:
         return float(f.curve_command[0]), float(f.curve_command[-1])
     hi = float(f.max_thrust)
@@ -18,7 +23,7 @@ def _thruster_command_limits(f):
     return lo, hi
 
 
-def input_limits(model) -> dict:
+def input_limits(model: Model) -> dict[str, tuple[float, float]]:
     """``{input name: (lower, upper)}`` of the commands the force models accept.
 
     Thrust commands [N] between the reverse and forward limits (``Thruster.thrust``),

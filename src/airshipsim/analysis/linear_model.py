@@ -8,8 +8,15 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
+
+if TYPE_CHECKING:
+    import control
+    import numpy.typing as npt
+
+    from airshipsim.analysis.modes import Mode
 
 __all__ = ["LinearModel", "LONGITUDINAL_STATES", "LATERAL_STATES"]
 
@@ -20,7 +27,7 @@ LATERAL_STATES = ("v", "p", "r", "phi", "psi")
 _RIGID_EULER = ("north", "east", "down", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r")
 
 
-def _as_names(names, n, kind):
+def _as_names(names: Sequence[str], n: int, kind: str) -> tuple[str, ...]:
     names = tuple(str(s) for s in names)
     if len(names) != n:
         raise ValueError(f"LinearModel: {len(names)} {kind} names for {n} {kind}s: {names}")
@@ -29,7 +36,7 @@ def _as_names(names, n, kind):
     return names
 
 
-def _optional(values, n, name):
+def _optional(values: npt.ArrayLike | None, n: int, name: str) -> np.ndarray | None:
     if values is None:
         return None
     values = np.asarray(values, dtype=float).reshape(-1)
@@ -126,27 +133,28 @@ class LinearModel:
     @property
     def n_outputs(self) -> int:
         """Number of outputs."""
-        return self.C.shape[0]
+        return cast("np.ndarray", self.C).shape[0]  # C, D and the names: set by __post_init__
 
     def eigenvalues(self) -> np.ndarray:
         """Eigenvalues of ``A`` [1/s], shape (n,)."""
         return np.linalg.eigvals(self.A)
 
-    def modes(self, **kwargs) -> list:
+    def modes(self, **kwargs: Any) -> list[Mode]:
         """The modes of ``A`` (``analysis.modes.modes``; keyword arguments passed on)."""
         from airshipsim.analysis.modes import modes
 
         return modes(self, **kwargs)
 
-    def _state_index(self, name):
+    def _state_index(self, name: str) -> tuple[int, float]:
         """(index, sign) of a state name; ``altitude`` is ``-down`` when only ``down`` exists."""
-        if name in self.state_names:
-            return self.state_names.index(name), 1.0
-        if name == "altitude" and "down" in self.state_names:
-            return self.state_names.index("down"), -1.0
-        raise KeyError(f"no state {name!r}; the states are {list(self.state_names)}")
+        state_names = cast("tuple[str, ...]", self.state_names)
+        if name in state_names:
+            return state_names.index(name), 1.0
+        if name == "altitude" and "down" in state_names:
+            return state_names.index("down"), -1.0
+        raise KeyError(f"no state {name!r}; the states are {list(state_names)}")
 
-    def subsystem(self, states: Sequence[str], inputs: Sequence[str] | None = None):
+    def subsystem(self, states: Sequence[str], inputs: Sequence[str] | None = None) -> LinearModel:
         """The rows and columns of some states and inputs (the others are held at zero).
 
         Parameters
@@ -163,20 +171,25 @@ class LinearModel:
             With ``C = I`` if this model's outputs are its states, else the outputs of this
             model restricted to the chosen columns.
         """
+        index: Any
+        sign: Any
         index, sign = zip(*(self._state_index(s) for s in states), strict=True)
         index, sign = np.asarray(index, dtype=int), np.asarray(sign)
-        inputs = self.input_names if inputs is None else tuple(inputs)
-        missing = [i for i in inputs if i not in self.input_names]
+        input_names = cast("tuple[str, ...]", self.input_names)
+        inputs = input_names if inputs is None else tuple(inputs)
+        missing = [i for i in inputs if i not in input_names]
         if missing:
-            raise KeyError(f"no inputs {missing}; the inputs are {list(self.input_names)}")
-        cols = np.asarray([self.input_names.index(i) for i in inputs], dtype=int)
+            raise KeyError(f"no inputs {missing}; the inputs are {list(input_names)}")
+        cols = np.asarray([input_names.index(i) for i in inputs], dtype=int)
         A = sign[:, None] * self.A[np.ix_(index, index)] * sign[None, :]
         B = sign[:, None] * self.B[np.ix_(index, cols)]
         identity = self.output_names == self.state_names
-        C = None if identity else self.C[:, index] * sign[None, :]
-        D = None if identity else self.D[:, cols]
+        C = None if identity else cast("np.ndarray", self.C)[:, index] * sign[None, :]
+        D = None if identity else cast("np.ndarray", self.D)[:, cols]
 
-        def pick(values, idx, sgn=1.0):
+        def pick(
+            values: np.ndarray | None, idx: np.ndarray, sgn: float | np.ndarray = 1.0
+        ) -> np.ndarray | None:
             return None if values is None else sgn * values[idx]
 
         return LinearModel(
@@ -194,10 +207,10 @@ class LinearModel:
             z_dot0=pick(self.z_dot0, index, sign),
         )
 
-    def _extra_states(self):
-        return tuple(s for s in self.state_names if s not in _RIGID_EULER)
+    def _extra_states(self) -> tuple[str, ...]:
+        return tuple(s for s in cast("tuple[str, ...]", self.state_names) if s not in _RIGID_EULER)
 
-    def longitudinal(self, inputs: Sequence[str] | None = None, extra: bool = True):
+    def longitudinal(self, inputs: Sequence[str] | None = None, extra: bool = True) -> LinearModel:
         """Longitudinal sub-model ``[u, w, q, theta, altitude]`` (+ extra states).
 
         Parameters
@@ -210,7 +223,7 @@ class LinearModel:
         extra_states = self._extra_states() if extra else ()
         return self.subsystem(LONGITUDINAL_STATES + extra_states, inputs)
 
-    def lateral(self, inputs: Sequence[str] | None = None, extra: bool = True):
+    def lateral(self, inputs: Sequence[str] | None = None, extra: bool = True) -> LinearModel:
         """Lateral-directional sub-model ``[v, p, r, phi, psi]`` (+ extra states).
 
         Parameters
@@ -223,7 +236,7 @@ class LinearModel:
         extra_states = self._extra_states() if extra else ()
         return self.subsystem(LATERAL_STATES + extra_states, inputs)
 
-    def to_control(self):
+    def to_control(self) -> control.StateSpace:
         """The model as a ``control.StateSpace`` with the state, input and output names."""
         import control
 
@@ -232,15 +245,15 @@ class LinearModel:
             self.B,
             self.C,
             self.D,
-            states=list(self.state_names),
-            inputs=list(self.input_names),
-            outputs=list(self.output_names),
+            states=list(cast("tuple[str, ...]", self.state_names)),
+            inputs=list(cast("tuple[str, ...]", self.input_names)),
+            outputs=list(cast("tuple[str, ...]", self.output_names)),
         )
 
     @classmethod
     def from_control(
         cls,
-        ss,
+        ss: control.StateSpace,
         state_names: Sequence[str] | None = None,
         input_names: Sequence[str] | None = None,
         output_names: Sequence[str] | None = None,
@@ -261,7 +274,12 @@ class LinearModel:
             output_names=output_names or tuple(ss.output_labels),
         )
 
-    def simulate(self, t, z0=None, u: Callable | np.ndarray | None = None):
+    def simulate(
+        self,
+        t: npt.ArrayLike,
+        z0: npt.ArrayLike | None = None,
+        u: Callable | np.ndarray | None = None,
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Response of the linear model (exact for inputs linear between samples).
 
         Parameters
@@ -305,6 +323,8 @@ class LinearModel:
 
     def __repr__(self) -> str:
         return (
-            f"LinearModel(form={self.form!r}, states={list(self.state_names)}, "
-            f"inputs={list(self.input_names)}, outputs={len(self.output_names)})"
+            f"LinearModel(form={self.form!r}, "
+            f"states={list(cast('tuple[str, ...]', self.state_names))}, "
+            f"inputs={list(cast('tuple[str, ...]', self.input_names))}, "
+            f"outputs={len(cast('tuple[str, ...]', self.output_names))})"
         )

@@ -24,6 +24,9 @@ Assumptions: ``derivatives`` is differentiable at the operating point (kinks suc
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING, cast
+
 import equinox as eqx
 import jax
 import jax.numpy as jnp
@@ -45,6 +48,12 @@ from airshipsim.frames import (
 )
 from airshipsim.sim.trajectory import output_channels
 
+if TYPE_CHECKING:
+    import numpy.typing as npt
+
+    from airshipsim.analysis.trim import TrimResult
+    from airshipsim.vehicle.spec import VehicleSpec
+
 __all__ = ["linearize", "state_form", "operating_point", "FORMS"]
 
 FORMS = ("euler", "quaternion", "full")
@@ -58,7 +67,11 @@ _ATTITUDE_NAMES = {
 _GIMBAL_MARGIN = np.pi / 2 - np.deg2rad(0.1)
 
 
-def state_form(model: Model, form: str, x0):
+def state_form(
+    model: Model, form: str, x0: npt.ArrayLike
+) -> tuple[
+    Callable[[jax.Array], jax.Array], Callable[[jax.Array], jax.Array], jax.Array, tuple[str, ...]
+]:
     """The chart of a state form about the full state ``x0``.
 
     Parameters
@@ -149,21 +162,24 @@ def _jacobians(model, env, t, x0, u0, form, output_names):
     )
 
 
-def operating_point(x, u):
+def operating_point(
+    x: npt.ArrayLike | TrimResult, u: npt.ArrayLike | None
+) -> tuple[npt.ArrayLike, npt.ArrayLike | None]:
     """``(x, u)`` from arrays or from an operating-point object with ``x`` and ``u``."""
     if u is None and hasattr(x, "x") and hasattr(x, "u"):
         return x.x, x.u
-    return x, u
+    # An operating-point object given together with ``u`` is passed on as is (not a state).
+    return cast("npt.ArrayLike", x), u
 
 
 def linearize(
-    model,
-    x,
-    u=None,
+    model: Model | VehicleSpec | str,
+    x: npt.ArrayLike | TrimResult,
+    u: npt.ArrayLike | None = None,
     env: Environment | None = None,
-    t: float = 0.0,
+    t: float | jax.Array = 0.0,
     form: str = "euler",
-    outputs=None,
+    outputs: Sequence[str] | None = None,
 ) -> LinearModel:
     """Linear model ``z_dot = A z + B u``, ``y = C z + D u`` about an operating point.
 

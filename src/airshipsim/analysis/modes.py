@@ -50,9 +50,25 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 import scipy.linalg
+
+if TYPE_CHECKING:
+    from typing import Protocol
+
+    import pandas as pd
+
+    class _NamedStateSpace(Protocol):
+        """What ``modes`` reads of a ``LinearModel`` (not imported: ``linear_model`` imports
+        this module)."""
+
+        @property
+        def A(self) -> np.ndarray: ...
+        @property
+        def state_names(self) -> Sequence[str] | None: ...
+
 
 __all__ = ["Mode", "modes", "modes_table", "ZERO_TOL", "PENDULUM_SHARE", "INTEGRATOR_SHARE"]
 
@@ -144,7 +160,7 @@ class Mode:
         return f"Mode({self.name!r}, {value}, dominant {self.dominant!r})"
 
 
-def _role(name):
+def _role(name: str) -> str:
     return _ROLES.get(name, name)
 
 
@@ -221,7 +237,7 @@ def _sway_yaw_names(found, groups):
     return found
 
 
-def modes(linear_model, zero_tol: float = ZERO_TOL) -> list[Mode]:
+def modes(linear_model: _NamedStateSpace, zero_tol: float = ZERO_TOL) -> list[Mode]:
     """The modes of a ``LinearModel``, named from their participation.
 
     Parameters
@@ -240,7 +256,7 @@ def modes(linear_model, zero_tol: float = ZERO_TOL) -> list[Mode]:
         Non-zero modes by increasing natural frequency, then the zero modes.
     """
     values, left, right = scipy.linalg.eig(linear_model.A, left=True, right=True)
-    names = tuple(linear_model.state_names)
+    names = tuple(cast("Sequence[str]", linear_model.state_names))  # named: __post_init__
     found, groups = [], []
     for k, lam in enumerate(values):
         zero = bool(abs(lam) <= zero_tol)
@@ -310,7 +326,7 @@ def _distinct_integrators(found, state_names):
     return [renamed.get(id(m), m) for m in found]
 
 
-def modes_table(mode_list: Sequence[Mode], participation: bool = True):
+def modes_table(mode_list: Sequence[Mode], participation: bool = True) -> pd.DataFrame:
     """A pandas DataFrame of modes, one row each.
 
     Columns: ``name``, ``real``, ``imag`` [1/s], ``damping_ratio`` [-],

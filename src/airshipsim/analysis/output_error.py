@@ -14,15 +14,44 @@ model's leaves; that direction, the model's dependence on the vehicle file (``bu
 NumPy), is a forward difference of the built leaves, recomputed at every iterate.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 import dataclasses
 import re
+from typing import TYPE_CHECKING, Any
 
 import equinox as eqx
 import jax
 import jax.numpy as jnp
 import numpy as np
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Mapping, Sequence
+    from typing import Protocol, TypeVar
+
+    import numpy.typing as npt
+    from jaxtyping import Array, Float
+
+    from airshipsim.core.model import Model
+    from airshipsim.environment.environment import Environment
+    from airshipsim.io.records import FlightRecord
+    from airshipsim.sim.inputs import InputSchedule
+    from airshipsim.state import StateLayout
+    from airshipsim.vehicle.spec import VehicleSpec
+
+    class _Named(Protocol):
+        """What ``OutputError`` reads of an ``estimation.Parameter`` (not imported:
+        ``estimation`` imports this module)."""
+
+        @property
+        def path(self) -> str: ...
+
+    # ``run(model, x0, schedule)``: the simulated channels (n_samples, n_channels)
+    Run = Callable[[Model, jax.Array, InputSchedule | None], jax.Array]
+
+    _T = TypeVar("_T")
 
 __all__ = ["STATE_CHANNELS", "OutputError", "get_path", "set_path"]
 
@@ -30,8 +59,9 @@ _TOKEN = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)|\[(\d+)\]")
 STATE_CHANNELS = ("north", "east", "down", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r")
 
 
-def _tokens(path):
-    out, pos = [], 0
+def _tokens(path: str) -> list[str | int]:
+    out: list[str | int] = []
+    pos = 0
     for m in _TOKEN.finditer(path):
         if m.start() not in (pos, pos + 1):
             raise ValueError(f"bad parameter path {path!r}")
@@ -42,7 +72,7 @@ def _tokens(path):
     return out
 
 
-def get_path(obj, path):
+def get_path(obj: Any, path: str) -> Any:
     """The value at ``path`` (attributes, ``[i]`` items, dict keys) of a spec."""
     for t in _tokens(path):
         try:
@@ -52,7 +82,7 @@ def get_path(obj, path):
     return obj
 
 
-def set_path(obj, path, value):
+def set_path(obj: _T, path: str, value: Any) -> _T:
     """A copy of the spec with ``path`` set to ``value`` (frozen dataclasses replaced)."""
     tokens = _tokens(path)
 
@@ -73,7 +103,9 @@ def set_path(obj, path, value):
     return put(obj, tokens)
 
 
-def saved_channels(xs, lay, names):
+def saved_channels(
+    xs: Float[Array, "n n_x"], lay: StateLayout, names: Sequence[str]
+) -> Float[Array, "n n_channels"]:
     """Channels of saved states (position, Euler angles, velocities, rates); the heading
     unwrapped (a spin compares turn by turn), as is the measured one."""
     from airshipsim.frames import quat_to_euler
@@ -106,9 +138,21 @@ class OutputError:
     """
 
     def __init__(
-        self, spec, records, parameters, env, channels, sigma, substeps, dt=None, *,
-        scenario=None, forces=None, vehicle=None, method="rk4",
-    ):  # fmt: skip
+        self,
+        spec: VehicleSpec,
+        records: Sequence[FlightRecord],
+        parameters: Sequence[_Named],
+        env: Environment | None,
+        channels: Sequence[str],
+        sigma: Mapping[str, float] | None,
+        substeps: int,
+        dt: float | None = None,
+        *,
+        scenario: Mapping[str, Any] | None = None,
+        forces: Callable[[dict[str, Any]], Sequence[Any]] | None = None,
+        vehicle: Callable[[VehicleSpec, FlightRecord], VehicleSpec] | None = None,
+        method: str = "rk4",
+    ):
         from airshipsim.environment.environment import Environment
 
         unknown = [c for c in channels if c not in STATE_CHANNELS]
@@ -129,18 +173,20 @@ class OutputError:
         ]
         for p in self.parameters:
             self.value(p.path)  # a bad path fails here, naming it
+        self._run: dict[tuple[tuple[int, ...], float], Run]  # (sample steps, step) -> run
+        self._vehicles: tuple[list[float], list[Model]] | None  # (spec values, models)
         self._run, self._vehicles = {}, None
 
-    def _root(self, path):
+    def _root(self, path: str) -> str:
         head = _tokens(path)[0]
         return "scenario" if head in self.scenario else "spec"
 
-    def value(self, path):
+    def value(self, path: str) -> float:
         """Current value of a parameter path in the spec or the scenario."""
         root = self.scenario if self._root(path) == "scenario" else self.spec
         return float(np.asarray(get_path(root, path)))
 
-    def models(self, theta):
+    def models(self, theta: Sequence[float] | np.ndarray) -> list[Model]:
         """One model per record at ``theta``. The vehicle models are rebuilt only when a
         spec parameter changed; scenario forces are appended to them (they do not touch the
         mass properties), so a scenario-only grid builds the vehicle once."""
@@ -163,7 +209,7 @@ class OutputError:
             raise ValueError(f"force models need distinct names, got {names}")
         return models
 
-    def _grid(self, record):
+    def _grid(self, record: FlightRecord) -> tuple[float, np.ndarray]:
         """Simulation step and the step index of each sample (samples may be irregular)."""
         t = record.time - record.time[0]
         step = self.dt if self.dt is not None else float(np.median(np.diff(t))) / self.substeps
@@ -175,7 +221,9 @@ class OutputError:
             )
         return step, index
 
-    def simulation(self, model, record):
+    def simulation(
+        self, model: Model, record: FlightRecord
+    ) -> tuple[Run, Float[Array, " n_x"], InputSchedule | None]:
         """``(run, x0, schedule)``: ``run(model, x0, schedule)`` gives the channels."""
         from airshipsim.sim.inputs import InputSchedule
         from airshipsim.sim.simulate import integrate
@@ -199,14 +247,14 @@ class OutputError:
             self._run[key] = run
         return self._run[key], x0, sched
 
-    def _error(self, y, meas):
+    def _error(self, y: np.ndarray, meas: np.ndarray) -> np.ndarray:
         e = y - meas
         for k, c in enumerate(self.channels):
             if c == "phi":
                 e[:, k] = (e[:, k] + np.pi) % (2 * np.pi) - np.pi
         return (e / self.sigma).ravel()
 
-    def predictions(self, theta):
+    def predictions(self, theta: Sequence[float] | np.ndarray) -> list[np.ndarray]:
         """Simulated channels of every record at ``theta``: list of (n_samples, n_channels)."""
         out = []
         for model, record in zip(self.models(theta), self.records, strict=True):
@@ -214,7 +262,7 @@ class OutputError:
             out.append(np.asarray(run(model, x0, sched)))
         return out
 
-    def batch_costs(self, thetas, chunk=256):
+    def batch_costs(self, thetas: npt.ArrayLike, chunk: int = 256) -> np.ndarray:
         """``sum r^2`` at each row of ``thetas`` (m, p): the models of a chunk stacked and the
         simulation vmapped over them (one compiled loop per record and chunk size)."""
         thetas = np.atleast_2d(np.asarray(thetas, dtype=float))
@@ -240,11 +288,11 @@ class OutputError:
                 ]
         return costs
 
-    def residuals(self, theta):
+    def residuals(self, theta: Sequence[float] | np.ndarray) -> np.ndarray:
         ys = self.predictions(theta)
         return np.concatenate([self._error(y, m) for y, m in zip(ys, self.measured, strict=True)])
 
-    def jacobian(self, theta):
+    def jacobian(self, theta: Sequence[float] | np.ndarray) -> np.ndarray:
         models = self.models(theta)
         columns = []
         for i in range(len(self.parameters)):

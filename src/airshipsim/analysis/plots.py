@@ -2,12 +2,25 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from airshipsim.viz.plots import save_figure
+
+if TYPE_CHECKING:
+    from pathlib import Path
+
+    import pandas as pd
+    from matplotlib.figure import Figure
 
 __all__ = ["plot_root_locus"]
 
 
-def plot_root_locus(sweep, path=None, title=None, include_zero: bool = False):
+def plot_root_locus(
+    sweep: pd.DataFrame,
+    path: str | Path | None = None,
+    title: str | None = None,
+    include_zero: bool = False,
+) -> Figure:
     """Eigenvalues in the complex plane, one line per named mode, coloured by airspeed.
 
     Parameters

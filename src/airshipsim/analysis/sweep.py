@@ -2,25 +2,38 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from airshipsim.analysis.linear_model import LinearModel
 from airshipsim.analysis.linearize import linearize, operating_point
 from airshipsim.analysis.modes import ZERO_TOL, modes
 
+if TYPE_CHECKING:
+    from collections.abc import Iterable
+
+    import numpy.typing as npt
+    import pandas as pd
+
+    from airshipsim.analysis.trim import TrimResult
+    from airshipsim.core.model import Model
+    from airshipsim.environment.environment import Environment
+    from airshipsim.vehicle.spec import VehicleSpec
+
 __all__ = ["mode_sweep"]
 
 
 def mode_sweep(
-    operating_points,
-    airspeeds,
+    operating_points: Iterable[LinearModel | TrimResult | tuple[npt.ArrayLike, npt.ArrayLike]],
+    airspeeds: npt.ArrayLike,
     *,
-    model=None,
-    env=None,
+    model: Model | VehicleSpec | str | None = None,
+    env: Environment | None = None,
     form: str = "euler",
     subsystem: str | None = None,
     zero_tol: float = ZERO_TOL,
-):
+) -> pd.DataFrame:
     """Modes over a sequence of operating points (for a root locus over airspeed).
 
     Parameters

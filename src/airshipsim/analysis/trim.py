@@ -26,6 +26,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, Any
 
 import equinox as eqx
 import jax
@@ -48,6 +49,9 @@ from airshipsim.core.model import Model
 from airshipsim.environment.environment import Environment
 from airshipsim.frames import euler_to_quat, matvec, quat_to_dcm
 from airshipsim.sim.inputs import InitialState
+
+if TYPE_CHECKING:
+    from airshipsim.vehicle.spec import VehicleSpec
 
 __all__ = [
     "trim",
@@ -83,7 +87,7 @@ _RESIDUAL_NAMES = ("u_dot", "v_dot", "w_dot", "p_dot", "q_dot", "r_dot", "flight
 class TrimError(ValueError):
     """No operating point satisfies the condition; ``.result`` holds the best one found."""
 
-    def __init__(self, message, result):
+    def __init__(self, message: str, result: TrimResult):
         super().__init__(message)
         self.result = result
 
@@ -120,7 +124,7 @@ class TrimResult:
     t: float = 0.0
     env: Environment | None = dataclasses.field(default=None, repr=False, compare=False)
 
-    def initial_state(self, model) -> InitialState:
+    def initial_state(self, model: Model) -> InitialState:
         """The trimmed state as an ``InitialState`` for ``simulate`` (extra states included)."""
         lay = model.layout
         x = np.asarray(self.x)
@@ -234,7 +238,7 @@ def _start(bounds, guess):
 
 
 def trim(
-    model,
+    model: Model | VehicleSpec | str,
     kind: str = "level",
     *,
     airspeed: float = 0.0,
@@ -243,9 +247,9 @@ def trim(
     gamma: float = 0.0,
     turn_rate: float = 0.0,
     env: Environment | None = None,
-    free: Sequence | None = None,
-    fixed: Mapping | None = None,
-    guess: Mapping | None = None,
+    free: Sequence[str | TrimVariable] | None = None,
+    fixed: Mapping[str, float] | None = None,
+    guess: Mapping[str, float] | None = None,
     t: float = 0.0,
     tol: float = 1e-9,
     raise_on_failure: bool = True,
@@ -355,7 +359,7 @@ def trim(
     result = _result(problem, best, params, model, env, names, bounds, kind, t, tol, variables)
     if result.success or not raise_on_failure:
         return result
-    retry = dict(
+    retry: dict[str, Any] = dict(
         altitude=altitude,
         heading=heading,
         gamma=gamma,

@@ -2,13 +2,34 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from airshipsim.analysis.limits import input_limits
 from airshipsim.analysis.trim_variables import ATTITUDE
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Mapping, Sequence
+    from typing import Protocol
+
+    from airshipsim.analysis.trim_variables import TrimVariable
+    from airshipsim.core.model import Model
+
+    class _TrimOutcome(Protocol):
+        """What ``failure_message`` reads of a ``TrimResult`` (not imported: ``trim`` imports
+        this module)."""
+
+        @property
+        def residual_norm(self) -> float: ...
+        @property
+        def residual(self) -> Mapping[str, float]: ...
+        @property
+        def active(self) -> Mapping[str, str]: ...
+
 
 __all__ = ["failure_message"]
 
 
-def _unit(name):
+def _unit(name: str) -> str:
     if name.startswith("thrust_"):
         return "N"
     if name.startswith("speed_"):
@@ -27,7 +48,14 @@ def _unit(name):
     return ""
 
 
-def failure_message(result, model, kind, variables, trims_at, airspeed):
+def failure_message(
+    result: _TrimOutcome,
+    model: Model,
+    kind: str,
+    variables: Sequence[TrimVariable],
+    trims_at: Callable[[float], bool],
+    airspeed: float,
+) -> str:
     """The message of a failed trim: limits reached, residual left, largest airspeed.
 
     ``trims_at(v)`` says whether the same trim succeeds at airspeed ``v`` [m/s] (the largest
@@ -36,7 +64,7 @@ def failure_message(result, model, kind, variables, trims_at, airspeed):
     condition = f"{kind} flight at {airspeed:g} m/s" if kind != "hover" else "hover"
     parts = [f"no trim for {condition} (residual {result.residual_norm:.3g})"]
     limits = input_limits(model)
-    reached = {}
+    reached: dict[tuple[str, float, str], list[str]] = {}
     for name, side in result.active.items():
         if name in limits:
             bound = limits[name][1 if side == "upper" else 0]
@@ -65,7 +93,9 @@ def failure_message(result, model, kind, variables, trims_at, airspeed):
     return message
 
 
-def _largest_airspeed(ok, airspeed, iterations=40):
+def _largest_airspeed(
+    ok: Callable[[float], bool], airspeed: float, iterations: int = 40
+) -> float | None:
     """Bisection on the airspeed between a trimmable fraction of it and it [m/s]."""
 
     low = next((f * airspeed for f in (0.5, 0.2, 0.05, 0.01) if ok(f * airspeed)), None)

@@ -5,10 +5,16 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from airshipsim.analysis.limits import input_limits
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable
+
+    from airshipsim.core.model import Model
 
 __all__ = ["TrimVariable", "default_trim_variables", "surface_trim_groups", "trim_variables"]
 
@@ -28,11 +34,11 @@ class TrimVariable:
     name: str
     members: Mapping
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         object.__setattr__(self, "members", dict(self.members))
 
 
-def default_trim_variables(model, kind="level") -> list:
+def default_trim_variables(model: Model, kind: str = "level") -> list[TrimVariable | str]:
     """The usual free inputs: thrust (all thrusters together), the surfaces, rotor speeds.
 
     Each rotor is a variable of its own: with the pitch and roll angles, four rotors balance
@@ -50,7 +56,7 @@ def default_trim_variables(model, kind="level") -> list:
     """
 
     names = model.input_names
-    out = []
+    out: list[TrimVariable | str | None] = []
     thrust = [n for n in names if n.startswith("thrust_")]
     if thrust:
         out.append(TrimVariable("thrust", dict.fromkeys(thrust, 1.0)))
@@ -71,7 +77,7 @@ def default_trim_variables(model, kind="level") -> list:
     return [v for v in out if v is not None]
 
 
-def surface_trim_groups(model):
+def surface_trim_groups(model: Model) -> list[TrimVariable]:
     """``elevator``, ``rudder``, ``aileron`` groups of individually commanded surfaces."""
     from airshipsim.forces.aerodynamics.hull_fin import SurfaceAero
 
@@ -94,7 +100,9 @@ def surface_trim_groups(model):
     return out
 
 
-def trim_variables(model, free, fixed):
+def trim_variables(
+    model: Model, free: Iterable[str | TrimVariable], fixed: Mapping[str, float]
+) -> tuple[list[TrimVariable], np.ndarray, np.ndarray, list[tuple[float, float]]]:
     """Trim variables, their gains on inputs ``G_u`` and extra states ``G_x``, their bounds.
 
     ``free`` holds input or extra-state names, group names of ``default_trim_variables`` and

@@ -5,6 +5,8 @@ Several tables are summed (e.g. ``hull_fin`` plus a table correction).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import jax.numpy as jnp
 import numpy as np
 
@@ -16,6 +18,12 @@ from airshipsim.forces.aerodynamics.sphere import SphereAero, sphere_drag_curve
 from airshipsim.forces.aerodynamics.tables import TableAero
 from airshipsim.forces.drag import QuadraticDrag
 from airshipsim.vehicle.validation import SpecError
+
+if TYPE_CHECKING:
+    import equinox as eqx
+    import numpy.typing as npt
+
+    from airshipsim.vehicle.spec import VehicleSpec
 
 __all__ = ["aerodynamic_modules"]
 
@@ -72,7 +80,9 @@ def _polynomial_names(tables):
     return iter(names)
 
 
-def aerodynamic_modules(spec, origin, centre, M_A):
+def aerodynamic_modules(
+    spec: VehicleSpec, origin: np.ndarray, centre: np.ndarray, M_A: npt.ArrayLike
+) -> tuple[list[eqx.Module], tuple[str, ...]]:
     """Force modules and input names of every ``[[aerodynamics]]`` table of ``spec``.
 
     Parameters
@@ -87,6 +97,8 @@ def aerodynamic_modules(spec, origin, centre, M_A):
     modules : list of force models
     input_names : tuple of the inputs they read (control surfaces)
     """
+    modules: list[eqx.Module]
+    names: tuple[str, ...]
     modules, names = [], ()
     polynomial_names = _polynomial_names(spec.aerodynamics)
     for table in spec.aerodynamics:

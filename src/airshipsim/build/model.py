@@ -14,10 +14,10 @@ import numpy as np
 
 from airshipsim.build.aerodynamics import aerodynamic_modules
 from airshipsim.build.propulsion import propulsion_modules
-from airshipsim.frames import transport_mass_matrix
-from airshipsim.core.model import Lags, Model, ModelOptions, rigid_body_mass_matrix
-from airshipsim.state import RIGID_BODY_LAYOUT, StateLayout
 from airshipsim.build.variable_mass import variable_mass_module
+from airshipsim.core.model import Lags, Model, ModelOptions, rigid_body_mass_matrix
+from airshipsim.frames import transport_mass_matrix
+from airshipsim.state import RIGID_BODY_LAYOUT, StateLayout
 from airshipsim.vehicle.added_mass_spec import added_mass_matrix
 from airshipsim.vehicle.mass import origin_in_datum, rigid_body_properties
 from airshipsim.vehicle.spec import VehicleSpec
@@ -44,8 +44,6 @@ def _actuator_lags(spec, input_names):
         input_index=tuple(input_names.index(n) for n in names),
     )
     return lags, (("actuators", len(names), tuple(f"actuator_{n}" for n in names)),)
-
-
 
 
 def build_model(

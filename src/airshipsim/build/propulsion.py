@@ -3,15 +3,23 @@
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from airshipsim.forces.propulsion import Rotor, Thruster
 
+if TYPE_CHECKING:
+    import equinox as eqx
+
+    from airshipsim.vehicle.spec import VehicleSpec
+
 __all__ = ["propulsion_modules"]
 
 
-def propulsion_modules(spec, origin, first_input=0):
+def propulsion_modules(
+    spec: VehicleSpec, origin: np.ndarray, first_input: int = 0
+) -> tuple[list[eqx.Module], tuple[str, ...]]:
     """Force models and input names of the vehicle's thrusters and rotors.
 
     Inputs, in file order: ``thrust_<name>`` [N] (and ``vector_<name>`` [rad] for a vectored
@@ -23,6 +31,8 @@ def propulsion_modules(spec, origin, first_input=0):
     origin : (3,) datum position of the body origin [m]
     first_input : index in ``u`` of the first propulsion input
     """
+    modules: list[eqx.Module]
+    names: list[str]
     modules, names = [], []
     for t in spec.thrusters:
         if t.max_thrust is None:

@@ -2,13 +2,23 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any, cast
+
 import jax.numpy as jnp
 import numpy as np
 
-from airshipsim.frames import transport_mass_matrix
 from airshipsim.core.variable_mass import MovingMasses, PressureSystem, Tanks, VariableMass
+from airshipsim.frames import transport_mass_matrix
 from airshipsim.vehicle.envelope import MOLAR_MASS, R_STAR
 from airshipsim.vehicle.mass import ballonet_fill_air_density, parts
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    import numpy.typing as npt
+
+    from airshipsim.vehicle.envelope import Envelope
+    from airshipsim.vehicle.spec import VehicleSpec
 
 __all__ = ["variable_mass_module", "R_AIR"]
 
@@ -33,7 +43,14 @@ def _gas_constant(spec):
     return R_STAR / molar
 
 
-def variable_mass_module(spec, origin, r_b, forces, first_input, first_state):
+def variable_mass_module(
+    spec: VehicleSpec,
+    origin: np.ndarray,
+    r_b: npt.ArrayLike,
+    forces: Sequence[Any],
+    first_input: int,
+    first_state: int,
+) -> tuple[VariableMass | None, tuple[str, ...], tuple[str, ...], tuple[float, ...]]:
     """``(VariableMass or None, input names, state names, initial states)``.
 
     Parameters
@@ -48,6 +65,9 @@ def variable_mass_module(spec, origin, r_b, forces, first_input, first_state):
     has_pressure = bool(spec.ballonets) or spec.pressure is not None
     if not (spec.tanks or spec.payloads or has_pressure or spec.moving_masses):
         return None, (), (), ()
+    inputs: list[str]
+    states: list[str]
+    x0: list[float]
     inputs, states, x0 = [], [], []
     r_e, U, m0 = [], [], []
     for t in spec.tanks:
@@ -92,7 +112,7 @@ def variable_mass_module(spec, origin, r_b, forces, first_input, first_state):
         m0.append(gas.mass)
         ps = spec.pressure
         pressure = PressureSystem(
-            volume=jnp.asarray(spec.envelope.displaced_volume),
+            volume=jnp.asarray(cast("Envelope", spec.envelope).displaced_volume),  # validated
             R_gas=jnp.asarray(_gas_constant(spec)),
             volume_max=jnp.asarray([b.volume_max for b in spec.ballonets]).reshape(-1),
             blower_flow=jnp.asarray([b.blower_flow for b in spec.ballonets]).reshape(-1),

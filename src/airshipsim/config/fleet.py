@@ -25,13 +25,19 @@ from __future__ import annotations
 import dataclasses
 import math
 import tomllib
+from collections.abc import Callable, Mapping
 from importlib import resources
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
 from airshipsim.config.tables import ScenarioError
 from airshipsim.vehicle.validation import SpecError, as_choice, as_float, as_matrix
+
+if TYPE_CHECKING:
+    from airshipsim.fleet.contacts import FleetContacts
+    from airshipsim.fleet.trajectory import FleetTrajectory
 
 __all__ = [
     "Scenario",
@@ -97,13 +103,13 @@ class Scenario:
     radii: np.ndarray
 
 
-def scenario_names():
+def scenario_names() -> list[str]:
     """Names of the scenarios bundled in ``airshipsim/scenarios``."""
     folder = resources.files("airshipsim") / "scenarios"
     return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
 
 
-def load_scenario(name_or_path) -> Scenario:
+def load_scenario(name_or_path: Path | str) -> Scenario:
     """A bundled scenario by name (``"seed000-mission1"``) or a TOML file, validated."""
     path = Path(name_or_path)
     if path.suffix != ".toml" and not path.exists():
@@ -127,7 +133,7 @@ def load_scenario(name_or_path) -> Scenario:
         raise ScenarioError(str(exc), str(path)) from None
 
 
-def _table(data, name, array=False):
+def _table(data: Mapping[str, Any], name: str, array: bool = False) -> Any:
     value = data.get(name, [] if array else {})
     rows = value if array else [value]
     if array and not isinstance(value, list):
@@ -142,20 +148,20 @@ def _table(data, name, array=False):
     return value
 
 
-def _array(table, key, value, shape):
+def _array(table: str, key: str, value: object, shape: tuple[int | None, ...]) -> np.ndarray:
     """A finite float array of ``shape``; a ``None`` dimension takes any length."""
     rows = len(value) if isinstance(value, list | tuple) else 0
-    shape = tuple(rows if n is None else n for n in shape)
-    return np.asarray(as_matrix(table, key, value, shape), dtype=float).reshape(shape)
+    full = tuple(rows if n is None else n for n in shape)
+    return np.asarray(as_matrix(table, key, value, full), dtype=float).reshape(full)
 
 
-def _int(table, key, value, minimum=1):
+def _int(table: str, key: str, value: object, minimum: int = 1) -> int:
     if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
         raise SpecError(table, key, f"must be an integer >= {minimum}, got {value!r}")
     return value
 
 
-def _scenario(data, path):
+def _scenario(data: Mapping[str, Any], path: Path) -> Scenario:
     from airshipsim.fleet.contacts import BROAD_PHASES
     from airshipsim.forces.contact import LAWS
     from airshipsim.forces.contact_geometry import box, ceiling, floor, plane, room, segment
@@ -175,7 +181,9 @@ def _scenario(data, path):
     save_every = _int("run", "save_every", run.get("save_every", 1))
     if round(duration / dt) % save_every:
         raise SpecError("run", "save_every", f"must divide the {round(duration / dt)} steps")
-    kw = {"law": as_choice("contact", "law", contact.get("law", "kelvin_voigt"), LAWS)}
+    kw: dict[str, Any] = {
+        "law": as_choice("contact", "law", contact.get("law", "kelvin_voigt"), LAWS)
+    }
     for key, default in (("k", 5.95), ("c", 5.90), ("mu", 0.0), ("v_eps", 1e-3), ("skin", 0.2)):
         strictly = key in ("v_eps", "skin")
         kw[key] = as_float("contact", key, contact.get(key, default), minimum=0, strictly=strictly)
@@ -187,7 +195,12 @@ def _scenario(data, path):
             kw[key] = _int("contact", key, contact[key])
 
     walls = []
-    makers = {"plane": plane, "segment": segment, "box": box, "room": room}
+    makers: dict[str, Callable[..., Any]] = {
+        "plane": plane,
+        "segment": segment,
+        "box": box,
+        "room": room,
+    }
     for k, w in enumerate(_table(data, "walls", array=True)):
         where = f"walls[{k}]"
         kind = as_choice(where, "type", w.get("type"), tuple(_WALL_KEYS))
@@ -199,7 +212,7 @@ def _scenario(data, path):
             walls.append(floor(h) if kind == "floor" else ceiling(h))
             continue
         width = 2 if kind == "segment" else 3
-        args = [_array(where, key, w[key], (width,)) for key in _WALL_KEYS[kind]]
+        args: list[Any] = [_array(where, key, w[key], (width,)) for key in _WALL_KEYS[kind]]
         if kind == "segment":
             args.append(bool(w.get("two_sided", False)))
         try:
@@ -232,7 +245,7 @@ def _scenario(data, path):
     )
 
 
-def _group(g, k, path):
+def _group(g: Mapping[str, Any], k: int, path: Path) -> dict[str, Any]:
     from airshipsim.vehicle.io import load_vehicle, preset_names
 
     where = f"fleet[{k}]"
@@ -289,7 +302,7 @@ def _group(g, k, path):
         envelope = load_vehicle(vehicle).envelope
         if envelope is None or envelope.shape != "sphere":
             raise SpecError(where, "collision_radius", "needed for a vehicle that is no sphere")
-        radius = 0.5 * float(envelope.diameter)
+        radius = 0.5 * float(cast(float, envelope.diameter))  # a sphere has one (validated)
     return {
         "vehicles": [vehicle] * n,
         "positions": positions,
@@ -299,7 +312,7 @@ def _group(g, k, path):
     }
 
 
-def run_scenario(scenario: Scenario):
+def run_scenario(scenario: Scenario) -> tuple[FleetTrajectory, FleetContacts]:
     """Fly a scenario: ``(FleetTrajectory, FleetContacts)``."""
     from airshipsim.build.model import build_model
     from airshipsim.control import WaypointPD

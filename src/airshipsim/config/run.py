@@ -47,8 +47,10 @@ Every error is a ``ScenarioError`` that names the file, the table and the key.
 from __future__ import annotations
 
 import tomllib
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, cast
 
 from airshipsim.config.tables import (  # noqa: F401  (ScenarioError is public here)
     ScenarioError,
@@ -60,6 +62,12 @@ from airshipsim.config.tables import (  # noqa: F401  (ScenarioError is public h
     read_table,
 )
 from airshipsim.sim.simulate import METHODS
+
+if TYPE_CHECKING:
+    from airshipsim.core.model import Model
+    from airshipsim.environment import Environment
+    from airshipsim.sim.inputs import InitialState
+    from airshipsim.sim.trajectory import Trajectory
 
 __all__ = ["Scenario", "ScenarioError", "load_scenario", "run_scenario"]
 
@@ -95,7 +103,7 @@ class Scenario:
     outputs: dict
 
 
-def load_scenario(path) -> Scenario:
+def load_scenario(path: Path | str) -> Scenario:
     """Read and build a scenario file (raises ``ScenarioError``, ``VehicleFileError``,
     ``SpecError`` or ``TrimError``, each naming what is wrong)."""
     from airshipsim.build.model import build_model
@@ -153,21 +161,22 @@ def load_scenario(path) -> Scenario:
     )
 
 
-def run_scenario(scenario: Scenario, progress=None):
+def run_scenario(scenario: Scenario, progress: Callable[[float], None] | None = None) -> Trajectory:
     """Simulate a loaded scenario; returns the ``Trajectory`` (outputs are not written)."""
     from airshipsim.sim.simulate import simulate
 
-    kwargs = (
+    # the fields are typed ``object``: load_scenario fills them with what simulate takes
+    kwargs: dict[str, Any] = (
         {"controller": scenario.controller}
         if scenario.controller is not None
         else {"inputs": scenario.inputs}
     )
     return simulate(
-        scenario.model,
+        cast("Model", scenario.model),
         scenario.duration,
         scenario.dt,
-        initial=scenario.initial,
-        env=scenario.env,
+        initial=cast("InitialState", scenario.initial),
+        env=cast("Environment", scenario.env),
         method=scenario.method,
         save_every=scenario.save_every,
         progress=progress,

@@ -31,8 +31,10 @@ from __future__ import annotations
 
 import dataclasses
 import tomllib
+from collections.abc import Iterable, Mapping, Sequence
 from importlib import resources
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -43,6 +45,9 @@ from airshipsim.scale.metrics import Metric, parse_metric
 from airshipsim.scale.scenario import EnvironmentSetup, Scenario, TrimSetup, TurbulenceSetup
 from airshipsim.scale.sweep import Sweep
 from airshipsim.sim.inputs import InitialState
+
+if TYPE_CHECKING:
+    from airshipsim.core.model import Model
 
 __all__ = ["bundled_sweeps", "load_sweep"]
 
@@ -81,13 +86,13 @@ _NOT_IN_SWEEPS = {
 }
 
 
-def bundled_sweeps() -> dict:
+def bundled_sweeps() -> dict[str, Path]:
     """``{name: path}`` of the sweep files shipped with the package."""
     folder = resources.files("airshipsim.scale") / "examples"
     return {Path(p.name).stem: Path(str(p)) for p in folder.iterdir() if p.name.endswith(".toml")}
 
 
-def load_sweep(source, runs: int | None = None) -> Sweep:
+def load_sweep(source: Path | str, runs: int | None = None) -> Sweep:
     """A ``Sweep`` from a sweep file path or a bundled name; ``runs`` overrides ``[sweep] runs``.
 
     Raises
@@ -109,17 +114,23 @@ def load_sweep(source, runs: int | None = None) -> Sweep:
 
 
 class _Reader:
-    def __init__(self, path, scenario_file=None):
+    def __init__(self, path: Path, scenario_file: Path | None = None) -> None:
         self.path = path
         self.scenario_file = scenario_file  # a referenced scenario file: its own table names
 
-    def error(self, table, key, message):
+    def error(self, table: str, key: str, message: str) -> ScenarioError:
         if self.scenario_file is not None and table.split(".")[0] == "scenario":
             table = table.partition(".")[2] or "top level"
             return ScenarioError(message, self.scenario_file, table, key)
         return ScenarioError(message, self.path, table, key)
 
-    def table(self, data, name, required=False, keys=None):
+    def table(
+        self,
+        data: Mapping[str, Any],
+        name: str,
+        required: bool = False,
+        keys: Iterable[str] | None = None,
+    ) -> dict[str, Any]:
         value = data.get(name.rsplit(".", 1)[-1], None)
         if value is None:
             if required:
@@ -136,7 +147,15 @@ class _Reader:
             raise self.error(name, unknown[0], f"unknown key (allowed: {sorted(allowed)})")
         return value
 
-    def get(self, table, name, key, kind, default=None, required=False):
+    def get(
+        self,
+        table: Mapping[str, Any],
+        name: str,
+        key: str,
+        kind: str,
+        default: Any = None,
+        required: bool = False,
+    ) -> Any:
         if key not in table:
             if required:
                 raise self.error(name, key, "missing")
@@ -155,7 +174,7 @@ class _Reader:
             raise self.error(name, key, f"must be {article} {kind}, got {value!r}")
         return value
 
-    def sweep(self, data, runs):
+    def sweep(self, data: dict[str, Any], runs: int | None) -> Sweep:
         unknown = sorted(set(data) - _KEYS[""])
         if unknown:
             allowed = ", ".join(f"[{k}]" for k in sorted(_KEYS[""]))
@@ -198,13 +217,13 @@ class _Reader:
                 *_where(str(exc), dispersions, data.get("grid", [])), str(exc)
             ) from None
 
-    def rows(self, data, name):
+    def rows(self, data: Mapping[str, Any], name: str) -> list[dict[str, Any]]:
         rows = data.get(name, [])
         if not isinstance(rows, list) or not all(isinstance(r, dict) for r in rows):
             raise self.error(name, "", f"write [[{name}]] tables")
         return rows
 
-    def dispersion(self, row, k):
+    def dispersion(self, row: Mapping[str, Any], k: int) -> Dispersion:
         name = f"dispersion {k}"
         path = self.get(row, name, "path", "str", required=True)
         law = self.get(row, name, "distribution", "str", required=True)
@@ -225,7 +244,7 @@ class _Reader:
         except (TypeError, ValueError) as exc:
             raise self.error(name, "", f"{law}: {exc}") from None
 
-    def grid(self, row, k):
+    def grid(self, row: Mapping[str, Any], k: int) -> Grid:
         name = f"grid {k}"
         unknown = sorted(set(row) - {"path", "values"})
         if unknown:
@@ -236,7 +255,7 @@ class _Reader:
         except ValueError as exc:
             raise self.error(name, "values", str(exc)) from None
 
-    def scenario_table(self, data, meta):
+    def scenario_table(self, data: Mapping[str, Any], meta: Mapping[str, Any]) -> dict[str, Any]:
         """The ``[scenario]`` table, or the scenario file ``[sweep] scenario`` names."""
         file = self.get(meta, "sweep", "scenario", "str")
         if file is None:
@@ -254,7 +273,7 @@ class _Reader:
         self.scenario_file = path
         return self.table({"scenario": scenario}, "scenario", required=True)
 
-    def scenario(self, s):
+    def scenario(self, s: dict[str, Any]) -> Scenario:
         vehicle = self.get(s, "scenario", "vehicle", "str", required=True)
         try:
             from airshipsim.vehicle import load_vehicle
@@ -303,7 +322,7 @@ class _Reader:
         except ValueError as exc:
             raise self.error("scenario", "", str(exc)) from None
 
-    def trim_each_run(self, s):
+    def trim_each_run(self, s: dict[str, Any]) -> TrimSetup | None:
         """The ``TrimSetup`` of ``trim = {..., each_run = true}``, else None (a trim solved
         once on the nominal vehicle, or a state)."""
         where = "scenario.initial"
@@ -340,7 +359,9 @@ class _Reader:
         except ValueError as exc:
             raise self.error(where, "trim", str(exc)) from None
 
-    def initial_and_inputs(self, s, model, env):
+    def initial_and_inputs(
+        self, s: Mapping[str, Any], model: Model, env: EnvironmentSetup
+    ) -> tuple[InitialState, tuple[float, ...]]:
         """The initial state and constant inputs, read as scenario files read them
         (``tables.read_initial`` over the steady air, ``tables.read_schedule``)."""
         steady = env.steady().build()
@@ -357,7 +378,7 @@ class _Reader:
         values = schedule if isinstance(schedule, np.ndarray) else schedule.values[0]
         return state, tuple(map(float, np.asarray(values)))
 
-    def check_turbulence(self, t):
+    def check_turbulence(self, t: Mapping[str, Any]) -> None:
         """Each key typed as in scenario files; ``seed``, ``length``, ``altitude`` required."""
         where = "scenario.environment.turbulence"
         for key, kind in _TURBULENCE_KINDS.items():
@@ -365,7 +386,7 @@ class _Reader:
             if kind == "number" and value is not None and not np.isfinite(value):
                 raise self.error(where, key, f"must be finite, got {value!r}")
 
-    def environment(self, e):
+    def environment(self, e: Mapping[str, Any]) -> EnvironmentSetup:
         name = "scenario.environment"
         turbulence = self.table(e, f"{name}.turbulence")
         if "turbulence" in e:
@@ -389,7 +410,9 @@ class _Reader:
         return setup
 
 
-def _where(message, dispersions, grids):
+def _where(
+    message: str, dispersions: Sequence[Mapping[str, Any]], grids: Sequence[Mapping[str, Any]]
+) -> tuple[str, str]:
     """``(table, key)`` of the sweep file that a ``Sweep`` refusal ``message`` is about: a
     ``[sweep]`` setting it names, else the first dispersion or grid whose path it names."""
     for key in ("vmap_size", "chunk_size", "metrics"):

@@ -9,8 +9,20 @@ with a message that starts with it.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+
+    from airshipsim.control import Autopilot
+    from airshipsim.core.controller import Controller
+    from airshipsim.core.model import Model
+    from airshipsim.environment import DrydenTurbulence, Environment
+    from airshipsim.environment.wind import Wind
+    from airshipsim.sim.inputs import InitialState, InputSchedule
 
 __all__ = [
     "HOLDS",
@@ -44,7 +56,13 @@ class ScenarioError(ValueError):
         super().__init__(message)
 
 
-def read_number(table, key, where, default=None, positive=False):
+def read_number(
+    table: Mapping[str, Any],
+    key: str,
+    where: str,
+    default: float | None = None,
+    positive: bool = False,
+) -> float:
     value = table.get(key, default)
     if value is None:
         raise ScenarioError(f"{where}: missing key {key!r}")
@@ -55,7 +73,9 @@ def read_number(table, key, where, default=None, positive=False):
     return float(value)
 
 
-def read_vector(table, key, where, default):
+def read_vector(
+    table: Mapping[str, Any], key: str, where: str, default: npt.ArrayLike
+) -> np.ndarray:
     value = table.get(key, default)
     try:
         out = np.asarray(value, dtype=float).reshape(3)
@@ -66,14 +86,14 @@ def read_vector(table, key, where, default):
     return out
 
 
-def read_table(data, key, where):
+def read_table(data: Mapping[str, Any], key: str, where: str) -> dict[str, Any]:
     value = data.get(key, {})
     if not isinstance(value, dict):
         raise ScenarioError(f"{where}: [{key}] must be a table")
     return value
 
 
-def read_environment(data, where):
+def read_environment(data: Mapping[str, Any], where: str) -> tuple[Environment, Environment]:
     """``(environment, steady environment)``: the second without gust and turbulence, for a
     trimmed start (the trim flies the steady air; the run then meets the gusts)."""
     from airshipsim.environment import (
@@ -97,7 +117,7 @@ def read_environment(data, where):
         else StandardAtmosphere()
     )
     gravity = ConstantGravity(read_number(t, "gravity", w)) if "gravity" in t else None
-    winds = [SteadyWind(list(read_vector(t, "wind", w, (0.0, 0.0, 0.0))))]
+    winds: list[Wind] = [SteadyWind(list(read_vector(t, "wind", w, (0.0, 0.0, 0.0))))]
     try:
         if "gust" in t:
             winds.append(DiscreteGust(**read_table(t, "gust", w)))
@@ -107,14 +127,14 @@ def read_environment(data, where):
         raise
     except (TypeError, ValueError) as exc:
         raise ScenarioError(f"{w}: {exc}") from None
-    kwargs = {"atmosphere": atmosphere}
+    kwargs: dict[str, Any] = {"atmosphere": atmosphere}
     if gravity is not None:
         kwargs["gravity"] = gravity
     wind = winds[0] if len(winds) == 1 else SumWind(winds)
     return Environment(wind=wind, **kwargs), Environment(wind=winds[0], **kwargs)
 
 
-def read_turbulence(table):
+def read_turbulence(table: dict[str, Any]) -> DrydenTurbulence:
     """``DrydenTurbulence.sample(**table)``; ``offset`` [m] (where along the field the run
     starts, as in sweep files) becomes the field's origin ``-offset e``."""
     from airshipsim.environment import (
@@ -137,7 +157,9 @@ def read_turbulence(table):
     return DrydenTurbulence.sample(**table)
 
 
-def read_initial(data, model, steady_env, where):
+def read_initial(
+    data: Mapping[str, Any], model: Model, steady_env: Environment, where: str
+) -> tuple[InitialState, np.ndarray]:
     from airshipsim.analysis import trim
     from airshipsim.sim.inputs import InitialState
 
@@ -172,7 +194,7 @@ def read_initial(data, model, steady_env, where):
     return initial, np.zeros(model.n_inputs)
 
 
-def read_numbers(value, where):
+def read_numbers(value: object, where: str) -> np.ndarray:
     """``value`` (a number or a list of them) as a 1-D float array, or a ScenarioError."""
     try:
         return np.asarray(value, dtype=float).reshape(-1)
@@ -182,7 +204,9 @@ def read_numbers(value, where):
         ) from None
 
 
-def read_schedule(data, model, u0, where):
+def read_schedule(
+    data: Mapping[str, Any], model: Model, u0: np.ndarray, where: str
+) -> InputSchedule | np.ndarray:
     from airshipsim.sim.inputs import InputSchedule
 
     t = read_table(data, "inputs", where)
@@ -208,7 +232,14 @@ def read_schedule(data, model, u0, where):
         raise ScenarioError(f"{w}: {exc}") from None
 
 
-def read_controller(data, model, env, u0, dt, where):
+def read_controller(
+    data: Mapping[str, Any],
+    model: Model,
+    env: Environment,
+    u0: np.ndarray,
+    dt: float,
+    where: str,
+) -> Autopilot | None:
     from airshipsim.control import PID, AltitudeHold, Autopilot, HeadingHold, VelocityHold
 
     entries = data.get("controller", [])
@@ -216,7 +247,7 @@ def read_controller(data, model, env, u0, dt, where):
         return None
     if not isinstance(entries, list):
         raise ScenarioError(f"{where}: write the controller as [[controller]] tables")
-    holds = []
+    holds: list[Controller] = []
     for k, entry in enumerate(entries):
         w = f"{where} [[controller]] {k + 1}"
         if not isinstance(entry, dict):
@@ -232,7 +263,7 @@ def read_controller(data, model, env, u0, dt, where):
             "heading_hold": HeadingHold,
             "altitude_hold": AltitudeHold,
         }[kind]
-        extra = {"env": env} if kind == "velocity_hold" else {}
+        extra: dict[str, Any] = {"env": env} if kind == "velocity_hold" else {}
         if not isinstance(entry.get("pid", {}), dict):
             raise ScenarioError(f"{w}.pid: must be a table, e.g. {{ kp = 1.0 }}")
         try:

@@ -13,6 +13,8 @@ See docs/control.md.
 - ``lqr``: ``lqr_gain``, ``euler_state``, ``LQRController``, ``ScheduledLQR``.
 """
 
+from __future__ import annotations
+
 from airshipsim.control.autopilots import AltitudeHold, Autopilot, HeadingHold, Hold, VelocityHold
 from airshipsim.control.common import AirVelocity, input_gains, input_indices, wrap_angle
 from airshipsim.control.function import FunctionController

@@ -12,10 +12,14 @@ Conventions (docs/conventions.md): NED, FRD body axes, ``psi`` nose-right positi
 gains carry the sign of each actuator's effect.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 import abc
 import dataclasses
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, Any
 
 import equinox as eqx
 import jax
@@ -25,6 +29,13 @@ from airshipsim.control.common import AirVelocity, input_gains, rigid_body_parts
 from airshipsim.control.pid import PID, PIDState
 from airshipsim.core.controller import Controller
 from airshipsim.environment.environment import Environment
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
+
+    from airshipsim.core.model import Model
 
 __all__ = ["Hold", "VelocityHold", "HeadingHold", "AltitudeHold", "Autopilot"]
 
@@ -53,7 +64,15 @@ class Hold(Controller):
     indices: tuple = eqx.field(static=True)
     n_inputs: int = eqx.field(static=True)
 
-    def __init__(self, model, pid: PID, inputs, reference, *, dt: float = 0.01):
+    def __init__(
+        self,
+        model: Model,
+        pid: PID,
+        inputs: str | Sequence[str] | Mapping[str, float],
+        reference: ArrayLike,
+        *,
+        dt: float = 0.01,
+    ):
         self.pid = pid
         self.reference = jnp.asarray(reference, dtype=float)
         self.indices, self.gains = input_gains(model, inputs)
@@ -61,20 +80,22 @@ class Hold(Controller):
         self.dt = float(dt)
 
     @abc.abstractmethod
-    def measure(self, t, x):
+    def measure(self, t: jax.Array, x: Float[Array, " n_x"]) -> tuple[jax.Array, jax.Array]:
         """``(error, measurement)`` at time ``t`` [s] and state ``x``."""
 
-    def init(self, x0) -> PIDState:
+    def init(self, x0: Float[Array, " n_x"]) -> PIDState:
         """PID state with the initial measurement seeding the derivative."""
         error, measurement = self.measure(jnp.zeros(()), x0)
         return self.pid.init(error, measurement)
 
-    def contribution(self, output) -> jax.Array:
+    def contribution(self, output: ArrayLike) -> Float[Array, " n_u"]:
         """Input vector (n_u,) of a PID output: ``gains * output`` at ``indices``, else 0."""
         idx = jnp.asarray(self.indices)
         return jnp.zeros(self.n_inputs).at[idx].set(self.gains * output)
 
-    def step(self, state, t, x):
+    def step(
+        self, state: PIDState, t: jax.Array, x: Float[Array, " n_x"]
+    ) -> tuple[PIDState, Float[Array, " n_u"]]:
         """One sample: ``(PID state, input vector)``."""
         error, measurement = self.measure(t, x)
         state, output = self.pid.update(state, error, measurement, self.dt)
@@ -106,11 +127,20 @@ class VelocityHold(Hold):
 
     air: AirVelocity | None
 
-    def __init__(self, model, pid, inputs, reference, *, env: Environment | None = None, dt=0.01):
+    def __init__(
+        self,
+        model: Model,
+        pid: PID,
+        inputs: str | Sequence[str] | Mapping[str, float],
+        reference: ArrayLike,
+        *,
+        env: Environment | None = None,
+        dt: float = 0.01,
+    ):
         super().__init__(model, pid, inputs, reference, dt=dt)
         self.air = None if env is None else AirVelocity(model, env)
 
-    def measure(self, t, x):
+    def measure(self, t: jax.Array, x: Float[Array, " n_x"]) -> tuple[jax.Array, jax.Array]:
         """``(u_ref - u, u)`` [m/s]."""
         speed = rigid_body_parts(x)[2][0] if self.air is None else self.air(t, x)[0]
         return self.reference - speed, speed
@@ -133,11 +163,19 @@ class HeadingHold(Hold):
         Commanded yaw ``psi`` [rad], NED (clockwise from north seen from above).
     """
 
-    def __init__(self, model, pid, inputs, reference, *, dt=0.01):
+    def __init__(
+        self,
+        model: Model,
+        pid: PID,
+        inputs: str | Sequence[str] | Mapping[str, float],
+        reference: ArrayLike,
+        *,
+        dt: float = 0.01,
+    ):
         pid = pid if pid.angle else dataclasses.replace(pid, angle=True)
         super().__init__(model, pid, inputs, reference, dt=dt)
 
-    def measure(self, t, x):
+    def measure(self, t: jax.Array, x: Float[Array, " n_x"]) -> tuple[jax.Array, jax.Array]:
         """``(wrap(psi_ref - psi), psi)`` [rad]."""
         psi = rigid_body_parts(x)[1][2]
         return wrap_angle(self.reference - psi), psi
@@ -158,7 +196,7 @@ class AltitudeHold(Hold):
         Commanded altitude [m].
     """
 
-    def measure(self, t, x):
+    def measure(self, t: jax.Array, x: Float[Array, " n_x"]) -> tuple[jax.Array, jax.Array]:
         """``(h_ref - h, h)`` [m]."""
         altitude = -rigid_body_parts(x)[0][2]
         return self.reference - altitude, altitude
@@ -193,7 +231,14 @@ class Autopilot(Controller):
     u_trim: jax.Array
     input_limits: jax.Array | None
 
-    def __init__(self, controllers, u_trim, input_limits=None, *, dt: float | None = None):
+    def __init__(
+        self,
+        controllers: Sequence[Controller],
+        u_trim: npt.ArrayLike,
+        input_limits: npt.ArrayLike | None = None,
+        *,
+        dt: float | None = None,
+    ):
         self.controllers = tuple(controllers)
         if not self.controllers:
             raise ValueError("Autopilot needs at least one controller")
@@ -215,11 +260,13 @@ class Autopilot(Controller):
             )
         self.input_limits = input_limits
 
-    def init(self, x0):
+    def init(self, x0: Float[Array, " n_x"]) -> tuple[Any, ...]:
         """Tuple of the members' states."""
         return tuple(c.init(x0) for c in self.controllers)
 
-    def step(self, state, t, x):
+    def step(
+        self, state: tuple[Any, ...], t: jax.Array, x: Float[Array, " n_x"]
+    ) -> tuple[tuple[Any, ...], Float[Array, " n_u"]]:
         """``(member states, clipped sum of trim and member inputs)``."""
         u = self.u_trim
         new = []

@@ -4,9 +4,12 @@ Conventions (docs/conventions.md): NED earth axes, FRD body axes, yaw ``psi`` po
 (clockwise seen from above), SI units and radians.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, cast
 
 import equinox as eqx
 import jax
@@ -16,6 +19,12 @@ from airshipsim.core.dynamics import flight_state
 from airshipsim.environment.environment import Environment
 from airshipsim.frames import quat_to_euler
 from airshipsim.state import RIGID_BODY_LAYOUT
+
+if TYPE_CHECKING:
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
+
+    from airshipsim.core.model import Model
 
 __all__ = [
     "body_x_heading",
@@ -29,7 +38,9 @@ __all__ = [
 _P_N, _Q_NB, _NU = (RIGID_BODY_LAYOUT.slice(b) for b in ("p_n", "q_nb", "nu"))
 
 
-def rigid_body_parts(x):
+def rigid_body_parts(
+    x: Float[Array, " n_x"],
+) -> tuple[Float[Array, " 3"], Float[Array, " 3"], Float[Array, " 6"]]:
     """``(p_n (3,) [m], euler (3,) [rad], nu (6,) [m/s, rad/s])`` of a state vector.
 
     The rigid-body blocks come first in every layout (``state.RIGID_BODY_LAYOUT``); the
@@ -38,7 +49,7 @@ def rigid_body_parts(x):
     return x[_P_N], quat_to_euler(x[_Q_NB]), x[_NU]
 
 
-def body_x_heading(q_nb):
+def body_x_heading(q_nb: Float[Array, " 4"]) -> Float[Array, " 2"]:
     """``(R_00, R_10)``: north and east components of the body x axis [-], a positive
     multiple ``cos(theta) (cos psi, sin psi)`` of the heading direction, from the quaternion
     without an angle (Fossen 2021, eq. 2.72). Zero with the nose straight up or down, where
@@ -47,7 +58,7 @@ def body_x_heading(q_nb):
     return jnp.stack([1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y + z * w)])
 
 
-def wrap_angle(angle):
+def wrap_angle(angle: ArrayLike) -> jax.Array:
     """Angle wrapped to [-pi, pi] [rad], ``atan2(sin a, cos a)``: exact and traceable.
 
     Half a turn maps to ``+pi`` or ``-pi`` depending on the rounding of ``sin``; every
@@ -60,7 +71,7 @@ def wrap_angle(angle):
     return jnp.arctan2(jnp.sin(angle), jnp.cos(angle))
 
 
-def input_indices(model, names: Sequence[str]) -> tuple[int, ...]:
+def input_indices(model: Model, names: Sequence[str]) -> tuple[int, ...]:
     """Static indices of the named inputs in ``u`` (``model.input_names``).
 
     Raises
@@ -81,7 +92,9 @@ def input_indices(model, names: Sequence[str]) -> tuple[int, ...]:
     return tuple(out)
 
 
-def input_gains(model, inputs) -> tuple[tuple[int, ...], jax.Array]:
+def input_gains(
+    model: Model, inputs: str | Sequence[str] | Mapping[str, float]
+) -> tuple[tuple[int, ...], Float[Array, " k"]]:
     """Indices and gains of a controller output mapped onto named inputs.
 
     Parameters
@@ -127,12 +140,13 @@ class AirVelocity(eqx.Module):
     model: eqx.Module
     env: Environment
 
-    def __init__(self, model, env: Environment | None = None):
+    def __init__(self, model: Model, env: Environment | None = None):
         self.model = model
         self.env = env if env is not None else Environment()
 
-    def __call__(self, t, x):
+    def __call__(self, t: ArrayLike, x: Float[Array, " n_x"]) -> Float[Array, " 3"]:
         """``v_r`` [m/s], body axes, shape (3,)."""
-        u = jnp.zeros(self.model.n_inputs)
-        s, _, _ = flight_state(jnp.asarray(t, dtype=float), x, u, self.model, self.env)
+        model = cast("Model", self.model)  # the field is typed eqx.Module
+        u = jnp.zeros(model.n_inputs)
+        s, _, _ = flight_state(jnp.asarray(t, dtype=float), x, u, model, self.env)
         return s.nu_r[:3]

@@ -1,15 +1,20 @@
 """A user controller written as a plain function, run inside the compiled simulation."""
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import equinox as eqx
 import jax
 import jax.numpy as jnp
 
 from airshipsim.core.controller import Controller
+
+if TYPE_CHECKING:
+    from jaxtyping import Array, Float
 
 __all__ = ["FunctionController"]
 
@@ -47,7 +52,9 @@ class FunctionController(Controller):
     initial_state: Any
     stateful: bool = eqx.field(static=True)
 
-    def __init__(self, function: Callable, dt: float = 0.01, params=None, initial_state=None):
+    def __init__(
+        self, function: Callable, dt: float = 0.01, params: Any = None, initial_state: Any = None
+    ):
         if not callable(function):
             raise TypeError(f"FunctionController: function must be callable, got {function!r}")
         self.function = function
@@ -61,11 +68,13 @@ class FunctionController(Controller):
             )
         self.dt = float(dt)
 
-    def init(self, x0):
+    def init(self, x0: Float[Array, " n_x"]) -> Any:
         """The initial state (``()`` for the stateless form)."""
         return jax.tree_util.tree_map(jnp.asarray, self.initial_state) if self.stateful else ()
 
-    def step(self, state, t, x):
+    def step(
+        self, state: Any, t: jax.Array, x: Float[Array, " n_x"]
+    ) -> tuple[Any, Float[Array, " n_u"]]:
         """``(state, u)``."""
         if self.stateful:
             return self.function(state, t, x)

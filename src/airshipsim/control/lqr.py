@@ -12,7 +12,12 @@ differences of ``phi`` and ``psi`` are wrapped to [-pi, pi], so a yaw near +-180
 jump by 2 pi; ``theta`` lies in [-pi/2, pi/2] and needs no wrap.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, cast
 
 import equinox as eqx
 import jax
@@ -25,6 +30,13 @@ from airshipsim.control.common import AirVelocity, rigid_body_parts, wrap_angle
 from airshipsim.core.controller import Controller
 from airshipsim.environment.environment import Environment
 from airshipsim.state import RIGID_BODY_LAYOUT
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
+
+    from airshipsim.core.model import Model
 
 __all__ = [
     "EULER_STATE_NAMES",
@@ -41,7 +53,7 @@ EULER_STATE_NAMES = (
 _ANGLES = jnp.asarray([3, 5])  # phi, psi: wrapped differences
 
 
-def euler_state(x):
+def euler_state(x: Float[Array, " n_x"]) -> Float[Array, " n_z"]:
     """The Euler-form state ``z`` (12 + extra,) of a state vector ``x`` (13 + extra,).
 
     ``[north, east, down] [m], [phi, theta, psi] [rad] (frames.quat_to_euler), [u, v, w]
@@ -51,13 +63,15 @@ def euler_state(x):
     return jnp.concatenate([p_n, euler, nu, x[RIGID_BODY_LAYOUT.size :]])
 
 
-def euler_error(z, z_op):
+def euler_error(z: ArrayLike, z_op: ArrayLike) -> jax.Array:
     """``z - z_op`` with the roll and yaw differences wrapped to [-pi, pi] [rad]."""
     dz = jnp.asarray(z, dtype=float) - jnp.asarray(z_op, dtype=float)
     return dz.at[_ANGLES].set(wrap_angle(dz[_ANGLES]))
 
 
-def lqr_gain(A, B, Q, R) -> np.ndarray:
+def lqr_gain(
+    A: npt.ArrayLike, B: npt.ArrayLike, Q: npt.ArrayLike, R: npt.ArrayLike
+) -> Float[np.ndarray, "m n"]:
     """Continuous-time LQR gain ``K = R^-1 B^T P`` minimising ``int z'Qz + u'Ru dt``.
 
     ``P`` solves the algebraic Riccati equation ``A'P + PA - PBR^-1B'P + Q = 0``
@@ -117,7 +131,7 @@ def lqr_gain(A, B, Q, R) -> np.ndarray:
     return K
 
 
-def _indices(state_indices) -> tuple[int, ...]:
+def _indices(state_indices: Sequence[int | str] | None) -> tuple[int, ...]:
     if state_indices is None:
         return tuple(range(len(EULER_STATE_NAMES)))
     out = []
@@ -134,13 +148,13 @@ def _indices(state_indices) -> tuple[int, ...]:
     return tuple(out)
 
 
-def _limits(input_limits, m):
+def _limits(input_limits: npt.ArrayLike | None, m: int) -> Float[Array, "2 m"] | None:
     if input_limits is None:
         return None
     return jnp.broadcast_to(jnp.asarray(input_limits, dtype=float), (2, m))
 
 
-def _check_z_op(z_op, indices, x0):
+def _check_z_op(z_op: jax.Array, indices: tuple[int, ...], x0: Float[Array, " n_x"]) -> None:
     n_z = euler_state(x0).shape[0]
     if z_op.shape[-1] != n_z or max(indices) >= n_z:
         raise ValueError(
@@ -149,7 +163,15 @@ def _check_z_op(z_op, indices, x0):
         )
 
 
-def _feedback(K, z_op, u_op, limits, indices, x, v_r=None):
+def _feedback(
+    K: Float[Array, "m k"],
+    z_op: Float[Array, " n_z"],
+    u_op: Float[Array, " m"],
+    limits: Float[Array, "2 m"] | None,
+    indices: tuple[int, ...],
+    x: Float[Array, " n_x"],
+    v_r: Float[Array, " 3"] | None = None,
+) -> Float[Array, " m"]:
     z = euler_state(x)
     if v_r is not None:  # air-relative velocity states: hold airspeed, not ground speed
         z = z.at[6:9].set(v_r)
@@ -192,11 +214,21 @@ class LQRController(Controller):
     state_indices: tuple = eqx.field(static=True)
 
     def __init__(
-        self, K, z_op, u_op, input_limits=None, state_indices=None, *, model=None, env=None, dt=0.01
+        self,
+        K: npt.ArrayLike,
+        z_op: npt.ArrayLike,
+        u_op: npt.ArrayLike,
+        input_limits: npt.ArrayLike | None = None,
+        state_indices: Sequence[int | str] | None = None,
+        *,
+        model: Model | None = None,
+        env: Environment | None = None,
+        dt: float = 0.01,
     ):
         if (model is None) != (env is None):
             raise ValueError("LQRController: give both model and env (air data), or neither")
-        self.air = None if env is None else AirVelocity(model, env)
+        # model is not None with env (checked above)
+        self.air = None if env is None else AirVelocity(cast("Model", model), env)
         self.state_indices = _indices(state_indices)
         self.K = jnp.atleast_2d(jnp.asarray(K, dtype=float))
         self.u_op = jnp.asarray(u_op, dtype=float).reshape(-1)
@@ -209,12 +241,14 @@ class LQRController(Controller):
         self.input_limits = _limits(input_limits, self.u_op.shape[0])
         self.dt = float(dt)
 
-    def init(self, x0):
+    def init(self, x0: Float[Array, " n_x"]) -> tuple[()]:
         """No state (checks that ``z_op`` fits the vehicle's state)."""
         _check_z_op(self.z_op, self.state_indices, x0)
         return ()
 
-    def step(self, state, t, x):
+    def step(
+        self, state: tuple[()], t: jax.Array, x: Float[Array, " n_x"]
+    ) -> tuple[tuple[()], Float[Array, " n_u"]]:
         """``((), u)``."""
         v_r = None if self.air is None else self.air(t, x)
         return state, _feedback(
@@ -262,17 +296,17 @@ class ScheduledLQR(Controller):
 
     def __init__(
         self,
-        airspeeds,
-        gains,
-        z_ops,
-        u_ops,
-        input_limits=None,
-        state_indices=None,
+        airspeeds: npt.ArrayLike,
+        gains: npt.ArrayLike,
+        z_ops: npt.ArrayLike,
+        u_ops: npt.ArrayLike,
+        input_limits: npt.ArrayLike | None = None,
+        state_indices: Sequence[int | str] | None = None,
         *,
-        model=None,
+        model: Model | None = None,
         env: Environment | None = None,
-        dt=0.01,
-        reference_airspeed=None,
+        dt: float = 0.01,
+        reference_airspeed: float | None = None,
     ):
         self.state_indices = _indices(state_indices)
         v = np.asarray(airspeeds, dtype=float).reshape(-1)
@@ -289,19 +323,20 @@ class ScheduledLQR(Controller):
             )
         if env is not None and model is None:
             raise ValueError("ScheduledLQR: give the model with env (for the air data)")
-        self.air = None if env is None else AirVelocity(model, env)
+        # model is not None with env (checked above)
+        self.air = None if env is None else AirVelocity(cast("Model", model), env)
         self.input_limits = _limits(input_limits, self.u_ops.shape[1])
         self.dt = float(dt)
         self.reference_airspeed = (
             None if reference_airspeed is None else jnp.asarray(float(reference_airspeed))
         )
 
-    def airspeed(self, t, x):
+    def airspeed(self, t: jax.Array, x: Float[Array, " n_x"]) -> jax.Array:
         """The scheduling speed ``V`` [m/s] (class docstring)."""
         v = rigid_body_parts(x)[2][:3] if self.air is None else self.air(t, x)
         return jnp.sqrt(v @ v)
 
-    def schedule(self, airspeed):
+    def schedule(self, airspeed: ArrayLike) -> tuple[jax.Array, ...]:
         """``(K, z_op, u_op)`` at ``airspeed`` [m/s]: linear between points, clamped."""
         v = self.airspeeds
         if v.shape[0] == 1:
@@ -310,12 +345,14 @@ class ScheduledLQR(Controller):
         w = jnp.clip((airspeed - v[i]) / (v[i + 1] - v[i]), 0.0, 1.0)
         return tuple((1 - w) * a[i] + w * a[i + 1] for a in (self.gains, self.z_ops, self.u_ops))
 
-    def init(self, x0):
+    def init(self, x0: Float[Array, " n_x"]) -> tuple[()]:
         """No state (checks that ``z_ops`` fit the vehicle's state)."""
         _check_z_op(self.z_ops, self.state_indices, x0)
         return ()
 
-    def step(self, state, t, x):
+    def step(
+        self, state: tuple[()], t: jax.Array, x: Float[Array, " n_x"]
+    ) -> tuple[tuple[()], Float[Array, " n_u"]]:
         """``((), u)`` with the gains at the current airspeed (air-relative velocity states
         with ``env``, as ``LQRController``)."""
         v_r = None if self.air is None else self.air(t, x)

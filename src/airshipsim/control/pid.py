@@ -22,12 +22,17 @@ Astrom, K. J., Hagglund, T. (2006). *Advanced PID Control*. ISA. Sec. 3.5 (windu
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import equinox as eqx
 import jax
 import jax.numpy as jnp
 import numpy as np
 
 from airshipsim.control.common import wrap_angle
+
+if TYPE_CHECKING:
+    from jax.typing import ArrayLike
 
 __all__ = ["PID", "PIDState", "ANTI_WINDUP"]
 
@@ -103,14 +108,14 @@ class PID(eqx.Module):
 
     def __init__(
         self,
-        kp=0.0,
-        ki=0.0,
-        kd=0.0,
-        derivative_time_constant=0.0,
-        output_min=-jnp.inf,
-        output_max=jnp.inf,
+        kp: ArrayLike = 0.0,
+        ki: ArrayLike = 0.0,
+        kd: ArrayLike = 0.0,
+        derivative_time_constant: ArrayLike = 0.0,
+        output_min: ArrayLike = -jnp.inf,
+        output_max: ArrayLike = jnp.inf,
         anti_windup: str = "back_calculation",
-        tracking_time_constant=None,
+        tracking_time_constant: ArrayLike | None = None,
         derivative_on_measurement: bool = False,
         angle: bool = False,
     ):
@@ -138,7 +143,9 @@ class PID(eqx.Module):
         if any(bool(jnp.any(g < 0)) for g in times):
             raise ValueError("PID: time constants must be >= 0")
 
-    def init(self, error=0.0, measurement=0.0, integral=0.0) -> PIDState:
+    def init(
+        self, error: ArrayLike = 0.0, measurement: ArrayLike = 0.0, integral: ArrayLike = 0.0
+    ) -> PIDState:
         """State before the first sample; the current signal seeds the derivative (no kick).
 
         Parameters
@@ -155,12 +162,14 @@ class PID(eqx.Module):
             previous=zero + self._signal(error, measurement),
         )
 
-    def _signal(self, error, measurement):
+    def _signal(self, error: ArrayLike, measurement: ArrayLike) -> jax.Array:
         if self.derivative_on_measurement:
             return -jnp.asarray(measurement, dtype=float)
         return jnp.asarray(error, dtype=float)
 
-    def update(self, state: PIDState, error, measurement, dt) -> tuple[PIDState, jax.Array]:
+    def update(
+        self, state: PIDState, error: ArrayLike, measurement: ArrayLike, dt: float
+    ) -> tuple[PIDState, jax.Array]:
         """One sample: ``(new state, output)``; see the module docstring for the law.
 
         Parameters

@@ -39,7 +39,11 @@ it is sampled every ``dt`` and held, like every ``Controller`` (0.01 s against a
 about 1 rad/s).
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
+
+from typing import TYPE_CHECKING
 
 import equinox as eqx
 import jax
@@ -52,13 +56,22 @@ from airshipsim.forces.propulsion import Thruster
 from airshipsim.frames import dot
 from airshipsim.state import RIGID_BODY_LAYOUT
 
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
+
+    from airshipsim.core.model import Model
+
 __all__ = ["WaypointPD", "SEED_000_GAINS"]
 
 # docs/papers 000.2: k_p [N/(m/s)], k_pN [N m/rad], k_dN [N m s/rad], u_c [m/s], radius [m].
 SEED_000_GAINS = {"k_p": 0.008, "k_pN": -0.009, "k_dN": -0.014, "u_c": 1.0, "radius": 1.0}
 
 
-def _heading_error(position_ne, heading_ne, waypoint):
+def _heading_error(
+    position_ne: Float[Array, " 2"], heading_ne: Float[Array, " 2"], waypoint: Float[Array, " 2"]
+) -> jax.Array:
     """``wrap(psi - psi_c)`` [rad] in the paper's form, ``atan2(sin psi cos psi_c - cos psi
     sin psi_c, cos psi cos psi_c + sin psi sin psi_c)``, from any positive multiples of
     ``(cos psi, sin psi)`` (``heading_ne``) and of the bearing ``(cos psi_c, sin psi_c)``
@@ -71,7 +84,7 @@ def _heading_error(position_ne, heading_ne, waypoint):
     return jnp.arctan2(h_e * d_n - h_n * d_e, h_n * d_n + h_e * d_e)
 
 
-def _gain(value):
+def _gain(value: ArrayLike) -> np.ndarray | jax.Array:
     """A gain as a NumPy scalar, or as it is when traced (a controller built inside
     ``jit`` or ``grad``, for tuning)."""
     if isinstance(value, jax.core.Tracer):
@@ -79,7 +92,7 @@ def _gain(value):
     return np.asarray(value, dtype=float)
 
 
-def _thruster_of(model, index):
+def _thruster_of(model: Model, index: int) -> Thruster | None:
     for force in model.forces:
         if isinstance(force, Thruster) and force.input_index == index:
             return force
@@ -125,17 +138,17 @@ class WaypointPD(Controller):
 
     def __init__(
         self,
-        model,
-        waypoints,
+        model: Model,
+        waypoints: npt.ArrayLike,
         *,
-        k_p=SEED_000_GAINS["k_p"],
-        k_pN=SEED_000_GAINS["k_pN"],
-        k_dN=SEED_000_GAINS["k_dN"],
-        u_c=SEED_000_GAINS["u_c"],
-        radius=SEED_000_GAINS["radius"],
-        arm=None,
-        t_max=None,
-        t_min=0.0,
+        k_p: ArrayLike = SEED_000_GAINS["k_p"],
+        k_pN: ArrayLike = SEED_000_GAINS["k_pN"],
+        k_dN: ArrayLike = SEED_000_GAINS["k_dN"],
+        u_c: ArrayLike = SEED_000_GAINS["u_c"],
+        radius: ArrayLike = SEED_000_GAINS["radius"],
+        arm: ArrayLike | None = None,
+        t_max: ArrayLike | None = None,
+        t_min: ArrayLike = 0.0,
         left: str = "thrust_left",
         right: str = "thrust_right",
         dt: float = 0.01,
@@ -154,16 +167,17 @@ class WaypointPD(Controller):
                     f"WaypointPD: inputs {left!r}, {right!r} do not drive thrusters of "
                     f"{model.name!r}; give arm and t_max"
                 )
-            # one host copy per array (a fleet builds thousands of these controllers)
-            y = [float(np.asarray(th.position)[1]) for th in pair]
-            forward = all(float(np.asarray(th.direction)[0]) > 1 - 1e-9 for th in pair)
+            # one host copy per array (a fleet builds thousands of these controllers);
+            # mypy cannot narrow the list by `None in pair` (the ignores below)
+            y = [float(np.asarray(th.position)[1]) for th in pair]  # type: ignore[union-attr]
+            forward = all(float(np.asarray(th.direction)[0]) > 1 - 1e-9 for th in pair)  # type: ignore[union-attr]
             if not forward or not y[0] < 0 < y[1] or abs(y[0] + y[1]) > 1e-9 * abs(y[1]):
                 raise ValueError(
                     f"WaypointPD: need forward thrusters at y = -d ({left}) and +d ({right}), "
                     f"got y = {y}"
                 )
             arm = y[1] if arm is None else arm
-            t_max = min(float(np.asarray(th.max_thrust)) for th in pair) if t_max is None else t_max
+            t_max = min(float(np.asarray(th.max_thrust)) for th in pair) if t_max is None else t_max  # type: ignore[union-attr]
         # The waypoints are read at a traced index (``step``): a JAX array. Concrete gains
         # are NumPy scalars (``_gain``), leaves like JAX arrays (traced under ``jit``,
         # stacked by ``simulate_fleet``) that cost no device transfer each (2,000 controllers
@@ -174,15 +188,24 @@ class WaypointPD(Controller):
         self.t_min, self.t_max = _gain(t_min), _gain(t_max)
         self.dt = float(dt)
 
-    def init(self, x0):
+    def init(self, x0: Float[Array, " n_x"]) -> jax.Array:
         """Index of the current waypoint (the first)."""
         return jnp.asarray(0, dtype=jnp.int32)
 
-    def heading_error(self, position_ne, psi, waypoint):
+    def heading_error(
+        self, position_ne: Float[Array, " 2"], psi: ArrayLike, waypoint: Float[Array, " 2"]
+    ) -> jax.Array:
         """``dpsi = wrap(psi - psi_c)`` [rad] with ``psi_c`` the bearing of the waypoint."""
         return _heading_error(position_ne, jnp.stack([jnp.cos(psi), jnp.sin(psi)]), waypoint)
 
-    def thrusts(self, position_ne, psi, u, r, waypoint):
+    def thrusts(
+        self,
+        position_ne: Float[Array, " 2"],
+        psi: ArrayLike,
+        u: ArrayLike,
+        r: ArrayLike,
+        waypoint: Float[Array, " 2"],
+    ) -> tuple[jax.Array, jax.Array]:
         """``(T_left, T_right)`` [N] of eq. 12 in NED (module docstring), clipped.
 
         Parameters
@@ -193,7 +216,14 @@ class WaypointPD(Controller):
         """
         return self._thrusts(position_ne, jnp.stack([jnp.cos(psi), jnp.sin(psi)]), u, r, waypoint)
 
-    def _thrusts(self, position_ne, heading_ne, u, r, waypoint):
+    def _thrusts(
+        self,
+        position_ne: Float[Array, " 2"],
+        heading_ne: Float[Array, " 2"],
+        u: ArrayLike,
+        r: ArrayLike,
+        waypoint: Float[Array, " 2"],
+    ) -> tuple[jax.Array, jax.Array]:
         dpsi = _heading_error(position_ne, heading_ne, waypoint)
         t_n = self.k_pN * dpsi + self.k_dN * r
         t_base = (jnp.pi - jnp.abs(dpsi)) / jnp.pi * self.k_p * (self.u_c - u)
@@ -201,7 +231,9 @@ class WaypointPD(Controller):
         right = jnp.clip(t_base - t_n / self.arm, self.t_min, self.t_max)
         return left, right
 
-    def step(self, state, t, x):
+    def step(
+        self, state: jax.Array, t: jax.Array, x: Float[Array, " n_x"]
+    ) -> tuple[jax.Array, Float[Array, " n_u"]]:
         """Switch waypoints inside ``radius``, then the thrusts of the current one."""
         p_n, _, nu = rigid_body_parts(x)  # the Euler angles are unused (compiled away)
         position = p_n[:2]

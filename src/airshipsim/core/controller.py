@@ -1,10 +1,17 @@
 """The controller interface: a controller in the loop owns its state."""
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 import abc
+from typing import TYPE_CHECKING, Any
 
 import equinox as eqx
+
+if TYPE_CHECKING:
+    import jax
+    from jaxtyping import Array, Float
 
 __all__ = ["Controller"]
 
@@ -20,9 +27,11 @@ class Controller(eqx.Module):
     dt: float = eqx.field(static=True)
 
     @abc.abstractmethod
-    def init(self, x0):
+    def init(self, x0: Float[Array, " n_x"]) -> Any:
         """See the class docstring."""
 
     @abc.abstractmethod
-    def step(self, state, t, x):
+    def step(
+        self, state: Any, t: jax.Array, x: Float[Array, " n_x"]
+    ) -> tuple[Any, Float[Array, " n_u"]]:
         """See the class docstring."""

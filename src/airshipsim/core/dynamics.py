@@ -36,7 +36,11 @@ for the added-mass terms; air data, gravity and wind are uniform over the vehicl
 the centre of volume (the CG for a vehicle without envelope).
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
+
+from typing import TYPE_CHECKING, cast
 
 import jax
 import jax.numpy as jnp
@@ -46,6 +50,15 @@ from airshipsim.forces.aerostatics import buoyancy_wrench, fluid_acceleration_wr
 from airshipsim.forces.context import FlightState
 from airshipsim.frames import dot, matvec, quat_rate, quat_to_dcm, skew
 from airshipsim.state import RIGID_BODY_LAYOUT
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
+
+    from airshipsim.core.model import Model
+    from airshipsim.core.variable_mass import MassState
+    from airshipsim.environment.environment import Environment
 
 __all__ = [
     "derivatives",
@@ -63,7 +76,7 @@ __all__ = [
 PLANAR_DOF = (0, 1, 5)  # u, v, r: the velocities of the planar 3-DOF model (seed 000)
 
 
-def coriolis_matrix(M, nu):
+def coriolis_matrix(M: Float[Array, "6 6"], nu: Float[Array, " 6"]) -> Float[Array, "6 6"]:
     """Kirchhoff Coriolis-centripetal matrix of a symmetric 6x6 mass matrix.
 
     ``C(nu) = [[0, -S(M11 v + M12 w)], [-S(M11 v + M12 w), -S(M21 v + M22 w)]]``
@@ -76,7 +89,7 @@ def coriolis_matrix(M, nu):
     return jnp.block([[zero, -skew(p1)], [-skew(p1), -skew(p2)]])
 
 
-def coriolis_force(M, nu):
+def coriolis_force(M: Float[Array, "6 6"], nu: Float[Array, " 6"]) -> Float[Array, " 6"]:
     """``C(nu) @ nu`` without forming the matrix: ``[w x p1, v x p1 + w x p2]``.
 
     ``p1 = M11 v + M12 w`` is the linear and ``p2 = M21 v + M22 w`` the angular momentum
@@ -98,7 +111,13 @@ def coriolis_force(M, nu):
     )
 
 
-def flight_state(t, x, u, model, env):
+def flight_state(
+    t: ArrayLike,
+    x: Float[Array, " n_x"],
+    u: Float[Array, " n_u"],
+    model: Model,
+    env: Environment,
+) -> tuple[FlightState, Float[Array, " 6"], Float[Array, " 3"]]:
     """The shared ``FlightState`` and the wind terms at one instant.
 
     Returns
@@ -124,8 +143,9 @@ def flight_state(t, x, u, model, env):
     # data of an airship are referenced.
     p_b_n = p_n + matvec(R_nb, model.r_b)
     altitude = -p_b_n[2]
-    air = env.atmosphere(altitude)
-    g = env.gravity(altitude)
+    # Environment declares atmosphere and gravity as eqx.Module (callable modules).
+    air = env.atmosphere(altitude)  # type: ignore[operator]
+    g = env.gravity(altitude)  # type: ignore[operator]
     v_wind_n, a_wind_n = env.wind(t, p_b_n)
     v_c_b = matvec(R_nb.T, v_wind_n)
     a_wind_b = matvec(R_nb.T, a_wind_n)
@@ -135,11 +155,12 @@ def flight_state(t, x, u, model, env):
     p_b_dot_n = matvec(R_nb, nu[:3] + jnp.cross(nu[3:], model.r_b))
     seen_n = env.wind.rate_along(t, p_b_n, p_b_dot_n)
     nu_c_dot = jnp.concatenate([matvec(R_nb.T, seen_n) - jnp.cross(nu[3:], v_c_b), jnp.zeros(3)])
-    state = FlightState(t, x, u, R_nb, nu, nu_r, air, g, altitude, p_n, env)
+    # t may be a Python float (FlightState.t is declared a jax.Array).
+    state = FlightState(t, x, u, R_nb, nu, nu_r, air, g, altitude, p_n, env)  # type: ignore[arg-type]
     return state, nu_c_dot, a_wind_b
 
 
-def planar_accelerations(M, tau):
+def planar_accelerations(M: Float[Array, "6 6"], tau: Float[Array, " 6"]) -> Float[Array, " 6"]:
     """``nu_dot`` of the planar restriction: ``M_PP [u, v, r]_dot = tau_P``, the rest zero.
 
     Parameters
@@ -157,7 +178,7 @@ def planar_accelerations(M, tau):
     return jnp.zeros(6, dtype=a.dtype).at[P].set(a)
 
 
-def solve_3x3(A, b):
+def solve_3x3(A: Float[Array, "3 3"], b: Float[Array, " 3"]) -> Float[Array, " 3"]:
     """``A^-1 b`` of a non-singular 3x3 system by Cramer's rule.
 
     Elementwise arithmetic only, so that under ``vmap`` over thousands of vehicles it fuses
@@ -172,7 +193,7 @@ def solve_3x3(A, b):
     return jnp.stack(dots) / det
 
 
-def require_planar(x, where: str = "initial state") -> None:
+def require_planar(x: npt.ArrayLike, where: str = "initial state") -> None:
     """Raise ``ValueError`` unless ``x`` is a planar state: level (roll = pitch = 0, i.e.
     ``q1 = q2 = 0``) with ``w = p = q = 0`` (to 1e-12)."""
     x = np.asarray(x, dtype=float)
@@ -187,7 +208,14 @@ def require_planar(x, where: str = "initial state") -> None:
         )
 
 
-def _evaluate(t, x, u, model, env, tau_extra=None):
+def _evaluate(
+    t: ArrayLike,
+    x: Float[Array, " n_x"],
+    u: Float[Array, " n_u"],
+    model: Model,
+    env: Environment,
+    tau_extra: ArrayLike | None = None,
+) -> tuple[dict[str, Float[Array, " 6"]], MassState | None]:
     """Every wrench of the momentum equation and, with varying mass, the ``MassState``."""
     s, nu_c_dot, a_wind_b = flight_state(t, x, u, model, env)
     vm = model.variable_mass
@@ -221,7 +249,14 @@ def _evaluate(t, x, u, model, env, tau_extra=None):
     return tau, ms
 
 
-def wrenches(t, x, u, model, env, tau_extra=None):
+def wrenches(
+    t: ArrayLike,
+    x: Float[Array, " n_x"],
+    u: Float[Array, " n_u"],
+    model: Model,
+    env: Environment,
+    tau_extra: ArrayLike | None = None,
+) -> dict[str, Float[Array, " 6"]]:
     """Every contribution to the right-hand side of the momentum equation [N, N m].
 
     Returns
@@ -238,14 +273,27 @@ def wrenches(t, x, u, model, env, tau_extra=None):
     return _evaluate(t, x, u, model, env, tau_extra)[0]
 
 
-def mass_state(t, x, u, model, env):
+def mass_state(
+    t: ArrayLike,
+    x: Float[Array, " n_x"],
+    u: Float[Array, " n_u"],
+    model: Model,
+    env: Environment,
+) -> MassState:
     """The ``MassState`` (mass, CG, ``M_RB``, superpressure ...) of a varying-mass vehicle."""
     if model.variable_mass is None:
         raise ValueError(f"vehicle {model.name!r} has no varying mass")
-    return _evaluate(t, x, u, model, env)[1]
+    return cast("MassState", _evaluate(t, x, u, model, env)[1])  # not None with variable_mass
 
 
-def derivatives(t, x, u, model, env, tau_extra=None):
+def derivatives(
+    t: ArrayLike,
+    x: Float[Array, " n_x"],
+    u: Float[Array, " n_u"],
+    model: Model,
+    env: Environment,
+    tau_extra: ArrayLike | None = None,
+) -> Float[Array, " n_x"]:
     """State derivative ``x_dot`` of the vehicle: the only right-hand side in airshipsim.
 
     Parameters

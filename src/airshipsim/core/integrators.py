@@ -12,11 +12,13 @@ beyond its divergence limit, see ``StateLayout.divergence_scales``) freezes the 
 the step and the state index, which ``simulate`` turns into a status message.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import partial
-from typing import Any, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import diffrax
 import jax
@@ -25,6 +27,16 @@ from jax import lax
 
 from airshipsim.core.dynamics import derivatives
 from airshipsim.frames import dot
+
+if TYPE_CHECKING:
+    from collections.abc import Callable
+
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
+
+    from airshipsim.core.controller import Controller
+    from airshipsim.core.model import Model
+    from airshipsim.environment.environment import Environment
 
 __all__ = [
     "LoopState",
@@ -47,14 +59,19 @@ ADAPTIVE_SOLVERS = {
 }
 
 
-def normalize_quaternion(x, model):
+def normalize_quaternion(x: Float[Array, " n_x"], model: Model) -> Float[Array, " n_x"]:
     """``x`` with its attitude quaternion scaled to unit norm (after every step)."""
     sl = model.layout.slice("q_nb")
     q = x[sl]
     return x.at[sl].set(q / jnp.sqrt(dot(q, q)))
 
 
-def rk4(f, t, x, dt):
+def rk4(
+    f: Callable[[float | jax.Array, jax.Array], jax.Array],
+    t: float | jax.Array,
+    x: Float[Array, "*fleet n_x"],
+    dt: float | jax.Array,
+) -> Float[Array, "*fleet n_x"]:
     """One classical fourth-order Runge-Kutta step of ``x_dot = f(t, x)`` [state at t + dt].
 
     ``x`` may be one vehicle's state or a whole fleet's ``(N, n_x)``: every stage then
@@ -67,20 +84,44 @@ def rk4(f, t, x, dt):
     return x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
 
 
-def rk4_step(t, x, u, dt, model, env):
+def rk4_step(
+    t: float | jax.Array,
+    x: Float[Array, " n_x"],
+    u: Float[Array, " n_u"],
+    dt: float | jax.Array,
+    model: Model,
+    env: Environment,
+) -> tuple[Float[Array, " n_x"], jax.Array]:
     """One classical fourth-order Runge-Kutta step of ``derivatives`` [state at t + dt]."""
     x_new = rk4(lambda tt, xx: derivatives(tt, xx, u, model, env), t, x, dt)
     return x_new, jnp.asarray(True)
 
 
-def euler_step(t, x, u, dt, model, env):
+def euler_step(
+    t: float | jax.Array,
+    x: Float[Array, " n_x"],
+    u: Float[Array, " n_u"],
+    dt: float | jax.Array,
+    model: Model,
+    env: Environment,
+) -> tuple[Float[Array, " n_x"], jax.Array]:
     """One forward Euler step ``x + dt f(t, x)`` of ``derivatives`` [state at t + dt]."""
     return x + dt * derivatives(t, x, u, model, env), jnp.asarray(True)
 
 
 def adaptive_step(
-    t, x, u, dt, model, env, *, solver="dopri5", rtol=1e-8, atol=1e-10, max_steps=100_000
-):
+    t: float | jax.Array,
+    x: Float[Array, " n_x"],
+    u: Float[Array, " n_u"],
+    dt: float | jax.Array,
+    model: Model,
+    env: Environment,
+    *,
+    solver: str = "dopri5",
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+    max_steps: int = 100_000,
+) -> tuple[Float[Array, " n_x"], jax.Array]:
     """Advance over ``[t, t + dt]`` with an embedded Runge-Kutta pair and PID step control.
 
     Returns the state at ``t + dt`` and whether the solver succeeded.
@@ -126,12 +167,17 @@ class RunSettings:
     divergence_limit: float = 1e8
     control_every: int = 1
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if self.method not in FIXED_STEP and self.method not in ADAPTIVE_SOLVERS:
             allowed = [*FIXED_STEP, *ADAPTIVE_SOLVERS]
             raise ValueError(f"method must be one of {allowed}, got {self.method!r}")
 
-    def step_function(self):
+    def step_function(
+        self,
+    ) -> Callable[
+        [float | jax.Array, jax.Array, jax.Array, float | jax.Array, Model, Environment],
+        tuple[jax.Array, jax.Array],
+    ]:
         """``(t, x, u, dt, model, env) -> (x_next, ok)`` of the method."""
         if self.method in FIXED_STEP:
             return FIXED_STEP[self.method]
@@ -170,7 +216,9 @@ class LoopState(NamedTuple):
     rejected_x: jax.Array
 
 
-def initial_carry(model, x0, controller) -> LoopState:
+def initial_carry(
+    model: Model, x0: Float[Array, " n_x"], controller: Controller | None
+) -> LoopState:
     """Loop state at the start: nothing failed, zero inputs held."""
     c_state = None if controller is None else controller.init(x0)
     minus_one = jnp.asarray(-1)
@@ -179,7 +227,17 @@ def initial_carry(model, x0, controller) -> LoopState:
     )
 
 
-def advance(carry, first_step, model, env, t0, dt, schedule, controller, settings):
+def advance(
+    carry: LoopState,
+    first_step: int | jax.Array,
+    model: Model,
+    env: Environment,
+    t0: float | jax.Array,
+    dt: float | jax.Array,
+    schedule: Callable[[jax.Array], ArrayLike] | None,
+    controller: Controller | None,
+    settings: RunSettings,
+) -> tuple[LoopState, Float[Array, "n_saves n_x"], Float[Array, "n_saves n_u"]]:
     """Integrate ``n_saves * save_every`` steps from global step ``first_step``; pure.
 
     Parameters
@@ -204,7 +262,7 @@ def advance(carry, first_step, model, env, t0, dt, schedule, controller, setting
     limits = settings.divergence_limit * jnp.asarray(model.layout.divergence_scales)
     adaptive = settings.method not in FIXED_STEP
 
-    def one_step(carry, i):
+    def one_step(carry: LoopState, i: jax.Array) -> tuple[LoopState, jax.Array]:
         x, c_state, u_held, fail_step, fail_index, fail_x = carry
         t = t0 + i * dt
         if controller is None:
@@ -250,7 +308,7 @@ def advance(carry, first_step, model, env, t0, dt, schedule, controller, setting
 SEQUENTIAL_BUFFER_BYTES = 512
 
 
-def _saves_per_pack(n_x, n_u, n_saves):
+def _saves_per_pack(n_x: int, n_u: int, n_saves: int) -> int:
     """Saved samples written per iteration of the outer loop.
 
     XLA's CPU runtime runs a loop body thunk by thunk in order only if every buffer it
@@ -266,7 +324,15 @@ def _saves_per_pack(n_x, n_u, n_saves):
     return int(max(1, min(SEQUENTIAL_BUFFER_BYTES // per_sample, n_saves)))
 
 
-def _first_divergence(carry, xs, us, x_start, first_step, limits, save_every):
+def _first_divergence(
+    carry: LoopState,
+    xs: Float[Array, "n_saves n_x"],
+    us: Float[Array, "n_saves n_u"],
+    x_start: Float[Array, " n_x"],
+    first_step: int | jax.Array,
+    limits: Float[Array, " n_x"],
+    save_every: int,
+) -> tuple[LoopState, Float[Array, "n_saves n_x"], Float[Array, "n_saves n_u"]]:
     """Find the first saved state beyond the limits (or NaN) and freeze the run before it.
 
     Checking the saved states once after the loop instead of every step inside it takes a

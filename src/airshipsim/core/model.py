@@ -6,9 +6,12 @@ rebuilds the derived matrices from changed primitive parameters with JAX, so gra
 with respect to mass, CG or inertia flow through it.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 import dataclasses
+from typing import TYPE_CHECKING, Any, overload
 
 import equinox as eqx
 import jax
@@ -17,6 +20,11 @@ import jax.numpy as jnp
 from airshipsim.core.variable_mass import VariableMass
 from airshipsim.frames import array_module, transport_mass_matrix
 from airshipsim.state import RIGID_BODY_LAYOUT, StateLayout
+
+if TYPE_CHECKING:
+    import numpy as np
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
 
 __all__ = ["Lags", "Model", "ModelOptions", "rigid_body_mass_matrix"]
 
@@ -45,7 +53,15 @@ class ModelOptions(eqx.Module):
     planar: bool = eqx.field(static=True, default=False)
 
 
-def rigid_body_mass_matrix(mass, r_g, inertia_g):
+@overload
+def rigid_body_mass_matrix(mass: jax.Array, r_g: ArrayLike, inertia_g: ArrayLike) -> jax.Array: ...
+@overload
+def rigid_body_mass_matrix(
+    mass: ArrayLike, r_g: ArrayLike, inertia_g: ArrayLike
+) -> jax.Array | np.ndarray: ...
+def rigid_body_mass_matrix(
+    mass: ArrayLike, r_g: ArrayLike, inertia_g: ArrayLike
+) -> jax.Array | np.ndarray:
     """Generalized rigid-body mass matrix ``M_RB`` about the origin (Fossen 2021, eq. 3.44).
 
     Parameters
@@ -83,11 +99,13 @@ class Lags(eqx.Module):
     rate: jax.Array
     input_index: tuple = eqx.field(static=True)
 
-    def effective_inputs(self, u, a):
+    def effective_inputs(
+        self, u: Float[Array, " n_u"], a: Float[Array, " n_lags"]
+    ) -> Float[Array, " n_u"]:
         """The inputs the force models see: the actuator positions ``a`` replace commands."""
         return u.at[jnp.asarray(self.input_index)].set(a)
 
-    def rates(self, u, a):
+    def rates(self, u: Float[Array, " n_u"], a: Float[Array, " n_lags"]) -> Float[Array, " n_lags"]:
         """``a_dot`` [input unit / s]."""
         command = u[jnp.asarray(self.input_index)]
         return jnp.clip((command - a) / self.tau, -self.rate, self.rate)
@@ -155,7 +173,7 @@ class Model(eqx.Module):
     initial_extra: jax.Array = eqx.field(default_factory=lambda: jnp.zeros(0))
 
     @property
-    def mass_matrix(self):
+    def mass_matrix(self) -> Float[Array, "6 6"]:
         """``M_RB + M_A`` about the origin, shape (6, 6)."""
         return self.M_RB + self.M_A
 
@@ -169,11 +187,11 @@ class Model(eqx.Module):
         """Length of the input vector."""
         return len(self.input_names)
 
-    def with_options(self, **changes) -> Model:
+    def with_options(self, **changes: Any) -> Model:
         """A copy with changed ``ModelOptions`` fields, e.g. ``model.with_options(planar=True)``."""
         return dataclasses.replace(self, options=dataclasses.replace(self.options, **changes))
 
-    def replace(self, **changes) -> Model:
+    def replace(self, **changes: Any) -> Model:
         """A copy with changed fields (mass, r_g, inertia_g, volume, r_b, M_A, forces...).
 
         ``M_RB`` and ``M_inv`` are recomputed from the mass primitives, with JAX when a

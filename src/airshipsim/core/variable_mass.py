@@ -27,9 +27,11 @@ temperature at the centre of volume (no superheat); flows are the capacities tim
 independent of the pressure difference; a ballonet's air sits at a fixed point.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import equinox as eqx
 import jax
@@ -37,16 +39,37 @@ import jax.numpy as jnp
 
 from airshipsim.frames import force_wrench, matvec, transport_mass_matrix
 
+if TYPE_CHECKING:
+    from typing import Protocol
+
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
+
+    from airshipsim.environment.atmosphere import Air
+
+    class _RigidBody(Protocol):
+        """What ``VariableMass.evaluate`` reads of the ``Model`` (not imported: a cycle)."""
+
+        @property
+        def mass(self) -> jax.Array: ...
+        @property
+        def r_g(self) -> jax.Array: ...
+        @property
+        def M_RB(self) -> jax.Array: ...
+
+
 __all__ = ["VariableMass", "Tanks", "PressureSystem", "MovingMasses", "MassState"]
 
 
-def _point_mass_matrix(mass, r):
+def _point_mass_matrix(mass: ArrayLike, r: Float[Array, " 3"]) -> Float[Array, "6 6"]:
     """6x6 mass matrix about the origin of a point mass at ``r`` [m]."""
     M_P = jnp.diag(jnp.concatenate([jnp.full(3, 1.0), jnp.zeros(3)])) * mass
     return transport_mass_matrix(M_P, r)
 
 
-def _flux_wrench(mdot, r, v):
+def _flux_wrench(
+    mdot: Float[Array, " n"], r: Float[Array, "n 3"], v: Float[Array, "n 3"]
+) -> Float[Array, " 6"]:
     """``mdot [v, r x v]`` for each of ``n`` flows: mdot (n,), r (n, 3), v (n, 3)."""
     return jnp.sum(jax.vmap(lambda m, p, w: force_wrench(m * w, p))(mdot, r, v), axis=0)
 
@@ -70,7 +93,7 @@ class Tanks(eqx.Module):
     exit_velocity: jax.Array  # (n, 3)
     feeds: tuple  # per tank, a tuple of forces.propulsion.Thruster
 
-    def rates(self, m, u):
+    def rates(self, m: Float[Array, " n"], u: Float[Array, " n_u"]) -> Float[Array, " n"]:
         """``mdot`` (n,) [kg/s], zero once a tank is dry."""
         draw = [
             self.burn_rate[i] + self.sfc[i] * sum((jnp.abs(t.thrust(u)) for t in fed), 0.0)
@@ -78,7 +101,7 @@ class Tanks(eqx.Module):
         ]
         return jnp.where(m > 0.0, -jnp.stack(draw), 0.0)
 
-    def starve(self, u, m):
+    def starve(self, u: Float[Array, " n_u"], m: Float[Array, " n"]) -> Float[Array, " n_u"]:
         """Inputs with the thrust commands of dry tanks' thrusters set to zero."""
         for i, fed in enumerate(self.feeds):
             for t in fed:
@@ -113,17 +136,21 @@ class PressureSystem(eqx.Module):
     blower_index: tuple = eqx.field(static=True)
     valve_index: tuple = eqx.field(static=True)
 
-    def superpressure(self, m_gas, m_air, air):
+    def superpressure(
+        self, m_gas: Float[Array, ""], m_air: Float[Array, " n"], air: Air
+    ) -> Float[Array, ""]:
         """Gas pressure above ambient [Pa]."""
         p = (m_gas * self.R_gas + jnp.sum(m_air) * self.R_air) * air.temperature / self.volume
         return p - air.pressure
 
-    def ballonet_volumes(self, m_gas, m_air, air):
+    def ballonet_volumes(
+        self, m_gas: Float[Array, ""], m_air: Float[Array, " n"], air: Air
+    ) -> Float[Array, " n"]:
         """Air volume of each ballonet [m^3]."""
         p = air.pressure + self.superpressure(m_gas, m_air, air)
         return m_air * self.R_air * air.temperature / p
 
-    def equilibrium_air(self, m_gas, air):
+    def equilibrium_air(self, m_gas: ArrayLike, air: Air) -> Float[Array, " n"]:
         """Ballonet air [kg] (n,) that holds the set point, shared by capacity, within [0, full].
 
         ``p = p_amb + dp_set``: the gas takes ``m_gas R_gas T / p``, the air the rest of the
@@ -134,7 +161,13 @@ class PressureSystem(eqx.Module):
         v_air = jnp.clip(self.volume - m_gas * self.R_gas * T / p, 0.0, jnp.sum(self.volume_max))
         return v_air * self.volume_max / jnp.sum(self.volume_max) * p / (self.R_air * T)
 
-    def rates(self, m_gas, m_air, u, air):
+    def rates(
+        self,
+        m_gas: Float[Array, ""],
+        m_air: Float[Array, " n"],
+        u: Float[Array, " n_u"],
+        air: Air,
+    ) -> tuple[Float[Array, ""], Float[Array, " n"], Float[Array, " n"], Float[Array, ""]]:
         """``(mdot_gas, mdot_in (n,), mdot_out (n,), superpressure)`` [kg/s, Pa]."""
         T = air.temperature
         dp = self.superpressure(m_gas, m_air, air)
@@ -183,7 +216,9 @@ class MovingMasses(eqx.Module):
         """Servo masses have 6 states each."""
         return 6 * sum(self.servo)
 
-    def kinematics(self, x_m, u):
+    def kinematics(
+        self, x_m: Float[Array, " n_x_m"], u: Float[Array, " n_u"]
+    ) -> tuple[Float[Array, "n 3"], Float[Array, "n 3"], Float[Array, "n 3"], jax.Array]:
         """``(d, d', d'')`` each (n, 3), and the servo states' rates (6 per servo mass)."""
         d, v, a, rates = [], [], [], []
         k = 0
@@ -203,7 +238,13 @@ class MovingMasses(eqx.Module):
         rate = jnp.concatenate(rates) if rates else jnp.zeros(0)
         return jnp.stack(d), jnp.stack(v), jnp.stack(a), rate
 
-    def wrench(self, r, v_rel, a_rel, omega):
+    def wrench(
+        self,
+        r: Float[Array, "n 3"],
+        v_rel: Float[Array, "n 3"],
+        a_rel: Float[Array, "n 3"],
+        omega: Float[Array, " 3"],
+    ) -> Float[Array, " 6"]:
         """``-sum m_j [a_j, r_j x a_j]``, ``a_j = 2 omega x r_j' + r_j''`` [N, N m]."""
         a = 2.0 * jnp.cross(omega, v_rel) + a_rel
         return -_flux_wrench(self.mass, r, a)
@@ -239,13 +280,23 @@ class VariableMass(eqx.Module):
         """Number of fixed-place elements of varying mass."""
         return self.m0.shape[0]
 
-    def effective_inputs(self, u, x):
+    def effective_inputs(
+        self, u: Float[Array, " n_u"], x: Float[Array, " n_x"]
+    ) -> Float[Array, " n_u"]:
         """Thrust commands of thrusters fed by dry tanks set to zero."""
         if self.tanks is None:
             return u
         return self.tanks.starve(u, x[slice(*self.block)][: self.n_tanks])
 
-    def evaluate(self, x, u, model, air, nu, v_wind_b):
+    def evaluate(
+        self,
+        x: Float[Array, " n_x"],
+        u: Float[Array, " n_u"],
+        model: _RigidBody,
+        air: Air,
+        nu: Float[Array, " 6"],
+        v_wind_b: Float[Array, " 3"],
+    ) -> MassState:
         """The ``MassState`` at state ``x``, inputs ``u`` and air data ``air``."""
         xm = x[slice(*self.block)]
         m_e = xm[: self.n_elements]

@@ -1,5 +1,7 @@
 """Environment models: atmosphere, gravity and wind."""
 
+from __future__ import annotations
+
 from airshipsim.environment.atmosphere import (
     Air,
     ConstantDensityAtmosphere,

@@ -19,10 +19,17 @@ Assumptions
   the range, and only for concrete input; otherwise the end layers are extended.
 """
 
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, TypeVar
+
 import equinox as eqx
 import jax
 import jax.numpy as jnp
 import numpy as np
+
+if TYPE_CHECKING:
+    from jax.typing import ArrayLike
 
 EARTH_RADIUS = 6356766.0  # r0 [m], the standard's effective Earth radius
 G0 = 9.80665  # standard gravity [m/s^2]
@@ -48,7 +55,7 @@ MOLECULAR_WEIGHT_RATIO = np.array(
 )  # fmt: skip
 
 
-def _layer_base_values():
+def _layer_base_values() -> tuple[np.ndarray, np.ndarray]:
     """Base temperature [K] and pressure [Pa] of each layer, from the layer equations."""
     temperature, pressure = [T_SEA_LEVEL], [P_SEA_LEVEL]
     for dh, lapse in zip(np.diff(LAYER_BASE_ALTITUDE), LAYER_LAPSE_RATE[:-1], strict=True):
@@ -63,6 +70,9 @@ def _layer_base_values():
 
 
 LAYER_BASE_TEMPERATURE, LAYER_BASE_PRESSURE = _layer_base_values()
+
+# An altitude or a temperature: a float, a NumPy or a JAX array, returned as the same kind.
+_Value = TypeVar("_Value", float, np.ndarray, jax.Array)
 
 
 class Air(eqx.Module):
@@ -89,28 +99,28 @@ class Air(eqx.Module):
     viscosity: jax.Array
 
 
-def geopotential_altitude(h):
+def geopotential_altitude(h: _Value) -> _Value:
     """Geopotential altitude H [m'] of geometric altitude h [m]: H = r0 h / (r0 + h)."""
     return EARTH_RADIUS * h / (EARTH_RADIUS + h)
 
 
-def geometric_altitude(H):
+def geometric_altitude(H: _Value) -> _Value:
     """Geometric altitude h [m] of geopotential altitude H [m']: h = r0 H / (r0 - H)."""
     return EARTH_RADIUS * H / (EARTH_RADIUS - H)
 
 
-def sutherland_viscosity(temperature):
+def sutherland_viscosity(temperature: _Value) -> _Value:
     """Dynamic viscosity [Pa s] of air at ``temperature`` [K] by Sutherland's law."""
     return SUTHERLAND_BETA * temperature**1.5 / (temperature + SUTHERLAND_S)
 
 
-def _as_float(x):
+def _as_float(x: ArrayLike) -> jax.Array:
     """``x`` as a floating-point jax array (integers become float64)."""
     x = jnp.asarray(x)
     return x.astype(jnp.result_type(x, float))
 
 
-def _select_layer(geopotential, per_layer):
+def _select_layer(geopotential: jax.Array, per_layer: np.ndarray) -> jax.Array:
     """``per_layer[k]`` of the layer containing ``geopotential`` (first and last extended).
 
     Written as a sum of masked constants rather than ``searchsorted`` + gather: it is
@@ -124,7 +134,7 @@ def _select_layer(geopotential, per_layer):
     return value
 
 
-def _molecular_weight_ratio(h):
+def _molecular_weight_ratio(h: jax.Array) -> jax.Array:
     """Table 8 M/M0 at geometric h [m], linear between entries, 1 below 80 km.
 
     A piecewise-linear function as a sum of ramps ``c_k max(0, h - h_k)``: the same line
@@ -139,7 +149,7 @@ def _molecular_weight_ratio(h):
     return ratio
 
 
-def _standard_air(h, temperature_offset):
+def _standard_air(h: ArrayLike, temperature_offset: ArrayLike) -> Air:
     """US 1976 air at geometric altitude h [m] with offset dT [K]; no range check."""
     h = _as_float(h)
     geopotential = geopotential_altitude(h)
@@ -180,7 +190,7 @@ class StandardAtmosphere(eqx.Module):
 
     temperature_offset: float = 0.0
 
-    def __call__(self, h) -> Air:
+    def __call__(self, h: ArrayLike) -> Air:
         """Air at geometric altitude ``h`` [m] (scalar or array)."""
         return _standard_air(h, self.temperature_offset)
 
@@ -202,7 +212,7 @@ class ConstantDensityAtmosphere(eqx.Module):
     temperature: float = T_SEA_LEVEL
     pressure: float = P_SEA_LEVEL
 
-    def __call__(self, h) -> Air:
+    def __call__(self, h: ArrayLike) -> Air:
         """The same air at every geometric altitude ``h`` [m], broadcast to its shape."""
         shape = jnp.shape(h)
         temperature = jnp.broadcast_to(_as_float(self.temperature), shape)
@@ -215,7 +225,7 @@ class ConstantDensityAtmosphere(eqx.Module):
         )
 
 
-def isa(h, temperature_offset=0.0) -> Air:
+def isa(h: ArrayLike, temperature_offset: ArrayLike = 0.0) -> Air:
     """US Standard Atmosphere 1976 at geometric altitude ``h`` [m].
 
     Parameters

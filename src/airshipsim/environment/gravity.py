@@ -7,8 +7,14 @@ and Coriolis) is not modelled.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import equinox as eqx
 import jax.numpy as jnp
+
+if TYPE_CHECKING:
+    import jax
+    from jax.typing import ArrayLike
 
 __all__ = ["ConstantGravity", "InverseSquareGravity", "STANDARD_GRAVITY"]
 
@@ -20,7 +26,7 @@ class ConstantGravity(eqx.Module):
 
     g: float = STANDARD_GRAVITY
 
-    def __call__(self, h):
+    def __call__(self, h: ArrayLike) -> jax.Array:
         """Gravitational acceleration [m/s^2] at geometric altitude ``h`` [m]."""
         return jnp.full(jnp.shape(h), self.g, dtype=jnp.result_type(float))
 
@@ -39,7 +45,7 @@ class InverseSquareGravity(eqx.Module):
     mu: float = 3.986004418e14
     radius: float = 6_371_008.8
 
-    def __call__(self, h):
+    def __call__(self, h: ArrayLike) -> jax.Array:
         """Gravitational acceleration [m/s^2] at geometric altitude ``h`` [m]."""
         r = self.radius + jnp.asarray(h, dtype=jnp.result_type(float))
         return self.mu / (r * r)

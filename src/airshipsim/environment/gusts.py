@@ -14,7 +14,12 @@ References
   (discrete "1-cosine" gusts and gust tuning).
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 import equinox as eqx
 import jax
@@ -23,13 +28,18 @@ import numpy as np
 
 from airshipsim.environment.wind import Wind
 
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
+
 __all__ = ["DiscreteGust", "one_minus_cosine"]
 
 _SHAPES = ("ramp", "full")
 _FRAMES = ("space", "time")
 
 
-def one_minus_cosine(x, length, shape="ramp"):
+def one_minus_cosine(x: ArrayLike, length: ArrayLike, shape: str = "ramp") -> jax.Array:
     r"""Normalized 1-cosine gust profile ``f(x)``, so the gust speed is ``V_m f(x)``.
 
     .. math::
@@ -61,7 +71,9 @@ def one_minus_cosine(x, length, shape="ramp"):
     return 0.5 * (1.0 - jnp.cos(jnp.pi * x_clipped / length))
 
 
-def _check_concrete(name, value, ok, problem):
+def _check_concrete(
+    name: str, value: object, ok: Callable[[np.ndarray], object], problem: str
+) -> None:
     """Refuse a bad concrete ``value`` (traced ones, in a sweep or a gradient, pass)."""
     if isinstance(value, jax.core.Tracer):
         return
@@ -133,16 +145,16 @@ class DiscreteGust(Wind):
 
     def __init__(
         self,
-        amplitude,
-        length,
-        direction=(0.0, 0.0, -1.0),
+        amplitude: ArrayLike,
+        length: ArrayLike,
+        direction: npt.ArrayLike = (0.0, 0.0, -1.0),
         *,
-        shape="ramp",
-        frame="space",
-        travel_direction=(1.0, 0.0, 0.0),
-        start=(0.0, 0.0, 0.0),
-        speed=None,
-        start_time=0.0,
+        shape: str = "ramp",
+        frame: str = "space",
+        travel_direction: npt.ArrayLike = (1.0, 0.0, 0.0),
+        start: npt.ArrayLike = (0.0, 0.0, 0.0),
+        speed: ArrayLike | None = None,
+        start_time: ArrayLike = 0.0,
     ):
         if shape not in _SHAPES:
             raise ValueError(f"shape must be one of {_SHAPES}, got {shape!r}")
@@ -165,12 +177,12 @@ class DiscreteGust(Wind):
         self.speed = jnp.asarray(0.0 if speed is None else speed, dtype=float)
         self.start_time = jnp.asarray(start_time, dtype=float)
 
-    def penetration(self, t, p_n):
+    def penetration(self, t: ArrayLike, p_n: Float[ArrayLike, " 3"]) -> jax.Array:
         """Distance ``x`` [m] into the gust at time ``t`` [s] and NED position ``p_n`` [m]."""
         if self.frame == "space":
             return self.travel_direction @ (jnp.asarray(p_n, dtype=float) - self.start)
         return self.speed * (jnp.asarray(t, dtype=float) - self.start_time)
 
-    def velocity(self, t, p_n):
+    def velocity(self, t: ArrayLike, p_n: Float[ArrayLike, " 3"]) -> Float[Array, " 3"]:
         f = one_minus_cosine(self.penetration(t, p_n), self.length, self.shape)
         return self.amplitude * f * self.direction

@@ -73,9 +73,11 @@ References
 * E. Catmull and R. Rom, "A class of local interpolating splines", 1974.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import jax
 import jax.numpy as jnp
@@ -83,6 +85,11 @@ import numpy as np
 
 from airshipsim.environment.wind import Wind
 from airshipsim.frames import dot, matvec
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
 
 __all__ = [
     "DrydenParameters",
@@ -129,7 +136,7 @@ class DrydenParameters(NamedTuple):
     L_w: float
 
 
-def _low_altitude(h_ft, w20_ftps):
+def _low_altitude(h_ft: float, w20_ftps: float) -> np.ndarray:
     a = 0.177 + 0.000823 * h_ft
     sigma_w = 0.1 * w20_ftps
     sigma_uv = sigma_w / a**0.4
@@ -137,11 +144,16 @@ def _low_altitude(h_ft, w20_ftps):
     return np.array([sigma_uv, sigma_uv, sigma_w, l_uv, l_uv, h_ft])
 
 
-def _high_altitude(h_ft, sigma_ftps):
+def _high_altitude(h_ft: float, sigma_ftps: float) -> np.ndarray:
     return np.array([sigma_ftps] * 3 + [_HIGH_SCALE_FT] * 3)
 
 
-def dryden_parameters(altitude, w20=None, severity="moderate", sigma=None):
+def dryden_parameters(
+    altitude: float,
+    w20: float | None = None,
+    severity: str | float = "moderate",
+    sigma: float | None = None,
+) -> DrydenParameters:
     """MIL-F-8785C Dryden intensities and scale lengths at an altitude, in SI.
 
     Parameters
@@ -164,6 +176,7 @@ def dryden_parameters(altitude, w20=None, severity="moderate", sigma=None):
     DrydenParameters
         ``(sigma_u, sigma_v, sigma_w [m/s], L_u, L_v, L_w [m])``.
     """
+    w20_kt: float | None
     if isinstance(severity, str):
         if severity not in SEVERITY:
             raise ValueError(f"severity must be one of {tuple(SEVERITY)} or an exceedance")
@@ -175,7 +188,7 @@ def dryden_parameters(altitude, w20=None, severity="moderate", sigma=None):
         poe = min(_POE_SIGMA_FTPS, key=lambda k: abs(np.log(k / poe)))
     h_ft = max(float(altitude) / FOOT, _MIN_FT)
 
-    def low(h):
+    def low(h: float) -> np.ndarray:
         if w20 is not None:
             w20_ftps = float(w20) / FOOT
         elif w20_kt is not None:
@@ -184,7 +197,7 @@ def dryden_parameters(altitude, w20=None, severity="moderate", sigma=None):
             raise ValueError("below 2000 ft give w20 [m/s] or a named severity")
         return _low_altitude(h, w20_ftps)
 
-    def high(h):
+    def high(h: float) -> np.ndarray:
         if sigma is not None:
             s = float(sigma) / FOOT
         else:
@@ -201,7 +214,9 @@ def dryden_parameters(altitude, w20=None, severity="moderate", sigma=None):
     return DrydenParameters(*(float(x) * FOOT for x in values))
 
 
-def dryden_psd(omega, sigma, scale_length, component):
+def dryden_psd(
+    omega: ArrayLike, sigma: ArrayLike, scale_length: ArrayLike, component: str
+) -> jax.Array:
     """One-sided Dryden spectrum ``Phi(Omega)`` [(m/s)^2 / (rad/m)] (MIL-F-8785C form).
 
     ``component`` "u" is longitudinal; "v" and "w" are transverse (the same formula).
@@ -216,7 +231,9 @@ def dryden_psd(omega, sigma, scale_length, component):
     raise ValueError(f"component must be 'u', 'v' or 'w', got {component!r}")
 
 
-def dryden_correlation(xi, sigma, scale_length, component):
+def dryden_correlation(
+    xi: ArrayLike, sigma: float, scale_length: float, component: str
+) -> np.ndarray:
     """Dryden correlation function ``R(xi)`` [(m/s)^2] at separation ``xi`` [m].
 
     ``R_u = sigma^2 exp(-|xi|/L)``; ``R_v = R_w = sigma^2 (1 - |xi|/(2L)) exp(-|xi|/L)``:
@@ -230,7 +247,9 @@ def dryden_correlation(xi, sigma, scale_length, component):
     raise ValueError(f"component must be 'u', 'v' or 'w', got {component!r}")
 
 
-def _catmull_rom_coefficients(components):
+def _catmull_rom_coefficients(
+    components: Float[Array, "3 N"] | Float[np.ndarray, "3 N"],
+) -> Float[Array, "N 12"] | Float[np.ndarray, "N 12"]:
     """(N, 12) coefficients ``[a0, a1, a2, a3]`` (each u, v, w) of the periodic Catmull-Rom
     cubic ``a0 + a1 f + a2 f^2 + a3 f^3`` on interval ``[xi_k, xi_k+1]``, from the nodes
     ``P_k-1 .. P_k+2`` of ``components`` (3, N) (Catmull & Rom 1974)."""
@@ -243,7 +262,14 @@ def _catmull_rom_coefficients(components):
     return xp.transpose(a, (2, 0, 1)).reshape(components.shape[1], 12)
 
 
-def _sample_component(rng_normal, sigma, scale_length, component, n, spacing):
+def _sample_component(
+    rng_normal: Float[np.ndarray, " n"],
+    sigma: float,
+    scale_length: float,
+    component: str,
+    n: int,
+    spacing: float,
+) -> Float[np.ndarray, " n"]:
     """One periodic series with the periodized Dryden covariance (circulant embedding)."""
     period = n * spacing
     lag = np.arange(n) * spacing
@@ -286,13 +312,13 @@ class DrydenTurbulence(Wind):
 
     def __init__(
         self,
-        components,
-        spacing,
-        heading_deg=0.0,
-        origin=(0.0, 0.0, 0.0),
-        advection_speed=0.0,
-        intensities=(np.nan, np.nan, np.nan),
-        scale_lengths=(np.nan, np.nan, np.nan),
+        components: npt.ArrayLike,
+        spacing: ArrayLike,
+        heading_deg: ArrayLike = 0.0,
+        origin: npt.ArrayLike = (0.0, 0.0, 0.0),
+        advection_speed: ArrayLike = 0.0,
+        intensities: npt.ArrayLike = (np.nan, np.nan, np.nan),
+        scale_lengths: npt.ArrayLike = (np.nan, np.nan, np.nan),
     ):
         self.components = jnp.asarray(components, dtype=float)
         if self.components.ndim != 2 or self.components.shape[0] != 3:
@@ -313,21 +339,21 @@ class DrydenTurbulence(Wind):
     @classmethod
     def sample(
         cls,
-        seed,
-        length,
-        altitude=None,
+        seed: int | np.random.SeedSequence | np.random.Generator,
+        length: float,
+        altitude: float | None = None,
         *,
-        w20=None,
-        severity="moderate",
-        sigma=None,
-        intensities=None,
-        scale_lengths=None,
-        spacing=None,
-        heading_deg=0.0,
-        origin=(0.0, 0.0, 0.0),
-        advection_speed=0.0,
-        max_points=2**22,
-    ):
+        w20: float | None = None,
+        severity: str | float = "moderate",
+        sigma: float | None = None,
+        intensities: npt.ArrayLike | None = None,
+        scale_lengths: npt.ArrayLike | None = None,
+        spacing: float | None = None,
+        heading_deg: float = 0.0,
+        origin: npt.ArrayLike = (0.0, 0.0, 0.0),
+        advection_speed: float = 0.0,
+        max_points: int = 2**22,
+    ) -> DrydenTurbulence:
         """Sample a realization from an explicit seed.
 
         Parameters
@@ -381,18 +407,18 @@ class DrydenTurbulence(Wind):
         return cls(comps, spacing, heading_deg, origin, advection_speed, intensities, scale_lengths)
 
     @staticmethod
-    def origin_at(offset, heading_deg=0.0):
+    def origin_at(offset: float, heading_deg: float = 0.0) -> tuple[float, ...]:
         """The field origin ``p0 = -offset e`` [m] that puts ``xi = offset`` at the NED origin
         (a run starts ``offset`` metres along the field), ``e`` at ``heading_deg``."""
         psi = np.deg2rad(heading_deg)
         return tuple(-float(offset) * np.array([np.cos(psi), np.sin(psi), 0.0]))
 
     @property
-    def period(self):
+    def period(self) -> jax.Array:
         """Length of the periodic grid ``N dxi`` [m]."""
         return self.components.shape[1] * self.spacing
 
-    def axes(self):
+    def axes(self) -> Float[Array, "3 3"]:
         """Rows: the NED unit vectors of u (``e``), v (``e_y``, right) and w (down)."""
         psi = jnp.deg2rad(self.heading_deg)
         c, s = jnp.cos(psi), jnp.sin(psi)
@@ -401,13 +427,13 @@ class DrydenTurbulence(Wind):
             [jnp.stack([c, s, zero]), jnp.stack([-s, c, zero]), jnp.stack([zero, zero, one])]
         )
 
-    def along_track(self, t, p_n):
+    def along_track(self, t: ArrayLike, p_n: Float[ArrayLike, " 3"]) -> jax.Array:
         """``xi = e . (p_n - p0) - U_adv t`` [m] (not wrapped)."""
         e = self.axes()[0]
         d = jnp.asarray(p_n, dtype=float) - self.origin
         return dot(e, d) - self.advection_speed * t
 
-    def components_at(self, xi):
+    def components_at(self, xi: ArrayLike) -> Float[Array, " 3"]:
         """(u, v, w) [m/s] at ``xi`` [m]: periodic Catmull-Rom interpolation (C1)."""
         n = self.components.shape[1]
         s = jnp.asarray(xi, dtype=float) / self.spacing
@@ -416,6 +442,6 @@ class DrydenTurbulence(Wind):
         a = self.coefficients[jnp.mod(i0.astype(int), n)].reshape(4, 3)
         return a[0] + f * (a[1] + f * (a[2] + f * a[3]))
 
-    def velocity(self, t, p_n):
+    def velocity(self, t: ArrayLike, p_n: Float[ArrayLike, " 3"]) -> Float[Array, " 3"]:
         t = jnp.asarray(t, dtype=float)
         return matvec(self.axes().T, self.components_at(self.along_track(t, p_n)))

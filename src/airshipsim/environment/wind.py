@@ -12,15 +12,22 @@ derives from it, by forward-mode autodiff (exact, no finite differences):
 Random winds are pre-sampled from an explicit seed, so ``velocity`` stays a pure function.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 import abc
 from collections.abc import Callable
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import equinox as eqx
 import jax
 import jax.numpy as jnp
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
 
 __all__ = ["Wind", "SteadyWind", "UniformWind", "FunctionWind", "CALM"]
 
@@ -37,19 +44,21 @@ class Wind(eqx.Module):
     steady_uniform: ClassVar[bool] = False
 
     @abc.abstractmethod
-    def velocity(self, t, p_n):
+    def velocity(self, t: ArrayLike, p_n: Float[ArrayLike, " 3"]) -> Float[Array, " 3"]:
         """Air velocity NED [m/s] at time ``t`` [s] and NED position ``p_n`` [m]."""
 
-    def partial_t(self, t, p_n):
+    def partial_t(self, t: ArrayLike, p_n: Float[ArrayLike, " 3"]) -> Float[Array, " 3"]:
         """Local time derivative ``dv/dt`` at a fixed point, NED [m/s^2]."""
         t = jnp.asarray(t, dtype=float)
         return jax.jvp(lambda tt: self.velocity(tt, p_n), (t,), (jnp.ones_like(t),))[1]
 
-    def gradient(self, t, p_n):
+    def gradient(self, t: ArrayLike, p_n: Float[ArrayLike, " 3"]) -> Float[Array, "3 3"]:
         """Spatial gradient ``J[i, j] = d v_i / d p_j`` [1/s]."""
         return jax.jacfwd(lambda p: self.velocity(t, p))(jnp.asarray(p_n, dtype=float))
 
-    def rate_along(self, t, p_n, p_dot_n):
+    def rate_along(
+        self, t: ArrayLike, p_n: Float[ArrayLike, " 3"], p_dot_n: Float[ArrayLike, " 3"]
+    ) -> Float[Array, " 3"]:
         """Rate of the wind seen by a point moving with ``p_dot_n``: ``dv/dt + J p_dot`` [m/s^2]."""
         t = jnp.asarray(t, dtype=float)
         p_n = jnp.asarray(p_n, dtype=float)
@@ -59,12 +68,14 @@ class Wind(eqx.Module):
             (jnp.ones_like(t), jnp.asarray(p_dot_n, dtype=float)),
         )[1]
 
-    def __call__(self, t, p_n):
+    def __call__(
+        self, t: ArrayLike, p_n: Float[ArrayLike, " 3"]
+    ) -> tuple[Float[Array, " 3"], Float[Array, " 3"]]:
         """``(v_wind_n [m/s], a_wind_n [m/s^2])``: velocity and air-particle acceleration."""
         v = jnp.asarray(self.velocity(t, p_n), dtype=float)
         return v, self.rate_along(t, p_n, v)
 
-    def velocities_at(self, t, points_n):
+    def velocities_at(self, t: ArrayLike, points_n: Float[ArrayLike, "n 3"]) -> Float[Array, "n 3"]:
         """Air velocities NED [m/s], shape (n, 3), at NED points ``points_n`` (n, 3) [m]."""
         return jax.vmap(lambda p: self(t, p)[0])(jnp.asarray(points_n, dtype=float))
 
@@ -81,21 +92,25 @@ class SteadyWind(Wind):
 
     velocity_n: jax.Array
 
-    def __init__(self, velocity_n=(0.0, 0.0, 0.0)):
+    def __init__(self, velocity_n: npt.ArrayLike = (0.0, 0.0, 0.0)):
         self.velocity_n = jnp.asarray(velocity_n, dtype=float).reshape(3)
 
     steady_uniform: ClassVar[bool] = True
 
-    def velocity(self, t, p_n):
+    def velocity(self, t: ArrayLike, p_n: Float[ArrayLike, " 3"]) -> Float[Array, " 3"]:
         return self.velocity_n
 
-    def rate_along(self, t, p_n, p_dot_n):
+    def rate_along(
+        self, t: ArrayLike, p_n: Float[ArrayLike, " 3"], p_dot_n: Float[ArrayLike, " 3"]
+    ) -> Float[Array, " 3"]:
         return jnp.zeros(3)
 
-    def __call__(self, t, p_n):
+    def __call__(
+        self, t: ArrayLike, p_n: Float[ArrayLike, " 3"]
+    ) -> tuple[Float[Array, " 3"], Float[Array, " 3"]]:
         return self.velocity_n, jnp.zeros(3)
 
-    def velocities_at(self, t, points_n):
+    def velocities_at(self, t: ArrayLike, points_n: Float[ArrayLike, "n 3"]) -> Float[Array, "n 3"]:
         return jnp.broadcast_to(self.velocity_n, jnp.shape(points_n))
 
 
@@ -104,7 +119,7 @@ class FunctionWind(Wind):
 
     function: Callable = eqx.field(static=True)
 
-    def velocity(self, t, p_n):
+    def velocity(self, t: ArrayLike, p_n: Float[ArrayLike, " 3"]) -> Float[Array, " 3"]:
         return jnp.asarray(self.function(t, p_n), dtype=float).reshape(3)
 
 
@@ -119,7 +134,7 @@ class UniformWind(Wind):
 
     velocity_n: Callable = eqx.field(static=True)
 
-    def velocity(self, t, p_n):
+    def velocity(self, t: ArrayLike, p_n: Float[ArrayLike, " 3"]) -> Float[Array, " 3"]:
         return jnp.asarray(self.velocity_n(jnp.asarray(t, dtype=float)), dtype=float).reshape(3)
 
 

@@ -31,7 +31,12 @@ References
   ``speed_ref = W20`` at ``height_ref = 20 ft``.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
+
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
 
 import jax
 import jax.numpy as jnp
@@ -44,6 +49,11 @@ from airshipsim.environment.turbulence import (
     dryden_psd,
 )
 from airshipsim.environment.wind import Wind
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
 
 __all__ = [
     "DiscreteGust",
@@ -62,7 +72,7 @@ __all__ = [
 VON_KARMAN_CONSTANT = 0.41  # kappa [-]; published values range 0.35-0.43 (Stull 1988 §9.7)
 
 
-def horizontal_direction(direction_deg):
+def horizontal_direction(direction_deg: ArrayLike) -> Float[Array, " 3"]:
     """NED unit vector ``(cos psi, sin psi, 0)`` of the direction ``psi`` [deg] clockwise
     from north (0 = north, 90 = east)."""
     psi = jnp.deg2rad(jnp.asarray(direction_deg, dtype=float))
@@ -110,21 +120,28 @@ class PowerLawProfile(Wind):
     direction_deg: jax.Array
     h0: jax.Array
 
-    def __init__(self, speed_ref, height_ref, exponent, direction_deg=0.0, h0=0.0):
+    def __init__(
+        self,
+        speed_ref: ArrayLike,
+        height_ref: ArrayLike,
+        exponent: ArrayLike,
+        direction_deg: ArrayLike = 0.0,
+        h0: ArrayLike = 0.0,
+    ):
         self.speed_ref = jnp.asarray(speed_ref, dtype=float)
         self.height_ref = jnp.asarray(height_ref, dtype=float)
         self.exponent = jnp.asarray(exponent, dtype=float)
         self.direction_deg = jnp.asarray(direction_deg, dtype=float)
         self.h0 = jnp.asarray(h0, dtype=float)
 
-    def speed(self, h):
+    def speed(self, h: ArrayLike) -> jax.Array:
         """Wind speed ``u(h)`` [m/s] at altitude ``h`` [m] (0 at and below ``h0``)."""
         z = jnp.asarray(h, dtype=float) - self.h0
         above = z > 0.0
         z_safe = jnp.where(above, z, self.height_ref)  # keeps the unused branch finite
         return jnp.where(above, self.speed_ref * (z_safe / self.height_ref) ** self.exponent, 0.0)
 
-    def velocity(self, t, p_n):
+    def velocity(self, t: ArrayLike, p_n: Float[ArrayLike, " 3"]) -> Float[Array, " 3"]:
         return self.speed(-jnp.asarray(p_n, dtype=float)[2]) * horizontal_direction(
             self.direction_deg
         )
@@ -180,14 +197,14 @@ class LogProfile(Wind):
 
     def __init__(
         self,
-        roughness_length,
-        direction_deg=0.0,
+        roughness_length: ArrayLike,
+        direction_deg: ArrayLike = 0.0,
         *,
-        friction_velocity=None,
-        speed_ref=None,
-        height_ref=None,
-        karman=VON_KARMAN_CONSTANT,
-        displacement=0.0,
+        friction_velocity: ArrayLike | None = None,
+        speed_ref: ArrayLike | None = None,
+        height_ref: ArrayLike | None = None,
+        karman: ArrayLike = VON_KARMAN_CONSTANT,
+        displacement: ArrayLike = 0.0,
     ):
         if (friction_velocity is None) == (speed_ref is None):
             raise ValueError("give exactly one of friction_velocity or speed_ref (+ height_ref)")
@@ -204,7 +221,7 @@ class LogProfile(Wind):
             friction_velocity = self.karman * jnp.asarray(speed_ref, dtype=float) / log_ref
         self.friction_velocity = jnp.asarray(friction_velocity, dtype=float)
 
-    def speed(self, h):
+    def speed(self, h: ArrayLike) -> jax.Array:
         """Wind speed ``u(h)`` [m/s] at altitude ``h`` [m] (0 at and below ``d + z0``)."""
         z = jnp.asarray(h, dtype=float) - self.displacement
         above = z > self.roughness_length
@@ -212,7 +229,7 @@ class LogProfile(Wind):
         u = self.friction_velocity / self.karman * jnp.log(z_safe / self.roughness_length)
         return jnp.where(above, u, 0.0)
 
-    def velocity(self, t, p_n):
+    def velocity(self, t: ArrayLike, p_n: Float[ArrayLike, " 3"]) -> Float[Array, " 3"]:
         return self.speed(-jnp.asarray(p_n, dtype=float)[2]) * horizontal_direction(
             self.direction_deg
         )
@@ -237,12 +254,17 @@ class LinearShear(Wind):
     gradient_matrix: jax.Array
     p_ref: jax.Array
 
-    def __init__(self, velocity_ref, gradient, p_ref=(0.0, 0.0, 0.0)):
+    def __init__(
+        self,
+        velocity_ref: npt.ArrayLike,
+        gradient: npt.ArrayLike,
+        p_ref: npt.ArrayLike = (0.0, 0.0, 0.0),
+    ):
         self.velocity_ref = jnp.asarray(velocity_ref, dtype=float).reshape(3)
         self.gradient_matrix = jnp.asarray(gradient, dtype=float).reshape(3, 3)
         self.p_ref = jnp.asarray(p_ref, dtype=float).reshape(3)
 
-    def velocity(self, t, p_n):
+    def velocity(self, t: ArrayLike, p_n: Float[ArrayLike, " 3"]) -> Float[Array, " 3"]:
         return self.velocity_ref + self.gradient_matrix @ (
             jnp.asarray(p_n, dtype=float) - self.p_ref
         )
@@ -263,14 +285,14 @@ class SumWind(Wind):
 
     winds: tuple
 
-    def __init__(self, winds):
+    def __init__(self, winds: Iterable[Wind]):
         winds = tuple(winds)
         for w in winds:
             if not isinstance(w, Wind):
                 raise TypeError(f"SumWind takes Wind instances, got {type(w).__name__}")
         self.winds = winds
 
-    def velocity(self, t, p_n):
+    def velocity(self, t: ArrayLike, p_n: Float[ArrayLike, " 3"]) -> Float[Array, " 3"]:
         total = jnp.zeros(3)
         for w in self.winds:
             total = total + jnp.asarray(w.velocity(t, p_n), dtype=float).reshape(3)

@@ -7,7 +7,11 @@ neighbour list of sphere pairs and of sphere-wall pairs kept across steps) and f
 equations.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any, cast
 
 import equinox as eqx
 import jax
@@ -24,6 +28,14 @@ from airshipsim.forces.broad_phase import (
 )
 from airshipsim.forces.contact import ContactParameters, contact_wrenches, wall_candidates
 from airshipsim.forces.contact_geometry import CollisionShapes, Walls, as_dcm, world_centres
+
+if TYPE_CHECKING:
+    from jaxtyping import Array, Bool, Float
+
+    from airshipsim.fleet.trajectory import FleetTrajectory
+
+    # ``prepare``'s lists: (sphere pairs, sphere-wall pairs or None, overflow, centres)
+    Prepared = tuple[SpherePairs, tuple[Any, ...] | None, Bool[Array, ""], jax.Array]
 
 __all__ = ["BROAD_PHASES", "FleetContacts"]
 
@@ -70,16 +82,16 @@ class FleetContacts(eqx.Module):
 
     def __init__(
         self,
-        shapes,
-        walls=None,
-        params=None,
-        broad_phase="all_pairs",
-        max_per_cell=8,
+        shapes: CollisionShapes,
+        walls: Walls | None = None,
+        params: ContactParameters | None = None,
+        broad_phase: str = "all_pairs",
+        max_per_cell: int = 8,
         *,
-        skin=0.2,
-        max_pairs=None,
-        max_wall_pairs=None,
-        planar=False,
+        skin: float = 0.2,
+        max_pairs: int | None = None,
+        max_wall_pairs: int | None = None,
+        planar: bool = False,
     ):
         if broad_phase not in BROAD_PHASES:
             raise ValueError(f"broad_phase must be one of {BROAD_PHASES}, got {broad_phase!r}")
@@ -97,10 +109,10 @@ class FleetContacts(eqx.Module):
         self.max_wall_pairs = n_spheres if max_wall_pairs is None else int(max_wall_pairs)
         self.planar = bool(planar)
 
-    def _centres(self, X):
+    def _centres(self, X: Float[Array, "N n_x"]) -> jax.Array:
         return world_centres(X[:, 0:3], as_dcm(X[:, 3:7]), self.shapes)
 
-    def _list(self, X):
+    def _list(self, X: Float[Array, "N n_x"]) -> Prepared:
         """``(pairs, wall pairs or None, overflow, centres)`` of the lists built at ``X``."""
         pairs, overflow = neighbour_pairs(
             X[:, 0:3], X[:, 3:7], self.shapes, self.skin, self.max_pairs, self.max_per_cell,
@@ -116,7 +128,9 @@ class FleetContacts(eqx.Module):
             overflow = overflow | full
         return pairs, walled, overflow, centres
 
-    def prepare(self, X, previous=None):
+    def prepare(
+        self, X: Float[Array, "N n_x"], previous: Prepared | None = None
+    ) -> Prepared | None:
         """Step-start data of the ``"neighbour_list"`` phase (None for the others).
 
         The lists ``previous`` (from the last step) are kept while no sphere has moved by
@@ -132,7 +146,9 @@ class FleetContacts(eqx.Module):
         stale = moved_beyond(self._centres(X), previous[3], radii, 0.25 * self.skin)
         return jax.lax.cond(stale, build, lambda: previous)
 
-    def __call__(self, t, X, prepared=None):
+    def __call__(
+        self, t: float | jax.Array, X: Float[Array, "N n_x"], prepared: Prepared | None = None
+    ) -> Float[Array, "N 6"]:
         """``(N, 6)`` contact wrenches [N, N m]; ``prepared`` from ``prepare`` at step start."""
         p_n, q_nb, nu = X[:, 0:3], X[:, 3:7], X[:, 7:13]
         if self.pairs is not None:
@@ -143,7 +159,10 @@ class FleetContacts(eqx.Module):
                 p_n, q_nb, self.shapes, self.max_per_cell, None, self.planar
             )
         else:
-            pairs, walled, overflow, c_ref = self.prepare(X) if prepared is None else prepared
+            # the neighbour-list phase, for which prepare gives the lists
+            pairs, walled, overflow, c_ref = (
+                cast("Prepared", self.prepare(X)) if prepared is None else prepared
+            )
             radii = self.shapes.radii.reshape(-1)
             with jax.named_scope("skin_check"):
                 moved = moved_beyond(self._centres(X), c_ref, radii, 0.5 * self.skin)
@@ -151,7 +170,7 @@ class FleetContacts(eqx.Module):
         tau = contact_wrenches(p_n, q_nb, nu, self.shapes, self.walls, self.params, pairs, walled)
         return jnp.where(overflow, jnp.nan, tau)
 
-    def check(self, fleet):
+    def check(self, fleet: FleetTrajectory) -> None:
         """Raise ``ContactOverflowError`` naming the first saved time a cell or list overflowed."""
         if self.pairs is not None:
             return

@@ -18,11 +18,22 @@ from __future__ import annotations
 
 import tempfile
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from airshipsim.atomic import write_bytes_atomic
 from airshipsim.viz.plots import save_figure
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    import numpy.typing as npt
+    from matplotlib.figure import Figure
+
+    from airshipsim.fleet.contacts import FleetContacts
+    from airshipsim.fleet.trajectory import FleetTrajectory
+    from airshipsim.forces.contact_geometry import Walls
 
 __all__ = ["animate_fleet", "plot_fleet_speeds", "plot_fleet_top_down", "write_fleet_plots"]
 
@@ -73,7 +84,14 @@ def _span(x, y, waypoints, margin=1.0):
     return xs.min() - margin, xs.max() + margin, ys.min() - margin, ys.max() + margin
 
 
-def plot_fleet_top_down(run, walls, waypoints, contacts=None, path=None, title=None):
+def plot_fleet_top_down(
+    run: FleetTrajectory,
+    walls: Walls | None,
+    waypoints: Sequence[npt.ArrayLike] | None,
+    contacts: FleetContacts | None = None,
+    path: str | Path | None = None,
+    title: str | None = None,
+) -> Figure:
     """Top-down view of a fleet run (module docstring); returns the figure.
 
     Parameters
@@ -126,7 +144,9 @@ def plot_fleet_top_down(run, walls, waypoints, contacts=None, path=None, title=N
     return fig
 
 
-def plot_fleet_speeds(run, path=None, title=None):
+def plot_fleet_speeds(
+    run: FleetTrajectory, path: str | Path | None = None, title: str | None = None
+) -> Figure:
     """Total velocity ``|v|`` [m/s] of each airship against time; returns the figure."""
     plt = _plt(path)
     speed = np.sqrt(run["u"] ** 2 + run["v"] ** 2 + run["w"] ** 2)
@@ -151,7 +171,15 @@ def plot_fleet_speeds(run, path=None, title=None):
     return fig
 
 
-def animate_fleet(run, walls, path, radii=None, frames=100, fps=10, dpi=80):
+def animate_fleet(
+    run: FleetTrajectory,
+    walls: Walls | None,
+    path: str | Path,
+    radii: npt.ArrayLike | None = None,
+    frames: int = 100,
+    fps: int = 10,
+    dpi: int = 80,
+) -> Path:
     """GIF of the fleet from above: circles of the collision ``radii`` [m] (default 0.5 m)
     at ``frames`` instants evenly spread over the run, written atomically; returns ``path``."""
     from matplotlib.animation import FuncAnimation, PillowWriter
@@ -188,7 +216,12 @@ def animate_fleet(run, walls, path, radii=None, frames=100, fps=10, dpi=80):
         return write_bytes_atomic(path, gif.read_bytes())
 
 
-def write_fleet_plots(run, contacts, waypoints, folder):
+def write_fleet_plots(
+    run: FleetTrajectory,
+    contacts: FleetContacts | None,
+    waypoints: Sequence[npt.ArrayLike] | None,
+    folder: str | Path,
+) -> list[Path]:
     """``top_down.png``, ``speeds.png`` and ``fleet.gif`` of a run in ``folder``."""
     folder = Path(folder)
     walls = None if contacts is None else contacts.walls

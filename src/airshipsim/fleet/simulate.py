@@ -19,11 +19,14 @@ at the step start and held (zero-order hold); controllers run per vehicle (``vma
 its own state and, given as a list, its own parameters (e.g. waypoints).
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 import dataclasses
 import warnings
 from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
 
 import equinox as eqx
 import jax
@@ -42,12 +45,30 @@ from airshipsim.sim.inputs import InitialState
 from airshipsim.sim.simulate import SimulationDivergedWarning, as_model, run_status, step_count
 from airshipsim.sim.trajectory import SimulationStatus
 
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
+
+    from airshipsim.core.model import Model
+    from airshipsim.vehicle.spec import VehicleSpec
+
 __all__ = ["simulate_fleet", "fleet_derivatives", "FleetTrajectory", "COUPLINGS"]
 
 COUPLINGS = ("synchronous", "frozen")
 
 
-def fleet_derivatives(t, X, U, model, env, interaction=None, *, batched=False, frozen=None):
+def fleet_derivatives(
+    t: ArrayLike,
+    X: Float[Array, "N n_x"],
+    U: Float[Array, "N n_u"],
+    model: Model,
+    env: Environment,
+    interaction: Callable[..., ArrayLike] | None = None,
+    *,
+    batched: bool = False,
+    frozen: Float[Array, "N n_x"] | None = None,
+) -> Float[Array, "N n_x"]:
     """``(N, n_x)`` state derivatives of a fleet: per-vehicle ``derivatives`` + interaction.
 
     Parameters
@@ -75,6 +96,7 @@ def fleet_derivatives(t, X, U, model, env, interaction=None, *, batched=False, f
     jax.Array, shape (N, n_x)
     """
     n = X.shape[0]
+    tau: jax.Array | None
     if interaction is None:
         tau = None
     elif frozen is None:
@@ -223,16 +245,16 @@ def _inputs(inputs, n, n_u):
 
 
 def simulate_fleet(
-    models_or_model,
+    models_or_model: Model | VehicleSpec | str | Sequence[Model | VehicleSpec | str],
     duration: float,
     dt: float = 0.01,
-    initial_states=None,
+    initial_states: Sequence[InitialState] | np.ndarray | jax.Array | None = None,
     controllers: Controller | Sequence[Controller] | None = None,
     env: Environment | None = None,
     interaction: Callable | None = None,
     save_every: int = 1,
     *,
-    inputs=None,
+    inputs: npt.ArrayLike | Callable[[jax.Array], ArrayLike] | None = None,
     coupling: str = "synchronous",
     t0: float = 0.0,
     divergence_limit: float = 1e8,

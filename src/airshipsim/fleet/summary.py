@@ -16,15 +16,25 @@ From the saved samples of a ``FleetTrajectory`` (so at the saving rate, ``save_e
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import jax
 import jax.numpy as jnp
 import numpy as np
 from scipy.spatial import cKDTree
 
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    import numpy.typing as npt
+
+    from airshipsim.fleet.trajectory import FleetTrajectory
+    from airshipsim.forces.contact_geometry import CollisionShapes, Walls
+
 __all__ = ["contact_events", "fleet_summary", "wall_depths"]
 
 
-def _centres(fleet, shapes):
+def _centres(fleet: FleetTrajectory, shapes: CollisionShapes) -> tuple[np.ndarray, np.ndarray]:
     """(T, N*S, 3) NED sphere centres [m] and the (N*S,) owners of every saved sample."""
     from airshipsim.forces.contact_geometry import as_dcm, world_centres
 
@@ -34,7 +44,7 @@ def _centres(fleet, shapes):
     return np.asarray(c), np.repeat(np.arange(n), s)
 
 
-def contact_events(fleet, shapes):
+def contact_events(fleet: FleetTrajectory, shapes: CollisionShapes) -> list[set[tuple[int, int]]]:
     """Airship-airship contacts per sample: a list of ``(T,)`` sets of vehicle pairs."""
     centres, owner = _centres(fleet, shapes)
     radii = np.asarray(shapes.radii).reshape(-1)
@@ -52,7 +62,7 @@ def contact_events(fleet, shapes):
     return events
 
 
-def wall_depths(fleet, shapes, walls):
+def wall_depths(fleet: FleetTrajectory, shapes: CollisionShapes, walls: Walls) -> np.ndarray:
     """(T, N) deepest penetration [m] of each airship's spheres into any wall (negative: the
     clearance) at every saved sample."""
     from airshipsim.forces.contact_geometry import box_contact, plane_contact, segment_contact
@@ -81,7 +91,13 @@ def wall_depths(fleet, shapes, walls):
     return np.max(per_sphere.reshape(len(centres), n, -1), axis=2)
 
 
-def fleet_summary(fleet, shapes, walls, waypoints, arrival_radius=1.0):
+def fleet_summary(
+    fleet: FleetTrajectory,
+    shapes: CollisionShapes,
+    walls: Walls | None,
+    waypoints: Sequence[npt.ArrayLike],
+    arrival_radius: float = 1.0,
+) -> dict[str, Any]:
     """The figures of the module docstring as a JSON-ready dict.
 
     Parameters

@@ -8,6 +8,8 @@ the wrench the hook applied at the sample (body axes, about the origin).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import equinox as eqx
 import jax
 import jax.numpy as jnp
@@ -22,6 +24,16 @@ from airshipsim.sim.trajectory import (
     ordered_channels,
     output_channels,
 )
+
+if TYPE_CHECKING:
+    from collections.abc import Callable
+    from pathlib import Path
+
+    import numpy.typing as npt
+    import pandas as pd
+
+    from airshipsim.core.model import Model
+    from airshipsim.environment.environment import Environment
 
 __all__ = ["FleetTrajectory"]
 
@@ -71,7 +83,17 @@ class FleetTrajectory(ChannelAccess):
         The model (a ``stack_models`` stack when the vehicles differ).
     """
 
-    def __init__(self, time, states, inputs, model, env, status, batched_model, interaction):
+    def __init__(
+        self,
+        time: npt.ArrayLike,
+        states: npt.ArrayLike,
+        inputs: npt.ArrayLike,
+        model: Model,
+        env: Environment,
+        status: SimulationStatus | None,
+        batched_model: bool,
+        interaction: Callable[..., npt.ArrayLike] | None,
+    ):
         self.time = np.asarray(time, dtype=float)
         self.states = np.asarray(states, dtype=float)
         self.inputs = np.asarray(inputs, dtype=float)
@@ -80,7 +102,7 @@ class FleetTrajectory(ChannelAccess):
         self.status = status or SimulationStatus(ok=True)
         self.interaction = interaction
         self._batched = batched_model
-        self._channels = None
+        self._channels: dict[str, np.ndarray] | None = None
 
     @property
     def n_vehicles(self) -> int:
@@ -96,7 +118,7 @@ class FleetTrajectory(ChannelAccess):
             f"{self.status.message})"
         )
 
-    def model_of(self, i: int):
+    def model_of(self, i: int) -> Model:
         """Vehicle ``i``'s ``Model``."""
         if self._batched:
             return jax.tree_util.tree_map(lambda leaf: leaf[i], self.model)
@@ -110,7 +132,7 @@ class FleetTrajectory(ChannelAccess):
             self.time, self.states[:, i], self.inputs[:, i], self.model_of(i), self.env, self.status
         )
 
-    def _all(self):
+    def _all(self) -> dict[str, np.ndarray]:
         if self._channels is None:
             values = _fleet_channels(
                 jnp.asarray(self.time),
@@ -126,7 +148,7 @@ class FleetTrajectory(ChannelAccess):
                 self._channels[name] = np.asarray(values[name])
         return self._channels
 
-    def to_dataframe(self, vehicle: int | None = None):
+    def to_dataframe(self, vehicle: int | None = None) -> pd.DataFrame:
         """Channels as a pandas DataFrame: of one vehicle, or of all stacked with a
         ``vehicle`` column (long format, vehicle-major)."""
         import pandas as pd
@@ -142,7 +164,7 @@ class FleetTrajectory(ChannelAccess):
             frames.append(pd.DataFrame(data))
         return pd.concat(frames, ignore_index=True)
 
-    def to_parquet(self, path, vehicle: int | None = None):
+    def to_parquet(self, path: str | Path, vehicle: int | None = None) -> Path:
         """Write ``to_dataframe(vehicle)`` to Parquet atomically; returns the path."""
         import pyarrow as pa
         import pyarrow.parquet as pq

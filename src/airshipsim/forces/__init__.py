@@ -1,6 +1,8 @@
 """Force models: each a pure function returning a body-axis wrench ``[X, Y, Z, L, M, N]``
 [N, N m] about the body origin."""
 
+from __future__ import annotations
+
 from airshipsim.forces.aerostatics import (
     buoyancy_wrench,
     fluid_acceleration_wrench,

@@ -7,16 +7,32 @@ earth-down unit vector in body axes, weight is ``m g e_d_b`` at ``r_g`` and buoy
 written with the correct, non-transposed DCM).
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
+
+from typing import TYPE_CHECKING, Protocol
 
 import jax.numpy as jnp
 
 from airshipsim.frames import force_wrench
 
+if TYPE_CHECKING:
+    import jax
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
+
+    from airshipsim.environment.environment import Environment
+
 __all__ = ["gravity_wrench", "buoyancy_wrench", "fluid_acceleration_wrench", "heaviness"]
 
 
-def gravity_wrench(mass, r_g, g, R_nb):
+def gravity_wrench(
+    mass: jax.Array | float,
+    r_g: Float[Array, " 3"],
+    g: jax.Array | float,
+    R_nb: Float[Array, "3 3"],
+) -> Float[Array, " 6"]:
     """Weight wrench about the origin [N, N m].
 
     Parameters
@@ -29,7 +45,13 @@ def gravity_wrench(mass, r_g, g, R_nb):
     return force_wrench(mass * g * R_nb[2, :], r_g)  # R_nb.T @ [0, 0, 1]
 
 
-def buoyancy_wrench(density, volume, r_b, g, R_nb):
+def buoyancy_wrench(
+    density: jax.Array | float,
+    volume: jax.Array | float,
+    r_b: Float[Array, " 3"],
+    g: jax.Array | float,
+    R_nb: Float[Array, "3 3"],
+) -> Float[Array, " 6"]:
     """Gross buoyancy wrench about the origin [N, N m]: ``-rho V g e_d_b`` at ``r_b``.
 
     Parameters
@@ -43,7 +65,12 @@ def buoyancy_wrench(density, volume, r_b, g, R_nb):
     return force_wrench(-density * volume * g * R_nb[2, :], r_b)
 
 
-def fluid_acceleration_wrench(density, volume, r_b, a_wind_b):
+def fluid_acceleration_wrench(
+    density: jax.Array | float,
+    volume: jax.Array | float,
+    r_b: Float[Array, " 3"],
+    a_wind_b: Float[Array, " 3"],
+) -> Float[Array, " 6"]:
     """Froude-Krylov wrench of an accelerating air mass: ``rho V a_wind`` at the CB.
 
     The pressure gradient that accelerates the air, ``grad p = rho (g - a)``, acts on the
@@ -60,7 +87,19 @@ def fluid_acceleration_wrench(density, volume, r_b, a_wind_b):
     return force_wrench(density * volume * a_wind_b, r_b)
 
 
-def heaviness(model, altitude, env=None):
+class _MassAndVolume(Protocol):
+    """What ``heaviness`` reads of a ``Model`` (a layer above this one, so not imported)."""
+
+    @property
+    def mass(self) -> jax.Array: ...
+
+    @property
+    def volume(self) -> jax.Array: ...
+
+
+def heaviness(
+    model: _MassAndVolume, altitude: ArrayLike, env: Environment | None = None
+) -> jax.Array:
     """Heaviness ``W - B`` [N] at a geometric altitude (positive: the vehicle sinks).
 
     Parameters
@@ -81,5 +120,5 @@ def heaviness(model, altitude, env=None):
 
     env = env if env is not None else Environment()
     h = jnp.asarray(altitude, dtype=float)
-    g = env.gravity(h)
-    return (model.mass - env.atmosphere(h).density * model.volume) * g
+    g = env.gravity(h)  # type: ignore[operator]  # Environment.gravity: eqx.Module
+    return (model.mass - env.atmosphere(h).density * model.volume) * g  # type: ignore[operator]

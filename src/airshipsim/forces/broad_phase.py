@@ -24,9 +24,11 @@ returns an ``overflow`` flag instead of dropping them silently; ``check_overflow
 into a ``ContactOverflowError`` outside ``jit``.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import jax
 import jax.numpy as jnp
@@ -34,6 +36,10 @@ import numpy as np
 
 from airshipsim.forces.contact_geometry import CollisionShapes, as_dcm, world_centres
 from airshipsim.frames import dot
+
+if TYPE_CHECKING:
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Bool, Float, Int
 
 __all__ = [
     "ContactOverflowError",
@@ -75,16 +81,21 @@ class SpherePairs(NamedTuple):
 def all_pairs(shapes: CollisionShapes) -> SpherePairs:
     """Every pair of spheres on different vehicles (padding spheres marked invalid)."""
     n, s = shapes.radii.shape
-    i, j = np.triu_indices(n * s, k=1)
-    keep = (i // s) != (j // s)
-    i, j = jnp.asarray(i[keep]), jnp.asarray(j[keep])
+    i_all, j_all = np.triu_indices(n * s, k=1)
+    keep = (i_all // s) != (j_all // s)
+    i, j = jnp.asarray(i_all[keep]), jnp.asarray(j_all[keep])
     r = shapes.radii.reshape(-1)
     return SpherePairs(i, j, (r[i] > 0.0) & (r[j] > 0.0))
 
 
 def grid_pairs(
-    p_n, R_nb, shapes: CollisionShapes, max_per_cell: int = 8, cell_size=None, planar=False
-):
+    p_n: Float[ArrayLike, "N 3"],
+    R_nb: Float[ArrayLike, "N 3 3"] | Float[ArrayLike, "N 4"],
+    shapes: CollisionShapes,
+    max_per_cell: int = 8,
+    cell_size: ArrayLike | None = None,
+    planar: bool = False,
+) -> tuple[SpherePairs, Bool[Array, ""]]:
     """Candidate pairs from a uniform cell list, and an overflow flag.
 
     Parameters
@@ -119,7 +130,7 @@ def grid_pairs(
     if planar:
         cell = cell.at[:, 2].set(1)
 
-    def key_of(ijk):
+    def key_of(ijk: Int[Array, "*batch 3"]) -> Int[Array, "*batch"]:
         return (ijk[..., 0] * _KEY_BASE + ijk[..., 1]) * _KEY_BASE + ijk[..., 2]
 
     key = jnp.where(ok, key_of(cell), _NO_CELL)
@@ -143,8 +154,14 @@ def grid_pairs(
 
 
 def neighbour_pairs(
-    p_n, R_nb, shapes: CollisionShapes, skin, max_pairs: int, max_per_cell: int = 8, planar=False
-):
+    p_n: Float[ArrayLike, "N 3"],
+    R_nb: Float[ArrayLike, "N 3 3"] | Float[ArrayLike, "N 4"],
+    shapes: CollisionShapes,
+    skin: jax.Array | float,
+    max_pairs: int,
+    max_per_cell: int = 8,
+    planar: bool = False,
+) -> tuple[SpherePairs, Bool[Array, ""]]:
     """Verlet list: the sphere pairs whose surfaces are closer than ``skin`` [m], compacted.
 
     Parameters
@@ -174,7 +191,15 @@ def neighbour_pairs(
     return SpherePairs(i[k], j[k], valid & close[k]), overflow | (count > max_pairs)
 
 
-def skin_exceeded(p_n, R_nb, p_ref, R_ref, shapes: CollisionShapes, skin, fraction=0.5):
+def skin_exceeded(
+    p_n: Float[ArrayLike, "N 3"],
+    R_nb: Float[ArrayLike, "N 3 3"] | Float[ArrayLike, "N 4"],
+    p_ref: Float[ArrayLike, "N 3"],
+    R_ref: Float[ArrayLike, "N 3 3"] | Float[ArrayLike, "N 4"],
+    shapes: CollisionShapes,
+    skin: jax.Array | float,
+    fraction: float = 0.5,
+) -> Bool[Array, ""]:
     """Whether a sphere has moved by ``fraction skin`` or more from where the list was built
     (``fraction = 1/2``: the list may have lost a contact)."""
     c = world_centres(jnp.asarray(p_n, dtype=float), as_dcm(R_nb), shapes)
@@ -182,14 +207,19 @@ def skin_exceeded(p_n, R_nb, p_ref, R_ref, shapes: CollisionShapes, skin, fracti
     return moved_beyond(c, c_ref, shapes.radii.reshape(-1), fraction * skin)
 
 
-def moved_beyond(centres, centres_ref, radii, distance):
+def moved_beyond(
+    centres: Float[Array, "M 3"],
+    centres_ref: Float[Array, "M 3"],
+    radii: Float[Array, " M"],
+    distance: jax.Array | float,
+) -> Bool[Array, ""]:
     """Whether a (non-padding) sphere centre is ``distance`` [m] or more from its reference."""
     d = centres - centres_ref
     moved = dot(d, d)
     return jnp.any((radii > 0.0) & (moved >= distance * distance))
 
 
-def check_overflow(overflow, max_per_cell: int | None = None) -> None:
+def check_overflow(overflow: ArrayLike, max_per_cell: int | None = None) -> None:
     """Raise ``ContactOverflowError`` if the ``grid_pairs`` flag is set (call outside ``jit``)."""
     if bool(np.any(np.asarray(overflow))):
         cap = "" if max_per_cell is None else f" (max_per_cell = {max_per_cell})"

@@ -50,7 +50,12 @@ Pairs: under ``"kelvin_voigt"`` ``d`` is the whole overlap ``r_i + r_j - |c_i - 
 which is what seed 000's half-overlap does.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
 
 import equinox as eqx
 import jax
@@ -72,6 +77,10 @@ from airshipsim.forces.context import FlightState
 from airshipsim.frames import dot, matvec
 from airshipsim.lanes import lane_vmap
 
+if TYPE_CHECKING:
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
+
 __all__ = [
     "LAWS",
     "ContactParameters",
@@ -84,6 +93,13 @@ __all__ = [
 LAWS = ("kelvin_voigt", "seed000", "seed000_calibration")
 _SEED_LAWS = ("seed000", "seed000_calibration")
 _PAIR_FALLBACK_NORMAL = jnp.array([1.0, 0.0, 0.0])  # normal of two coincident centres
+
+# A wall primitive's contact geometry ``(c, r, *primitive) -> (depth, normal, point)``
+# (``contact_geometry.plane_contact``, ``segment_contact``, ``box_contact``).
+_Geometry = Callable[..., tuple[jax.Array, jax.Array, jax.Array]]
+# Listed (sphere, primitive) pairs of one wall kind: ``(sphere (K,) int, primitive (K,) int,
+# valid (K,) bool)`` (``wall_candidates``).
+_Listed = tuple[jax.Array, jax.Array, jax.Array]
 
 
 class ContactParameters(eqx.Module):
@@ -105,7 +121,7 @@ class ContactParameters(eqx.Module):
     v_eps: jax.Array = eqx.field(default=1e-3, converter=jnp.asarray)
     law: str = eqx.field(default="kelvin_voigt", static=True)
 
-    def __check_init__(self):
+    def __check_init__(self) -> None:
         if self.law not in LAWS:
             raise ValueError(f"ContactParameters.law: {self.law!r} is not one of {LAWS}")
         for name in ("k", "c", "mu", "v_eps"):
@@ -116,7 +132,13 @@ class ContactParameters(eqx.Module):
             raise ValueError(f"ContactParameters.v_eps: must be > 0 [m/s], got {self.v_eps}")
 
 
-def contact_law(params: ContactParameters, d, d_dot, v_t, n):
+def contact_law(
+    params: ContactParameters,
+    d: jax.Array,
+    d_dot: jax.Array,
+    v_t: Float[Array, " 3"],
+    n: Float[Array, " 3"],
+) -> tuple[Float[Array, " 3"], Float[Array, " 3"]]:
     """Normal and tangential contact forces on a body [N].
 
     Parameters
@@ -143,31 +165,45 @@ def contact_law(params: ContactParameters, d, d_dot, v_t, n):
     return jnp.where(touching, f_n, 0.0) * n, jnp.where(touching, f_t, jnp.zeros(3))
 
 
-def _kinematics(p_n, R_nb, nu):
+def _kinematics(
+    p_n: Float[Array, "N 3"], R_nb: Float[Array, "N 3 3"], nu: Float[Array, "N 6"]
+) -> Float[Array, "N 9"]:
     """(N, 9) ``[p_n, v_n, omega_n]`` per vehicle: origin position [m], velocity [m/s] and
     angular velocity [rad/s] in NED, so that a contact needs no rotation of its own."""
     rotate = jax.vmap(matvec)
     return jnp.concatenate([p_n, rotate(R_nb, nu[:, :3]), rotate(R_nb, nu[:, 3:])], axis=1)
 
 
-def _point_velocity(x, kin):
+def _point_velocity(x: Float[Array, " 3"], kin: Float[Array, " 9"]) -> Float[Array, " 3"]:
     """NED velocity [m/s] of the material point at NED ``x`` of a body with ``kin``."""
     return kin[3:6] + jnp.cross(kin[6:9], x - kin[0:3])
 
 
-def _ned_wrench(F, x, kin):
+def _ned_wrench(
+    F: Float[Array, " 3"], x: Float[Array, " 3"], kin: Float[Array, " 9"]
+) -> Float[Array, " 6"]:
     """NED wrench about the body origin [N, N m] of NED force ``F`` at NED point ``x``."""
     return jnp.concatenate([F, jnp.cross(x - kin[0:3], F)])
 
 
-def _contact_force(params, depth, n, v_rel):
+def _contact_force(
+    params: ContactParameters, depth: jax.Array, n: Float[Array, " 3"], v_rel: Float[Array, " 3"]
+) -> Float[Array, " 3"]:
     """NED contact force on a body [N] from depth, normal into it and relative velocity."""
     v_n = dot(v_rel, n)
     F_n, F_t = contact_law(params, depth, -v_n, v_rel - v_n * n, n)
     return F_n + F_t
 
 
-def _pair_wrenches(params, i, j, centres, radii, veh, kin):
+def _pair_wrenches(
+    params: ContactParameters,
+    i: jax.Array,
+    j: jax.Array,
+    centres: Float[Array, "M 3"],
+    radii: Float[Array, " M"],
+    veh: jax.Array,
+    kin: Float[Array, "N 9"],
+) -> tuple[Float[Array, " 6"], Float[Array, " 6"]]:
     """NED wrenches on the vehicles of spheres i and j from their contact (i +F, j -F)."""
     ki, kj = kin[veh[i]], kin[veh[j]]
     delta = centres[i] - centres[j]
@@ -181,7 +217,14 @@ def _pair_wrenches(params, i, j, centres, radii, veh, kin):
     return _ned_wrench(F, x, ki), _ned_wrench(-F, x, kj)
 
 
-def _wall_wrench(params, geometry, prim, c, r, kin):
+def _wall_wrench(
+    params: ContactParameters,
+    geometry: _Geometry,
+    prim: tuple[jax.Array, ...],
+    c: Float[Array, " 3"],
+    r: jax.Array,
+    kin: Float[Array, " 9"],
+) -> Float[Array, " 6"]:
     """NED wrench on the vehicle (``kin``) of its sphere (centre ``c``, radius ``r``)
     against one wall primitive ``prim`` (zero when apart)."""
     depth, n, x = geometry(c, r, *prim)
@@ -189,7 +232,14 @@ def _wall_wrench(params, geometry, prim, c, r, kin):
     return _ned_wrench(F, x, kin)
 
 
-def _wall_wrenches(params, geometry, primitives, centres, radii, kin):
+def _wall_wrenches(
+    params: ContactParameters,
+    geometry: _Geometry,
+    primitives: tuple[jax.Array, ...],
+    centres: Float[Array, "M 3"],
+    radii: Float[Array, " M"],
+    kin: Float[Array, "M 9"],
+) -> Float[Array, "M 6"]:
     """(M, 6) NED wrenches of every sphere (vehicle ``kin`` per sphere) against every
     primitive of one wall kind, summed."""
 
@@ -202,7 +252,15 @@ def _wall_wrenches(params, geometry, primitives, centres, radii, kin):
     return jax.vmap(one)(centres, radii, kin)
 
 
-def _listed_wall_wrenches(params, geometry, primitives, listed, centres, radii, kin):
+def _listed_wall_wrenches(
+    params: ContactParameters,
+    geometry: _Geometry,
+    primitives: tuple[jax.Array, ...],
+    listed: _Listed,
+    centres: Float[Array, "M 3"],
+    radii: Float[Array, " M"],
+    kin: Float[Array, "M 9"],
+) -> Float[Array, "M 6"]:
     """(M, 6) NED wall wrenches per sphere from the listed (sphere, primitive) pairs only."""
     sphere, prim, valid = listed
     if sphere.shape[0] == 0:
@@ -214,7 +272,7 @@ def _listed_wall_wrenches(params, geometry, primitives, listed, centres, radii, 
     return jnp.zeros((centres.shape[0], 6)).at[sphere].add(jnp.where(valid[:, None], w, 0.0))
 
 
-def _wall_kinds(walls: Walls):
+def _wall_kinds(walls: Walls) -> tuple[tuple[_Geometry, tuple[jax.Array, ...]], ...]:
     """``(geometry, primitives)`` of the three wall kinds: planes, segments, boxes."""
     return (
         (plane_contact, (walls.plane_points, walls.plane_normals)),
@@ -223,7 +281,12 @@ def _wall_kinds(walls: Walls):
     )
 
 
-def _depths(geometry, primitives, centres, radii):
+def _depths(
+    geometry: _Geometry,
+    primitives: tuple[jax.Array, ...],
+    centres: Float[Array, "M 3"],
+    radii: Float[Array, " M"],
+) -> Float[Array, "M P"]:
     """(M, P) penetration depths [m] of every sphere against every primitive of one kind."""
     if primitives[0].shape[0] == 0:
         return jnp.zeros((centres.shape[0], 0))
@@ -231,7 +294,13 @@ def _depths(geometry, primitives, centres, radii):
     return jax.vmap(one)(centres, radii)
 
 
-def wall_candidates(centres, radii, walls: Walls, skin, max_slots: int):
+def wall_candidates(
+    centres: Float[Array, "M 3"],
+    radii: Float[Array, " M"],
+    walls: Walls,
+    skin: jax.Array | float,
+    max_slots: int,
+) -> tuple[tuple[_Listed, ...], jax.Array]:
     """Verlet list of the walls: the (sphere, primitive) pairs closer than ``skin`` [m].
 
     Parameters
@@ -249,6 +318,7 @@ def wall_candidates(centres, radii, walls: Walls, skin, max_slots: int):
     (tuple per kind of ``(sphere (K,), primitive (K,), valid (K,))``, overflow: bool) --
     ``overflow`` when a kind has more close pairs than slots.
     """
+    lists: list[_Listed]
     lists, overflow = [], jnp.asarray(False)
     for geometry, primitives in _wall_kinds(walls):
         if geometry is segment_contact:  # near from either side: one may cross the line
@@ -266,15 +336,15 @@ def wall_candidates(centres, radii, walls: Walls, skin, max_slots: int):
 
 
 def contact_wrenches(
-    p_n,
-    R_nb,
-    nu,
+    p_n: Float[ArrayLike, "N 3"],
+    R_nb: Float[ArrayLike, "N 3 3"] | Float[ArrayLike, "N 4"],
+    nu: Float[ArrayLike, "N 6"],
     shapes: CollisionShapes,
     walls: Walls | None,
     params: ContactParameters,
     pairs: SpherePairs | None = None,
-    wall_pairs=None,
-):
+    wall_pairs: Sequence[_Listed] | None = None,
+) -> Float[Array, "N 6"]:
     """Total contact wrench on each of N vehicles, body axes, about each body origin.
 
     Parameters
@@ -325,7 +395,16 @@ def contact_wrenches(
 
 
 @jax.named_scope("wall_contacts")
-def _add_wall_wrenches(out, walls, params, wall_pairs, centres, radii, veh, kin):
+def _add_wall_wrenches(
+    out: Float[Array, "N 6"],
+    walls: Walls | None,
+    params: ContactParameters,
+    wall_pairs: Sequence[_Listed] | None,
+    centres: Float[Array, "M 3"],
+    radii: Float[Array, " M"],
+    veh: jax.Array,
+    kin: Float[Array, "N 9"],
+) -> Float[Array, "N 6"]:
     """``out`` (N, 6) NED wrenches plus those of every sphere against ``walls`` (or None)."""
     if walls is None:
         return out
@@ -359,7 +438,7 @@ class WallContact(eqx.Module):
     params: ContactParameters
     name: str = eqx.field(static=True, default="contact")
 
-    def __call__(self, s: FlightState):
+    def __call__(self, s: FlightState) -> Float[Array, " 6"]:
         """Contact wrench about the origin, body axes [N, N m]."""
         return contact_wrenches(
             s.p_n[None], s.R_nb[None], s.nu[None], self.shapes, self.walls, self.params

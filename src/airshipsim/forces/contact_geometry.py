@@ -25,15 +25,23 @@ sphere and the contact point: the point of the wall's surface nearest the centre
 lever arm ``R_s - delta``, docs/papers 000.1).
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
-from typing import NamedTuple
+from collections.abc import Iterable
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import jax
 import jax.numpy as jnp
 import numpy as np
 
 from airshipsim.frames import dot
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
 
 __all__ = [
     "CollisionShapes",
@@ -51,6 +59,9 @@ __all__ = [
 ]
 
 _INACTIVE = -1.0  # depth of a contact that cannot occur (a one-sided wall seen from behind) [m]
+
+# What ``plane``, ``segment`` and ``box`` return: the kind, then the arrays of ``Walls``.
+_Wall = tuple[Any, ...]
 
 
 class CollisionShapes(NamedTuple):
@@ -86,14 +97,18 @@ class Walls(NamedTuple):
     box_hi: jax.Array
 
 
-def sphere_shape(radius: float, centre_b=(0.0, 0.0, 0.0)):
+def sphere_shape(
+    radius: float, centre_b: npt.ArrayLike = (0.0, 0.0, 0.0)
+) -> tuple[Float[np.ndarray, "1 3"], Float[np.ndarray, " 1"]]:
     """One sphere of ``radius`` [m] at ``centre_b`` [m]: ``(centres (1, 3), radii (1,))``."""
     if not radius > 0.0:
         raise ValueError(f"sphere_shape: radius must be > 0 [m], got {radius}")
     return np.asarray([centre_b], dtype=float), np.asarray([radius], dtype=float)
 
 
-def sphere_chain(length: float, diameter: float, count: int, centre_b=(0.0, 0.0, 0.0)):
+def sphere_chain(
+    length: float, diameter: float, count: int, centre_b: npt.ArrayLike = (0.0, 0.0, 0.0)
+) -> tuple[Float[np.ndarray, "count 3"], Float[np.ndarray, " count"]]:
     """Spheres along the x axis of a prolate spheroid hull, inscribed with its outline matched.
 
     The ``count`` centres are equally spaced between the centres of curvature of the two tips,
@@ -129,7 +144,7 @@ def sphere_chain(length: float, diameter: float, count: int, centre_b=(0.0, 0.0,
     return centres + np.asarray(centre_b, dtype=float), radii
 
 
-def stack_shapes(shapes) -> CollisionShapes:
+def stack_shapes(shapes: Iterable[tuple[npt.ArrayLike, npt.ArrayLike]]) -> CollisionShapes:
     """Pad a list of per-vehicle ``(centres (S_n, 3), radii (S_n,))`` into ``CollisionShapes``."""
     shapes = [(np.asarray(c, dtype=float).reshape(-1, 3), np.asarray(r, float)) for c, r in shapes]
     if not shapes:
@@ -145,7 +160,7 @@ def stack_shapes(shapes) -> CollisionShapes:
     return CollisionShapes(jnp.asarray(centres), jnp.asarray(radii))
 
 
-def plane(point, normal):
+def plane(point: npt.ArrayLike, normal: npt.ArrayLike) -> _Wall:
     """A half-space wall through ``point`` [m] with free side along ``normal`` (NED)."""
     n = np.asarray(normal, dtype=float)
     if np.linalg.norm(n) == 0.0:
@@ -153,17 +168,17 @@ def plane(point, normal):
     return ("plane", np.asarray(point, dtype=float), n / np.linalg.norm(n))
 
 
-def floor(altitude: float = 0.0):
+def floor(altitude: float = 0.0) -> _Wall:
     """The floor at ``altitude`` [m] (NED ``z = -altitude``), solid below."""
     return plane((0.0, 0.0, -altitude), (0.0, 0.0, -1.0))
 
 
-def ceiling(altitude: float):
+def ceiling(altitude: float) -> _Wall:
     """The ceiling at ``altitude`` [m], solid above."""
     return plane((0.0, 0.0, -altitude), (0.0, 0.0, 1.0))
 
 
-def room(lo, hi):
+def room(lo: npt.ArrayLike, hi: npt.ArrayLike) -> list[_Wall]:
     """An inside-out box ``lo <= x <= hi`` (NED) [m]: six planes facing inwards."""
     lo, hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
     if np.any(hi <= lo):
@@ -172,7 +187,7 @@ def room(lo, hi):
     return [plane(lo, eye[k]) for k in range(3)] + [plane(hi, -eye[k]) for k in range(3)]
 
 
-def segment(a, b, two_sided: bool = False):
+def segment(a: npt.ArrayLike, b: npt.ArrayLike, two_sided: bool = False) -> _Wall:
     """A vertical wall from ``a`` to ``b`` = (north, east) [m]; front on the right of a -> b."""
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     if a.shape != (2,) or b.shape != (2,) or np.allclose(a, b):
@@ -180,7 +195,7 @@ def segment(a, b, two_sided: bool = False):
     return ("segment", a, b, float(two_sided))
 
 
-def box(lo, hi):
+def box(lo: npt.ArrayLike, hi: npt.ArrayLike) -> _Wall:
     """A solid axis-aligned box obstacle ``lo <= x <= hi`` (NED) [m]."""
     lo, hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
     if np.any(hi <= lo):
@@ -188,16 +203,16 @@ def box(lo, hi):
     return ("box", lo, hi)
 
 
-def make_walls(*items) -> Walls:
+def make_walls(*items: _Wall | list[_Wall]) -> Walls:
     """``Walls`` from ``plane``, ``floor``, ``ceiling``, ``segment``, ``box``, ``room`` items."""
     flat = []
     for item in items:
         flat.extend(item if isinstance(item, list) else [item])
-    kinds = {"plane": [], "segment": [], "box": []}
+    kinds: dict[str, list[tuple[Any, ...]]] = {"plane": [], "segment": [], "box": []}
     for item in flat:
         kinds[item[0]].append(item[1:])
 
-    def stack(rows, k, width):
+    def stack(rows: list[tuple[Any, ...]], k: int, width: tuple[int, ...]) -> jax.Array:
         return jnp.asarray(np.array([row[k] for row in rows], dtype=float).reshape(-1, *width))
 
     p, s, bx = kinds["plane"], kinds["segment"], kinds["box"]
@@ -212,25 +227,33 @@ def make_walls(*items) -> Walls:
     )
 
 
-def safe_norm(v):
+def safe_norm(v: Float[Array, "*batch d"]) -> Float[Array, "*batch"]:
     """``|v|`` with a zero (not NaN) gradient at ``v = 0``."""
     vv = dot(v, v)
     return jnp.where(vv > 0.0, jnp.sqrt(jnp.where(vv > 0.0, vv, 1.0)), 0.0)
 
 
-def unit_or(v, fallback):
+def unit_or(v: Float[Array, " d"], fallback: Float[Array, " d"]) -> Float[Array, " d"]:
     """``v / |v|``, or ``fallback`` where ``v = 0``."""
     n = safe_norm(v)
     return jnp.where(n > 0.0, v / jnp.where(n > 0.0, n, 1.0), fallback)
 
 
-def plane_contact(c, r, point, normal):
+def plane_contact(
+    c: Float[Array, " 3"], r: jax.Array, point: Float[Array, " 3"], normal: Float[Array, " 3"]
+) -> tuple[jax.Array, Float[Array, " 3"], Float[Array, " 3"]]:
     """(depth [m], normal into the sphere, contact point [m]) of a sphere and a half-space."""
     s = dot(c - point, normal)
     return r - s, normal, c - s * normal
 
 
-def segment_contact(c, r, a, b, two_sided):
+def segment_contact(
+    c: Float[Array, " 3"],
+    r: jax.Array,
+    a: Float[Array, " 2"],
+    b: Float[Array, " 2"],
+    two_sided: jax.Array,
+) -> tuple[jax.Array, Float[Array, " 3"], Float[Array, " 3"]]:
     """(depth, normal, contact point) of a sphere and a vertical floor-plan wall."""
     d = b - a
     t = jnp.clip(dot(c[:2] - a, d) / dot(d, d), 0.0, 1.0)
@@ -243,7 +266,9 @@ def segment_contact(c, r, a, b, two_sided):
     return depth, jnp.array([n2[0], n2[1], 0.0]), jnp.array([q[0], q[1], c[2]])
 
 
-def box_contact(c, r, lo, hi):
+def box_contact(
+    c: Float[Array, " 3"], r: jax.Array, lo: Float[Array, " 3"], hi: Float[Array, " 3"]
+) -> tuple[jax.Array, Float[Array, " 3"], Float[Array, " 3"]]:
     """(depth, normal, contact point) of a sphere and a solid axis-aligned box."""
     q = jnp.clip(c, lo, hi)
     w = c - q
@@ -260,7 +285,9 @@ def box_contact(c, r, lo, hi):
     return depth, normal, jnp.where(outside, q, x_in)
 
 
-def as_dcm(attitude):
+def as_dcm(
+    attitude: Float[ArrayLike, "N 3 3"] | Float[ArrayLike, "N 4"],
+) -> Float[Array, "N 3 3"]:
     """(N, 3, 3) rotation matrices ``R_nb`` from (N, 3, 3) DCMs or (N, 4) quaternions ``q_nb``.
 
     Quaternions are scaled to unit norm first: the stage states of an RK4 step carry
@@ -276,7 +303,9 @@ def as_dcm(attitude):
     return attitude
 
 
-def world_centres(p_n, R_nb, shapes: CollisionShapes):
+def world_centres(
+    p_n: Float[Array, "N 3"], R_nb: Float[Array, "N 3 3"], shapes: CollisionShapes
+) -> Float[Array, "N*S 3"]:
     """(N*S, 3) NED sphere centres [m] of ``shapes`` at positions ``p_n`` (N, 3) [m]."""
     c_b = shapes.centres_b  # (N, S, 3); R c_b as a sum of scaled columns (fuses, no reduce)
     offsets = sum(R_nb[:, None, :, k] * c_b[:, :, k, None] for k in range(3))

@@ -6,15 +6,21 @@ the body origin [N, N m]. ``s.env`` gives it the environment, so it can sample t
 own points (``air_velocity_at``): a wind gradient along the hull then acts as it should.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
-from typing import Any, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import jax
 import jax.numpy as jnp
 
 from airshipsim.environment.atmosphere import Air
 from airshipsim.frames import matvec
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jaxtyping import Array, Float
 
 __all__ = ["FlightState", "air_velocity_at", "air_velocities_at"]
 
@@ -50,7 +56,7 @@ class FlightState(NamedTuple):
     env: Any
 
 
-def air_velocity_at(s: FlightState, r_b):
+def air_velocity_at(s: FlightState, r_b: npt.ArrayLike) -> Float[Array, " 3"]:
     """Air-relative velocity of a body point, with the wind sampled at that point.
 
     ``v_r(P) = v + omega x r - R_nb^T v_wind_n(t, p_n + R_nb r)``.
@@ -71,7 +77,7 @@ def air_velocity_at(s: FlightState, r_b):
     return s.nu[:3] + jnp.cross(s.nu[3:], r_b) - matvec(s.R_nb.T, v_wind_n)
 
 
-def air_velocities_at(s: FlightState, r_b):
+def air_velocities_at(s: FlightState, r_b: npt.ArrayLike) -> Float[Array, "n 3"]:
     """``air_velocity_at`` for many body points at once, ``r_b`` of shape (n, 3) [m].
 
     In a steady uniform wind every point shares the centre-of-volume relative velocity, so

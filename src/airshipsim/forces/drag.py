@@ -5,7 +5,11 @@ Used by NESC check case 4 (sphere, constant C_D) and by the micro-airship of see
 moment about the origin comes only from the lever arm.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
+
+from typing import TYPE_CHECKING
 
 import equinox as eqx
 import jax
@@ -14,6 +18,9 @@ import jax.numpy as jnp
 from airshipsim.constants import SQRT_GUARD
 from airshipsim.forces.context import FlightState
 from airshipsim.frames import transport_wrench
+
+if TYPE_CHECKING:
+    from jaxtyping import Array, Float
 
 __all__ = ["QuadraticDrag"]
 
@@ -33,7 +40,7 @@ class QuadraticDrag(eqx.Module):
     r_point: jax.Array
     name: str = eqx.field(static=True, default="aerodynamics")
 
-    def __call__(self, s: FlightState):
+    def __call__(self, s: FlightState) -> Float[Array, " 6"]:
         """Wrench about the origin [N, N m]."""
         v_r = s.nu_r[:3] + jnp.cross(s.nu_r[3:], self.r_point)
         # sqrt(|v|^2 + tiny) keeps the gradient finite at v = 0, where the force is 0 anyway.

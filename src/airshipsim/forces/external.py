@@ -1,13 +1,19 @@
 """A user-supplied wrench: the generic hook for disturbances and models not yet built in."""
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 import equinox as eqx
 import jax.numpy as jnp
 
 from airshipsim.forces.context import FlightState
+
+if TYPE_CHECKING:
+    from jaxtyping import Array, Float
 
 __all__ = ["ExternalWrench"]
 
@@ -29,5 +35,5 @@ class ExternalWrench(eqx.Module):
     function: Callable = eqx.field(static=True)
     name: str = eqx.field(static=True, default="external")
 
-    def __call__(self, s: FlightState):
+    def __call__(self, s: FlightState) -> Float[Array, " 6"]:
         return jnp.asarray(self.function(s.t, s.x, s.u), dtype=float).reshape(6)

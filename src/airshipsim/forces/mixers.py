@@ -4,9 +4,21 @@ Build-time helpers in plain NumPy (they choose commands; the force models are in
 ``propulsion.py``).
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
 import numpy as np
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jax.typing import ArrayLike
+    from jaxtyping import Float
+
+    from airshipsim.forces.propulsion import Rotor
 
 __all__ = ["quad_rotors", "quad_rotor_allocation", "quad_rotor_speeds", "differential_pair_mixing"]
 
@@ -16,14 +28,14 @@ _QUAD_PLUS_SPINS = np.array([1.0, -1.0, 1.0, -1.0])
 
 
 def quad_rotors(
-    arm,
-    k_f,
-    k_q,
-    speed_indices=(0, 1, 2, 3),
-    centre=(0.0, 0.0, 0.0),
-    max_speed=np.inf,
-    names=("rotor1", "rotor2", "rotor3", "rotor4"),
-):
+    arm: float,
+    k_f: float,
+    k_q: float,
+    speed_indices: Sequence[int] = (0, 1, 2, 3),
+    centre: npt.ArrayLike = (0.0, 0.0, 0.0),
+    max_speed: float = np.inf,
+    names: Sequence[str] = ("rotor1", "rotor2", "rotor3", "rotor4"),
+) -> tuple[Rotor, ...]:
     """Four upward-thrusting ``Rotor`` in the '+' layout of ``quad_rotor_speeds``.
 
     Rotor 1 front ``(+l, 0)``, 2 left ``(0, -l)``, 3 back ``(-l, 0)``, 4 right ``(0, +l)``
@@ -74,7 +86,9 @@ def quad_rotors(
     return tuple(rotors)
 
 
-def quad_rotor_allocation(arm, k_f, k_q, layout="+"):
+def quad_rotor_allocation(
+    arm: float, k_f: float, k_q: float, layout: str = "+"
+) -> Float[np.ndarray, "4 4"]:
     """Allocation matrix ``B`` with ``[U, L, M, N] = B @ [f1, f2, f3, f4]``.
 
     docs/papers 003.1 eq. (26) in FRD axes for the '+' layout of ``quad_rotors`` (rotor 1
@@ -113,7 +127,14 @@ def quad_rotor_allocation(arm, k_f, k_q, layout="+"):
     )
 
 
-def quad_rotor_speeds(total_thrust, moments, k_f, k_q, arm, layout="+"):
+def quad_rotor_speeds(
+    total_thrust: float,
+    moments: npt.ArrayLike,
+    k_f: float,
+    k_q: float,
+    arm: float,
+    layout: str = "+",
+) -> Float[np.ndarray, " 4"]:
     """Rotor speeds giving a total upward thrust and body moments (inverse of eq. 26).
 
     Solves ``quad_rotor_allocation(arm, k_f, k_q) @ f = [U, L, M, N]`` for the rotor thrusts
@@ -150,7 +171,13 @@ def quad_rotor_speeds(total_thrust, moments, k_f, k_q, arm, layout="+"):
     return np.sqrt(f / k_f)
 
 
-def differential_pair_mixing(force_x, yaw_moment, arm, max_thrust=np.inf, min_thrust=0.0):
+def differential_pair_mixing(
+    force_x: ArrayLike,
+    yaw_moment: ArrayLike,
+    arm: float,
+    max_thrust: float = np.inf,
+    min_thrust: float = 0.0,
+) -> tuple[np.ndarray, np.ndarray]:
     """Thrusts of a planar differential pair for a surge force and a yaw moment.
 
     The pair of docs/papers 000.1 eq. (5): two forward thrusters at ``y = -arm`` (left, T1)

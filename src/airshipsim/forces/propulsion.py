@@ -28,9 +28,12 @@ The seed propulsion models docs/papers are all special cases:
   (``mixers.quad_rotors``); ``mixers.quad_rotor_speeds`` inverts eq. (26) for the speeds.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import equinox as eqx
 import jax
@@ -40,6 +43,11 @@ import numpy as np
 from airshipsim.forces.context import FlightState
 from airshipsim.frames import dot, force_wrench
 
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
+
 __all__ = [
     "Thruster",
     "Rotor",
@@ -48,14 +56,14 @@ __all__ = [
 ]
 
 
-def _unit(v, what):
+def _unit(v: npt.ArrayLike, what: str) -> Float[Array, " 3"]:
     v = jnp.asarray(v, dtype=float)
     if v.shape != (3,):
         raise ValueError(f"{what} must have shape (3,), got {v.shape}")
     return v / jnp.linalg.norm(v)
 
 
-def rodrigues(d, k, angle):
+def rodrigues(d: Float[Array, " 3"], k: Float[Array, " 3"], angle: ArrayLike) -> Float[Array, " 3"]:
     """Rotate a vector about a unit axis (Rodrigues' rotation formula).
 
     ``d' = d cos a + (k x d) sin a + k (k . d)(1 - cos a)``.
@@ -145,19 +153,19 @@ class Thruster(eqx.Module):
 
     def __init__(
         self,
-        position,
-        direction,
+        position: npt.ArrayLike,
+        direction: npt.ArrayLike,
         input_index: int,
-        max_thrust=np.inf,
-        min_thrust=0.0,
-        reverse_gain=1.0,
-        vector_axis=None,
+        max_thrust: ArrayLike = np.inf,
+        min_thrust: ArrayLike = 0.0,
+        reverse_gain: ArrayLike = 1.0,
+        vector_axis: npt.ArrayLike | None = None,
         vector_index: int | None = None,
-        vector_limits=(-np.pi, np.pi),
-        torque_ratio=0.0,
-        spin=1.0,
+        vector_limits: npt.ArrayLike = (-np.pi, np.pi),
+        torque_ratio: ArrayLike = 0.0,
+        spin: ArrayLike = 1.0,
         name: str = "thruster",
-        curve=None,
+        curve: npt.ArrayLike | None = None,
     ):
         if (vector_axis is None) != (vector_index is None):
             raise ValueError("Thruster: give both vector_axis and vector_index, or neither")
@@ -182,29 +190,30 @@ class Thruster(eqx.Module):
             self.curve_command = jnp.asarray(table[:, 0])
             self.curve_thrust = jnp.asarray(table[:, 1])
 
-    def thrust(self, u):
+    def thrust(self, u: Float[Array, " n_u"]) -> jax.Array:
         """Thrust ``T`` [N] of the input vector ``u`` (saturated, reverse gain applied, or
         interpolated in the thrust curve)."""
         c = u[self.input_index]
         if self.curve_command is not None:
-            raw = jnp.interp(c, self.curve_command, self.curve_thrust)
+            # curve_thrust is set together with curve_command
+            raw = jnp.interp(c, self.curve_command, self.curve_thrust)  # type: ignore[arg-type]
         else:
             raw = jnp.where(c >= 0.0, c, self.reverse_gain * c)
         return jnp.clip(raw, self.min_thrust, self.max_thrust)
 
-    def vector_angle(self, u):
+    def vector_angle(self, u: Float[Array, " n_u"]) -> jax.Array:
         """Vectoring angle ``mu`` [rad], clipped to ``vector_limits`` (0 without vectoring)."""
         if self.vector_index is None:
             return jnp.zeros(())
         return jnp.clip(u[self.vector_index], self.vector_limits[0], self.vector_limits[1])
 
-    def thrust_direction(self, u):
+    def thrust_direction(self, u: Float[Array, " n_u"]) -> Float[Array, " 3"]:
         """Unit thrust direction, body axes [-], after vectoring."""
         if self.vector_axis is None:
             return self.direction
         return rodrigues(self.direction, self.vector_axis, self.vector_angle(u))
 
-    def __call__(self, s: FlightState):
+    def __call__(self, s: FlightState) -> Float[Array, " 6"]:
         """Wrench about the body origin [N, N m]."""
         T = self.thrust(s.u)
         d = self.thrust_direction(s.u)
@@ -257,13 +266,13 @@ class Rotor(eqx.Module):
 
     def __init__(
         self,
-        position,
-        axis,
+        position: npt.ArrayLike,
+        axis: npt.ArrayLike,
         speed_index: int,
-        k_f,
-        k_q=0.0,
-        spin=1.0,
-        max_speed=np.inf,
+        k_f: ArrayLike,
+        k_q: ArrayLike = 0.0,
+        spin: ArrayLike = 1.0,
+        max_speed: ArrayLike = np.inf,
         name: str = "rotor",
     ):
         self.position = jnp.asarray(position, dtype=float)
@@ -277,15 +286,15 @@ class Rotor(eqx.Module):
         self.max_speed = jnp.asarray(max_speed, dtype=float)
         self.name = name
 
-    def speed(self, u):
+    def speed(self, u: Float[Array, " n_u"]) -> jax.Array:
         """Rotor speed ``w`` [rad/s], clipped to ``[0, max_speed]``."""
         return jnp.clip(u[self.speed_index], 0.0, self.max_speed)
 
-    def thrust(self, u):
+    def thrust(self, u: Float[Array, " n_u"]) -> jax.Array:
         """Thrust ``f = k_f w^2`` [N]."""
         return self.k_f * self.speed(u) ** 2
 
-    def __call__(self, s: FlightState):
+    def __call__(self, s: FlightState) -> Float[Array, " 6"]:
         """Wrench about the body origin [N, N m]."""
         w2 = self.speed(s.u) ** 2
         tau = force_wrench(self.k_f * w2 * self.axis, self.position)
@@ -311,7 +320,7 @@ class PropulsionSet(eqx.Module):
         self.models = tuple(models)
         self.name = name
 
-    def __call__(self, s: FlightState):
+    def __call__(self, s: FlightState) -> Float[Array, " 6"]:
         """Sum of the member wrenches about the body origin [N, N m]."""
         total = jnp.zeros(6)
         for m in self.models:

@@ -10,17 +10,26 @@ warning that says how many and why. Lab frames and units as in ``records.FRAMES`
 ``POINT:UNITS`` when present).
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
+import os
 import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
 from scipy.spatial.transform import Rotation
 
 from airshipsim.io.records import FRAMES, UNITS, FlightRecord
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jaxtyping import Float
 
 __all__ = ["MarkerSet", "kabsch", "read_c3d", "write_c3d_markers"]
 
@@ -32,7 +41,7 @@ class MarkerSet:
     labels: tuple
     positions: tuple
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         p = np.asarray(self.positions, dtype=float)
         if p.shape != (len(self.labels), 3) or len(self.labels) < 3:
             raise ValueError("MarkerSet: at least three labels, one (x, y, z) position each")
@@ -44,7 +53,9 @@ class MarkerSet:
         object.__setattr__(self, "positions", tuple(map(tuple, p)))
 
 
-def kabsch(body, measured):
+def kabsch(
+    body: npt.ArrayLike, measured: npt.ArrayLike
+) -> tuple[Float[np.ndarray, "3 3"], Float[np.ndarray, " 3"]]:
     """``(R, p)`` minimising ``sum |R b_i + p - m_i|^2`` over rotations ``R``.
 
     Parameters
@@ -61,7 +72,13 @@ def kabsch(body, measured):
     return R, m0 - R @ b0
 
 
-def read_c3d(path, markers: MarkerSet, frame="nwu", unit=None, name=None) -> FlightRecord:
+def read_c3d(
+    path: str | os.PathLike[str],
+    markers: MarkerSet,
+    frame: str = "nwu",
+    unit: str | None = None,
+    name: str | None = None,
+) -> FlightRecord:
     """Poses of the vehicle from a C3D file, as a ``FlightRecord`` (positions and angles).
 
     ``unit`` overrides the file's ``POINT:UNITS`` (default ``"mm"`` if the file has none).
@@ -112,7 +129,14 @@ def read_c3d(path, markers: MarkerSet, frame="nwu", unit=None, name=None) -> Fli
     return FlightRecord(name or path.stem, pd.DataFrame(rows, columns=columns), str(path))
 
 
-def write_c3d_markers(path, labels, positions_m, rate, frame="nwu", unit="mm"):
+def write_c3d_markers(
+    path: str | os.PathLike[str],
+    labels: Sequence[str],
+    positions_m: npt.ArrayLike,
+    rate: float,
+    frame: str = "nwu",
+    unit: str = "mm",
+) -> Path:
     """Write marker trajectories (frames, markers, 3) given in NED [m] as a C3D file in the lab
     ``frame`` and ``unit`` (NaN marks a marker not seen). For tests and synthetic data."""
     import ezc3d

@@ -13,16 +13,27 @@ is turned into NED by ``p_ned = T p`` and ``R_nb = T R T_b`` with the fixed axis
 (world) and ``T_b`` (body, FLU to FRD).
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 import dataclasses
+import os
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 import pandas as pd
 from scipy.spatial.transform import Rotation
+
+if TYPE_CHECKING:
+    from jaxtyping import Float
+
+    from airshipsim.core.model import Model
+    from airshipsim.sim.inputs import InitialState
+    from airshipsim.sim.trajectory import Trajectory
 
 __all__ = [
     "ColumnMap",
@@ -85,7 +96,7 @@ class ColumnMap:
     sample_rate: float | None = None
     constants: dict = field(default_factory=dict)
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if self.frame not in FRAMES:
             raise ValueError(f"ColumnMap.frame must be one of {sorted(FRAMES)}, got {self.frame!r}")
         for channel, unit in self.units.items():
@@ -126,10 +137,10 @@ class FlightRecord:
         """Sample times [s]."""
         return self.data["time"].to_numpy()
 
-    def __getitem__(self, channel) -> np.ndarray:
+    def __getitem__(self, channel: str) -> np.ndarray:
         return self.data[channel].to_numpy()
 
-    def initial_state(self):
+    def initial_state(self) -> InitialState:
         """The first sample as an ``InitialState`` (needs velocities and rates)."""
         from airshipsim.sim.inputs import InitialState
 
@@ -144,7 +155,7 @@ class FlightRecord:
             rates_b=tuple(row[list(RATES)]),
         )
 
-    def inputs(self, model) -> np.ndarray:
+    def inputs(self, model: Model) -> Float[np.ndarray, "T n_u"]:
         """``(T, n_u)`` inputs in ``model.input_names`` order (0 where the record has none)."""
         out = np.zeros((len(self.data), model.n_inputs))
         for i, name in enumerate(model.input_names):
@@ -153,7 +164,7 @@ class FlightRecord:
         return out
 
 
-def _dcm_from_file(frame_data, cmap):
+def _dcm_from_file(frame_data: pd.DataFrame, cmap: ColumnMap) -> Float[np.ndarray, "n 3 3"]:
     if set(QUATERNION) <= set(cmap.columns):
         q = frame_data[list(QUATERNION)].to_numpy()
         return Rotation.from_quat(q[:, [1, 2, 3, 0]]).as_matrix()
@@ -166,7 +177,9 @@ def _dcm_from_file(frame_data, cmap):
     ).as_matrix()
 
 
-def read_record(path, column_map: ColumnMap, name: str | None = None) -> FlightRecord:
+def read_record(
+    path: str | os.PathLike[str], column_map: ColumnMap, name: str | None = None
+) -> FlightRecord:
     """Read a flight from a CSV file.
 
     Raises
@@ -203,7 +216,8 @@ def read_record(path, column_map: ColumnMap, name: str | None = None) -> FlightR
     if cmap.time is not None:
         t = table["time"].to_numpy() * UNITS[cmap.time_unit]
     else:
-        t = np.arange(len(table)) / cmap.sample_rate
+        # no time column: a sample rate (ColumnMap checks)
+        t = np.arange(len(table)) / cast(float, cmap.sample_rate)
     steps = np.diff(t)
     if np.any(steps <= 0):
         row = int(np.argmax(steps <= 0)) + 1
@@ -298,7 +312,9 @@ def resample(record: FlightRecord, dt: float, t0: float | None = None) -> Flight
     return dataclasses.replace(record, data=out)
 
 
-def synthetic_record(traj, noise: dict, seed: int, name: str | None = None) -> FlightRecord:
+def synthetic_record(
+    traj: Trajectory, noise: dict, seed: int, name: str | None = None
+) -> FlightRecord:
     """A ``FlightRecord`` of a simulated ``Trajectory`` with seeded white measurement noise.
 
     ``noise`` ``{channel: standard deviation}`` [SI] is added to those state channels from

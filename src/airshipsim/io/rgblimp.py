@@ -16,9 +16,11 @@ starts from the first row, holds the thrusts and runs in the authors' environmen
 from __future__ import annotations
 
 import dataclasses
+import os
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple, cast
 
 import numpy as np
 import pandas as pd
@@ -28,6 +30,12 @@ from airshipsim.frames import quat_to_euler
 from airshipsim.sim.inputs import InitialState
 from airshipsim.sim.simulate import simulate
 from airshipsim.vehicle.io import load_vehicle
+
+if TYPE_CHECKING:
+    import jax
+
+    from airshipsim.sim.trajectory import Trajectory
+    from airshipsim.vehicle.spec import VehicleSpec
 
 __all__ = [
     "SAMPLE_RATE",
@@ -112,7 +120,7 @@ class RGBlimpFlight:
         )
 
 
-def read_rgblimp_csv(path) -> RGBlimpFlight:
+def read_rgblimp_csv(path: str | os.PathLike[str]) -> RGBlimpFlight:
     """Read one RGBlimp CSV file.
 
     Raises
@@ -153,7 +161,7 @@ def rgblimp_environment() -> Environment:
     )
 
 
-def rgblimp_vehicle(rb, spec=None):
+def rgblimp_vehicle(rb: Iterable[float], spec: VehicleSpec | None = None) -> VehicleSpec:
     """The RGBlimp with its gondola (the ``[[masses]]`` entry ``"gondola"``) at ``rb``.
 
     The thrusters move with it to ``x = rb_x``, ``z = rb_z`` (their ``y`` stays): the
@@ -180,13 +188,13 @@ def rgblimp_vehicle(rb, spec=None):
 
 def replay(
     flight: RGBlimpFlight,
-    spec=None,
+    spec: VehicleSpec | None = None,
     *,
     substeps: int = 1,
-    env=None,
+    env: Environment | None = None,
     method: str = "rk4",
     horizon: float | None = None,
-):
+) -> Trajectory:
     """Simulate a flight open loop from its first row with its thrusts held.
 
     Parameters
@@ -252,7 +260,7 @@ class ReplayMetrics(NamedTuple):
     final_pitch_data: float
 
 
-def replay_metrics(flight: RGBlimpFlight, traj, window: float = 5.0) -> ReplayMetrics:
+def replay_metrics(flight: RGBlimpFlight, traj: Trajectory, window: float = 5.0) -> ReplayMetrics:
     """Position RMSE over the first ``window`` seconds [s], mean speed and final pitch.
 
     Computed from ``traj.states`` (no channel evaluation, so no compilation per length).
@@ -271,6 +279,7 @@ def replay_metrics(flight: RGBlimpFlight, traj, window: float = 5.0) -> ReplayMe
         rmse_position=float(np.sqrt(np.mean(error**2))),
         mean_speed_sim=float(np.mean(np.linalg.norm(sim_v, axis=1))),
         mean_speed_data=float(np.mean(speed_data)),
-        final_pitch_sim=float(quat_to_euler(q_end)[1]),
+        # a NumPy quaternion: quat_to_euler (jax.numpy) takes it as it takes a jax.Array
+        final_pitch_sim=float(quat_to_euler(cast("jax.Array", q_end))[1]),
         final_pitch_data=float(d["theta"].iloc[-1]),
     )

@@ -19,6 +19,7 @@ primitive (``interpret`` notes): a different program never gives a different ans
 from __future__ import annotations
 
 import functools
+from typing import TYPE_CHECKING, Any
 
 import jax
 import numpy as np
@@ -26,12 +27,20 @@ import numpy as np
 from airshipsim.lanes.graph import emit
 from airshipsim.lanes.interpret import Context, Lanes, Stacked, run_jaxpr
 
+if TYPE_CHECKING:
+    from collections.abc import Callable, Sequence
+
 __all__ = ["lane_vmap"]
 
 
 def lane_vmap(
-    f, in_axes=0, *, threshold: float = 128, max_unroll: int = 8, assume_finite: bool = False
-):
+    f: Callable[..., Any],
+    in_axes: int | None | Sequence[int | None] = 0,
+    *,
+    threshold: float = 128,
+    max_unroll: int = 8,
+    assume_finite: bool = False,
+) -> Callable[..., Any]:
     """``jax.vmap(f, in_axes)`` evaluated as a scalar program over lanes (module notes).
 
     Parameters

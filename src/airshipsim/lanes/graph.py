@@ -19,10 +19,17 @@ produced them does under ``vmap`` in most cases), so storing does not change a v
 from __future__ import annotations
 
 from collections import defaultdict
+from typing import TYPE_CHECKING, Any, cast
 
 import jax.numpy as jnp
 import numpy as np
 from jax import lax
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    import jax
+    from jax.typing import ArrayLike, DTypeLike
 
 __all__ = ["Node", "emit", "lane_value", "EXPENSIVE"]
 
@@ -42,7 +49,15 @@ class Node:
 
     __slots__ = ("prim", "params", "args", "dtype", "value")
 
-    def __init__(self, prim, params, args, dtype, value=None):
+    def __init__(
+        self,
+        prim: Any,
+        params: dict[str, Any] | None,
+        args: tuple[Any, ...],
+        dtype: DTypeLike,
+        value: jax.Array | None = None,
+    ):
+        # prim: a jax Primitive or a read of ``lookup``; args: nodes and 0-d constants
         self.prim = prim
         self.params = params
         self.args = args
@@ -50,14 +65,14 @@ class Node:
         self.value = value
 
     @classmethod
-    def leaf(cls, value):
+    def leaf(cls, value: jax.Array) -> Node:
         return cls(None, None, (), value.dtype, value)
 
 
-def lane_value(x, n, dtype=None):
+def lane_value(x: Node | ArrayLike, n: int, dtype: DTypeLike | None = None) -> jax.Array:
     """The ``(n,)`` array of a node or of an unbatched constant broadcast over the lanes."""
     if isinstance(x, Node):
-        return x.value
+        return cast("jax.Array", x.value)  # an emitted node
     c = jnp.asarray(x) if dtype is None else jnp.asarray(x, dtype=dtype)
     return lax.broadcast(c, (n,))
 
@@ -163,7 +178,7 @@ def _levels(order, stored):
     return level
 
 
-def emit(targets, n, threshold):
+def emit(targets: Sequence[Any], n: int, threshold: float) -> None:
     """Give every node reachable from ``targets`` its ``(n,)`` value (module notes)."""
     order = _pending(targets)
     if not order:
@@ -171,7 +186,9 @@ def emit(targets, n, threshold):
     stored = _plan(order, targets, threshold)
     stored |= {id(t) for t in targets if isinstance(t, Node) and t.value is None and _floating(t)}
     level = _levels(order, stored)
-    groups = defaultdict(lambda: defaultdict(list))
+    groups: defaultdict[int, defaultdict[np.dtype, list[Node]]] = defaultdict(
+        lambda: defaultdict(list)
+    )
     for node in order:
         if id(node) in stored:
             groups[level[id(node)]][node.dtype].append(node)

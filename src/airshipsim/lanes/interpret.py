@@ -14,6 +14,8 @@ result is always that of ``vmap`` (the fallback is only slower).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import jax
 import jax.numpy as jnp
 import numpy as np
@@ -23,6 +25,11 @@ from jax.extend import core as jcore
 from airshipsim.lanes import lookup
 from airshipsim.lanes.graph import Node, emit, lane_value
 from airshipsim.lanes.simplify import fold
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    from jax.typing import DTypeLike
 
 __all__ = ["Lanes", "Stacked", "Context", "run_jaxpr"]
 
@@ -61,8 +68,8 @@ class Lanes:
 
     __slots__ = ("a",)
 
-    def __init__(self, a):
-        self.a = a
+    def __init__(self, a: np.ndarray):
+        self.a = a  # object array of nodes and 0-d constants, shape of one lane's value
 
 
 class Stacked:
@@ -70,18 +77,18 @@ class Stacked:
 
     __slots__ = ("array",)
 
-    def __init__(self, array):
+    def __init__(self, array: jax.Array):
         self.array = array
 
 
 class Context:
     """The batch size and the options of ``lane_vmap``."""
 
-    def __init__(self, n, threshold, max_unroll, assume_finite):
+    def __init__(self, n: int, threshold: float, max_unroll: int, assume_finite: bool):
         self.n, self.threshold, self.max_unroll = n, threshold, max_unroll
         self.assume_finite = assume_finite
 
-    def stacked(self, value, dtype):
+    def stacked(self, value: Lanes | Stacked, dtype: DTypeLike) -> jax.Array:
         """``value`` as an ``(n, *shape)`` array (emits what it needs)."""
         if isinstance(value, Stacked):
             return value.array
@@ -92,7 +99,7 @@ class Context:
         cols = [lane_value(x, self.n, dtype) for x in flat]
         return jnp.stack(cols, axis=-1).reshape((self.n,) + value.a.shape)
 
-    def lanes_of(self, array, force=False):
+    def lanes_of(self, array: jax.Array, force: bool = False) -> Lanes | Stacked:
         """An ``(n, *shape)`` array as ``Lanes`` of leaves, or ``Stacked`` when large
         (unless ``force``: rules that need the elements)."""
         shape = array.shape[1:]
@@ -136,7 +143,7 @@ def _scalar(ctx, prim, params, args, dtype):
     return prim.bind(*[jnp.asarray(a) for a in args], **params)
 
 
-_DEFAULTS = {}
+_DEFAULTS: dict[Any, dict[str, Any]] = {}  # primitive -> the parameters it is bound with
 
 
 def _default_params(prim):
@@ -247,9 +254,11 @@ def _structural(name, params, objs):
     return None
 
 
-def run_jaxpr(ctx, jaxpr, consts, args):
+def run_jaxpr(
+    ctx: Context, jaxpr: jcore.Jaxpr, consts: Sequence[Any], args: Sequence[Any]
+) -> list[Any]:
     """Evaluate ``jaxpr`` with batched and unbatched ``args``; outputs likewise."""
-    env = {}
+    env: dict[jcore.Var, Any] = {}
 
     def read(v):
         if isinstance(v, jcore.Literal):

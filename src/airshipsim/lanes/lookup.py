@@ -20,11 +20,21 @@ it through ``graph``'s reduction made the lookup about 3x slower, measured).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import jax.numpy as jnp
 import numpy as np
 from jax import lax
 
 from airshipsim.lanes.graph import Node
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Sequence
+
+    from jax.typing import ArrayLike, DTypeLike
+
+    # ``scalar(prim, args, dtype, **params)``: one element of the program (a node or a value)
+    Scalar = Callable[..., Any]
 
 __all__ = ["TAKE", "dynamic_slice", "gather"]
 
@@ -114,7 +124,13 @@ def _plus(scalar, start, offset):
     return scalar(lax.add_p, [start, np.asarray(offset, np.int32)], np.int32)
 
 
-def dynamic_slice(scalar, table, starts, slice_sizes, dtype):
+def dynamic_slice(
+    scalar: Scalar,
+    table: ArrayLike,
+    starts: Sequence[Any],
+    slice_sizes: Sequence[int],
+    dtype: DTypeLike,
+) -> np.ndarray:
     """Object array of the slice ``table[starts : starts + slice_sizes]`` per lane."""
     shape = np.shape(table)
     begin = [_start(scalar, s, z, d) for s, z, d in zip(starts, slice_sizes, shape, strict=True)]
@@ -126,7 +142,14 @@ def dynamic_slice(scalar, table, starts, slice_sizes, dtype):
     return out
 
 
-def gather(scalar, table, indices, params, out_shape, dtype):
+def gather(
+    scalar: Scalar,
+    table: ArrayLike,
+    indices: np.ndarray,
+    params: dict[str, Any],
+    out_shape: tuple[int, ...],
+    dtype: DTypeLike,
+) -> np.ndarray:
     """Object array of ``lax.gather(table, indices, ...)`` per lane (module notes)."""
     dn = params["dimension_numbers"]
     shape = np.shape(table)
@@ -134,7 +157,8 @@ def gather(scalar, table, indices, params, out_shape, dtype):
     offset_dims = tuple(dn.offset_dims)
     kept = [d for d in range(len(shape)) if d not in dn.collapsed_slice_dims]
     sizes = params["slice_sizes"]
-    elements = {}  # batch position -> [(output index, offset per table dimension)]
+    # batch position -> [(output index, offset per table dimension)]
+    elements: dict[tuple[int, ...], list[tuple[tuple[int, ...], list[int]]]] = {}
     for o in np.ndindex(*out_shape):
         batch = tuple(o[d] for d in range(len(out_shape)) if d not in offset_dims)
         offsets = dict(zip(kept, (o[d] for d in offset_dims), strict=True))

@@ -18,9 +18,16 @@ right-hand side are by a constant zero.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import jax
 import numpy as np
 from jax import lax
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    from jax.typing import DTypeLike
 
 __all__ = ["fold"]
 
@@ -47,7 +54,7 @@ def _power_of_two(c, dtype):
     return bool(info.tiny <= abs(c) <= info.max and info.tiny <= 1.0 / abs(c) <= info.max)
 
 
-def fold(prim, args, dtype, assume_finite):
+def fold(prim: Any, args: Sequence[Any], dtype: DTypeLike, assume_finite: bool) -> tuple[Any, Any]:
     """``(prim, args)`` to build instead of ``prim(*args)`` (module notes): ``(None, value)``
     when the result is an existing value, ``(prim, args)`` unchanged when nothing applies."""
     name = prim.name

@@ -5,6 +5,8 @@ them chunk by chunk (vmapped JAX), streams each chunk to Parquet and returns the
 table and its statistics. See docs/scale.md.
 """
 
+from __future__ import annotations
+
 from airshipsim.scale.backends import DaskBackend, LocalBackend
 from airshipsim.scale.distributions import (
     Choice,

@@ -9,11 +9,23 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import multiprocessing
+from typing import TYPE_CHECKING, cast
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable, Iterator
+
+    import pandas as pd
+    from dask.distributed import Client
+
+    from airshipsim.scale.sweep import Sweep
+
+    # ``(chunk number, its table or the exception it raised)``, as chunks finish
+    ChunkResults = Iterator[tuple[int, pd.DataFrame | Exception]]
 
 __all__ = ["LocalBackend", "DaskBackend", "as_backend"]
 
 
-def _run_chunk(sweep, k):
+def _run_chunk(sweep: Sweep, k: int) -> pd.DataFrame:
     return sweep.run_chunk(k)
 
 
@@ -28,7 +40,7 @@ class LocalBackend:
             raise ValueError(f"LocalBackend: processes must be an integer >= 0: {processes!r}")
         self.processes = processes
 
-    def map(self, sweep, chunks):
+    def map(self, sweep: Sweep, chunks: Iterable[int]) -> ChunkResults:
         if self.processes == 0:
             for k in chunks:
                 try:
@@ -63,13 +75,13 @@ class DaskBackend:
 
     name = "dask"
 
-    def __init__(self, client):
+    def __init__(self, client: Client | str):
         from dask.distributed import Client
 
         self._own = not isinstance(client, Client)
-        self.client = Client(client) if self._own else client
+        self.client: Client = Client(client) if self._own else cast("Client", client)
 
-    def map(self, sweep, chunks):
+    def map(self, sweep: Sweep, chunks: Iterable[int]) -> ChunkResults:
         from dask.distributed import as_completed
 
         chunks = list(chunks)
@@ -92,12 +104,14 @@ class DaskBackend:
             finally:
                 future.release()
 
-    def close(self):
+    def close(self) -> None:
         if self._own:
             self.client.close()
 
 
-def as_backend(backend):
+def as_backend(
+    backend: LocalBackend | DaskBackend | Client | str | None,
+) -> LocalBackend | DaskBackend:
     """``None``/``"local"`` -> LocalBackend; a Client or ``"tcp://..."`` -> DaskBackend."""
     if backend is None or backend == "local":
         return LocalBackend()
@@ -108,7 +122,7 @@ def as_backend(backend):
     try:
         from dask.distributed import Client
     except ImportError:
-        Client = ()
+        Client = ()  # type: ignore[misc, assignment]  # isinstance of () is False
     if isinstance(backend, Client):
         return DaskBackend(backend)
     raise ValueError(

@@ -12,8 +12,12 @@ from __future__ import annotations
 import itertools
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable
 
 __all__ = [
     "Normal",
@@ -35,10 +39,10 @@ class Normal:
     mean: float
     std: float
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         _check(self.std >= 0 and math.isfinite(self.mean), f"Normal: std {self.std} must be >= 0")
 
-    def draw(self, rng):
+    def draw(self, rng: np.random.Generator) -> float:
         return float(rng.normal(self.mean, self.std))
 
 
@@ -49,10 +53,10 @@ class Uniform:
     low: float
     high: float
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         _check(self.high > self.low, f"Uniform: high {self.high} must exceed low {self.low}")
 
-    def draw(self, rng):
+    def draw(self, rng: np.random.Generator) -> float:
         return float(rng.uniform(self.low, self.high))
 
 
@@ -64,10 +68,10 @@ class LogNormal:
     mu: float
     sigma: float
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         _check(self.sigma >= 0, f"LogNormal: sigma {self.sigma} must be >= 0")
 
-    def draw(self, rng):
+    def draw(self, rng: np.random.Generator) -> float:
         return float(rng.lognormal(self.mu, self.sigma))
 
 
@@ -78,7 +82,7 @@ class Choice:
     values: tuple
     weights: tuple | None = None
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         _check(len(self.values) > 0, "Choice: values must not be empty")
         if self.weights is not None:
             w = np.asarray(self.weights, dtype=float)
@@ -87,7 +91,7 @@ class Choice:
                 "Choice: weights must be one non-negative number per value, not all zero",
             )
 
-    def draw(self, rng):
+    def draw(self, rng: np.random.Generator) -> float | str:
         p = None if self.weights is None else np.asarray(self.weights) / np.sum(self.weights)
         value = self.values[int(rng.choice(len(self.values), p=p))]
         return value if isinstance(value, str) else float(value)
@@ -100,10 +104,10 @@ class Integers:
     low: int
     high: int
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         _check(int(self.high) > int(self.low), f"Integers: high {self.high} must exceed low")
 
-    def draw(self, rng):
+    def draw(self, rng: np.random.Generator) -> int:
         return int(rng.integers(self.low, self.high))
 
 
@@ -116,7 +120,7 @@ DISTRIBUTIONS = {
 }
 
 
-def _check(ok, message):
+def _check(ok: bool | np.bool_, message: str) -> None:
     if not ok:
         raise ValueError(message)
 
@@ -136,7 +140,7 @@ class Grid:
     path: str
     values: tuple
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         _check(len(self.values) > 0, f"Grid {self.path}: values must not be empty")
 
 
@@ -153,7 +157,7 @@ class RunPlan:
     runs: int = 1
     seed: int = 0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         _check(isinstance(self.runs, int) and self.runs >= 1, f"runs must be >= 1, got {self.runs}")
         _check(isinstance(self.seed, int) and self.seed >= 0, f"seed must be >= 0: {self.seed}")
         paths = [p.path for p in (*self.grids, *self.dispersions)]
@@ -170,10 +174,10 @@ class RunPlan:
         """The varied paths, grids first."""
         return tuple(p.path for p in (*self.grids, *self.dispersions))
 
-    def values(self, indices) -> dict:
+    def values(self, indices: Iterable[int]) -> dict[str, list[Any]]:
         """``{path: list of values}`` for the runs ``indices`` (see the module notes)."""
         points = list(itertools.product(*(g.values for g in self.grids)))
-        out = {path: [] for path in self.paths}
+        out: dict[str, list[Any]] = {path: [] for path in self.paths}
         for i in indices:
             i = int(i)
             if not 0 <= i < self.n_total:

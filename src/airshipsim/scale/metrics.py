@@ -6,15 +6,26 @@ returns a few numbers per run instead of its trajectories. Channels: the states
 u, v, w [m/s], p, q, r [rad/s]), ``altitude`` [m] and the inputs by name.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 import hashlib
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, cast
 
 import jax.numpy as jnp
 
 from airshipsim.analysis.output_error import STATE_CHANNELS, saved_channels
+
+if TYPE_CHECKING:
+    from collections.abc import Mapping
+
+    import jax
+    from jaxtyping import Array, Float
+
+    from airshipsim.core.model import Model
 
 __all__ = ["Metric", "STATISTICS", "channel_table", "parse_metric"]
 
@@ -44,7 +55,7 @@ class Metric:
     statistic: str = "final"
     function: Callable | None = None
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if self.function is None:
             if self.statistic not in STATISTICS:
                 raise ValueError(
@@ -53,14 +64,17 @@ class Metric:
             if self.channel is None:
                 raise ValueError(f"metric {self.name!r}: give a channel or a function")
 
-    def evaluate(self, time, channels):
+    def evaluate(
+        self, time: Float[Array, " N"], channels: Mapping[str, Float[Array, " N"]]
+    ) -> Float[Array, ""]:
         if self.function is not None:
             return jnp.asarray(self.function(time, channels), dtype=float).reshape(())
         if self.channel not in channels:
             raise ValueError(
                 f"metric {self.name!r}: no channel {self.channel!r}; have {sorted(channels)}"
             )
-        return STATISTICS[self.statistic](channels[self.channel])
+        # a metric without a function has a channel (__post_init__)
+        return STATISTICS[self.statistic](channels[cast("str", self.channel)])
 
     def fingerprint(self) -> str:
         """Identifies the metric across processes (a function by its name and code)."""
@@ -69,7 +83,7 @@ class Metric:
         return f"{self.name}|{self.channel}|{self.statistic}|{code}"
 
 
-def _code_hash(f):
+def _code_hash(f: Callable) -> str:
     code = getattr(f, "__code__", None)
     data = repr(f) if code is None else code.co_code + repr(code.co_consts).encode()
     data = data if isinstance(data, bytes) else data.encode()
@@ -84,12 +98,14 @@ def parse_metric(text: str) -> Metric:
     return Metric(f"{statistic}_{channel}", channel, statistic)
 
 
-def channel_names(model):
+def channel_names(model: Model) -> list[str]:
     """Names of the channels that ``channel_table`` gives for ``model`` (metrics read them)."""
     return [*STATE_CHANNELS, "altitude", *model.input_names]
 
 
-def channel_table(xs, us, model):
+def channel_table(
+    xs: Float[Array, "N n_x"], us: Float[Array, "N n_u"], model: Model
+) -> dict[str, jax.Array]:
     """``{channel: (N,) array}`` of saved states ``xs`` (N, n_x) and inputs ``us`` (N, n_u)."""
     columns = saved_channels(xs, model.layout, STATE_CHANNELS)
     table = {name: columns[:, k] for k, name in enumerate(STATE_CHANNELS)}

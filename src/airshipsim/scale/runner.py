@@ -18,12 +18,21 @@ import json
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
 from airshipsim.atomic import write_bytes_atomic, write_text_atomic
 from airshipsim.scale.backends import as_backend
 from airshipsim.scale.sweep import Sweep
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Iterable, Sequence
+
+    import pandas as pd
+    from dask.distributed import Client
+
+    from airshipsim.scale.backends import DaskBackend, LocalBackend
 
 __all__ = ["run_sweep", "SweepResult", "statistics", "read_results", "QUANTILES"]
 
@@ -59,13 +68,14 @@ class SweepResult:
     def ok(self) -> bool:
         return not self.failed
 
-    def summary(self) -> dict:
+    def summary(self) -> dict[str, Any]:
         """JSON-ready report."""
-        stats = self.statistics
+        stats = cast("pd.DataFrame", self.statistics)  # declared as objects
+        table = cast("pd.DataFrame", self.table)
         return {
             "out": str(self.out),
-            "runs": int(len(self.table)),
-            "diverged": int((~self.table["ok"]).sum()) if len(self.table) else 0,
+            "runs": int(len(table)),
+            "diverged": int((~table["ok"]).sum()) if len(table) else 0,
             "chunks_completed": len(self.completed),
             "chunks_resumed": len(self.resumed),
             "chunks_failed": {str(k): v for k, v in self.failed.items()},
@@ -78,16 +88,16 @@ class SweepResult:
         }
 
 
-def _json_number(v):
+def _json_number(v: float) -> float | None:
     v = float(v)
     return v if np.isfinite(v) else None
 
 
-def _chunk_path(out, k):
+def _chunk_path(out: str | Path, k: int) -> Path:
     return Path(out) / f"chunk-{k:05d}.parquet"
 
 
-def _manifest(sweep):
+def _manifest(sweep: Sweep) -> dict[str, Any]:
     return {
         "name": sweep.name,
         "fingerprint": sweep.fingerprint(),
@@ -99,7 +109,7 @@ def _manifest(sweep):
     }
 
 
-def _prepare(sweep, out):
+def _prepare(sweep: Sweep, out: str | Path) -> Path:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     manifest = _manifest(sweep)
@@ -119,7 +129,7 @@ def _prepare(sweep, out):
     return out
 
 
-def _finished(sweep, out):
+def _finished(sweep: Sweep, out: Path) -> list[int]:
     """Chunks whose file is complete (the right runs, read back)."""
     import pyarrow.parquet as pq
 
@@ -134,13 +144,13 @@ def _finished(sweep, out):
     return done
 
 
-def _write_chunk(out, k, frame):
+def _write_chunk(out: Path, k: int, frame: pd.DataFrame) -> None:
     buffer = io.BytesIO()
     frame.to_parquet(buffer, index=False)
     write_bytes_atomic(_chunk_path(out, k), buffer.getvalue())
 
 
-def read_results(out):
+def read_results(out: str | Path) -> pd.DataFrame:
     """All chunk files of ``out`` as one DataFrame sorted by ``run``."""
     import pandas as pd
 
@@ -151,13 +161,15 @@ def read_results(out):
     return table.sort_values("run", ignore_index=True)
 
 
-def statistics(table, columns, quantiles=QUANTILES):
+def statistics(
+    table: pd.DataFrame, columns: Iterable[str], quantiles: Sequence[float] = QUANTILES
+) -> pd.DataFrame:
     """Per column: ``count``, ``mean``, ``std`` (ddof 1), ``sem`` = std / sqrt(count), and
     the quantiles (``q05``, ``q50``, ``q95``) over the rows with ``ok``."""
     import pandas as pd
 
     rows = table[table["ok"]] if "ok" in table and len(table) else table
-    out = {}
+    out: dict[str, dict[str, float]] = {}
     for c in columns:
         y = np.asarray(rows[c], dtype=float) if len(rows) else np.zeros(0)
         n = y.size
@@ -170,7 +182,14 @@ def statistics(table, columns, quantiles=QUANTILES):
     return pd.DataFrame.from_dict(out, orient="index")
 
 
-def run_sweep(sweep: Sweep, out, backend=None, *, retries: int = 2, progress=None):
+def run_sweep(
+    sweep: Sweep,
+    out: str | Path,
+    backend: LocalBackend | DaskBackend | Client | str | None = None,
+    *,
+    retries: int = 2,
+    progress: Callable[[int, int], None] | None = None,
+) -> SweepResult:
     """Run ``sweep`` into folder ``out`` (resuming what is there) and summarize it.
 
     Parameters

@@ -21,6 +21,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, cast
 
 import equinox as eqx
 import numpy as np
@@ -43,6 +44,10 @@ from airshipsim.sim.inputs import InitialState, InputSchedule
 from airshipsim.sim.simulate import METHODS, step_count
 from airshipsim.state import RIGID_BODY_LAYOUT
 from airshipsim.vehicle import SpecError, VehicleSpec
+
+if TYPE_CHECKING:
+    from airshipsim.core.model import Model
+    from airshipsim.environment.wind import Wind
 
 __all__ = [
     "Scenario",
@@ -100,7 +105,7 @@ class TurbulenceSetup:
 
 
 @functools.lru_cache(maxsize=64)
-def _sampled(seed, length, altitude, severity):
+def _sampled(seed: int, length: float, altitude: float, severity: str) -> DrydenTurbulence:
     """One sampled field per (seed, length, altitude, severity), reused across offsets."""
     return DrydenTurbulence.sample(seed, length, altitude, severity=severity)
 
@@ -136,7 +141,7 @@ class EnvironmentSetup:
             if self.density is None
             else ConstantDensityAtmosphere(self.density)
         )
-        wind = SteadyWind(list(self.wind))
+        wind: Wind = SteadyWind(list(self.wind))
         if self.turbulence is not None:
             wind = SumWind((wind, self.turbulence.build()))
         return Environment(atmosphere=atmosphere, gravity=ConstantGravity(self.gravity), wind=wind)
@@ -170,7 +175,7 @@ class TrimSetup:
     gamma: float = 0.0
     turn_rate: float = 0.0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         from airshipsim.analysis.trim import KINDS
 
         if self.kind not in KINDS:
@@ -181,7 +186,9 @@ class TrimSetup:
             if not (number and np.isfinite(value)):
                 raise ValueError(f"TrimSetup.{name} must be a finite number, got {value!r}")
 
-    def solve(self, model, env):
+    def solve(
+        self, model: Model, env: Environment
+    ) -> tuple[tuple[np.ndarray, np.ndarray] | None, str]:
         """``(x, u)`` of the trim, or ``None`` with the solver's message if there is none."""
         from airshipsim.analysis.trim import trim
 
@@ -260,7 +267,7 @@ class Scenario:
             raise ValueError(f"Scenario.inputs: {len(inputs)} values for {n_u} model inputs")
         object.__setattr__(self, "inputs", inputs)
 
-    def nominal_model(self):
+    def nominal_model(self) -> Model:
         """The undispersed model (built once per process and scenario object)."""
         model = self.__dict__.get("_model")
         if model is None:
@@ -268,7 +275,7 @@ class Scenario:
             object.__setattr__(self, "_model", model)
         return model
 
-    def steady_environment(self, setup=None):
+    def steady_environment(self, setup: EnvironmentSetup | None = None) -> Environment:
         """The environment of ``setup`` (default this scenario's) without its turbulence:
         where trims are flown, as in scenario files."""
         setup = self.environment if setup is None else setup
@@ -284,7 +291,7 @@ class Scenario:
     def n_saves(self) -> int:
         return int(round(self.duration / self.dt)) // self.save_every
 
-    def check_path(self, path):
+    def check_path(self, path: str) -> None:
         """Raise ``ValueError`` naming ``path`` if it does not reach a number or choice here."""
         head, _ = _split(path)
         if head not in NAMESPACES:
@@ -338,7 +345,7 @@ class Scenario:
         )
 
 
-def _split(path):
+def _split(path: str) -> tuple[str, str]:
     """``"vehicle.masses[0].mass"`` -> ``("vehicle", "masses[0].mass")``; ``"inputs[4]"`` ->
     ``("inputs", "[4]")``."""
     head = path.split(".")[0].split("[")[0]
@@ -406,7 +413,8 @@ class ChunkInputs:
                 lambda sc: (sc.times, sc.values), base, (np.zeros((n_runs, 1)), rows)
             )
         else:
-            self.schedule = InputSchedule([0.0], np.reshape(scenario.inputs, (1, n_u)))
+            inputs = cast("tuple[float, ...]", scenario.inputs)  # set without a trim
+            self.schedule = InputSchedule([0.0], np.reshape(inputs, (1, n_u)))
         if scenario.trim is None:
             self.x0 = _initial_states([r.initial for r in runs], models, scenario)
 

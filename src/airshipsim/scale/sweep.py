@@ -15,6 +15,7 @@ import hashlib
 import math
 from collections import OrderedDict
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, cast
 
 import equinox as eqx
 import jax
@@ -27,10 +28,18 @@ from airshipsim.scale.metrics import Metric, channel_names, channel_table
 from airshipsim.scale.scenario import ChunkInputs, Scenario
 from airshipsim.sim.simulate import run_settings
 
+if TYPE_CHECKING:
+    from collections.abc import Callable
+
+    import pandas as pd
+
+    from airshipsim.core.controller import Controller
+
 __all__ = ["Sweep", "MEMORY_BUDGET"]
 
 MEMORY_BUDGET = 256 * 2**20  # [bytes] default working set of one chunk's stacked inputs
-_KERNELS = OrderedDict()  # fingerprint -> compiled chunk function (per process)
+# (scenario and metrics hash, batched parts, vmap size) -> compiled chunk function (per process)
+_KERNELS: OrderedDict[tuple[str, frozenset[str], int], Callable[..., Any]] = OrderedDict()
 
 
 @dataclass(frozen=True)
@@ -103,13 +112,14 @@ class Sweep:
 
     @property
     def n_chunks(self) -> int:
-        return math.ceil(self.plan.n_total / self.chunk_size)
+        return math.ceil(self.plan.n_total / cast("int", self.chunk_size))  # set: __post_init__
 
-    def chunk_runs(self, k) -> range:
+    def chunk_runs(self, k: int) -> range:
         """Run indices of chunk ``k``."""
         if not 0 <= k < self.n_chunks:
             raise IndexError(f"chunk {k} outside 0 .. {self.n_chunks - 1}")
-        return range(k * self.chunk_size, min((k + 1) * self.chunk_size, self.plan.n_total))
+        size = cast("int", self.chunk_size)
+        return range(k * size, min((k + 1) * size, self.plan.n_total))
 
     def fingerprint(self) -> str:
         """A hash of everything that determines the results (scenario, plan, metrics, chunks)."""
@@ -123,7 +133,7 @@ class Sweep:
         )
         return hashlib.sha256(text.encode()).hexdigest()[:20]
 
-    def run_chunk(self, k):
+    def run_chunk(self, k: int) -> pd.DataFrame:
         """The results of chunk ``k`` as a ``pandas.DataFrame``, one row per run: ``run``,
         every varied parameter (column = its path), every metric, ``ok`` (finished without
         diverging) and ``fail_time`` [s] (NaN when ok)."""
@@ -138,7 +148,7 @@ class Sweep:
         metrics = np.concatenate([np.stack(p[0], axis=1) for p in parts])[: len(runs)].T
         fail_step = np.concatenate([np.asarray(p[1]) for p in parts])[: len(runs)]
         fail_step = np.asarray(fail_step)
-        table = {"run": np.asarray(runs, dtype=np.int64)}
+        table: dict[str, np.ndarray] = {"run": np.asarray(runs, dtype=np.int64)}
         table.update({path: np.asarray(column) for path, column in values.items()})
         for m, column in zip(self.metrics, metrics, strict=True):
             table[m.name] = np.asarray(column, dtype=float)
@@ -239,7 +249,7 @@ def _group(inputs, start, size):
     )
 
 
-def _holds_environment(controller) -> bool:
+def _holds_environment(controller: Controller | None) -> bool:
     """Whether ``controller`` carries an ``Environment`` (fixed when it was built)."""
     from airshipsim.environment import Environment
 

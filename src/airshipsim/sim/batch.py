@@ -4,9 +4,12 @@ The same ``advance`` loop as ``simulate``, vectorized over a leading batch axis 
 states and, for parameter studies, of the model's array leaves (``stack_models``).
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING, Any, cast
 
 import equinox as eqx
 import jax
@@ -28,6 +31,16 @@ from airshipsim.sim.simulate import (
 )
 from airshipsim.sim.trajectory import SimulationStatus, Trajectory
 
+if TYPE_CHECKING:
+    from typing import TypeVar
+
+    from jaxtyping import Array, Float
+
+    from airshipsim.sim.simulate import Inputs, Schedule
+    from airshipsim.vehicle.spec import VehicleSpec
+
+    _T = TypeVar("_T")
+
 __all__ = ["simulate_batch", "BatchTrajectory", "stack_models", "stack_trees"]
 
 
@@ -43,7 +56,9 @@ def stack_models(models: Sequence[Model]) -> Model:
     return stack_trees(models, "models", "force models, options, inputs or layout differ")
 
 
-def stack_trees(trees: Sequence, what: str = "pytrees", differ: str = "static fields differ"):
+def stack_trees(
+    trees: Sequence[_T], what: str = "pytrees", differ: str = "static fields differ"
+) -> _T:
     """Stack pytrees of one structure leaf by leaf along a new leading axis (for ``vmap``).
 
     Raises
@@ -55,7 +70,8 @@ def stack_trees(trees: Sequence, what: str = "pytrees", differ: str = "static fi
     structures = [jax.tree_util.tree_structure(t) for t in trees]
     shapes = [[jnp.shape(leaf) for leaf in jax.tree_util.tree_leaves(t)] for t in trees]
     for i, structure in enumerate(structures[1:], start=1):
-        if structure != structures[0] or shapes[i] != shapes[0]:
+        # jax's stubs give PyTreeDef no __ne__
+        if structure != structures[0] or shapes[i] != shapes[0]:  # type: ignore[operator]
             raise ValueError(
                 f"{what} 0 and {i} do not have the same structure ({differ}); a batch can "
                 "only vary their numbers"
@@ -63,7 +79,7 @@ def stack_trees(trees: Sequence, what: str = "pytrees", differ: str = "static fi
     return jax.tree_util.tree_map(_stack_leaves, *trees)
 
 
-def _stack_leaves(*leaves):
+def _stack_leaves(*leaves: Any) -> jax.Array:
     """``jnp.stack``; concrete leaves are stacked on the host first (one transfer, not one per
     tree: 10,000 controllers stack in milliseconds instead of seconds)."""
     if any(isinstance(leaf, jax.core.Tracer) for leaf in leaves):
@@ -73,7 +89,16 @@ def _stack_leaves(*leaves):
 
 
 @eqx.filter_jit
-def _batch_jit(x0, model, env, dt, schedule, settings, batched_model, chunk_size):
+def _batch_jit(
+    x0: Float[Array, "B n_x"],
+    model: Model,
+    env: Environment,
+    dt: jax.Array,
+    schedule: Schedule,
+    settings: RunSettings,
+    batched_model: bool,
+    chunk_size: int,
+) -> tuple[LoopState, Float[Array, "B n_saves n_x"], Float[Array, "B n_saves n_u"]]:
     params, static = eqx.partition(model, eqx.is_array)
 
     def one(x0_i, params_i):
@@ -86,7 +111,7 @@ def _batch_jit(x0, model, env, dt, schedule, settings, batched_model, chunk_size
     return _chunked_vmap(lambda a: one(a[0], a[1]), (x0, params), chunk_size)
 
 
-def _batch_one_model(model):
+def _batch_one_model(model: Model) -> Callable[..., Any]:
     """The batch loop with ``model`` as a compile-time constant (see ``specialized_advance``)."""
 
     def factory(model):
@@ -107,7 +132,7 @@ def _batch_one_model(model):
     return per_model(model, "batch", factory)
 
 
-def _chunked_vmap(f, xs, chunk):
+def _chunked_vmap(f: Callable[[Any], Any], xs: Any, chunk: int) -> Any:
     """``vmap(f)(xs)`` computed ``chunk`` members at a time (``lax.map`` over chunks).
 
     Written out rather than ``lax.map(batch_size=...)``, whose reshape fails on outputs with
@@ -139,7 +164,16 @@ class BatchTrajectory:
     ``batch[i]`` is member ``i`` as a ``Trajectory`` (channels computed on demand).
     """
 
-    def __init__(self, time, states, inputs, models, env, statuses, batched_model):
+    def __init__(
+        self,
+        time: np.ndarray,
+        states: np.ndarray,
+        inputs: np.ndarray,
+        models: Model,
+        env: Environment,
+        statuses: list[SimulationStatus],
+        batched_model: bool,
+    ):
         self.time = time
         self.states = states
         self.inputs = inputs
@@ -149,7 +183,7 @@ class BatchTrajectory:
     def __len__(self) -> int:
         return self.states.shape[0]
 
-    def __getitem__(self, i) -> Trajectory:
+    def __getitem__(self, i: int) -> Trajectory:
         model = self._models
         if self._batched_model:
             model = jax.tree_util.tree_map(lambda leaf: leaf[i], self._models)
@@ -163,7 +197,11 @@ class BatchTrajectory:
         return self.states[:, -1, :]
 
 
-def _initial_states(initial, template, count):
+def _initial_states(
+    initial: InitialState | Sequence[InitialState] | np.ndarray | jax.Array | None,
+    template: Model,
+    count: int,
+) -> Float[Array, "B n_x"]:
     if initial is None or isinstance(initial, InitialState):
         initial = initial or InitialState()
         return jnp.stack([initial.to_state(template)] * count)
@@ -173,11 +211,11 @@ def _initial_states(initial, template, count):
 
 
 def simulate_batch(
-    vehicle,
+    vehicle: Model | VehicleSpec | str | Sequence[Model | VehicleSpec | str],
     duration: float,
     dt: float = 0.01,
-    initial=None,
-    inputs=None,
+    initial: InitialState | Sequence[InitialState] | np.ndarray | jax.Array | None = None,
+    inputs: Inputs = None,
     env: Environment | None = None,
     method: str = "rk4",
     *,
@@ -208,19 +246,24 @@ def simulate_batch(
     BatchTrajectory
     """
     batched_model = isinstance(vehicle, list | tuple)
+    # ``batched_model`` narrows ``vehicle``, which mypy does not follow: hence the casts.
     if batched_model:
-        models = [as_model(v) for v in vehicle]
+        models = [as_model(v) for v in cast("Sequence[Model | VehicleSpec | str]", vehicle)]
         model, template = stack_models(models), models[0]
     else:
-        model = template = as_model(vehicle)
+        model = template = as_model(cast("Model | VehicleSpec | str", vehicle))
     env = env if env is not None else Environment()
     n_steps = step_count(duration, dt, save_every, None)
     schedule = as_schedule(inputs, template)
-    x0 = _initial_states(initial, template, len(vehicle) if batched_model else 1)
+    x0 = _initial_states(
+        initial, template, len(cast("Sequence[Model]", vehicle)) if batched_model else 1
+    )
     if x0.ndim != 2 or x0.shape[1] != template.n_states:
         raise ValueError(f"initial states must have shape (B, {template.n_states}), got {x0.shape}")
-    if batched_model and x0.shape[0] != len(vehicle):
-        raise ValueError(f"{len(vehicle)} models but {x0.shape[0]} initial states")
+    if batched_model and x0.shape[0] != len(cast("Sequence[Model]", vehicle)):
+        raise ValueError(
+            f"{len(cast('Sequence[Model]', vehicle))} models but {x0.shape[0]} initial states"
+        )
     settings = RunSettings(
         n_steps // save_every, save_every, method, rtol, atol, max_steps, divergence_limit
     )
@@ -228,6 +271,8 @@ def simulate_batch(
         raise ValueError(f"chunk_size must be a positive integer, got {chunk_size!r}")
     chunk = min(chunk_size, x0.shape[0])
     dt_ = jnp.asarray(float(dt))
+    xs: jax.Array | np.ndarray  # device arrays, then host arrays with the initial states
+    us: jax.Array | np.ndarray
     if batched_model:
         carry, xs, us = _batch_jit(x0, model, env, dt_, schedule, settings, True, chunk)
     else:
@@ -244,7 +289,8 @@ def simulate_batch(
             template,
             0.0,
             dt,
-            LoopState(*(p if p is None else p[i] for p in carry)),
+            # member i's loop state, of NumPy arrays
+            LoopState(*(p if p is None else p[i] for p in carry)),  # type: ignore[arg-type]
             divergence_limit,
         )
         for i in range(xs.shape[0])

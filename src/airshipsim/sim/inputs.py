@@ -1,8 +1,11 @@
 """Initial states and input schedules for ``simulate``."""
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import equinox as eqx
 import jax
@@ -12,6 +15,13 @@ import numpy as np
 from airshipsim.core.dynamics import require_planar
 from airshipsim.frames import euler_to_quat, quat_normalize
 from airshipsim.state import RIGID_BODY_LAYOUT
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
+
+    from airshipsim.core.model import Model
 
 __all__ = ["InitialState", "InputSchedule"]
 
@@ -40,7 +50,7 @@ class InitialState:
     quaternion: tuple | None = None
     extra: dict | None = None
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name, n in (("position_n", 3), ("euler", 3), ("velocity_b", 3), ("rates_b", 3)):
             value = np.asarray(getattr(self, name), dtype=float)
             if value.shape != (n,) or not np.all(np.isfinite(value)):
@@ -50,7 +60,7 @@ class InitialState:
             if q.shape != (4,) or not np.all(np.isfinite(q)) or np.linalg.norm(q) == 0:
                 raise ValueError(f"InitialState.quaternion must be 4 finite numbers, not 0: {q}")
 
-    def to_state(self, model) -> jax.Array:
+    def to_state(self, model: Model) -> Float[Array, " n_x"]:
         """State vector ``x0`` for ``model`` (extra states, if any, start at zero)."""
         rigid = self.rigid_state()
         x0 = jnp.concatenate([rigid, jnp.asarray(self.extra_state(model))])
@@ -58,7 +68,7 @@ class InitialState:
             require_planar(x0, "InitialState")
         return x0
 
-    def rigid_state(self) -> jax.Array:
+    def rigid_state(self) -> Float[Array, " 13"]:
         """``[p_n, q_nb, nu]`` (13,): the rigid-body part of ``to_state``, for any model."""
         if self.quaternion is not None:
             q = quat_normalize(jnp.asarray(self.quaternion, dtype=float))
@@ -73,7 +83,7 @@ class InitialState:
             ]
         )
 
-    def extra_state(self, model) -> np.ndarray:
+    def extra_state(self, model: Model) -> np.ndarray:
         """The states after the rigid body (actuators, masses): the model's initial values,
         overridden by ``extra``."""
         n_rigid = RIGID_BODY_LAYOUT.size
@@ -105,7 +115,7 @@ class InputSchedule(eqx.Module):
     times: jax.Array
     values: jax.Array
 
-    def __init__(self, times, values):
+    def __init__(self, times: npt.ArrayLike, values: npt.ArrayLike):
         times = np.asarray(times, dtype=float).reshape(-1)
         values = np.asarray(values, dtype=float)
         if values.ndim == 1:
@@ -126,6 +136,6 @@ class InputSchedule(eqx.Module):
         """Number of inputs per row."""
         return self.values.shape[1]
 
-    def __call__(self, t):
+    def __call__(self, t: ArrayLike) -> Float[Array, " n_u"]:
         k = jnp.clip(jnp.searchsorted(self.times, t, side="right") - 1, 0, self.times.size - 1)
         return self.values[k]

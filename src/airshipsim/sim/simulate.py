@@ -6,6 +6,8 @@ held over it (zero-order hold). A controller runs every ``controller.dt`` (a mul
 input-sampling interval; inside it the solver picks its own steps to meet ``rtol``/``atol``.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 import dataclasses
@@ -13,6 +15,7 @@ import math
 import warnings
 from collections import OrderedDict
 from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
 
 import equinox as eqx
 import jax.numpy as jnp
@@ -20,11 +23,47 @@ import numpy as np
 
 from airshipsim.build.model import build_model
 from airshipsim.core.controller import Controller
-from airshipsim.core.integrators import ADAPTIVE_SOLVERS, RunSettings, advance, initial_carry
+from airshipsim.core.integrators import (
+    ADAPTIVE_SOLVERS,
+    LoopState,
+    RunSettings,
+    advance,
+    initial_carry,
+)
 from airshipsim.core.model import Model
 from airshipsim.environment.environment import Environment
 from airshipsim.sim.inputs import InitialState, InputSchedule
 from airshipsim.sim.trajectory import SimulationStatus, Trajectory
+
+if TYPE_CHECKING:
+    from typing import TypeVar
+
+    import jax
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
+
+    from airshipsim.vehicle.spec import VehicleSpec
+
+    _F = TypeVar("_F", bound=Callable[..., Any])
+
+    # What ``simulate`` accepts as open-loop inputs, and what ``advance`` calls.
+    Inputs = InputSchedule | ArrayLike | Callable[[jax.Array], ArrayLike] | None
+    Schedule = InputSchedule | Callable[[jax.Array], ArrayLike] | None
+    # ``advance`` with the model bound: (carry, first_step, env, t0, dt, schedule,
+    # controller, settings) -> (carry, xs, us)
+    Loop = Callable[
+        [
+            LoopState,
+            jax.Array,
+            Environment,
+            jax.Array,
+            jax.Array,
+            Schedule,
+            Controller | None,
+            RunSettings,
+        ],
+        tuple[LoopState, jax.Array, jax.Array],
+    ]
 
 __all__ = ["simulate", "integrate", "METHODS", "SimulationDivergedWarning"]
 
@@ -36,15 +75,26 @@ class SimulationDivergedWarning(RuntimeWarning):
 
 
 @eqx.filter_jit
-def advance_jit(carry, first_step, model, env, t0, dt, schedule, controller, settings):
+def advance_jit(
+    carry: LoopState,
+    first_step: int | jax.Array,
+    model: Model,
+    env: Environment,
+    t0: float | jax.Array,
+    dt: float | jax.Array,
+    schedule: Schedule,
+    controller: Controller | None,
+    settings: RunSettings,
+) -> tuple[LoopState, Float[Array, "n_saves n_x"], Float[Array, "n_saves n_u"]]:
     return advance(carry, first_step, model, env, t0, dt, schedule, controller, settings)
 
 
-_PER_MODEL = OrderedDict()  # (id(model), kind) -> (model, compiled function)
+_PER_MODEL: OrderedDict[tuple[int, str], tuple[Model, Any]] = OrderedDict()
+# (id(model), kind) -> (model, compiled function)
 _PER_MODEL_SIZE = 16
 
 
-def per_model(model, kind, factory):
+def per_model(model: Model, kind: str, factory: Callable[[Model], _F]) -> _F:
     """A function compiled for one model object, cached for the last 16 (model, kind) pairs."""
     key = (id(model), kind)
     entry = _PER_MODEL.get(key)
@@ -58,7 +108,7 @@ def per_model(model, kind, factory):
     return function
 
 
-def specialized_advance(model):
+def specialized_advance(model: Model) -> Loop:
     """``advance`` compiled with ``model``'s numbers as constants.
 
     XLA then folds the geometry (strip stations, fin normals, mass matrix) into the kernels:
@@ -77,10 +127,11 @@ def specialized_advance(model):
     return per_model(model, "advance", factory)
 
 
-_SEEN = OrderedDict()  # id(model) -> model, models simulated once (for compile_model=None)
+_SEEN: OrderedDict[int, Model] = OrderedDict()
+# id(model) -> model, models simulated once (for compile_model=None)
 
 
-def _loop_for(model, compile_model):
+def _loop_for(model: Model, compile_model: bool | None) -> Loop:
     """The loop to run ``model`` with: model-specialized or traced (``compile_model``)."""
     if compile_model is None:
         if per_model_cached(model, "advance") or _SEEN.get(id(model)) is model:
@@ -98,17 +149,17 @@ def _loop_for(model, compile_model):
     return traced
 
 
-def per_model_cached(model, kind) -> bool:
+def per_model_cached(model: Model, kind: str) -> bool:
     """Whether a function for this model object and kind is compiled already."""
     entry = _PER_MODEL.get((id(model), kind))
     return entry is not None and entry[0] is model
 
 
-def as_model(vehicle) -> Model:
+def as_model(vehicle: Model | VehicleSpec | str) -> Model:
     return vehicle if isinstance(vehicle, Model) else build_model(vehicle)
 
 
-def as_schedule(inputs, model):
+def as_schedule(inputs: Inputs, model: Model) -> Schedule:
     if inputs is None or isinstance(inputs, InputSchedule):
         schedule = inputs
     elif callable(inputs):
@@ -124,7 +175,7 @@ def as_schedule(inputs, model):
     return schedule
 
 
-def step_count(duration, dt, save_every, controller):
+def step_count(duration: float, dt: float, save_every: int, controller: Controller | None) -> int:
     for name, value in (("duration", duration), ("dt", dt)):
         if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
             raise ValueError(f"{name} must be a positive finite number of seconds, got {value!r}")
@@ -144,13 +195,21 @@ def step_count(duration, dt, save_every, controller):
     return n_steps
 
 
-def run_settings(n_steps, dt, controller, save_every, *options) -> RunSettings:
+def run_settings(
+    n_steps: int,
+    dt: float | jax.Array,
+    controller: Controller | None,
+    save_every: int,
+    *options: *tuple[str, float, float, int, float],
+) -> RunSettings:
     """Static run settings; ``dt`` must be concrete to count steps per controller sample."""
     control_every = 1 if controller is None else max(1, int(round(controller.dt / float(dt))))
     return RunSettings(n_steps // save_every, save_every, *options, control_every)
 
 
-def run_status(model, t0, dt, carry, limit):
+def run_status(
+    model: Model, t0: float, dt: float, carry: LoopState, limit: float
+) -> SimulationStatus:
     """Status of a run from the final ``LoopState`` of ``advance``.
 
     When the rejected state is non-finite, the state that drove the blow-up is the one that
@@ -188,11 +247,11 @@ def run_status(model, t0, dt, carry, limit):
 
 
 def simulate(
-    vehicle,
+    vehicle: Model | VehicleSpec | str,
     duration: float,
     dt: float = 0.01,
     initial: InitialState | None = None,
-    inputs=None,
+    inputs: Inputs = None,
     controller: Controller | None = None,
     env: Environment | None = None,
     method: str = "rk4",
@@ -291,7 +350,16 @@ def simulate(
     return _trajectory(model, env, x0, carry, xs_parts, us_parts, t0, dt, settings)
 
 
-def _refine_divergence(model, loop, carry, env, t0, dt, schedule, settings):
+def _refine_divergence(
+    model: Model,
+    loop: Loop,
+    carry: LoopState,
+    env: Environment,
+    t0: jax.Array,
+    dt: jax.Array,
+    schedule: Schedule,
+    settings: RunSettings,
+) -> LoopState:
     """Rerun the block that diverged step by step from its last good state: the exact step
     and the state that ran away (the loop itself checks only the saved states)."""
     start = int(carry.fail_step) - settings.save_every + 1
@@ -305,21 +373,21 @@ def _refine_divergence(model, loop, carry, env, t0, dt, schedule, settings):
 
 def integrate(
     model: Model,
-    x0,
+    x0: Float[Array, " n_x"],
     n_steps: int,
-    dt,
+    dt: float | jax.Array,
     *,
     env: Environment | None = None,
-    inputs=None,
+    inputs: Inputs = None,
     controller: Controller | None = None,
     method: str = "rk4",
     rtol: float = 1e-8,
     atol: float = 1e-10,
     save_every: int = 1,
-    t0=0.0,
+    t0: float | jax.Array = 0.0,
     max_steps: int = 100_000,
     divergence_limit: float = 1e8,
-):
+) -> tuple[Float[Array, "n_saves+1 n_x"], Float[Array, "n_saves n_u"], jax.Array]:
     """The pure JAX core of ``simulate``: differentiable, traceable by ``jit`` and ``vmap``.
 
     Parameters
@@ -352,7 +420,7 @@ def integrate(
     return jnp.concatenate([jnp.asarray(x0)[None, :], xs], axis=0), us, carry.fail_step
 
 
-def _chunk_sizes(n_saves, target=50):
+def _chunk_sizes(n_saves: int, target: int = 50) -> list[int]:
     size = max(1, n_saves // target)
     sizes = [size] * (n_saves // size)
     if n_saves % size:
@@ -360,7 +428,17 @@ def _chunk_sizes(n_saves, target=50):
     return sizes
 
 
-def _trajectory(model, env, x0, carry, xs_parts, us_parts, t0, dt, settings):
+def _trajectory(
+    model: Model,
+    env: Environment,
+    x0: jax.Array,
+    carry: LoopState,
+    xs_parts: list[np.ndarray],
+    us_parts: list[np.ndarray],
+    t0: float,
+    dt: float,
+    settings: RunSettings,
+) -> Trajectory:
     xs = np.concatenate([np.asarray(x0)[None, :], *xs_parts], axis=0)
     us = np.concatenate(us_parts, axis=0)
     us = np.concatenate([us, us[-1:]], axis=0) if len(us) else np.zeros((1, model.n_inputs))

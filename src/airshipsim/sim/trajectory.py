@@ -10,10 +10,13 @@ Channels (SI, radians): ``time``; ``north``, ``east``, ``down`` [m] of the body 
 system, ``superpressure`` [Pa]. All come from the same ``dynamics`` the integrator used.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 import io as _io
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import equinox as eqx
 import jax
@@ -24,6 +27,18 @@ from airshipsim.atomic import atomic_path, write_text_atomic
 from airshipsim.constants import SCALE_FLOOR
 from airshipsim.core.dynamics import flight_state, mass_state, wrenches
 from airshipsim.frames import quat_to_euler
+
+if TYPE_CHECKING:
+    from collections.abc import Collection
+    from pathlib import Path
+
+    import numpy.typing as npt
+    import pandas as pd
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
+
+    from airshipsim.core.model import Model
+    from airshipsim.environment.environment import Environment
 
 __all__ = ["SimulationStatus", "Trajectory", "output_channels", "WRENCH_AXES"]
 
@@ -53,7 +68,13 @@ class SimulationStatus:
     failed_state: str | None = None
 
 
-def output_channels(t, x, u, model, env):
+def output_channels(
+    t: ArrayLike,
+    x: Float[Array, " n_x"],
+    u: Float[Array, " n_u"],
+    model: Model,
+    env: Environment,
+) -> dict[str, jax.Array]:
     """All named output channels at one instant (see module docstring)."""
     s, _, _ = flight_state(t, x, u, model, env)
     lay = model.layout
@@ -84,11 +105,17 @@ def output_channels(t, x, u, model, env):
 
 
 @eqx.filter_jit
-def _channels(ts, xs, us, model, env):
+def _channels(
+    ts: Float[Array, " n"],
+    xs: Float[Array, "n n_x"],
+    us: Float[Array, "n n_u"],
+    model: Model,
+    env: Environment,
+) -> dict[str, jax.Array]:
     return jax.vmap(output_channels, in_axes=(0, 0, 0, None, None))(ts, xs, us, model, env)
 
 
-def ordered_channels(names, model):
+def ordered_channels(names: Collection[str], model: Model) -> list[str]:
     """Channel order: states, derived kinematics, air data, inputs, then wrenches by axis."""
     first = [*model.layout.names, "altitude", "phi", "theta", "psi", "airspeed"]
     first += ["dynamic_pressure", "alpha", "beta"]
@@ -100,6 +127,10 @@ def ordered_channels(names, model):
 
 class ChannelAccess:
     """Named channels from ``self._all()`` (a dict computed once): ``names`` and ``[name]``."""
+
+    if TYPE_CHECKING:
+
+        def _all(self) -> dict[str, np.ndarray]: ...
 
     @property
     def names(self) -> list[str]:
@@ -130,16 +161,24 @@ class Trajectory(ChannelAccess):
         The vehicle model that produced it.
     """
 
-    def __init__(self, time, states, inputs, model, env, status=None):
+    def __init__(
+        self,
+        time: npt.ArrayLike,
+        states: npt.ArrayLike,
+        inputs: npt.ArrayLike,
+        model: Model,
+        env: Environment,
+        status: SimulationStatus | None = None,
+    ):
         self.time = np.asarray(time, dtype=float)
         self.states = np.asarray(states, dtype=float)
         self.inputs = np.asarray(inputs, dtype=float).reshape(len(self.time), -1)
         self.model = model
         self.env = env
         self.status = status or SimulationStatus(ok=True)
-        self._channels = None
+        self._channels: dict[str, np.ndarray] | None = None
 
-    def _all(self):
+    def _all(self) -> dict[str, np.ndarray]:
         if self._channels is None:
             values = _channels(
                 jnp.asarray(self.time),
@@ -162,7 +201,7 @@ class Trajectory(ChannelAccess):
             f"Trajectory({self.model.name!r}, {len(self)} samples, {span}, {self.status.message})"
         )
 
-    def point_position_n(self, r_datum) -> np.ndarray:
+    def point_position_n(self, r_datum: ArrayLike) -> np.ndarray:
         """NED position history [m] of a material point given in the datum frame [m]."""
         from airshipsim.frames import quat_to_dcm
 
@@ -171,19 +210,19 @@ class Trajectory(ChannelAccess):
         R = jax.vmap(quat_to_dcm)(jnp.asarray(self.states[:, lay.slice("q_nb")]))
         return self.states[:, lay.slice("p_n")] + np.asarray(R @ r_b)
 
-    def to_dataframe(self):
+    def to_dataframe(self) -> pd.DataFrame:
         """All channels as a pandas DataFrame indexed by row, with a ``time`` column [s]."""
         import pandas as pd
 
         return pd.DataFrame(self._all())
 
-    def to_csv(self, path):
+    def to_csv(self, path: str | Path) -> Path:
         """Write all channels to CSV atomically; returns the path."""
         buffer = _io.StringIO()
         self.to_dataframe().to_csv(buffer, index=False, float_format="%.17g")
         return write_text_atomic(path, buffer.getvalue())
 
-    def to_parquet(self, path):
+    def to_parquet(self, path: str | Path) -> Path:
         """Write all channels to Parquet atomically (status and vehicle in the metadata)."""
         import pyarrow as pa
         import pyarrow.parquet as pq

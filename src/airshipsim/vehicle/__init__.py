@@ -1,5 +1,7 @@
 """Vehicle descriptions: dataclasses, TOML files, mass properties."""
 
+from __future__ import annotations
+
 from airshipsim.vehicle import added_mass
 from airshipsim.vehicle.added_mass import (
     EllipsoidFactors,

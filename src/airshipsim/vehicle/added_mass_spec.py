@@ -1,18 +1,30 @@
 """The ``[added_mass]`` table turned into a 6x6 matrix: explicit, ellipsoid or strip theory."""
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
 from airshipsim.constants import SCALE_FLOOR
 from airshipsim.vehicle.validation import SpecError, as_choice, as_float, as_matrix, as_vector3
 
+if TYPE_CHECKING:
+    from jaxtyping import Float
+
+    # from the package, not from .spec: spec.py imports this module (no import cycle)
+    from airshipsim.vehicle import VehicleSpec
+    from airshipsim.vehicle.envelope import Envelope
+    from airshipsim.vehicle.hull_base import AxisymmetricHull
+    from airshipsim.vehicle.hulls import Ellipsoid
+
 __all__ = ["AddedMass", "ADDED_MASS_METHODS", "added_mass_matrix"]
 
 
-def _set(obj, name, value):
+def _set(obj: object, name: str, value: object) -> None:
     object.__setattr__(obj, name, value)
 
 
@@ -51,7 +63,7 @@ class AddedMass:
     correction: str = "lamb"
     n_slices: int = 400
 
-    def _check_unused(self, t):
+    def _check_unused(self, t: str) -> None:
         """Keys the method does not read are refused, not ignored (as ``matrix`` is)."""
         used = {
             "explicit": ("point",),
@@ -63,7 +75,7 @@ class AddedMass:
             if key not in used and getattr(self, key) != default:
                 raise SpecError(t, key, f"is not used by method {self.method!r}")
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         t = "added_mass"
         as_choice(t, "method", self.method, ADDED_MASS_METHODS)
         if (self.method == "explicit") != (self.matrix is not None):
@@ -96,7 +108,9 @@ class AddedMass:
             )
 
 
-def added_mass_matrix(spec):
+def added_mass_matrix(
+    spec: VehicleSpec,
+) -> tuple[Float[np.ndarray, "6 6"], Float[np.ndarray, " 3"]]:
     """``M_A`` of a vehicle and the datum point it is about.
 
     Returns
@@ -110,17 +124,20 @@ def added_mass_matrix(spec):
     """
     from airshipsim.environment.atmosphere import isa
 
-    table, env = spec.added_mass, spec.envelope
+    # for a vehicle with an [added_mass] table; an [envelope] unless the explicit matrix has
+    # a point, with a shape unless the method is explicit (VehicleSpec checks): the casts
+    table, env = cast("AddedMass", spec.added_mass), spec.envelope
     if table.method == "explicit":
-        point = table.point if table.point is not None else env.centre_of_volume
+        point = table.point if table.point is not None else cast("Envelope", env).centre_of_volume
         return np.asarray(table.matrix, dtype=float), np.asarray(point, dtype=float)
     from airshipsim.vehicle import added_mass as am
 
     density = float(isa(table.reference_altitude).density)
-    hull = env.hull
+    env = cast("Envelope", env)
+    hull = cast("AxisymmetricHull | Ellipsoid", env.hull)
     if table.method == "ellipsoid":
         if env.shape == "ellipsoid":
-            a, b, c = hull.semi_axes
+            a, b, c = cast("Ellipsoid", hull).semi_axes
         else:
             a, b = 0.5 * hull.length, 0.5 * hull.max_diameter
             c = b
@@ -137,7 +154,7 @@ def added_mass_matrix(spec):
         efficiency = spec.fins.added_mass_efficiency
     M_A = am.strip_theory_added_mass(
         hull.length,
-        hull.radius,
+        cast("AxisymmetricHull", hull).radius,  # not an ellipsoid (VehicleSpec checks)
         density,
         0.0,
         fin_height=fin_height,

@@ -31,11 +31,11 @@ __all__ = ["PolynomialAerodynamics"]
 _T = "aerodynamics"
 
 
-def _set(obj, name, value):
+def _set(obj: object, name: str, value: object) -> None:
     object.__setattr__(obj, name, value)
 
 
-def _power(key, value):
+def _power(key: str, value: object) -> int:
     if isinstance(value, bool) or not isinstance(value, int | np.integer):
         raise SpecError(_T, key, f"powers must be integers, got {value!r}")
     if not 0 <= int(value) <= MAX_POWER:
@@ -43,7 +43,7 @@ def _power(key, value):
     return int(value)
 
 
-def _term(channel, i, term):
+def _term(channel: str, i: int, term: object) -> tuple[float, int, int]:
     """One term as ``(coefficient, power of alpha, power of beta)``."""
     key = f"coefficients.{channel}[{i}]"
     if isinstance(term, dict):
@@ -110,7 +110,7 @@ class PolynomialAerodynamics:
     v_min: float = 0.0
     name: str | None = None
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         as_choice(_T, "model", self.model, ("polynomial",))
         as_choice(_T, "axes", self.axes, tuple(POLYNOMIAL_CHANNELS))
         as_choice(_T, "damping_axes", self.damping_axes, DAMPING_AXES)
@@ -130,7 +130,7 @@ class PolynomialAerodynamics:
             raise SpecError(_T, "name", f"must be a non-empty string, got {self.name!r}")
         _set(self, "coefficients", self._normalized_coefficients())
 
-    def _normalized_coefficients(self):
+    def _normalized_coefficients(self) -> dict[str, tuple[tuple[float, int, int], ...]]:
         given = self.coefficients if self.coefficients is not None else {}
         if not isinstance(given, dict):
             raise SpecError(_T, "coefficients", "must be a table {channel = [[c, i, j], ...]}")

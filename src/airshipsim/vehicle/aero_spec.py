@@ -24,7 +24,7 @@ __all__ = [
 SURFACE_MODES = ("mixed", "individual")
 
 
-def _set(obj, name, value):
+def _set(obj: object, name: str, value: object) -> None:
     object.__setattr__(obj, name, value)
 
 
@@ -52,7 +52,7 @@ class ConstantDrag:
     model: str = "constant_drag"
     point: tuple | None = None
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         t = "aerodynamics"
         as_choice(t, "model", self.model, ("constant_drag",))
         _set(self, "reference_area", as_float(t, "reference_area", self.reference_area, minimum=0))
@@ -154,7 +154,7 @@ class ControlSurfaces:
     mode: str = "mixed"
     max_deflection_deg: float = 25.0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         as_choice("control_surfaces", "mode", self.mode, SURFACE_MODES)
         limit = as_float(
             "control_surfaces",
@@ -200,7 +200,7 @@ class SimpleAero:
     point: tuple | None = None
     controls: bool = False
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         as_choice("aerodynamics", "model", self.model, SIMPLE_MODELS)
         if self.parameters is not None and not isinstance(self.parameters, dict):
             raise SpecError("aerodynamics", "parameters", "must be a table of model parameters")

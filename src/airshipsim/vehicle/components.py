@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -15,16 +16,21 @@ from airshipsim.vehicle.fins import FIN_LAYOUTS, Fin, FinSet
 from airshipsim.vehicle.parts import Box, EllipsoidBody
 from airshipsim.vehicle.validation import SpecError, as_choice, as_float, as_vector3
 
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    from airshipsim.vehicle.envelope import Envelope
+
 __all__ = ["Fins", "Gondola", "Thruster", "Rotor", "Ballast", "Actuators", "GONDOLA_SHAPES"]
 
 GONDOLA_SHAPES = ("box", "ellipsoid")
 
 
-def _set(obj, name, value):
+def _set(obj: object, name: str, value: object) -> None:
     object.__setattr__(obj, name, value)
 
 
-def _one_mass(table, obj):
+def _one_mass(table: str, obj: Fins) -> None:
     """Exactly one of ``mass`` [kg] or ``areal_density`` [kg/m^2]."""
     if (obj.mass is None) == (obj.areal_density is None):
         raise SpecError(table, "mass", "give exactly one of mass [kg] or areal_density [kg/m^2]")
@@ -70,7 +76,7 @@ class Fins:
     control_surface_fraction: float = 0.0
     added_mass_efficiency: float = 1.0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         t = "fins"
         as_choice(t, "layout", self.layout, FIN_LAYOUTS)
         if isinstance(self.count, bool) or not isinstance(self.count, int) or self.count < 1:
@@ -99,7 +105,7 @@ class Fins:
         )
         return FinSet(fin, self.layout, self.count)
 
-    def check_on_hull(self, envelope):
+    def check_on_hull(self, envelope: Envelope) -> None:
         """Fins must sit on the hull: the root chord inside its length, not inside the hull."""
         hull = envelope.hull
         if hull is None:
@@ -138,7 +144,7 @@ class Gondola:
     mass: float
     shape: str = "box"
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         t = "gondola"
         as_choice(t, "shape", self.shape, GONDOLA_SHAPES)
         _set(self, "position", as_vector3(t, "position", self.position))
@@ -146,7 +152,7 @@ class Gondola:
         for key in ("length", "width", "height"):
             _set(self, key, as_float(t, key, getattr(self, key), minimum=0.0, strictly=True))
 
-    def body(self):
+    def body(self) -> Box | EllipsoidBody:
         """The geometry object."""
         cls = Box if self.shape == "box" else EllipsoidBody
         return cls(self.length, self.width, self.height)
@@ -194,7 +200,7 @@ class Thruster:
     torque_ratio: float = 0.0
     spin: int = 1
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         t = f"thrusters.{self.name}"
         _set(self, "position", as_vector3(t, "position", self.position))
         _set(self, "mass", as_float(t, "mass", self.mass, minimum=0.0))
@@ -249,7 +255,7 @@ class Rotor:
     spin: int = 1
     mass: float = 0.0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         t = f"rotors.{self.name}"
         _set(self, "position", as_vector3(t, "position", self.position))
         _set(self, "axis", _unit(t, "axis", self.axis))
@@ -262,7 +268,7 @@ class Rotor:
             raise SpecError(t, "spin", f"must be 1 or -1, got {self.spin!r}")
 
 
-def _is_table(value):
+def _is_table(value: object) -> bool:
     try:
         np.asarray(value, dtype=float)
     except (TypeError, ValueError):
@@ -270,7 +276,7 @@ def _is_table(value):
     return True
 
 
-def _unit(table, key, value):
+def _unit(table: str, key: str, value: object) -> tuple[float, ...]:
     vector = as_vector3(table, key, value)
     norm = math.sqrt(sum(c * c for c in vector))
     if norm == 0.0:
@@ -278,7 +284,7 @@ def _unit(table, key, value):
     return tuple(c / norm for c in vector)
 
 
-def _pair(table, value):
+def _pair(table: str, value: object) -> Sequence[object]:
     if not isinstance(value, tuple | list) or len(value) != 2:
         raise SpecError(table, "vector_limits_deg", f"must be [min, max], got {value!r}")
     return value
@@ -302,7 +308,7 @@ class Ballast:
     mass: float | None = None
     neutral_altitude: float | None = None
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         t = "ballast"
         _set(self, "position", as_vector3(t, "position", self.position))
         if (self.mass is None) == (self.neutral_altitude is None):
@@ -336,7 +342,7 @@ class Actuators:
     time_constants: dict
     rate_limits: dict | None = None
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         t = "actuators"
         if not isinstance(self.time_constants, dict) or not self.time_constants:
             raise SpecError(t, "time_constants", "must be a table {input = tau [s]}")

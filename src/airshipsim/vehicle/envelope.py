@@ -10,10 +10,13 @@ gas is part of the vehicle's mass, fixed once the envelope is filled (a sealed e
 fixed volume).
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
@@ -27,6 +30,11 @@ from airshipsim.vehicle.validation import (
     as_vector3,
     check_inertia,
 )
+
+if TYPE_CHECKING:
+    from jaxtyping import Float
+
+    from airshipsim.vehicle.hull_base import AxisymmetricHull
 
 __all__ = ["Envelope", "Gas", "SHAPES", "GASES", "MOLAR_MASS", "gas_density"]
 
@@ -48,7 +56,7 @@ _SHAPE_KEYS = {
 _ALL_SHAPE_KEYS = {k for keys in _SHAPE_KEYS.values() for k in keys}
 
 
-def gas_density(species, pressure, temperature, purity=1.0):
+def gas_density(species: str, pressure: float, temperature: float, purity: float = 1.0) -> float:
     """Ideal-gas density [kg/m^3] of a lifting gas mixed with air.
 
     Parameters
@@ -66,7 +74,7 @@ def gas_density(species, pressure, temperature, purity=1.0):
     return pressure * molar / (R_STAR * temperature)
 
 
-def _set(obj, name, value):
+def _set(obj: object, name: str, value: object) -> None:
     object.__setattr__(obj, name, value)
 
 
@@ -94,7 +102,7 @@ class Gas:
     superpressure: float = 0.0
     superheat: float = 0.0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         as_choice("gas", "species", self.species, ("helium", "hydrogen"))
         _set(self, "purity", as_float("gas", "purity", self.purity, minimum=0.0, strictly=True))
         if self.purity > 1.0:
@@ -162,7 +170,7 @@ class Envelope:
     gas_density: float | None = None
     gas_inertia: tuple | None = None
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         t = "envelope"
         if self.shape is None:
             given = sorted(k for k in _ALL_SHAPE_KEYS if getattr(self, k) is not None)
@@ -222,52 +230,55 @@ class Envelope:
             raise SpecError("envelope", exc.key, exc.problem) from None
 
     @cached_property
-    def hull(self):
+    def hull(self) -> AxisymmetricHull | Ellipsoid | None:
         """The geometry object of the shape (``None`` without a shape)."""
+        # The keys of the shape are not None (``_check_shape_keys``): the ignores below.
         s = self.shape
         if s is None:
             return None
         if s == "sphere":
-            return Sphere(self.diameter)
+            return Sphere(self.diameter)  # type: ignore[arg-type]
         if s == "prolate_spheroid":
-            if self.diameter > self.length:
+            if self.diameter > self.length:  # type: ignore[operator]
                 raise SpecError(
                     "envelope",
                     "diameter",
                     f"a prolate spheroid needs diameter <= length (fineness >= 1), "
                     f"got diameter {self.diameter} > length {self.length}",
                 )
-            return ProlateSpheroid(self.length, self.diameter)
+            return ProlateSpheroid(self.length, self.diameter)  # type: ignore[arg-type]
         if s == "ellipsoid":
-            return Ellipsoid(*self.semi_axes)
+            return Ellipsoid(*self.semi_axes)  # type: ignore[misc]
         if s == "double_ellipsoid":
-            return DoubleEllipsoid(self.fore_length, self.aft_length, self.radius)
+            return DoubleEllipsoid(self.fore_length, self.aft_length, self.radius)  # type: ignore[arg-type]
         if s == "profile":
-            return ProfileHull(self.stations, self.radii)
-        return standard_hull(s.upper(), self.length)
+            return ProfileHull(self.stations, self.radii)  # type: ignore[arg-type]
+        return standard_hull(s.upper(), self.length)  # type: ignore[arg-type]
+
+    # The properties below use ``hull`` where a shape is given, so it is not None there.
 
     @property
-    def nose_position(self) -> np.ndarray:
+    def nose_position(self) -> Float[np.ndarray, " 3"]:
         """Datum position of the nose tip [m] (shape given)."""
         if self.nose is not None:
             return np.asarray(self.nose, dtype=float)
-        return np.array([self.hull.centre_of_volume, 0.0, 0.0])
+        return np.array([self.hull.centre_of_volume, 0.0, 0.0])  # type: ignore[union-attr]
 
-    def station_position(self, s) -> np.ndarray:
+    def station_position(self, s: float) -> Float[np.ndarray, " 3"]:
         """Datum position of the axis point at station ``s`` aft of the nose [m]."""
         return self.nose_position - np.array([float(s), 0.0, 0.0])
 
     @property
     def displaced_volume(self) -> float:
         """Envelope volume [m^3]."""
-        return self.volume if self.shape is None else self.hull.volume
+        return self.volume if self.shape is None else self.hull.volume  # type: ignore[return-value, union-attr]
 
     @property
-    def centre_of_volume(self) -> np.ndarray:
+    def centre_of_volume(self) -> Float[np.ndarray, " 3"]:
         """Centre of volume (= centre of buoyancy) in the datum frame [m]."""
         if self.shape is None:
             return np.asarray(self.centre, dtype=float)
-        return self.station_position(self.hull.centre_of_volume)
+        return self.station_position(self.hull.centre_of_volume)  # type: ignore[union-attr]
 
     def lifting_gas_mass(self, gas: Gas | None = None) -> float:
         """Mass of the lifting gas [kg]: given, from its density, or from ``[gas]``."""
@@ -279,19 +290,19 @@ class Envelope:
             raise SpecError("envelope", "gas_mass", "give gas_mass, gas_density or a [gas] table")
         return gas.density() * self.displaced_volume
 
-    def gas_inertia_about_centre(self, gas_mass) -> np.ndarray:
+    def gas_inertia_about_centre(self, gas_mass: float) -> Float[np.ndarray, "3 3"]:
         """Gas inertia about the centre of volume [kg m^2]."""
         if self.gas_inertia is not None:
             return np.asarray(self.gas_inertia, dtype=float)
         if self.shape is None:
             return np.zeros((3, 3))
-        return np.asarray(self.hull.solid_inertia(gas_mass), dtype=float)
+        return np.asarray(self.hull.solid_inertia(gas_mass), dtype=float)  # type: ignore[union-attr]
 
-    def fabric(self):
+    def fabric(self) -> tuple[float, Float[np.ndarray, " 3"], Float[np.ndarray, "3 3"]] | None:
         """(mass [kg], datum centroid [m], inertia about it [kg m^2]) of the fabric shell."""
         if self.shape is None or self.fabric_areal_density == 0.0:
             return None
-        hull = self.hull
+        hull = cast("AxisymmetricHull | Ellipsoid", self.hull)
         mass = self.fabric_areal_density * hull.surface_area
         return (
             mass,

@@ -8,11 +8,13 @@ up, -z), 90 deg starboard (+y), 180 deg bottom (+z) and 270 deg port (-y). The o
 unit vector at roll ``phi`` is ``(0, sin phi, -cos phi)``.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple, cast
 
 import numpy as np
 from scipy import integrate
@@ -22,6 +24,12 @@ from airshipsim.vehicle.hulls import Ellipsoid
 from airshipsim.vehicle.mass import parallel_axis
 from airshipsim.vehicle.parts import rotate_inertia
 from airshipsim.vehicle.validation import SpecError, as_choice, as_float
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jaxtyping import Float
+
+    from airshipsim.vehicle.hull_base import AxisymmetricHull
 
 __all__ = ["Fin", "FinSet", "FinMass", "FIN_LAYOUTS"]
 
@@ -63,7 +71,7 @@ class Fin:
     sweep: float = 0.0
     root_le_station: float = 0.0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         positive_field(self, "root_chord")
         nonnegative_field(self, "tip_chord")
         positive_field(self, "span")
@@ -72,7 +80,14 @@ class Fin:
             raise SpecError("Fin", "sweep", f"must satisfy |sweep| < pi/2 rad, got {self.sweep}")
 
     @classmethod
-    def from_tip_offset(cls, root_chord, tip_chord, span, tip_le_offset, root_le_station=0.0):
+    def from_tip_offset(
+        cls,
+        root_chord: float,
+        tip_chord: float,
+        span: float,
+        tip_le_offset: float,
+        root_le_station: float = 0.0,
+    ) -> Fin:
         """Fin whose tip leading edge lies ``tip_le_offset`` [m] aft of the root leading edge."""
         span = as_float("Fin", "span", span, minimum=0.0, strictly=True)
         offset = as_float("Fin", "tip_le_offset", tip_le_offset)
@@ -136,7 +151,7 @@ class Fin:
         )
         return self.root_le_station + xi
 
-    def local_span_bounds(self, s):
+    def local_span_bounds(self, s: npt.ArrayLike) -> tuple[np.ndarray | float, np.ndarray | float]:
         """Inner and outer heights of the planform above the root at stations ``s`` [m].
 
         A cut at station ``s`` crosses the planform for ``inner <= eta <= outer``. Both are 0
@@ -166,7 +181,7 @@ class Fin:
         covered = hi > lo
         return np.where(covered, lo, 0.0)[()], np.where(covered, hi, 0.0)[()]
 
-    def local_height(self, s):
+    def local_height(self, s: npt.ArrayLike) -> np.ndarray | float:
         """Radial height of the planform covering stations ``s`` [m]; 0 outside the fin.
 
         Vectorized. Used by strip-theory added mass.
@@ -174,7 +189,7 @@ class Fin:
         lo, hi = self.local_span_bounds(s)
         return (np.asarray(hi) - np.asarray(lo))[()]
 
-    def plate_inertia(self, mass):
+    def plate_inertia(self, mass: float) -> Float[np.ndarray, "3 3"]:
         """Inertia of the fin as a thin uniform plate about its centroid, local axes [kg m^2].
 
         Local axes: ``xi`` aft, ``eta`` radially out, ``zeta = xi x eta`` normal to the plate.
@@ -225,7 +240,7 @@ class FinMass(NamedTuple):
     inertia: np.ndarray
 
 
-def _surface_radius(hull, s, roll):
+def _surface_radius(hull: AxisymmetricHull | Ellipsoid, s: float, roll: float) -> float:
     """Distance from the hull axis to the surface at station ``s`` towards roll angle ``roll``."""
     if isinstance(hull, Ellipsoid):
         u = (s - hull.a) / hull.a
@@ -254,7 +269,7 @@ class FinSet:
     layout: str = "cruciform"
     count: int = 4
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if not isinstance(self.fin, Fin):
             raise SpecError("FinSet", "fin", f"must be a Fin, got {type(self.fin).__name__}")
         as_choice("FinSet", "layout", self.layout, FIN_LAYOUTS)
@@ -266,14 +281,14 @@ class FinSet:
             raise SpecError("FinSet", "count", f"must be an integer >= 1, got {self.count!r}")
 
     @property
-    def roll_angles(self):
+    def roll_angles(self) -> tuple[float, ...]:
         """Roll angle of each fin from the top [rad]."""
         step = 2.0 * math.pi / self.count
         offset = 0.5 * step if self.layout == "x" else 0.0
         return tuple(offset + k * step for k in range(self.count))
 
     @property
-    def names(self):
+    def names(self) -> tuple[str, ...]:
         """Fin names in ``roll_angles`` order."""
         if self.count == 4:
             return _FIN_NAMES[self.layout]
@@ -304,16 +319,16 @@ class FinSet:
         """Station of the fins' aerodynamic centre (MAC quarter chord) [m aft of the nose]."""
         return self.fin.aerodynamic_centre
 
-    def local_height(self, s):
+    def local_height(self, s: npt.ArrayLike) -> np.ndarray | float:
         """Radial height of one fin's planform at stations ``s`` [m]; 0 outside (vectorized)."""
         return self.fin.local_height(s)
 
     @staticmethod
-    def radial_direction(roll):
+    def radial_direction(roll: float) -> Float[np.ndarray, " 3"]:
         """Outward unit vector at roll angle ``roll`` [rad]: ``(0, sin roll, -cos roll)``."""
         return np.array([0.0, math.sin(roll), -math.cos(roll)])
 
-    def root_radius(self, hull, roll=0.0):
+    def root_radius(self, hull: AxisymmetricHull | Ellipsoid, roll: float = 0.0) -> float:
         """Radial position of the fin root: the hull radius averaged over the root chord [m].
 
         Parameters
@@ -328,7 +343,14 @@ class FinSet:
         value, _ = integrate.quad(lambda s: _surface_radius(hull, s, roll), a, b, limit=200)
         return value / self.fin.root_chord
 
-    def fin_mass_properties(self, hull, *, fin_mass=None, areal_density=None, nose=(0, 0, 0)):
+    def fin_mass_properties(
+        self,
+        hull: AxisymmetricHull | Ellipsoid,
+        *,
+        fin_mass: float | None = None,
+        areal_density: float | None = None,
+        nose: npt.ArrayLike = (0, 0, 0),
+    ) -> tuple[FinMass, ...]:
         """Mass, centroid and plate inertia of each fin, as thin flat plates.
 
         Give one of ``fin_mass`` [kg] or ``areal_density`` [kg/m^2]. The fin root sits at
@@ -372,7 +394,9 @@ class FinSet:
             out.append(FinMass(name, roll, m, pos, rotate_inertia(local, R)))
         return tuple(out)
 
-    def mass_properties(self, hull, **kwargs):
+    def mass_properties(
+        self, hull: AxisymmetricHull | Ellipsoid, **kwargs: Any
+    ) -> tuple[float, Float[np.ndarray, " 3"], Float[np.ndarray, "3 3"]]:
         """Total mass [kg], centroid [m] and inertia about it [kg m^2] of all fins.
 
         Takes the same keyword arguments as ``fin_mass_properties``. The fins are combined
@@ -382,6 +406,9 @@ class FinSet:
         mass = sum(f.mass for f in fins)
         if mass == 0.0:
             return 0.0, np.mean([f.position for f in fins], axis=0), np.zeros((3, 3))
-        cg = sum(f.mass * f.position for f in fins) / mass
-        inertia = sum(parallel_axis(f.inertia, f.mass, f.position - cg) for f in fins)
+        # sums of arrays over the fins (count >= 1): arrays (sum's type allows the 0 of none)
+        cg = cast(np.ndarray, sum(f.mass * f.position for f in fins)) / mass
+        inertia = cast(
+            np.ndarray, sum(parallel_axis(f.inertia, f.mass, f.position - cg) for f in fins)
+        )
         return mass, cg, inertia

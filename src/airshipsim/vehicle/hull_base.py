@@ -16,16 +16,23 @@ adaptive ``scipy.integrate.quad``. Closed forms replace the quadrature where the
 tests check each closed form against the quadrature.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 import functools
 import math
-from typing import NamedTuple
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING, NamedTuple, TypeVar
 
 import numpy as np
 from scipy import integrate, optimize
 
 from airshipsim.vehicle.validation import SpecError, as_float
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jaxtyping import Float
 
 __all__ = ["AxisymmetricHull", "HullIntegrals"]
 
@@ -35,35 +42,39 @@ _GL_X, _GL_W = np.polynomial.legendre.leggauss(64)
 
 PI = math.pi
 
+_T = TypeVar("_T")
 
-def store_field(obj, key, value):
+
+def store_field(obj: object, key: str, value: _T) -> _T:
     object.__setattr__(obj, key, value)
     return value
 
 
-def positive_field(obj, key):
+def positive_field(obj: object, key: str) -> float:
     """Validate ``obj.key`` as a finite float > 0 and store it back as a float."""
     value = as_float(type(obj).__name__, key, getattr(obj, key), minimum=0, strictly=True)
     return store_field(obj, key, value)
 
 
-def nonnegative_field(obj, key):
+def nonnegative_field(obj: object, key: str) -> float:
     value = as_float(type(obj).__name__, key, getattr(obj, key), minimum=0)
     return store_field(obj, key, value)
 
 
-def finite_field(obj, key):
+def finite_field(obj: object, key: str) -> float:
     return store_field(obj, key, as_float(type(obj).__name__, key, getattr(obj, key)))
 
 
-def part_mass(owner, mass):
+def part_mass(owner: object, mass: float) -> float:
     return as_float(type(owner).__name__, "mass", mass, minimum=0.0)
 
 
 _GRADING = np.array([0.0, 1e-4, 1e-3, 1e-2, 0.1, 0.5, 0.9, 0.99, 0.999, 0.9999, 1.0])
 
 
-def _gauss(f, lo, hi, breaks=()):
+def _gauss(
+    f: Callable[[np.ndarray], np.ndarray], lo: float, hi: float, breaks: Sequence[float] = ()
+) -> float:
     """Composite 64-point Gauss-Legendre of a vectorized ``f`` over ``[lo, hi]``.
 
     Each piece between breakpoints is cut into sub-intervals that shrink geometrically
@@ -83,14 +94,14 @@ def _gauss(f, lo, hi, breaks=()):
 
 
 @functools.lru_cache(maxsize=256)
-def _cached_hull_integrals(hull, x0):
+def _cached_hull_integrals(hull: AxisymmetricHull, x0: float) -> HullIntegrals:
     """``hull.hull_integrals(x0)`` kept per (frozen, hashable) hull and ``x0``: the adaptive
     quadratures cost about 6 ms, and a sweep over other vehicle parameters rebuilds the
     model of the same hull once per run."""
     return hull._hull_integrals(x0)
 
 
-def spheroid_area(a, b):
+def spheroid_area(a: float, b: float) -> float:
     """Surface area of a spheroid with axial semi-axis ``a`` and equatorial ``b`` [m^2]."""
     if math.isclose(a, b, rel_tol=1e-12):
         return 4.0 * PI * b * b
@@ -135,8 +146,20 @@ class AxisymmetricHull:
 
     __slots__ = ()
 
+    if TYPE_CHECKING:  # what a subclass defines (class docstring)
+
+        @property
+        def length(self) -> float: ...
+
+        @property
+        def _breaks(self) -> Sequence[float]: ...
+
+        def _r2(self, s: np.ndarray) -> np.ndarray: ...
+
+        def _rdr(self, s: np.ndarray) -> np.ndarray: ...
+
     # -- shape ---------------------------------------------------------------------------
-    def radius(self, s):
+    def radius(self, s: npt.ArrayLike) -> np.ndarray | float:
         """Hull radius at stations ``s`` [m]; 0 outside ``[0, length]``.
 
         Parameters
@@ -151,11 +174,11 @@ class AxisymmetricHull:
         """
         return np.sqrt(self._r2_outside_zero(s))[()]
 
-    def section_area(self, s):
+    def section_area(self, s: npt.ArrayLike) -> np.ndarray | float:
         """Cross-section area ``A(s) = pi r(s)^2`` [m^2]; 0 outside ``[0, length]``."""
         return (PI * self._r2_outside_zero(s))[()]
 
-    def _r2_outside_zero(self, s):
+    def _r2_outside_zero(self, s: npt.ArrayLike) -> np.ndarray:
         s = np.asarray(s, dtype=float)
         inside = (s >= 0.0) & (s <= self.length)
         return np.where(inside, np.maximum(self._r2(np.clip(s, 0.0, self.length)), 0.0), 0.0)
@@ -180,12 +203,16 @@ class AxisymmetricHull:
         """Fineness ratio ``length / max_diameter`` [-]."""
         return self.length / self.max_diameter
 
-    def axis_point(self, s, nose=(0.0, 0.0, 0.0)):
+    def axis_point(
+        self, s: float, nose: npt.ArrayLike = (0.0, 0.0, 0.0)
+    ) -> Float[np.ndarray, " 3"]:
         """Datum-frame position of the axis point at station ``s`` [m]: ``nose + (-s, 0, 0)``."""
         return np.asarray(nose, dtype=float) + np.array([-float(s), 0.0, 0.0])
 
     # -- volume ----------------------------------------------------------------------------
-    def _integral(self, f, lo=0.0, hi=None):
+    def _integral(
+        self, f: Callable[[np.ndarray], np.ndarray], lo: float = 0.0, hi: float | None = None
+    ) -> float:
         return _gauss(f, lo, self.length if hi is None else hi, self._breaks)
 
     @property
@@ -208,7 +235,7 @@ class AxisymmetricHull:
         """Side-projected (planform) area ``∫ 2 r ds`` [m^2]."""
         return self._r_integral(lambda s: 2.0 * self.radius(s), 0.0, self.length)
 
-    def solid_inertia(self, mass):
+    def solid_inertia(self, mass: float) -> Float[np.ndarray, "3 3"]:
         """Inertia of a uniform solid of ``mass`` filling the hull, about the CV [kg m^2].
 
         Slices are discs: ``Ixx = rho pi/2 ∫ r^4 ds`` and
@@ -233,11 +260,11 @@ class AxisymmetricHull:
         return np.diag([ixx, iyy, iyy])
 
     # -- surface ---------------------------------------------------------------------------
-    def _area_density(self, s):
+    def _area_density(self, s: np.ndarray) -> np.ndarray:
         """Surface area per unit station ``2 pi r sqrt(1 + r'^2)`` [m]."""
         return 2.0 * PI * np.sqrt(np.maximum(self._r2(s), 0.0) + self._rdr(s) ** 2)
 
-    def _end_discs(self):
+    def _end_discs(self) -> list[tuple[float, float]]:
         """(station, radius) of the flat end discs of an open profile."""
         discs = []
         for s_end in (0.0, self.length):
@@ -258,7 +285,7 @@ class AxisymmetricHull:
         ends = sum(PI * r * r * s for s, r in self._end_discs())
         return (lateral + ends) / self.surface_area
 
-    def shell_inertia(self, mass):
+    def shell_inertia(self, mass: float) -> Float[np.ndarray, "3 3"]:
         """Inertia of a thin shell of uniform areal density, about ``shell_centroid`` [kg m^2].
 
         A ring of area ``dS`` at radius ``r`` contributes ``r^2 dS`` to ``Ixx`` and
@@ -284,7 +311,7 @@ class AxisymmetricHull:
         return sigma * np.diag([ixx, iyy, iyy])
 
     # -- hull integrals --------------------------------------------------------------------
-    def _r_integral(self, f, lo, hi):
+    def _r_integral(self, f: Callable[[float], np.ndarray | float], lo: float, hi: float) -> float:
         if hi <= lo:
             return 0.0
         pts = [b for b in self._breaks if lo < b < hi]
@@ -292,7 +319,7 @@ class AxisymmetricHull:
         value, _ = integrate.quad(f, lo, hi, points=pts or None, limit=limit, epsrel=1e-11)
         return float(value)
 
-    def hull_integrals(self, x0):
+    def hull_integrals(self, x0: float) -> HullIntegrals:
         """Hull integrals ``I1, I3, J1, J2`` of docs/papers 002.1 for a potential-flow end ``x0``.
 
         ``S_h = volume^(2/3)``, ``L = length``, ``x_m = centre_of_volume``; stations are aft of
@@ -318,7 +345,7 @@ class AxisymmetricHull:
         except TypeError:  # a hull with unhashable fields: computed every time
             return self._hull_integrals(x0)
 
-    def _hull_integrals(self, x0):
+    def _hull_integrals(self, x0: float) -> HullIntegrals:
         sh, L, xm = self.reference_area, self.length, self.centre_of_volume
         a0 = float(self.section_area(x0))
         i3 = (a0 * (x0 - xm) - PI * self._integral(self._r2, 0.0, x0)) / (sh * L)

@@ -3,9 +3,12 @@
 Conventions and quadrature: see :mod:`.hull_base`.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy import special
@@ -19,6 +22,10 @@ from airshipsim.vehicle.hull_base import (
     store_field,
 )
 from airshipsim.vehicle.validation import SpecError
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jaxtyping import Float
 
 __all__ = ["Sphere", "ProlateSpheroid", "DoubleEllipsoid", "Ellipsoid"]
 
@@ -35,7 +42,7 @@ class Sphere(AxisymmetricHull):
 
     diameter: float
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         positive_field(self, "diameter")
 
     @property
@@ -44,13 +51,13 @@ class Sphere(AxisymmetricHull):
         return self.diameter
 
     @property
-    def _breaks(self):
+    def _breaks(self) -> tuple[float, float]:
         return (0.0, self.diameter)
 
-    def _r2(self, s):
+    def _r2(self, s: np.ndarray) -> np.ndarray:
         return s * (self.diameter - s)
 
-    def _rdr(self, s):
+    def _rdr(self, s: np.ndarray) -> np.ndarray:
         return 0.5 * (self.diameter - 2.0 * s)
 
     @property
@@ -78,11 +85,11 @@ class Sphere(AxisymmetricHull):
         """``d/2`` [m aft of the nose]."""
         return 0.5 * self.diameter
 
-    def solid_inertia(self, mass):
+    def solid_inertia(self, mass: float) -> Float[np.ndarray, "3 3"]:
         """``(2/5) m r^2`` on the diagonal [kg m^2]."""
         return 0.4 * part_mass(self, mass) * (self.diameter / 2) ** 2 * np.eye(3)
 
-    def shell_inertia(self, mass):
+    def shell_inertia(self, mass: float) -> Float[np.ndarray, "3 3"]:
         """``(2/3) m r^2`` on the diagonal [kg m^2]."""
         return (2.0 / 3.0) * part_mass(self, mass) * (self.diameter / 2) ** 2 * np.eye(3)
 
@@ -102,7 +109,7 @@ class ProlateSpheroid(AxisymmetricHull):
     length: float
     diameter: float
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         positive_field(self, "length")
         positive_field(self, "diameter")
         if self.diameter > self.length:
@@ -114,19 +121,19 @@ class ProlateSpheroid(AxisymmetricHull):
             )
 
     @classmethod
-    def from_semi_axes(cls, a, b):
+    def from_semi_axes(cls, a: float, b: float) -> ProlateSpheroid:
         """Spheroid from its axial semi-axis ``a`` and equatorial semi-axis ``b`` [m]."""
         return cls(2.0 * a, 2.0 * b)
 
     @property
-    def _breaks(self):
+    def _breaks(self) -> tuple[float, float]:
         return (0.0, self.length)
 
-    def _r2(self, s):
+    def _r2(self, s: np.ndarray) -> np.ndarray:
         a, b = self.length / 2, self.diameter / 2
         return b * b * (1.0 - ((s - a) / a) ** 2)
 
-    def _rdr(self, s):
+    def _rdr(self, s: np.ndarray) -> np.ndarray:
         a, b = self.length / 2, self.diameter / 2
         return -b * b * (s - a) / (a * a)
 
@@ -155,7 +162,7 @@ class ProlateSpheroid(AxisymmetricHull):
         """``L/2`` [m aft of the nose]."""
         return self.length / 2
 
-    def solid_inertia(self, mass):
+    def solid_inertia(self, mass: float) -> Float[np.ndarray, "3 3"]:
         """``Ixx = (2/5) m b^2``, ``Iyy = Izz = m (a^2 + b^2)/5`` [kg m^2]."""
         m = part_mass(self, mass)
         a, b = self.length / 2, self.diameter / 2
@@ -185,7 +192,7 @@ class DoubleEllipsoid(AxisymmetricHull):
     aft_length: float
     max_radius: float
 
-    def __init__(self, fore_length, aft_length, radius):
+    def __init__(self, fore_length: float, aft_length: float, radius: float):
         store_field(self, "fore_length", fore_length)
         store_field(self, "aft_length", aft_length)
         store_field(self, "max_radius", radius)
@@ -202,17 +209,17 @@ class DoubleEllipsoid(AxisymmetricHull):
         return self.fore_length + self.aft_length
 
     @property
-    def _breaks(self):
+    def _breaks(self) -> tuple[float, float, float]:
         return (0.0, self.fore_length, self.length)
 
-    def _semi(self, s):
+    def _semi(self, s: np.ndarray) -> np.ndarray:
         return np.where(s <= self.fore_length, self.fore_length, self.aft_length)
 
-    def _r2(self, s):
+    def _r2(self, s: np.ndarray) -> np.ndarray:
         a = self._semi(s)
         return self.max_radius**2 * (1.0 - ((s - self.fore_length) / a) ** 2)
 
-    def _rdr(self, s):
+    def _rdr(self, s: np.ndarray) -> np.ndarray:
         a = self._semi(s)
         return -(self.max_radius**2) * (s - self.fore_length) / (a * a)
 
@@ -256,12 +263,12 @@ class Ellipsoid:
     b: float
     c: float
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for key in ("a", "b", "c"):
             positive_field(self, key)
 
     @property
-    def semi_axes(self):
+    def semi_axes(self) -> tuple[float, float, float]:
         """``(a, b, c)`` [m]."""
         return (self.a, self.b, self.c)
 
@@ -306,19 +313,19 @@ class Ellipsoid:
         """``a`` [m aft of the nose]."""
         return self.a
 
-    def section_area(self, s):
+    def section_area(self, s: npt.ArrayLike) -> np.ndarray | float:
         """Elliptic cross-section area at stations ``s`` [m^2]; 0 outside ``[0, 2a]``."""
         s = np.asarray(s, dtype=float)
         u = (s - self.a) / self.a
         return np.where(np.abs(u) <= 1.0, PI * self.b * self.c * (1.0 - u * u), 0.0)[()]
 
-    def solid_inertia(self, mass):
+    def solid_inertia(self, mass: float) -> Float[np.ndarray, "3 3"]:
         """``m/5 diag(b^2 + c^2, a^2 + c^2, a^2 + b^2)`` about the centre [kg m^2]."""
         m = part_mass(self, mass)
         a2, b2, c2 = self.a**2, self.b**2, self.c**2
         return m / 5.0 * np.diag([b2 + c2, a2 + c2, a2 + b2])
 
-    def shell_inertia(self, mass, n=64):
+    def shell_inertia(self, mass: float, n: int = 64) -> Float[np.ndarray, "3 3"]:
         """Inertia of a thin uniform shell about the centre [kg m^2] (numerical).
 
         The unit sphere is mapped by ``diag(a, b, c)``. The area element is

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import dataclasses
+import os
 import tomllib
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 import tomli_w
 
@@ -59,13 +61,15 @@ _ARRAYS = {
 }
 
 
-def preset_names():
+def preset_names() -> list[str]:
     """Names of the vehicles bundled in ``airshipsim/presets``."""
     folder = resources.files("airshipsim") / "presets"
     return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
 
 
-def load_vehicle(name_or_path, base=None) -> VehicleSpec:
+def load_vehicle(
+    name_or_path: str | os.PathLike[str], base: str | os.PathLike[str] | None = None
+) -> VehicleSpec:
     """Load a vehicle: a bundled preset name (e.g. ``"spheroid"``) or a path to a TOML file.
 
     ``base``: a folder in which a file of that name is looked up first (the folder of the
@@ -113,7 +117,7 @@ def load_vehicle_text(text: str, source: str = "<text>") -> VehicleSpec:
         raise VehicleFileError(source, exc) from None
 
 
-def _build(cls, table, data):
+def _build(cls: type, table: str, data: object) -> Any:
     if not isinstance(data, dict):
         raise SpecError(table, "", f"must be a table, got {type(data).__name__}")
     names = {f.name for f in dataclasses.fields(cls)}
@@ -166,7 +170,7 @@ def _spec_from_dict(data):
     return VehicleSpec(**kwargs)
 
 
-def _plain(value):
+def _plain(value: object) -> Any:
     if dataclasses.is_dataclass(value):
         return {
             f.name: _plain(getattr(value, f.name))
@@ -191,7 +195,7 @@ def dump_vehicle(spec: VehicleSpec) -> str:
     return tomli_w.dumps(data)
 
 
-def save_vehicle(spec: VehicleSpec, path) -> Path:
+def save_vehicle(spec: VehicleSpec, path: str | os.PathLike[str]) -> Path:
     """Write a vehicle file atomically (temporary file in the same folder, then rename)."""
     from airshipsim.atomic import write_text_atomic
 

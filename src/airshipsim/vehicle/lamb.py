@@ -3,13 +3,19 @@
 Build-time NumPy/SciPy code; see :mod:`.added_mass` for conventions and references.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 from scipy.special import ellipeinc, ellipkinc, elliprd
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jaxtyping import Float
 
 __all__ = [
     "EllipsoidFactors",
@@ -33,14 +39,16 @@ _C_BETA = 2.0 / (4.0 * _N**2 - 1.0)  # beta0 = sum 2 e^(2n-2)/(4n^2 - 1)
 _C_DIFF = 6.0 / ((2.0 * _N + 1.0) * (2.0 * _N + 3.0))  # (beta0 - alpha0)/e^2, no cancellation
 
 
-def _horner(coef, x):
+def _horner(coef: np.ndarray, x: np.ndarray) -> np.ndarray:
     out = np.zeros_like(x)
     for c in coef[::-1]:
         out = out * x + c
     return out
 
 
-def spheroid_factors(fineness):
+def spheroid_factors(
+    fineness: npt.ArrayLike,
+) -> tuple[float, float, float] | tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Lamb's added-mass factors of a prolate spheroid (Lamb 1932, §373; docs/papers 001.1).
 
     With ``e^2 = 1 - 1/f^2`` and ``L = atanh(e) = ln((1 + e) f)``::
@@ -102,14 +110,14 @@ class EllipsoidFactors(NamedTuple):
     gamma0: float
 
 
-def _axes(a, b, c):
+def _axes(a: float, b: float, c: float) -> Float[np.ndarray, " 3"]:
     for name, v in zip("abc", (a, b, c), strict=True):
         if not (math.isfinite(float(v)) and float(v) > 0.0):
             raise ValueError(f"semi-axis {name} must be finite and > 0, got {float(v)!r}")
     return np.array([a, b, c], dtype=float)
 
 
-def _g_integral(x, y, z, h=1.0 / 32.0, t_max=4.5):
+def _g_integral(x: float, y: float, z: float, h: float = 1.0 / 32.0, t_max: float = 4.5) -> float:
     """``int_0^inf dl / [(x+l)^(1/2) (y+l)^(3/2) (z+l)^(3/2)]`` by the exp-sinh rule.
 
     ``l = l0 exp((pi/2) sinh t)`` makes the integrand decay double-exponentially at both ends,
@@ -121,7 +129,7 @@ def _g_integral(x, y, z, h=1.0 / 32.0, t_max=4.5):
     return float(np.sum(dlam / np.sqrt((x + lam) * ((y + lam) * (z + lam)) ** 3)))
 
 
-def ellipsoid_factors(a, b, c):
+def ellipsoid_factors(a: float, b: float, c: float) -> EllipsoidFactors:
     """Lamb's inertia factors of a triaxial ellipsoid, any ordering of the axes (Lamb §§114, 373).
 
     ``alpha0 = abc int_0^inf dl / ((a^2 + l) Delta) = (2/3) abc R_D(b^2, c^2, a^2)`` (Carlson's
@@ -172,7 +180,7 @@ def ellipsoid_factors(a, b, c):
     return EllipsoidFactors(*k, *k_rot, *coef)
 
 
-def tuckerman_coefficients(a, b, c):
+def tuckerman_coefficients(a: float, b: float, c: float) -> tuple[float, ...]:
     """``(alpha0, beta0, gamma0)`` by Tuckerman's incomplete elliptic integrals (NACA Rep. 210).
 
     docs/papers 001.1 for ``A > B > C`` (sorted internally, mapped back to ``a, b, c``), with
@@ -213,7 +221,7 @@ def tuckerman_coefficients(a, b, c):
     return tuple(float(v) for v in out)
 
 
-def ellipsoid_added_mass(a, b, c, density):
+def ellipsoid_added_mass(a: float, b: float, c: float, density: float) -> Float[np.ndarray, "6 6"]:
     """Diagonal 6x6 ``M_A`` of a triaxial ellipsoid about its centre (docs/papers 001.1).
 
     ``M_A = diag(K1, K2, K3, K'1, K'2, K'3)``, ``K_i = rho (4 pi/3) abc k_i``,

@@ -9,13 +9,25 @@ Assumptions: rigid parts; the gas moves with the envelope; the parallel-axis the
 ``I_O = I_G + m (|d|^2 I - d d^T)`` for each part (Fossen 2021, eq. 3.37).
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple, cast
 
 import numpy as np
 
 from airshipsim.vehicle.validation import SpecError
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jaxtyping import Float
+
+    # from the package, not from .spec or .components: they import this module (no cycle)
+    from airshipsim.vehicle import Ballast, VehicleSpec
+    from airshipsim.vehicle.envelope import Envelope
+    from airshipsim.vehicle.hull_base import AxisymmetricHull
+    from airshipsim.vehicle.hulls import Ellipsoid
 
 __all__ = [
     "Part",
@@ -37,7 +49,9 @@ class Part(NamedTuple):
     inertia: np.ndarray
 
 
-def parallel_axis(inertia_g, mass, d):
+def parallel_axis(
+    inertia_g: npt.ArrayLike, mass: float, d: npt.ArrayLike
+) -> Float[np.ndarray, "3 3"]:
     """Inertia about a point O of a part with inertia ``inertia_g`` about its CG.
 
     Parameters
@@ -58,12 +72,14 @@ def parallel_axis(inertia_g, mass, d):
     return np.asarray(inertia_g, dtype=float) + mass * (d @ d * np.eye(3) - np.outer(d, d))
 
 
-def _part(name, mass, position, inertia=None):
+def _part(
+    name: str, mass: float, position: npt.ArrayLike, inertia: npt.ArrayLike | None = None
+) -> Part:
     inertia = np.zeros((3, 3)) if inertia is None else np.asarray(inertia, dtype=float)
     return Part(name, float(mass), np.asarray(position, dtype=float), inertia)
 
 
-def _fixed_parts(spec):
+def _fixed_parts(spec: VehicleSpec) -> list[Part]:
     """Every part except a neutral-buoyancy ballast."""
     out = [_part(m.name, m.mass, m.position, m.inertia) for m in spec.masses]
     env = spec.envelope
@@ -92,7 +108,10 @@ def _fixed_parts(spec):
             if fins.mass is not None
             else {"areal_density": fins.areal_density}
         )
-        for fin in fins.fin_set().fin_mass_properties(env.hull, nose=env.nose_position, **kwargs):
+        # fins need an [envelope] with a shape (VehicleSpec checks)
+        shaped = cast("Envelope", env)
+        hull = cast("AxisymmetricHull | Ellipsoid", shaped.hull)
+        for fin in fins.fin_set().fin_mass_properties(hull, nose=shaped.nose_position, **kwargs):
             out.append(_part(f"fin {fin.name}", fin.mass, fin.position, fin.inertia))
     if spec.gondola is not None:
         g = spec.gondola
@@ -112,7 +131,7 @@ def _fixed_parts(spec):
     return [p for p in out if p.mass > 0.0]
 
 
-def ballonet_fill_air_density(spec):
+def ballonet_fill_air_density(spec: VehicleSpec) -> float:
     """Density of the ballonets' air at the gas fill condition [kg/m^3].
 
     The air is at the gas pressure, ambient plus the fill superpressure (``[gas]``, else the
@@ -132,7 +151,7 @@ def ballonet_fill_air_density(spec):
     return gas_density("air", float(air.pressure) + dp, float(air.temperature))
 
 
-def neutral_ballast_mass(spec, fixed=None):
+def neutral_ballast_mass(spec: VehicleSpec, fixed: list[Part] | None = None) -> float:
     """Ballast [kg] that makes weight equal gross buoyancy at ``[ballast] neutral_altitude``.
 
     Raises
@@ -144,8 +163,9 @@ def neutral_ballast_mass(spec, fixed=None):
     from airshipsim.environment.atmosphere import isa
 
     fixed = _fixed_parts(spec) if fixed is None else fixed
-    h = spec.ballast.neutral_altitude
-    displaced = float(isa(h).density) * spec.envelope.displaced_volume
+    # called with [ballast] neutral_altitude, which needs an [envelope] (VehicleSpec checks)
+    h = cast(float, cast("Ballast", spec.ballast).neutral_altitude)
+    displaced = float(isa(h).density) * cast("Envelope", spec.envelope).displaced_volume
     structure = sum(p.mass for p in fixed)
     ballast = displaced - structure
     if ballast < 0.0:
@@ -159,7 +179,7 @@ def neutral_ballast_mass(spec, fixed=None):
     return ballast
 
 
-def parts(spec):
+def parts(spec: VehicleSpec) -> list[Part]:
     """All mass items of the vehicle, the lifting gas and a sized ballast included."""
     fixed = _fixed_parts(spec)
     if spec.ballast is not None and spec.ballast.neutral_altitude is not None:
@@ -167,7 +187,9 @@ def parts(spec):
     return fixed
 
 
-def rigid_body_properties(spec):
+def rigid_body_properties(
+    spec: VehicleSpec,
+) -> tuple[float, Float[np.ndarray, " 3"], Float[np.ndarray, "3 3"]]:
     """Total mass [kg], CG in the datum frame [m] and inertia about the CG [kg m^2].
 
     The lifting gas is included (docs/conventions.md). ``[mass_properties]``, when present, replaces
@@ -178,18 +200,24 @@ def rigid_body_properties(spec):
         return mp.mass, np.asarray(mp.cg, dtype=float), np.asarray(mp.inertia, dtype=float)
     items = parts(spec)
     mass = sum(p.mass for p in items)
-    cg = sum(p.mass * p.position for p in items) / mass
-    inertia = sum(parallel_axis(p.inertia, p.mass, p.position - cg) for p in items)
+    # sums of arrays over the non-empty items: arrays (sum's type allows the 0 of no items)
+    cg = cast(np.ndarray, sum(p.mass * p.position for p in items)) / mass
+    inertia = cast(
+        np.ndarray, sum(parallel_axis(p.inertia, p.mass, p.position - cg) for p in items)
+    )
     return mass, cg, inertia
 
 
-def origin_in_datum(spec, cg_datum=None):
+def origin_in_datum(
+    spec: VehicleSpec, cg_datum: npt.ArrayLike | None = None
+) -> Float[np.ndarray, " 3"]:
     """Position of the body origin chosen by ``[body] origin`` in the datum frame [m]."""
     origin = spec.body.origin
+    # these origins need an [envelope] (VehicleSpec checks)
     if origin == "centre_of_volume":
-        return spec.envelope.centre_of_volume
+        return cast("Envelope", spec.envelope).centre_of_volume
     if origin == "nose":
-        return spec.envelope.nose_position
+        return cast("Envelope", spec.envelope).nose_position
     if origin == "datum":
         return np.zeros(3)
     if cg_datum is None:

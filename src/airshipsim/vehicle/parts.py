@@ -8,16 +8,23 @@ up, -z), 90 deg starboard (+y), 180 deg bottom (+z) and 270 deg port (-y). The o
 unit vector at roll ``phi`` is ``(0, sin phi, -cos phi)``.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from airshipsim.vehicle.hull_base import positive_field
 from airshipsim.vehicle.hulls import Ellipsoid
 from airshipsim.vehicle.validation import as_float
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jaxtyping import Float
 
 __all__ = [
     "rotation_matrix",
@@ -29,7 +36,7 @@ __all__ = [
 ]
 
 
-def rotation_matrix(axis, angle):
+def rotation_matrix(axis: npt.ArrayLike, angle: float) -> Float[np.ndarray, "3 3"]:
     """Rotation matrix of a right-handed rotation by ``angle`` about ``axis`` (Rodrigues).
 
     Parameters
@@ -53,7 +60,7 @@ def rotation_matrix(axis, angle):
     return np.eye(3) + math.sin(angle) * K + (1.0 - math.cos(angle)) * (K @ K)
 
 
-def rotate_inertia(inertia, R):
+def rotate_inertia(inertia: npt.ArrayLike, R: npt.ArrayLike) -> Float[np.ndarray, "3 3"]:
     """Inertia tensor re-expressed after rotating the body by ``R``: ``R I R^T`` [kg m^2].
 
     Parameters
@@ -77,7 +84,7 @@ def rotate_inertia(inertia, R):
     return R @ I @ R.T
 
 
-def solid_box_inertia(mass, lx, ly, lz):
+def solid_box_inertia(mass: float, lx: float, ly: float, lz: float) -> Float[np.ndarray, "3 3"]:
     """Inertia of a uniform solid box about its centre, edges along the axes [kg m^2].
 
     ``m/12 diag(ly^2 + lz^2, lx^2 + lz^2, lx^2 + ly^2)``; a zero edge gives a thin plate.
@@ -96,7 +103,7 @@ def solid_box_inertia(mass, lx, ly, lz):
     return m / 12.0 * np.diag([y * y + z * z, x * x + z * z, x * x + y * y])
 
 
-def thin_plate_inertia(mass, lx, ly):
+def thin_plate_inertia(mass: float, lx: float, ly: float) -> Float[np.ndarray, "3 3"]:
     """Inertia of a thin uniform rectangular plate in the x-y plane (normal z) [kg m^2].
 
     ``m/12 diag(ly^2, lx^2, lx^2 + ly^2)`` about its centre; rotate it with ``rotate_inertia``.
@@ -112,7 +119,7 @@ class _Dimensions:
     width: float
     height: float
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for key in ("length", "width", "height"):
             positive_field(self, key)
 
@@ -143,7 +150,7 @@ class Box(_Dimensions):
         """Area projected on the y-z plane ``w h`` [m^2]."""
         return self.width * self.height
 
-    def solid_inertia(self, mass):
+    def solid_inertia(self, mass: float) -> Float[np.ndarray, "3 3"]:
         """Inertia of the uniform solid box about its centre [kg m^2]."""
         return solid_box_inertia(mass, self.length, self.width, self.height)
 
@@ -178,10 +185,10 @@ class EllipsoidBody(_Dimensions):
         """Area projected on the y-z plane ``pi/4 w h`` [m^2]."""
         return math.pi / 4.0 * self.width * self.height
 
-    def solid_inertia(self, mass):
+    def solid_inertia(self, mass: float) -> Float[np.ndarray, "3 3"]:
         """Inertia of the uniform solid about its centre [kg m^2]."""
         return self.ellipsoid.solid_inertia(mass)
 
-    def shell_inertia(self, mass):
+    def shell_inertia(self, mass: float) -> Float[np.ndarray, "3 3"]:
         """Inertia of a thin uniform shell about its centre [kg m^2]."""
         return self.ellipsoid.shell_inertia(mass)

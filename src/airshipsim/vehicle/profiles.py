@@ -48,7 +48,7 @@ class ProfileHull(AxisymmetricHull):
     _spline: object = field(init=False, repr=False, compare=False)
     _slope: object = field(init=False, repr=False, compare=False)
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         name = type(self).__name__
         s = self._array("stations")
         r = self._array("radii")
@@ -84,7 +84,7 @@ class ProfileHull(AxisymmetricHull):
         store_field(self, "_spline", spline)
         store_field(self, "_slope", spline.derivative())
 
-    def _array(self, key):
+    def _array(self, key: str) -> np.ndarray:
         name = type(self).__name__
         try:
             arr = np.asarray(getattr(self, key), dtype=float)
@@ -99,7 +99,14 @@ class ProfileHull(AxisymmetricHull):
         return arr
 
     @classmethod
-    def from_hull(cls, hull, n=201, *, spacing="cosine", interpolation="pchip"):
+    def from_hull(
+        cls,
+        hull: AxisymmetricHull,
+        n: int = 201,
+        *,
+        spacing: str = "cosine",
+        interpolation: str = "pchip",
+    ) -> ProfileHull:
         """Tabulate another axisymmetric hull at ``n`` stations.
 
         Parameters
@@ -131,7 +138,7 @@ class ProfileHull(AxisymmetricHull):
         return self.stations[-1]
 
     @property
-    def _breaks(self):
+    def _breaks(self) -> tuple[float, ...]:
         return self.stations
 
     def _r2(self, s):
@@ -188,7 +195,7 @@ class GertlerHull(AxisymmetricHull):
     cp: float
     coefficients: tuple = field(init=False, repr=False, compare=False)
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         name = type(self).__name__
         for key in ("length", "diameter", "m", "cp"):
             positive_field(self, key)
@@ -222,14 +229,14 @@ class GertlerHull(AxisymmetricHull):
         store_field(self, "coefficients", tuple(coeffs.tolist()))
 
     @property
-    def _breaks(self):
+    def _breaks(self) -> tuple[float, float, float]:
         return (0.0, self.m * self.length, self.length)
 
-    def _r2(self, s):
+    def _r2(self, s: np.ndarray) -> np.ndarray:
         c = np.concatenate(([0.0], self.coefficients))
         return self.diameter**2 * np.polynomial.polynomial.polyval(s / self.length, c)
 
-    def _rdr(self, s):
+    def _rdr(self, s: np.ndarray) -> np.ndarray:
         dc = np.array([i * a for i, a in enumerate(self.coefficients, start=1)])
         dp = np.polynomial.polynomial.polyval(s / self.length, dc)
         return 0.5 * self.diameter**2 * dp / self.length
@@ -258,7 +265,7 @@ GERTLER_PROFILES = {
 }
 
 
-def standard_hull(name, length):
+def standard_hull(name: str, length: float) -> GertlerHull:
     """A named standard envelope profile as a ``GertlerHull`` of the given length.
 
     Parameters

@@ -73,7 +73,7 @@ ORIGINS = ("centre_of_volume", "cg", "nose", "datum")
 ZERO3x3 = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
 
 
-def _set(obj, name, value):
+def _set(obj: object, name: str, value: object) -> None:
     object.__setattr__(obj, name, value)
 
 
@@ -90,7 +90,7 @@ class Body:
 
     origin: str = "centre_of_volume"
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         as_choice("body", "origin", self.origin, ORIGINS)
 
 
@@ -123,7 +123,7 @@ class MassElement:
     inertia: tuple = ZERO3x3
     effective_inertia: bool = False
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         table = f"masses.{self.name}"
         _set(self, "mass", as_float(table, "mass", self.mass, minimum=0.0, strictly=True))
         _set(self, "position", as_vector3(table, "position", self.position))
@@ -153,7 +153,7 @@ class MassProperties:
     cg: tuple
     inertia: tuple
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         t = "mass_properties"
         _set(self, "mass", as_float(t, "mass", self.mass, minimum=0.0, strictly=True))
         _set(self, "cg", as_vector3(t, "cg", self.cg))
@@ -289,7 +289,7 @@ class VehicleSpec:
         else:
             self._check_parts_under_totals()
 
-    def _check_parts_under_totals(self):
+    def _check_parts_under_totals(self) -> None:
         """``[mass_properties]`` replaces the sum of the parts, so a fixed part's own mass
         would be ignored without a word: refuse it (the UETT's parts carry 0)."""
         named = [(f"masses.{m.name}", "mass", m.mass) for m in self.masses]
@@ -365,7 +365,7 @@ class VehicleSpec:
                 "'strip_theory' needs an axisymmetric envelope; use 'ellipsoid'",
             )
 
-    def _check_gas(self):
+    def _check_gas(self) -> None:
         env = self.envelope
         if env is None:
             if self.gas is not None:
@@ -383,7 +383,7 @@ class VehicleSpec:
                 "envelope", "gas_mass", "give gas_mass [kg], gas_density [kg/m^3] or a [gas] table"
             )
 
-    def check_total_inertia(self):
+    def check_total_inertia(self) -> None:
         """Raise if the parts do not add up to a positive-definite inertia about the CG."""
         from airshipsim.vehicle.mass import rigid_body_properties
 
@@ -392,6 +392,6 @@ class VehicleSpec:
         check_inertia("masses", "inertia", inertia, physical=physical)
 
     @classmethod
-    def field_names(cls):
+    def field_names(cls) -> tuple[str, ...]:
         """Names of the top-level keys and tables of a vehicle file."""
         return tuple(f.name for f in fields(cls))

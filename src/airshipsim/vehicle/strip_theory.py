@@ -3,9 +3,13 @@
 Build-time NumPy/SciPy code; see :mod:`.added_mass` for conventions and references.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.optimize import minimize_scalar
@@ -14,10 +18,16 @@ from airshipsim.constants import SCALE_FLOOR
 from airshipsim.frames import transport_mass_matrix
 from airshipsim.vehicle.lamb import ellipsoid_factors, spheroid_factors
 
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jaxtyping import Float
+
 __all__ = ["cruciform_roll_factor", "strip_theory_added_mass"]
 
 
-def _tanh_sinh(h=1.0 / 8.0, t_max=3.5):
+def _tanh_sinh(
+    h: float = 1.0 / 8.0, t_max: float = 3.5
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Tanh-sinh nodes on (0, 1) with complements ``1 - u`` (no cancellation) and weights."""
     t = np.arange(-round(t_max / h), round(t_max / h) + 1) * h
     y = 0.5 * np.pi * np.sinh(t)
@@ -28,7 +38,7 @@ def _tanh_sinh(h=1.0 / 8.0, t_max=3.5):
 _TS = _tanh_sinh()
 
 
-def _k44(q):
+def _k44(q: float) -> float:
     """``k44`` of one radius ratio ``q = R/b`` in (0, 1) (see :func:`cruciform_roll_factor`)."""
     r2 = q * q
     B = 1.0 + r2 * r2  # slit half-width in the omega plane, b = 1
@@ -56,7 +66,7 @@ def _k44(q):
     return total
 
 
-def cruciform_roll_factor(ratio):
+def cruciform_roll_factor(ratio: npt.ArrayLike) -> float | np.ndarray:
     """Roll factor ``k44(R/b)`` of a 2-D circle of radius R with 4 fins of semi-span b.
 
     ``m'_44 = (2/pi) k44 rho b^4`` per unit length (docs/papers 003.1; Bryson 1954), exact in
@@ -85,7 +95,7 @@ def cruciform_roll_factor(ratio):
     return float(out) if q.ndim == 0 else out
 
 
-def _gauss(lo, hi, n, order=4):
+def _gauss(lo: float, hi: float, n: int, order: int = 4) -> tuple[np.ndarray, np.ndarray]:
     """Composite Gauss-Legendre rule with ``n`` panels on [lo, hi]: (nodes, weights)."""
     x, w = np.polynomial.legendre.leggauss(order)
     edges = np.linspace(lo, hi, n + 1)
@@ -94,7 +104,7 @@ def _gauss(lo, hi, n, order=4):
     return (mid + half * x).ravel(), (half * w).ravel()
 
 
-def _sample(func, s, name):
+def _sample(func: Callable[[np.ndarray], npt.ArrayLike], s: np.ndarray, name: str) -> np.ndarray:
     v = np.broadcast_to(np.asarray(func(s), dtype=float), s.shape)
     bad = ~np.isfinite(v) | (v < 0.0)
     if np.any(bad):
@@ -103,7 +113,9 @@ def _sample(func, s, name):
     return v
 
 
-def _support(fin_height, length, n):
+def _support(
+    fin_height: Callable[[np.ndarray], npt.ArrayLike], length: float, n: int
+) -> list[tuple[float, float]]:
     """Intervals of [0, length] where ``fin_height > 0``; edges located by bisection."""
     grid = np.linspace(0.0, length, 8 * n + 1)
     pos = _sample(fin_height, grid, "fin_height") > 0.0
@@ -119,7 +131,7 @@ def _support(fin_height, length, n):
     return list(zip(starts, ends, strict=True))
 
 
-def _strip_block(m0, m1, m2, m44=0.0):
+def _strip_block(m0: float, m1: float, m2: float, m44: float = 0.0) -> Float[np.ndarray, "6 6"]:
     """6x6 of slices with ``int m' = m0``, ``int m' x = m1``, ``int m' x^2 = m2`` (eqs. 20-24)."""
     M = np.zeros((6, 6))
     M[1, 1] = M[2, 2] = m0  # sway, heave
@@ -131,17 +143,17 @@ def _strip_block(m0, m1, m2, m44=0.0):
 
 
 def strip_theory_added_mass(
-    length,
-    radius,
-    density,
-    s_ref,
+    length: float,
+    radius: Callable[[np.ndarray], npt.ArrayLike],
+    density: float,
+    s_ref: float,
     *,
-    fin_height=None,
-    fin_efficiency=1.0,
-    fin_roll=True,
-    n_slices=400,
-    correction="lamb",
-):
+    fin_height: Callable[[np.ndarray], npt.ArrayLike] | None = None,
+    fin_efficiency: float = 1.0,
+    fin_roll: bool = True,
+    n_slices: int = 400,
+    correction: str = "lamb",
+) -> Float[np.ndarray, "6 6"]:
     """Full 6x6 ``M_A`` of an axisymmetric hull with cruciform fins, by strip theory.
 
     Seed 003 (docs/papers 003.1, eqs. 20-24). A slice at body ``x = s_ref - s`` moves with sway

@@ -3,10 +3,15 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Collection
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from airshipsim.constants import SCALE_FLOOR
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
 
 __all__ = [
     "SpecError",
@@ -37,7 +42,9 @@ class VehicleFileError(ValueError):
         super().__init__(f"{source}: {error}")
 
 
-def as_float(table, key, value, *, minimum=None, strictly=False):
+def as_float(
+    table: str, key: str, value: object, *, minimum: float | None = None, strictly: bool = False
+) -> float:
     """A finite float, optionally ``>= minimum`` (``> minimum`` if ``strictly``)."""
     if isinstance(value, bool) or not isinstance(value, int | float | np.floating | np.integer):
         raise SpecError(table, key, f"must be a number, got {value!r}")
@@ -52,7 +59,7 @@ def as_float(table, key, value, *, minimum=None, strictly=False):
     return x
 
 
-def as_matrix(table, key, value, shape):
+def as_matrix(table: str, key: str, value: object, shape: tuple[int, ...]) -> tuple[Any, ...]:
     """A finite float array of exactly ``shape``, returned as nested tuples."""
     try:
         arr = np.asarray(value, dtype=float)
@@ -65,12 +72,12 @@ def as_matrix(table, key, value, shape):
     return tuple(arr.tolist()) if arr.ndim == 1 else tuple(tuple(row) for row in arr.tolist())
 
 
-def as_vector3(table, key, value):
+def as_vector3(table: str, key: str, value: object) -> tuple[float, ...]:
     """A position or vector with three finite components."""
     return as_matrix(table, key, value, (3,))
 
 
-def as_choice(table, key, value, choices):
+def as_choice(table: str, key: str, value: str, choices: Collection[str]) -> str:
     """One of the allowed strings."""
     if value not in choices:
         allowed = ", ".join(repr(c) for c in choices)
@@ -78,7 +85,9 @@ def as_choice(table, key, value, choices):
     return value
 
 
-def check_inertia(table, key, inertia, *, allow_zero=False, physical=True):
+def check_inertia(
+    table: str, key: str, inertia: npt.ArrayLike, *, allow_zero: bool = False, physical: bool = True
+) -> None:
     """A symmetric inertia tensor whose principal moments obey the triangle inequalities.
 
     A real mass distribution has ``I1 + I2 >= I3`` for every permutation of the principal
@@ -108,5 +117,5 @@ def check_inertia(table, key, inertia, *, allow_zero=False, physical=True):
         )
 
 
-def _shape_text(shape):
+def _shape_text(shape: tuple[int, ...]) -> str:
     return "x".join(str(n) for n in shape) if len(shape) > 1 else f"{shape[0]}-vector"

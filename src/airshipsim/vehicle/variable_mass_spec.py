@@ -10,6 +10,7 @@ them into states and equations of motion.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from airshipsim.vehicle.validation import (
     SpecError,
@@ -19,6 +20,10 @@ from airshipsim.vehicle.validation import (
     as_vector3,
     check_inertia,
 )
+
+if TYPE_CHECKING:
+    # from the package, not from .spec: spec.py imports this module (no import cycle)
+    from airshipsim.vehicle import VehicleSpec
 
 __all__ = [
     "Tank",
@@ -33,7 +38,7 @@ __all__ = [
 DRIVES = ("servo", "input")
 
 
-def _set(obj, name, value):
+def _set(obj: object, name: str, value: object) -> None:
     object.__setattr__(obj, name, value)
 
 
@@ -65,7 +70,7 @@ class Tank:
     feeds: tuple | None = None
     exit_velocity: tuple = (0.0, 0.0, 0.0)
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         t = f"tanks.{self.name}"
         _set(self, "position", as_vector3(t, "position", self.position))
         for key in ("mass", "burn_rate", "sfc"):
@@ -98,7 +103,7 @@ class Payload:
     position: tuple
     inertia: tuple = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         t = f"payloads.{self.name}"
         _set(self, "mass", as_float(t, "mass", self.mass, minimum=0.0, strictly=True))
         _set(self, "position", as_vector3(t, "position", self.position))
@@ -132,7 +137,7 @@ class Ballonet:
     blower_flow: float = 0.0
     valve_flow: float = 0.0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         t = f"ballonets.{self.name}"
         _set(self, "position", as_vector3(t, "position", self.position))
         v = as_float(t, "volume_max", self.volume_max, minimum=0.0, strictly=True)
@@ -171,7 +176,7 @@ class PressureSystem:
     relief_superpressure: float | None = None
     relief_flow: float = 0.0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         t = "pressure"
         if self.superpressure is not None:
             _set(self, "superpressure", as_float(t, "superpressure", self.superpressure))
@@ -221,7 +226,7 @@ class MovingMass:
     damping: float = 1.0
     travel: tuple | None = None
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         t = f"moving_masses.{self.name}"
         _set(self, "mass", as_float(t, "mass", self.mass, minimum=0.0, strictly=True))
         _set(self, "position", as_vector3(t, "position", self.position))
@@ -235,7 +240,7 @@ class MovingMass:
             _set(self, "travel", box)
 
 
-def check_variable_mass(spec):
+def check_variable_mass(spec: VehicleSpec) -> None:
     """Cross-table rules of the varying-mass tables of a ``VehicleSpec``."""
     for key in ("tanks", "payloads", "ballonets", "moving_masses"):
         names = [item.name for item in getattr(spec, key)]
@@ -251,14 +256,14 @@ def check_variable_mass(spec):
     env = spec.envelope
     if (spec.ballonets or spec.pressure is not None) and env is None:
         raise SpecError("ballonets", "", "ballonets and [pressure] need an [envelope]")
-    if spec.ballonets:
+    if spec.ballonets:  # env is not None here (above): the ignores
         capacity = sum(b.volume_max for b in spec.ballonets)
-        if capacity >= env.displaced_volume:
+        if capacity >= env.displaced_volume:  # type: ignore[union-attr]
             raise SpecError(
                 "ballonets",
                 "volume_max",
                 f"the ballonets ({capacity:.6g} m^3) must be smaller than the envelope "
-                f"({env.displaced_volume:.6g} m^3)",
+                f"({env.displaced_volume:.6g} m^3)",  # type: ignore[union-attr]
             )
     if spec.pressure is not None and spec.pressure.superpressure is not None:
         if not spec.ballonets:

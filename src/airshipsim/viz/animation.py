@@ -6,14 +6,25 @@ Display axes: north, east and altitude (up), all in metres, equal scales, so tha
 glyphs are not distorted.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 import os
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from airshipsim.atomic import atomic_path, write_text_atomic
 from airshipsim.viz.plots import save_figure
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jaxtyping import Float
+    from matplotlib.figure import Figure
+
+    from airshipsim.sim.trajectory import Trajectory
 
 __all__ = [
     "attitude_glyphs",
@@ -25,13 +36,13 @@ __all__ = [
 _AXIS_COLOURS = ("tab:red", "tab:green", "tab:blue")  # body x, y, z
 
 
-def _display(v_n):
+def _display(v_n: npt.ArrayLike) -> np.ndarray:
     """NED vectors (..., 3) to display coordinates (north, east, up)."""
     v = np.asarray(v_n, dtype=float)
     return np.stack([v[..., 0], v[..., 1], -v[..., 2]], axis=-1)
 
 
-def _dcms(traj):
+def _dcms(traj):  # unannotated: quat_to_dcm is typed for jax.Array, traj.states is NumPy
     import jax
 
     from airshipsim.frames import quat_to_dcm
@@ -39,13 +50,15 @@ def _dcms(traj):
     return np.asarray(jax.vmap(quat_to_dcm)(traj.states[:, 3:7]))
 
 
-def _default_size(traj):
+def _default_size(traj: Trajectory) -> float:
     p = traj.states[:, 0:3]
     extent = float(np.max(np.ptp(p, axis=0))) if len(p) > 1 else 0.0
     return max(0.08 * extent, 1.0)
 
 
-def attitude_glyphs(traj, every, size, glyph="axes"):
+def attitude_glyphs(
+    traj: Trajectory, every: int, size: float, glyph: str = "axes"
+) -> list[tuple[Float[np.ndarray, "k 3"], str]]:
     """Line segments of the glyphs in display coordinates: a list of ``(points (k, 3),
     colour)`` per drawn sample.
 
@@ -73,7 +86,7 @@ def attitude_glyphs(traj, every, size, glyph="axes"):
     return out
 
 
-def _equal_axes(ax, points):
+def _equal_axes(ax: Any, points: np.ndarray) -> None:
     lo, hi = points.min(axis=0), points.max(axis=0)
     centre, half = 0.5 * (lo + hi), 0.5 * max(float(np.max(hi - lo)), 1e-9)
     ax.set_xlim(centre[0] - half, centre[0] + half)
@@ -81,11 +94,18 @@ def _equal_axes(ax, points):
     ax.set_zlim(centre[2] - half, centre[2] + half)
 
 
-def _frame_samples(n, frames):
+def _frame_samples(n: int, frames: int) -> np.ndarray:
     return np.unique(np.linspace(0, n - 1, min(frames, n)).astype(int))
 
 
-def plot_trajectory_3d(traj, path=None, every=None, glyph="axes", size=None, title=None):
+def plot_trajectory_3d(
+    traj: Trajectory,
+    path: str | os.PathLike[str] | None = None,
+    every: int | None = None,
+    glyph: str = "axes",
+    size: float | None = None,
+    title: str | None = None,
+) -> Figure:
     """The path in 3-D with attitude glyphs every ``every`` samples (default: 12 glyphs).
 
     Parameters
@@ -132,7 +152,14 @@ def plot_trajectory_3d(traj, path=None, every=None, glyph="axes", size=None, tit
     return fig
 
 
-def animate_gif(traj, path, frames=60, fps=15, size=None, glyph="axes"):
+def animate_gif(
+    traj: Trajectory,
+    path: str | os.PathLike[str],
+    frames: int = 60,
+    fps: float = 15,
+    size: float | None = None,
+    glyph: str = "axes",
+) -> str | os.PathLike[str]:
     """A GIF (matplotlib ``PillowWriter``) of the airship flying its path, written
     atomically; ``frames`` evenly spaced samples."""
     import matplotlib
@@ -178,7 +205,13 @@ def animate_gif(traj, path, frames=60, fps=15, size=None, glyph="axes"):
     return path
 
 
-def animate_html(traj, path, frames=60, size=None, include_plotlyjs=True):
+def animate_html(
+    traj: Trajectory,
+    path: str | os.PathLike[str],
+    frames: int = 60,
+    size: float | None = None,
+    include_plotlyjs: bool | str = True,
+) -> Path:
     """An interactive plotly animation (play button, slider, rotatable 3-D view) as one HTML
     file, written atomically. ``include_plotlyjs=True`` embeds plotly.js (self-contained,
     about 4.5 MB); ``"cdn"`` links it instead."""

@@ -2,9 +2,19 @@
 
 from __future__ import annotations
 
+import os
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from airshipsim.atomic import atomic_path
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from airshipsim.sim.trajectory import Trajectory
 
 __all__ = ["plot_trajectory", "save_figure", "DEFAULT_PANELS"]
 
@@ -17,7 +27,14 @@ DEFAULT_PANELS = (
 )
 
 
-def plot_trajectory(traj, path=None, panels=DEFAULT_PANELS, title=None):
+def plot_trajectory(
+    traj: Trajectory,
+    path: str | os.PathLike[str] | None = None,
+    panels: Sequence[
+        tuple[str, Sequence[str], str, Callable[[np.ndarray], np.ndarray] | None]
+    ] = DEFAULT_PANELS,
+    title: str | None = None,
+) -> Figure:
     """Plot a trajectory as a column of panels sharing the time axis.
 
     Parameters
@@ -60,7 +77,7 @@ def plot_trajectory(traj, path=None, panels=DEFAULT_PANELS, title=None):
     return fig
 
 
-def save_figure(fig, path, dpi=120):
+def save_figure(fig: Figure, path: str | os.PathLike[str], dpi: float = 120) -> Path:
     """Write a matplotlib figure atomically (format from the suffix) and close it."""
     import matplotlib.pyplot as plt
 

@@ -5,6 +5,10 @@ Exit codes: 0 success; 1 the run diverged (what was computed is still written); 
 or a bad input file (the message names file, table and key).
 """
 
+from __future__ import annotations
+
+from typing import NoReturn, TextIO
+
 from airshipsim.apps.cli import (  # noqa: F401
     analysis,
     bench,
@@ -22,7 +26,7 @@ from airshipsim.apps.cli.common import app
 __all__ = ["app", "main"]
 
 
-def main():
+def main() -> NoReturn:
     """Entry point of the ``airshipsim`` console script. Every failure ends in one line on
     stderr, ``airshipsim: error: ...``: a bad command, option or option value (exit code 2,
     with the command whose ``--help`` to read), and an output that cannot be written (a folder
@@ -34,7 +38,14 @@ def main():
 
     import typer
 
-    def one_line(message, category, filename, lineno, file=None, line=None):
+    def one_line(
+        message: Warning | str,
+        category: type[Warning],
+        filename: str,
+        lineno: int,
+        file: TextIO | None = None,
+        line: str | None = None,
+    ) -> None:
         print(f"airshipsim: warning: {message}", file=sys.stderr)
 
     warnings.showwarning = one_line

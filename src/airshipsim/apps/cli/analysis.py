@@ -9,7 +9,9 @@ from __future__ import annotations
 import inspect
 import json
 import math
+from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import typer
 
@@ -21,6 +23,13 @@ from airshipsim.apps.cli.common import (
     figure_suffix_problem,
 )
 from airshipsim.apps.cli.scenario import spinner
+
+if TYPE_CHECKING:
+    from airshipsim.analysis import LinearModel, TrimResult
+    from airshipsim.core.model import Model
+    from airshipsim.environment import Environment
+
+_Command = TypeVar("_Command", bound=Callable[..., Any])
 
 KIND = typer.Option("level", help="level, climb, turn or hover.")
 AIRSPEED = typer.Option(0.0, help="Air-relative speed \\[m/s] (not for hover).")
@@ -45,19 +54,19 @@ TRIM_OPTIONS = [
 ]
 
 
-def with_trim_options(command):
+def with_trim_options(command: _Command) -> _Command:
     """Give ``command(own options, **options)`` the shared trim options first (typer reads
     the signature): ``options`` then holds them, by name, for ``trimmed``."""
     own = [p for p in inspect.signature(command).parameters.values() if p.kind != p.VAR_KEYWORD]
     own = [p.replace(kind=inspect.Parameter.KEYWORD_ONLY) for p in own]
-    command.__signature__ = inspect.Signature(TRIM_OPTIONS + own)
+    command.__signature__ = inspect.Signature(TRIM_OPTIONS + own)  # type: ignore[attr-defined]
     return command
 
 
-def options_environment(density, gravity):
+def options_environment(density: float | None, gravity: float | None) -> Environment:
     from airshipsim.environment import ConstantDensityAtmosphere, ConstantGravity, Environment
 
-    kwargs = {}
+    kwargs: dict[str, Any] = {}
     if density is not None:
         if not (math.isfinite(density) and density > 0):
             fail(f"--density {density}: must be a positive number")
@@ -70,8 +79,16 @@ def options_environment(density, gravity):
 
 
 def trimmed(
-    vehicle, kind, airspeed, altitude, gamma_deg, turn_rate_deg, density, gravity, progress
-):
+    vehicle: str,
+    kind: str,
+    airspeed: float,
+    altitude: float,
+    gamma_deg: float,
+    turn_rate_deg: float,
+    density: float | None,
+    gravity: float | None,
+    progress: bool,
+) -> tuple[Model, Environment, TrimResult]:
     """``(model, env, TrimResult)``, or exit with the reason (2: bad input, 1: no trim)."""
     from airshipsim.analysis import TrimError, trim
     from airshipsim.analysis.trim import KINDS
@@ -110,7 +127,7 @@ def trimmed(
     return model, env, op
 
 
-def _write_json(path, data):
+def _write_json(path: Path | None, data: dict[str, Any]) -> None:
     from airshipsim.atomic import write_text_atomic
 
     if path is None:
@@ -124,8 +141,8 @@ def _write_json(path, data):
 def trim(
     out: Path = typer.Option(None, help="Write the operating point as JSON."),
     progress: bool = PROGRESS,
-    **options,
-):
+    **options: Any,  # typer evaluates this annotation: Any is imported at run time
+) -> None:
     """Find the steady flight of VEHICLE and print its unknowns and residual.
 
     Examples:
@@ -151,7 +168,9 @@ def trim(
     )
 
 
-def _linear(form, subsystem, progress, **options):
+def _linear(
+    form: str, subsystem: str, progress: bool, **options: Any
+) -> tuple[Model, TrimResult, LinearModel]:
     from airshipsim.analysis import linearize
 
     if subsystem not in ("all", "longitudinal", "lateral"):
@@ -173,26 +192,27 @@ FORM = typer.Option("euler", help="State form: euler, quaternion or full (docs/l
 SUBSYSTEM = typer.Option("all", help="all, longitudinal or lateral.")
 
 
-def _print_linear(lin, airspeed, out, plot):
+def _print_linear(lin: LinearModel, airspeed: float, out: Path | None, plot: Path | None) -> None:
     import numpy as np
 
     np.set_printoptions(precision=4, suppress=True, linewidth=140)
-    typer.echo(f"states {list(lin.state_names)}\ninputs {list(lin.input_names)}")
+    # the names are typed Optional (what LinearModel takes) but are always set
+    typer.echo(f"states {list(lin.state_names)}\ninputs {list(lin.input_names)}")  # type: ignore[arg-type]
     typer.echo(f"A =\n{lin.A}\nB =\n{lin.B}")
     _write_json(
         out,
         {
             "form": lin.form,
-            "state_names": list(lin.state_names),
-            "input_names": list(lin.input_names),
-            "output_names": list(lin.output_names),
+            "state_names": list(lin.state_names),  # type: ignore[arg-type]
+            "input_names": list(lin.input_names),  # type: ignore[arg-type]
+            "output_names": list(lin.output_names),  # type: ignore[arg-type]
             **{k: np.asarray(getattr(lin, k)).tolist() for k in ("A", "B", "C", "D")},
         },
     )
     _plot_modes(lin, airspeed, plot)
 
 
-def _print_modes(lin, airspeed, out, plot):
+def _print_modes(lin: LinearModel, airspeed: float, out: Path | None, plot: Path | None) -> None:
     import pandas as pd
 
     from airshipsim.analysis import modes, modes_table
@@ -208,7 +228,7 @@ def _print_modes(lin, airspeed, out, plot):
     _plot_modes(lin, airspeed, plot)
 
 
-def _plot_modes(lin, airspeed, plot):
+def _plot_modes(lin: LinearModel, airspeed: float, plot: Path | None) -> None:
     if plot is None:
         return
     from airshipsim.analysis import mode_sweep, plot_root_locus
@@ -217,7 +237,9 @@ def _plot_modes(lin, airspeed, plot):
     typer.echo(f"wrote {plot}")
 
 
-def _linear_command(show):
+def _linear_command(
+    show: Callable[[LinearModel, float, Path | None, Path | None], None],
+) -> Callable[..., None]:
     """A command that trims, linearizes and hands the ``LinearModel`` to ``show``."""
 
     @with_trim_options
@@ -227,8 +249,8 @@ def _linear_command(show):
         out: Path = typer.Option(None, help="Write the result (JSON: A, B, C, D; CSV: modes)."),
         plot: Path = typer.Option(None, help="Draw the eigenvalues in the complex plane."),
         progress: bool = PROGRESS,
-        **options,
-    ):
+        **options: Any,
+    ) -> None:
         check_output_file(out)
         check_output_file(plot, "--plot")
         if plot is not None and figure_suffix_problem(plot):

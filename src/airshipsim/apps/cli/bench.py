@@ -25,7 +25,7 @@ def bench(
     dt: float = typer.Option(0.01, help="Time step \\[s]."),
     repeats: int = typer.Option(5, help="Timed runs after the compiling one."),
     out: Path = typer.Option(None, help="Write the timings as JSON."),
-):
+) -> None:
     """Time RK4 runs of VEHICLE and print the median steps/s and real-time factor.
 
     Examples:
@@ -53,8 +53,10 @@ def bench(
         model = build_model(load_vehicle(vehicle))
     except (VehicleFileError, SpecError) as exc:
         fail(str(exc))
-    initial = InitialState(
-        position_n=[0.0, 0.0, -100.0], euler=[0.0, 0.17, 0.0], velocity_b=[2.0, 0.0, 0.0]
+    initial = InitialState(  # lists: the fields take any 3 numbers (typed tuple)
+        position_n=[0.0, 0.0, -100.0],  # type: ignore[arg-type]
+        euler=[0.0, 0.17, 0.0],  # type: ignore[arg-type]
+        velocity_b=[2.0, 0.0, 0.0],  # type: ignore[arg-type]
     )
     from rich.console import Console
     from rich.progress import Progress

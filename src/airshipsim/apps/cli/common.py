@@ -8,9 +8,13 @@ and key).
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from pathlib import Path
+from typing import NoReturn, TypeVar
 
 import typer
+
+_T = TypeVar("_T")
 
 app = typer.Typer(
     add_completion=False,
@@ -19,7 +23,7 @@ app = typer.Typer(
 )
 
 
-def enable_compilation_cache():
+def enable_compilation_cache() -> None:
     """Persistent JAX compilation cache, so repeated CLI runs skip compilation."""
     import jax
 
@@ -32,13 +36,13 @@ def enable_compilation_cache():
     jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.5)
 
 
-def fail(message: str, code: int = 2):
+def fail(message: str, code: int = 2) -> NoReturn:
     """Print ``airshipsim: error: MESSAGE`` on stderr and exit with ``code``."""
     typer.echo(f"airshipsim: error: {message}", err=True)
     raise typer.Exit(code)
 
 
-def make_folder(path, option: str = "--out"):
+def make_folder(path: Path, option: str = "--out") -> None:
     """Create the output folder ``path`` (and its parents) or fail naming ``option``."""
     if path.exists() and not path.is_dir():
         fail(f"{option} {path}: is a file, not a folder")
@@ -48,7 +52,7 @@ def make_folder(path, option: str = "--out"):
         fail(f"{option} {path}: cannot create the folder ({exc.strerror or exc})")
 
 
-def check_output_file(path, option: str = "--out"):
+def check_output_file(path: Path | None, option: str = "--out") -> None:
     """Fail before any computation if ``path`` cannot be written: a missing or unwritable
     folder, or a folder where the file goes."""
     if path is None:
@@ -61,7 +65,7 @@ def check_output_file(path, option: str = "--out"):
         fail(f"{option} {path}: cannot write in {path.parent}")
 
 
-def figure_suffix_problem(path) -> str | None:
+def figure_suffix_problem(path: Path | str) -> str | None:
     """Why matplotlib cannot write a figure to ``path`` (its suffix), or None: checked before
     the computation, so that a typo in a plot name does not cost the run."""
     from matplotlib.figure import Figure
@@ -76,7 +80,9 @@ def figure_suffix_problem(path) -> str | None:
 OUTPUT_SUFFIXES = (".parquet", ".csv")  # trajectory files the CLI writes
 
 
-def run_with_progress(run, duration, progress):
+def run_with_progress(
+    run: Callable[[Callable[[float], None] | None], _T], duration: float, progress: bool
+) -> _T:
     """``run(callback)`` with a rich progress bar (or ``run(None)``), divergence warnings
     silenced: the status says it."""
     import warnings

@@ -5,11 +5,16 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING, cast
 
 import typer
 
 from airshipsim.apps.cli.common import app, enable_compilation_cache, fail, figure_suffix_problem
 from airshipsim.apps.cli.scenario import spinner
+
+if TYPE_CHECKING:
+    from airshipsim.io.records import FlightRecord
+    from airshipsim.sim.trajectory import Trajectory
 
 _CHANNELS = (
     "north",
@@ -31,7 +36,7 @@ _CHANNELS = (
 )
 
 
-def load_record_csv(path: Path):
+def load_record_csv(path: Path) -> FlightRecord:
     """A CSV in airshipsim's channel names and SI units (``time``, ``north`` ... ``r``,
     ``input_<name>``; what ``simulate --out run.csv`` writes) as a uniformly sampled
     ``FlightRecord`` with velocities and rates (derived if absent)."""
@@ -82,7 +87,7 @@ def compare(
     gravity: float = typer.Option(None, help="Constant gravity \\[m/s^2]."),
     substeps: int = typer.Option(1, help="Integration steps per record sample."),
     progress: bool = typer.Option(True, help="Show a spinner while simulating."),
-):
+) -> None:
     """Replay RECORD with VEHICLE from its first sample and its inputs; write per-channel RMS
     and largest errors and the time each channel diverges.
 
@@ -119,14 +124,14 @@ def compare(
     except ValueError as exc:
         fail(f"{record}: {exc}")
 
-    def clean(value):
+    def clean(value: float) -> float | None:
         return None if not math.isfinite(value) else float(value)
 
     metrics = {
         "record": str(record),
         "vehicle": model.name,
         "samples": len(flight.time),
-        "status": result.trajectory.status.message,
+        "status": cast("Trajectory", result.trajectory).status.message,  # typed object
         "channels": {
             c: {k: clean(v) for k, v in row.items()} for c, row in result.table.iterrows()
         },
@@ -137,5 +142,5 @@ def compare(
     if plot is not None:
         plot_comparison(result, plot)
         typer.echo(f"wrote {plot}")
-    if not result.trajectory.status.ok:
+    if not cast("Trajectory", result.trajectory).status.ok:
         raise typer.Exit(1)

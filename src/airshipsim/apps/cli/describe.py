@@ -8,7 +8,7 @@ from airshipsim.apps.cli.common import app, fail
 
 
 @app.command()
-def presets():
+def presets() -> None:
     """List the bundled vehicles."""
     from airshipsim.vehicle import preset_names
 
@@ -17,18 +17,20 @@ def presets():
 
 
 @app.command()
-def check(vehicle: str = typer.Argument(..., help="Vehicle TOML file or preset name.")):
+def check(vehicle: str = typer.Argument(..., help="Vehicle TOML file or preset name.")) -> None:
     """Validate VEHICLE and print its mass properties about the body origin."""
     _describe(vehicle, sources=False)
 
 
 @app.command()
-def describe(vehicle: str = typer.Argument(..., help="Vehicle TOML file or preset name.")):
+def describe(
+    vehicle: str = typer.Argument(..., help="Vehicle TOML file or preset name."),
+) -> None:
     """Mass, volume, buoyancy, heaviness, CG, inertia, added mass, inputs and sources."""
     _describe(vehicle, sources=True)
 
 
-def _describe(vehicle, sources):
+def _describe(vehicle: str, sources: bool) -> None:
     import numpy as np
 
     from airshipsim.build.model import build_model

@@ -27,7 +27,7 @@ def fit(
     ),
     json_output: bool = typer.Option(False, "--json", help="Print the result as JSON."),
     report: Path = typer.Option(None, help="Write tables and figures to this folder."),
-):
+) -> None:
     """Estimate parameters; print estimates, 95 % confidence intervals and the cost.
 
     Examples: airshipsim fit seed000-wall --method grid --json;

@@ -17,7 +17,7 @@ def fleet(
     out: Path = typer.Option(Path("fleet"), help="Output folder (created)."),
     duration: float = typer.Option(None, help="Simulated time \\[s]; default the scenario's."),
     plots: bool = typer.Option(False, help="Also write top-down and speed plots and a GIF."),
-):
+) -> None:
     """Run a fleet scenario; write each airship's trajectory (Parquet) and summary.json.
 
     Example: airshipsim fleet seed000-mission1 --out runs/m1 --plots

@@ -14,7 +14,7 @@ def gui(
     port: int = typer.Option(8050, help="TCP port to listen on."),
     host: str = typer.Option("127.0.0.1", help="Address to bind (keep localhost unless shared)."),
     debug: bool = typer.Option(False, help="Dash debug mode (reloader off)."),
-):
+) -> None:
     """Serve the browser GUI at http://HOST:PORT (Ctrl-C stops it).
 
     Example: ``airshipsim gui --port 8050`` then open http://127.0.0.1:8050.

@@ -15,7 +15,7 @@ def report(
     fast: bool = typer.Option(False, help="Shorter simulations; every section still runs."),
     only: list[str] = typer.Option(None, help="Run only this section (repeatable)."),
     list_sections: bool = typer.Option(False, "--list", help="List the sections and exit."),
-):
+) -> None:
     """Rerun every case study of the seed papers and write ONE self-contained HTML report
     (figures embedded) with the paper's numbers beside ours.
 
@@ -46,7 +46,7 @@ def report(
     with Progress(console=Console(stderr=True), transient=True) as bar:
         task = bar.add_task("report", total=len(keys))
 
-        def step(key, index, total):
+        def step(key: str, index: int, total: int) -> None:
             bar.update(task, completed=index, description=f"report: {key}")
 
         done = build_report(out, fast=fast, only=keys, progress=step)

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import tomllib
+from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from pathlib import Path
+from typing import TYPE_CHECKING, cast
 
 import typer
 
@@ -15,6 +17,10 @@ from airshipsim.apps.cli.common import (
     figure_suffix_problem,
     run_with_progress,
 )
+
+if TYPE_CHECKING:
+    from airshipsim.core.model import Model
+    from airshipsim.sim.trajectory import Trajectory
 
 __all__ = ["is_scenario", "simulate_scenario", "spinner"]
 
@@ -34,7 +40,7 @@ def is_scenario(argument: str) -> bool:
 
 
 @contextmanager
-def spinner(text, enabled=True):
+def spinner(text: str, enabled: bool = True) -> Iterator[None]:
     """A rich spinner on stderr while a step of unknown length runs."""
     if not enabled:
         yield
@@ -45,7 +51,7 @@ def spinner(text, enabled=True):
         yield
 
 
-def _write_outputs(traj, outputs):
+def _write_outputs(traj: Trajectory, outputs: Mapping[str, Path]) -> None:
     from airshipsim.viz.animation import animate_gif, animate_html, plot_trajectory_3d
     from airshipsim.viz.plots import plot_trajectory
 
@@ -61,7 +67,7 @@ def _write_outputs(traj, outputs):
         typer.echo(f"  {key}: {target}")
 
 
-def simulate_scenario(path: Path, out, progress):
+def simulate_scenario(path: Path, out: Path | None, progress: bool) -> None:
     """Load, simulate and write a scenario (``out`` overrides its ``[output] path``)."""
     from airshipsim.analysis import TrimError
     from airshipsim.config.run import ScenarioError, load_scenario, run_scenario
@@ -100,7 +106,8 @@ def simulate_scenario(path: Path, out, progress):
         )
     except ValueError as exc:
         fail(f"{path}: {exc}")
-    typer.echo(f"{scenario.model.name} ({path.name}): {traj.status.message}; {len(traj)} samples")
+    name = cast("Model", scenario.model).name  # Scenario.model is typed object
+    typer.echo(f"{name} ({path.name}): {traj.status.message}; {len(traj)} samples")
     _write_outputs(traj, outputs)
     if not traj.status.ok:
         fail(f"{path}: {traj.status.message} (what was computed is written)", code=1)

@@ -8,6 +8,7 @@ inputs or controller and outputs then apply.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import typer
 
@@ -48,7 +49,7 @@ def simulate(
     ),
     save_every: int = typer.Option(1, help="Save one sample every N steps."),
     progress: bool = typer.Option(True, help="Show a progress bar."),
-):
+) -> None:
     """Simulate VEHICLE and write the trajectory (all channels) to OUT.
 
     Examples:
@@ -114,14 +115,16 @@ def simulate(
         model = build_model(load_vehicle(vehicle))
     except (VehicleFileError, SpecError) as exc:
         fail(str(exc))
-    initial = InitialState(
-        position_n=[0.0, 0.0, -altitude],
-        euler=list(np.deg2rad([roll_deg, pitch_deg, heading_deg])),
-        velocity_b=[speed, 0.0, 0.0],
+    initial = InitialState(  # lists: the fields take any 3 numbers (typed tuple)
+        position_n=[0.0, 0.0, -altitude],  # type: ignore[arg-type]
+        euler=list(np.deg2rad([roll_deg, pitch_deg, heading_deg])),  # type: ignore[arg-type]
+        velocity_b=[speed, 0.0, 0.0],  # type: ignore[arg-type]
     )
     env = Environment(wind=SteadyWind(list(wind)))
     try:
-        kwargs = dict(initial=initial, env=env, method=method, save_every=save_every)
+        kwargs: dict[str, Any] = dict(
+            initial=initial, env=env, method=method, save_every=save_every
+        )
         traj = run_with_progress(
             lambda bar: simulate_model(model, duration, dt, progress=bar, **kwargs),
             duration,

@@ -4,10 +4,17 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from types import ModuleType
+from typing import TYPE_CHECKING, cast
 
 import typer
 
 from airshipsim.apps.cli.common import app, enable_compilation_cache, fail, make_folder
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from airshipsim.scale import LocalBackend, Sweep, SweepResult
 
 
 @app.command()
@@ -22,7 +29,7 @@ def sweep(
     retries: int = typer.Option(2, help="Further tries of a failed chunk."),
     as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
     progress: bool = typer.Option(True, help="Show a progress bar (on stderr)."),
-):
+) -> None:
     """Run the sweep SOURCE, write one Parquet file per chunk to OUT and print statistics.
 
     Rerunning into the same OUT resumes: finished chunks are kept, the rest are run.
@@ -60,7 +67,14 @@ def sweep(
         raise typer.Exit(1)
 
 
-def _run(scale, definition, out, backend, retries, progress):
+def _run(
+    scale: ModuleType,
+    definition: Sweep,
+    out: Path,
+    backend: str | LocalBackend,
+    retries: int,
+    progress: bool,
+) -> SweepResult:
     if not progress:
         return scale.run_sweep(definition, out, backend, retries=retries)
     from rich.console import Console
@@ -77,14 +91,15 @@ def _run(scale, definition, out, backend, retries, progress):
         )
 
 
-def _print_table(result, definition):
+def _print_table(result: SweepResult, definition: Sweep) -> None:
     from rich.console import Console
     from rich.table import Table
 
-    table = Table(title=f"{definition.name}: {len(result.table):,} runs")
+    # SweepResult types its tables as object
+    table = Table(title=f"{definition.name}: {len(cast('pd.DataFrame', result.table)):,} runs")
     for name in ("metric", "mean", "std", "sem", "q05", "q50", "q95"):
         table.add_column(name, justify="left" if name == "metric" else "right", no_wrap=True)
-    for name, row in result.statistics.iterrows():
+    for name, row in cast("pd.DataFrame", result.statistics).iterrows():
         table.add_row(name, *(f"{row[c]:.6g}" for c in ("mean", "std", "sem", "q05", "q50", "q95")))
     console = Console()
     if not console.is_terminal:  # piped or redirected: no terminal width to fit, never cut
@@ -92,7 +107,7 @@ def _print_table(result, definition):
     console.print(table)
     if result.failed:
         console.print(f"failed chunks (rerun to retry): {sorted(result.failed)}")
-        reasons = {}
+        reasons: dict[str, list[int]] = {}
         for chunk, message in sorted(result.failed.items()):
             reasons.setdefault(message, []).append(chunk)
         for message, chunks in reasons.items():

@@ -5,6 +5,8 @@ autopilot, run (time histories, 3-D path), trim and modes, flight-record compari
 (seed 000 mission 1). It calls only the public API; docs/gui.md describes it.
 """
 
+from __future__ import annotations
+
 from airshipsim.apps.gui.app import create_app
 
 __all__ = ["create_app"]

@@ -10,6 +10,10 @@ from __future__ import annotations
 
 import tempfile
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from dash import Dash
 
 __all__ = ["create_app", "STYLE"]
 
@@ -27,7 +31,7 @@ textarea { font-family: monospace; min-width: 22em; }
 """
 
 
-def create_app(cache_dir: str | Path | None = None):
+def create_app(cache_dir: str | Path | None = None) -> Dash:
     """A Dash app of the GUI.
 
     Parameters

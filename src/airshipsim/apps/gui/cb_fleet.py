@@ -2,18 +2,28 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dash import Input, Output, State
 
 from airshipsim.apps.gui import figures, forms
 from airshipsim.apps.gui.jobs import job_options, start_job
 from airshipsim.apps.gui.messages import guarded, ok
 
+if TYPE_CHECKING:
+    import plotly.graph_objects as go
+    from dash import Dash, html
+
+    from airshipsim.apps.gui.jobs import SetProgress
+
 __all__ = ["register", "run_mission"]
 
 MAX_DURATION = 200.0  # [s] longest mission the GUI runs (the paper's run is 100 s)
 
 
-def run_mission(set_progress, duration):
+def run_mission(
+    set_progress: SetProgress, duration: str | float | None
+) -> tuple[go.Figure, html.Div]:
     """``(figure, message)`` of mission 1 flown for ``duration`` [s]."""
     from airshipsim.papers.cases import seed000
 
@@ -40,7 +50,7 @@ def run_mission(set_progress, duration):
     return figure, message
 
 
-def register(app):
+def register(app: Dash) -> None:
     """Attach the fleet callback to ``app``."""
 
     @app.callback(

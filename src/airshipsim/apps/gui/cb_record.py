@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import tempfile
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 from dash import Input, Output, State
@@ -19,12 +20,19 @@ from airshipsim.apps.gui.jobs import (
 )
 from airshipsim.apps.gui.messages import guarded, ok
 
+if TYPE_CHECKING:
+    import plotly.graph_objects as go
+    from dash import Dash, html
+
+    from airshipsim.apps.gui.jobs import SetProgress
+    from airshipsim.io.records import FlightRecord
+
 __all__ = ["register", "read_upload", "compare_record"]
 
 _RATES = ("u", "v", "w", "p", "q", "r")
 
 
-def read_upload(contents, filename, record):
+def read_upload(contents: str | None, filename: str | None, record: dict[str, Any]) -> FlightRecord:
     """The uploaded file as a uniformly sampled ``FlightRecord`` with velocities and rates."""
     from airshipsim.io import c3d, records
 
@@ -34,7 +42,7 @@ def read_upload(contents, filename, record):
     if suffix not in (".csv", ".c3d"):
         raise forms.FormError(f"flight record {filename!r}: the file must end in .csv or .c3d")
     with tempfile.TemporaryDirectory() as folder:
-        path = Path(folder) / Path(filename).name
+        path = Path(folder) / Path(cast(str, filename)).name  # it has a suffix: a name
         path.write_bytes(forms.decode_upload(contents, filename))
         if suffix == ".csv":
             cmap = forms.parse_column_map(
@@ -55,7 +63,16 @@ def read_upload(contents, filename, record):
     return rec
 
 
-def compare_record(set_progress, vehicle_text, params, env, init, upload, filename, record):
+def compare_record(
+    set_progress: SetProgress,
+    vehicle_text: str | None,
+    params: list[dict[str, Any]] | None,
+    env: dict[str, Any],
+    init: dict[str, Any],
+    upload: str | None,
+    filename: str | None,
+    record: dict[str, Any],
+) -> tuple[list[dict[str, Any]], go.Figure, html.Div]:
     """``(table rows, figure, message)`` of the vehicle replaying the uploaded record."""
     from airshipsim.analysis.compare import compare
 
@@ -67,7 +84,7 @@ def compare_record(set_progress, vehicle_text, params, env, init, upload, filena
     result = compare(model, rec, env=environment)
     set_progress(("2", "2"))
 
-    def shown(x):
+    def shown(x: float) -> float | None:
         return None if not math.isfinite(x) else float(f"{x:.4g}")
 
     rows = [
@@ -86,7 +103,7 @@ def compare_record(set_progress, vehicle_text, params, env, init, upload, filena
     return rows, figures.comparison_figure(result), message
 
 
-def register(app):
+def register(app: Dash) -> None:
     """Attach the record callbacks to ``app``."""
 
     @app.callback(Output("record-filename", "children"), Input("record-upload", "filename"))

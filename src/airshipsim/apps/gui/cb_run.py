@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import warnings
+from typing import TYPE_CHECKING, Any
 
 from dash import Input, Output, State
 
@@ -17,12 +18,27 @@ from airshipsim.apps.gui.jobs import (
 from airshipsim.apps.gui.layout import AUTOPILOT_FIELDS
 from airshipsim.apps.gui.messages import error, guarded, ok
 
+if TYPE_CHECKING:
+    import plotly.graph_objects as go
+    from dash import Dash, html
+
+    from airshipsim.apps.gui.jobs import SetProgress
+
 __all__ = ["register", "run_simulation", "MAX_SAMPLES"]
 
 MAX_SAMPLES = 20_000  # largest number of samples a GUI run may ask for [-]
 
 
-def run_simulation(set_progress, vehicle_text, params, env, init, autopilot, table, run):
+def run_simulation(
+    set_progress: SetProgress,
+    vehicle_text: str | None,
+    params: list[dict[str, Any]] | None,
+    env: dict[str, Any],
+    init: dict[str, Any],
+    autopilot: dict[str, Any],
+    table: list[dict[str, Any]] | None,
+    run: dict[str, Any],
+) -> tuple[go.Figure, go.Figure, html.Div, str]:
     """Build the run from the forms and simulate it, reporting progress (0..100)."""
     from airshipsim.sim.simulate import SimulationDivergedWarning, simulate
 
@@ -57,7 +73,7 @@ def run_simulation(set_progress, vehicle_text, params, env, init, autopilot, tab
     return figures.time_histories(traj), figures.trajectory_3d(traj), message, summary
 
 
-def register(app):
+def register(app: Dash) -> None:
     """Attach the run callback to ``app``."""
 
     @app.callback(

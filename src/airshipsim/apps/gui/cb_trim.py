@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING, Any
 
 from dash import Input, Output
 
@@ -16,10 +17,22 @@ from airshipsim.apps.gui.jobs import (
 )
 from airshipsim.apps.gui.messages import guarded, ok
 
+if TYPE_CHECKING:
+    from dash import Dash, html
+
+    from airshipsim.apps.gui.jobs import SetProgress
+
 __all__ = ["register", "trim_and_modes"]
 
 
-def trim_and_modes(set_progress, vehicle_text, params, env, init, trim):
+def trim_and_modes(
+    set_progress: SetProgress,
+    vehicle_text: str | None,
+    params: list[dict[str, Any]] | None,
+    env: dict[str, Any],
+    init: dict[str, Any],
+    trim: dict[str, Any],
+) -> tuple[str, list[dict], html.Div]:
     """``(summary, modes rows, message)`` of the trim asked for in the ``trim`` form."""
     from airshipsim.analysis import linearize, modes
     from airshipsim.analysis import trim as trim_model
@@ -39,7 +52,7 @@ def trim_and_modes(set_progress, vehicle_text, params, env, init, trim):
         "turn_rate": math.radians(turn_deg),
     }
     # the form's fields are labelled with the kinds that use them: pass those only
-    conditions = {k: v for k, v in given.items() if k in CONDITIONS[kind]}
+    conditions: dict[str, Any] = {k: v for k, v in given.items() if k in CONDITIONS[kind]}
     op = trim_model(model, kind, altitude=altitude, env=environment, **conditions)
     set_progress(("2", "3"))
     mode_list = modes(linearize(model, op, env=environment))
@@ -48,7 +61,7 @@ def trim_and_modes(set_progress, vehicle_text, params, env, init, trim):
     return op.summary(), figures.modes_rows(mode_list), message
 
 
-def register(app):
+def register(app: Dash) -> None:
     """Attach the trim callback to ``app``."""
 
     @app.callback(

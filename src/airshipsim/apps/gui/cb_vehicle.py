@@ -2,15 +2,22 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dash import Input, Output, State, ctx, no_update
 
 from airshipsim.apps.gui import forms
 from airshipsim.apps.gui.messages import error, guarded, ok
 
+if TYPE_CHECKING:
+    from dash import Dash
+
+    from airshipsim.vehicle import VehicleSpec
+
 __all__ = ["register", "describe"]
 
 
-def describe(spec) -> str:
+def describe(spec: VehicleSpec) -> str:
     """One line about a validated vehicle: name, states, mass [kg], volume [m^3], inputs."""
     from airshipsim.build.model import build_model
 
@@ -21,7 +28,7 @@ def describe(spec) -> str:
     return "; ".join(parts)
 
 
-def register(app):
+def register(app: Dash) -> None:
     """Attach the vehicle callbacks to ``app``."""
 
     @app.callback(

@@ -8,9 +8,19 @@ to the right (NED seen from above).
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
+from typing import TYPE_CHECKING, cast
+
 import numpy as np
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
+
+if TYPE_CHECKING:
+    from airshipsim.analysis.compare import Comparison
+    from airshipsim.analysis.modes import Mode
+    from airshipsim.fleet.trajectory import FleetTrajectory
+    from airshipsim.io.records import FlightRecord
+    from airshipsim.sim.trajectory import Trajectory
 
 __all__ = [
     "PANELS",
@@ -39,7 +49,7 @@ def empty_figure(text: str = "") -> go.Figure:
     return fig
 
 
-def time_histories(traj) -> go.Figure:
+def time_histories(traj: Trajectory) -> go.Figure:
     """Altitude, body velocities, Euler angles, rates and the inputs against time."""
     inputs = [f"input_{n}" for n in traj.model.input_names if f"input_{n}" in traj.names]
     panels = list(PANELS) + ([("inputs", tuple(inputs), "input units", 1.0)] if inputs else [])
@@ -61,7 +71,7 @@ def time_histories(traj) -> go.Figure:
     return fig
 
 
-def trajectory_3d(traj) -> go.Figure:
+def trajectory_3d(traj: Trajectory) -> go.Figure:
     """Path of the body origin in 3-D (north, east, altitude), coloured by time."""
     fig = go.Figure(
         go.Scatter3d(
@@ -98,9 +108,13 @@ def trajectory_3d(traj) -> go.Figure:
     return fig
 
 
-def comparison_figure(result, channels=("north", "east", "down", "u", "v", "w")) -> go.Figure:
+def comparison_figure(
+    result: Comparison, channels: Sequence[str] = ("north", "east", "down", "u", "v", "w")
+) -> go.Figure:
     """Record against model, one panel per channel present in both."""
-    traj, record = result.trajectory, result.record
+    # Comparison types both as object
+    traj = cast("Trajectory", result.trajectory)
+    record = cast("FlightRecord", result.record)
     shown = [c for c in channels if c in record.data and c in traj.names]
     fig = make_subplots(rows=len(shown), cols=1, shared_xaxes=True, subplot_titles=shown)
     n = len(traj.time)
@@ -127,7 +141,12 @@ def comparison_figure(result, channels=("north", "east", "down", "u", "v", "w"))
     return fig
 
 
-def fleet_animation(fleet, walls_east=(), waypoint_ne=None, frames: int = 60) -> go.Figure:
+def fleet_animation(
+    fleet: FleetTrajectory,
+    walls_east: Iterable[float] = (),
+    waypoint_ne: tuple[float, float] | None = None,
+    frames: int = 60,
+) -> go.Figure:
     """Top-down animation of a fleet (east right, north up), with a play button.
 
     Parameters
@@ -142,7 +161,7 @@ def fleet_animation(fleet, walls_east=(), waypoint_ne=None, frames: int = 60) ->
     n = north.shape[1]
     names = [f"airship {i + 1}" for i in range(n)]
 
-    def markers(j):
+    def markers(j: int) -> go.Scatter:
         return go.Scatter(
             x=east[j],
             y=north[j],
@@ -209,10 +228,10 @@ def fleet_animation(fleet, walls_east=(), waypoint_ne=None, frames: int = 60) ->
     return fig
 
 
-def modes_rows(mode_list) -> list[dict]:
+def modes_rows(mode_list: Iterable[Mode]) -> list[dict]:
     """Rows of the modes table: name, eigenvalue, damping, frequency, period, time constant."""
 
-    def shown(x):
+    def shown(x: float) -> float | None:
         return None if not np.isfinite(x) else float(f"{x:.4g}")
 
     return [

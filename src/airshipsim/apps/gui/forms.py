@@ -11,8 +11,21 @@ from __future__ import annotations
 
 import base64
 import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Literal, cast, overload
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from airshipsim.control import Autopilot
+    from airshipsim.control.autopilots import Hold
+    from airshipsim.core.model import Model
+    from airshipsim.environment import Environment
+    from airshipsim.environment.wind import Wind
+    from airshipsim.io.c3d import MarkerSet
+    from airshipsim.io.records import ColumnMap
+    from airshipsim.sim.inputs import InitialState, InputSchedule
+    from airshipsim.vehicle import VehicleSpec
 
 __all__ = [
     "FormError",
@@ -38,7 +51,35 @@ class FormError(ValueError):
     """A form field holds a value the GUI cannot use; the message names the field."""
 
 
-def number(value, field, *, low=-math.inf, high=math.inf, low_open=False, allow_none=False):
+@overload
+def number(
+    value: str | float | None,
+    field: str,
+    *,
+    low: float = ...,
+    high: float = ...,
+    low_open: bool = ...,
+    allow_none: Literal[False] = ...,
+) -> float: ...
+@overload
+def number(
+    value: str | float | None,
+    field: str,
+    *,
+    low: float = ...,
+    high: float = ...,
+    low_open: bool = ...,
+    allow_none: bool,
+) -> float | None: ...
+def number(
+    value: str | float | None,
+    field: str,
+    *,
+    low: float = -math.inf,
+    high: float = math.inf,
+    low_open: bool = False,
+    allow_none: bool = False,
+) -> float | None:
     """``value`` as a finite float in ``[low, high]`` (``(low, high]`` with ``low_open``)."""
     if value is None or (isinstance(value, str) and not value.strip()):
         if allow_none:
@@ -57,7 +98,7 @@ def number(value, field, *, low=-math.inf, high=math.inf, low_open=False, allow_
     return x
 
 
-def decode_upload(contents: str, filename: str) -> bytes:
+def decode_upload(contents: str, filename: str | None) -> bytes:
     """Bytes of a ``dcc.Upload`` payload (``data:<type>;base64,<data>``)."""
     if not contents or "," not in contents:
         raise FormError(f"upload {filename!r}: empty or unreadable file")
@@ -81,7 +122,7 @@ def vehicle_text(preset: str | None, upload: str | None, filename: str | None) -
     return dump_vehicle(load_vehicle(preset))
 
 
-def load_spec(text: str, source: str = "vehicle file"):
+def load_spec(text: str, source: str = "vehicle file") -> VehicleSpec:
     """``load_vehicle_text`` with its errors as ``FormError``."""
     from airshipsim.vehicle import (
         SpecError,
@@ -95,7 +136,7 @@ def load_spec(text: str, source: str = "vehicle file"):
         raise FormError(str(exc)) from None
 
 
-def key_parameters(spec) -> list[dict]:
+def key_parameters(spec: VehicleSpec) -> list[dict]:
     """Editable rows ``{"parameter": path, "value": float}`` of the main numbers of ``spec``:
     envelope volume, element masses, thruster limits and aerodynamic coefficients."""
     from airshipsim.analysis.estimation import get_path
@@ -117,7 +158,7 @@ def key_parameters(spec) -> list[dict]:
     return [{"parameter": p, "value": float(get_path(spec, p))} for p in paths]
 
 
-def edited_spec(text: str, rows: list[dict] | None):
+def edited_spec(text: str, rows: list[dict] | None) -> VehicleSpec:
     """The vehicle of ``text`` with the table's edited values, validated as a vehicle file.
 
     The edited description is written back to TOML and loaded again, so every check of a
@@ -132,7 +173,8 @@ def edited_spec(text: str, rows: list[dict] | None):
 
     spec = load_spec(text)
     for row in rows or []:
-        path = row.get("parameter")
+        # text, or None from a cleared cell (set_path then fails and it is reported)
+        path = cast(str, row.get("parameter"))
         value = number(row.get("value"), path)
         try:
             spec = set_path(spec, path, value)
@@ -145,11 +187,13 @@ def edited_spec(text: str, rows: list[dict] | None):
     return load_spec(dump_vehicle(spec), source="edited vehicle")
 
 
-def _vector(values, field, n=3):
+def _vector(values: Sequence[str | float | None], field: str, n: int = 3) -> list[float]:
     return [number(v, f"{field}[{i}]") for i, v in enumerate(values[:n])]
 
 
-def parse_environment(f: dict, *, altitude: float, duration: float, heading_deg: float = 0.0):
+def parse_environment(
+    f: dict, *, altitude: float, duration: float, heading_deg: float = 0.0
+) -> Environment:
     """``Environment`` from the environment form ``f`` (US 1976, standard gravity).
 
     Keys: ``wind_n, wind_e, wind_d`` [m/s]; ``gust`` (bool), ``gust_amplitude`` [m/s],
@@ -167,7 +211,9 @@ def parse_environment(f: dict, *, altitude: float, duration: float, heading_deg:
         SumWind,
     )
 
-    winds = [SteadyWind(_vector([f.get(k) for k in ("wind_n", "wind_e", "wind_d")], "wind"))]
+    winds: list[Wind] = [
+        SteadyWind(_vector([f.get(k) for k in ("wind_n", "wind_e", "wind_d")], "wind"))
+    ]
     if f.get("gust"):
         direction = _vector([f.get(f"gust_direction_{k}") for k in "ned"], "gust direction")
         if not any(direction):
@@ -201,7 +247,7 @@ def parse_environment(f: dict, *, altitude: float, duration: float, heading_deg:
     return Environment(wind=wind)
 
 
-def parse_initial(f: dict):
+def parse_initial(f: dict) -> InitialState:
     """``InitialState`` from altitude [m], speed u [m/s], roll/pitch/heading [deg]."""
     from airshipsim.sim.inputs import InitialState
 
@@ -219,7 +265,7 @@ def parse_initial(f: dict):
     )
 
 
-def parse_schedule(rows: list[dict] | None, input_names):
+def parse_schedule(rows: list[dict] | None, input_names: Sequence[str]) -> InputSchedule | None:
     """``InputSchedule`` from table rows ``{"time": t, name: value, ...}`` (None: no inputs)."""
     from airshipsim.sim.inputs import InputSchedule
 
@@ -242,7 +288,7 @@ def parse_schedule(rows: list[dict] | None, input_names):
         raise FormError(f"input table: {exc}") from None
 
 
-def parse_gains(text: str, input_names, field: str) -> dict:
+def parse_gains(text: str | None, input_names: Sequence[str], field: str) -> dict:
     """``"thrust_left: 1, thrust_right: -1"`` (or bare names, gain 1) to ``{name: gain}``."""
     gains = {}
     for item in (text or "").split(","):
@@ -258,7 +304,7 @@ def parse_gains(text: str, input_names, field: str) -> dict:
     return gains
 
 
-def parse_autopilot(f: dict, model, env, dt: float):
+def parse_autopilot(f: dict, model: Model, env: Environment, dt: float) -> Autopilot | None:
     """``Autopilot`` of the enabled holds in form ``f``; ``None`` if none is enabled.
 
     Each hold ``velocity``, ``heading``, ``altitude`` has keys ``<hold>`` (bool),
@@ -269,7 +315,7 @@ def parse_autopilot(f: dict, model, env, dt: float):
     from airshipsim.control import PID, AltitudeHold, Autopilot, HeadingHold, VelocityHold
 
     names = model.input_names
-    holds = []
+    holds: list[Hold] = []
     for hold, unit in (("velocity", "m/s"), ("heading", "deg"), ("altitude", "m")):
         if not f.get(hold):
             continue
@@ -277,20 +323,21 @@ def parse_autopilot(f: dict, model, env, dt: float):
             raise FormError(f"{hold} hold: the vehicle has no inputs to drive")
         ref = number(f.get(f"{hold}_reference"), f"{hold} hold reference [{unit}]")
         gains = [number(f.get(f"{hold}_{k}"), f"{hold} hold {k}") for k in ("kp", "ki", "kd")]
-        pid = PID(*gains)
+        pid = PID(*gains)  # type: ignore[arg-type]  # kp, ki, kd: three, not any number
         inputs = parse_gains(f.get(f"{hold}_inputs"), names, f"{hold} hold inputs")
         if hold == "velocity":
             holds.append(VelocityHold(model, pid, inputs, ref, env=env, dt=dt))
         elif hold == "heading":
             holds.append(HeadingHold(model, pid, inputs, math.radians(ref), dt=dt))
         else:
-            holds.append(AltitudeHold(model, pid, inputs, ref, dt=dt))
+            # mypy gives AltitudeHold a dataclass __init__; equinox gives it Hold's
+            holds.append(AltitudeHold(model, pid, inputs, ref, dt=dt))  # type: ignore[misc, call-arg, arg-type]
     if not holds:
         return None
     return Autopilot(holds, np.zeros(len(names)), dt=dt)
 
 
-def _pairs(text: str, field: str) -> dict:
+def _pairs(text: str | None, field: str) -> dict:
     out = {}
     for n, line in enumerate((text or "").splitlines(), start=1):
         if not line.strip() or line.strip().startswith("#"):
@@ -302,7 +349,13 @@ def _pairs(text: str, field: str) -> dict:
     return out
 
 
-def parse_column_map(columns: str, units: str, frame: str, time: str, rate):
+def parse_column_map(
+    columns: str | None,
+    units: str | None,
+    frame: str | None,
+    time: str | None,
+    rate: str | float | None,
+) -> ColumnMap:
     """``ColumnMap`` from ``channel = column`` lines, ``channel = unit`` lines, the frame,
     and the time column or (with an empty time column) the sample rate [Hz]."""
     from airshipsim.io.records import ColumnMap
@@ -321,7 +374,7 @@ def parse_column_map(columns: str, units: str, frame: str, time: str, rate):
         raise FormError(str(exc)) from None
 
 
-def parse_markers(text: str):
+def parse_markers(text: str | None) -> MarkerSet:
     """``MarkerSet`` from lines ``label x y z`` (body axes FRD [m])."""
     from airshipsim.io.c3d import MarkerSet
 

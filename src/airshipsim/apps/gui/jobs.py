@@ -9,15 +9,27 @@ in each job (``start_job``) and repeated runs skip compilation.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Iterable
+from typing import TYPE_CHECKING, Any
 
 from dash import Input, Output, State
+
+if TYPE_CHECKING:
+    from typing import TypeAlias
+
+    from airshipsim.core.model import Model
+    from airshipsim.environment import Environment
+    from airshipsim.sim.inputs import InitialState
+
+    #: ``set_progress`` of a Dash background callback: ``(done, total)`` as text.
+    SetProgress: TypeAlias = Callable[[tuple[str, str]], None]
 
 __all__ = ["job_options", "start_job", "field_states", "setup_states", "model_and_setup", "POLL_MS"]
 
 POLL_MS = 400  # [ms] how often the page asks a job for its progress and result
 
 
-def job_options(prefix: str) -> dict:
+def job_options(prefix: str) -> dict[str, Any]:
     """``app.callback`` keywords of a background job driven by the ``prefix`` controls."""
     return dict(
         background=True,
@@ -33,7 +45,7 @@ def job_options(prefix: str) -> dict:
     )
 
 
-def start_job(set_progress, done=0, total=100):
+def start_job(set_progress: SetProgress, done: int = 0, total: int = 100) -> None:
     """Set the bar and switch on the compilation cache in the job's process."""
     from airshipsim.apps.cli.common import enable_compilation_cache
 
@@ -41,12 +53,12 @@ def start_job(set_progress, done=0, total=100):
     enable_compilation_cache()
 
 
-def field_states(prefix: str, fields) -> dict:
+def field_states(prefix: str, fields: Iterable[str]) -> dict[str, State]:
     """``{key: State("<prefix>-<key>", "value")}`` of a layout field table."""
     return {k: State(f"{prefix}-{k}", "value") for k in fields}
 
 
-def setup_states() -> dict:
+def setup_states() -> dict[str, Any]:
     """States of the vehicle, environment and start forms (``model_and_setup``'s inputs)."""
     from airshipsim.apps.gui.layout import ENV_FIELDS, INITIAL_FIELDS
 
@@ -58,7 +70,13 @@ def setup_states() -> dict:
     )
 
 
-def model_and_setup(vehicle_text, params, env_form, init_form, duration):
+def model_and_setup(
+    vehicle_text: str | None,
+    params: list[dict[str, Any]] | None,
+    env_form: dict[str, Any],
+    init_form: dict[str, Any],
+    duration: float,
+) -> tuple[Model, Environment, InitialState]:
     """``(model, environment, initial state)`` from the vehicle, environment and start forms."""
     from airshipsim.apps.gui import forms
     from airshipsim.build.model import build_model

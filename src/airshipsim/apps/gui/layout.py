@@ -7,9 +7,15 @@ silently dropping a bad number.
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping, Sequence
+from typing import TYPE_CHECKING, Any
+
 from dash import dash_table, dcc, html
 
 from airshipsim.apps.gui.figures import empty_figure
+
+if TYPE_CHECKING:
+    from dash.development.base_component import Component
 
 __all__ = [
     "ENV_FIELDS",
@@ -20,7 +26,7 @@ __all__ = [
 ]
 
 # id suffix -> (label, default); ids are "env-<key>", "init-<key>", "ap-<key>".
-ENV_FIELDS = {
+ENV_FIELDS: dict[str, tuple[str, str | bool]] = {
     "wind_n": ("steady wind north [m/s]", "0"),
     "wind_e": ("steady wind east [m/s]", "0"),
     "wind_d": ("steady wind down [m/s]", "0"),
@@ -36,7 +42,7 @@ ENV_FIELDS = {
     "dryden_seed": ("turbulence seed", "0"),
     "dryden_speed": ("flight speed through the field [m/s]", "5"),
 }
-INITIAL_FIELDS = {
+INITIAL_FIELDS: dict[str, tuple[str, str | bool]] = {
     "altitude": ("initial altitude [m]", "100"),
     "speed": ("initial speed u [m/s]", "0"),
     "roll_deg": ("roll [deg]", "0"),
@@ -48,7 +54,7 @@ _HOLDS = {
     "heading": ("heading hold: reference heading [deg]", "30", "1", "0", "0.5"),
     "altitude": ("altitude hold: reference altitude [m]", "100", "1", "0", "0"),
 }
-AUTOPILOT_FIELDS = {}
+AUTOPILOT_FIELDS: dict[str, tuple[str, str | bool]] = {}
 for _hold, (_label, _ref, _kp, _ki, _kd) in _HOLDS.items():
     AUTOPILOT_FIELDS[_hold] = (_label.split(":")[0], False)
     AUTOPILOT_FIELDS[f"{_hold}_reference"] = (_label.split(": ")[1], _ref)
@@ -76,11 +82,12 @@ input_thrust_right = Fr_series
 """
 
 
-def _field(prefix, key, label, default):
+def _field(prefix: str, key: str, label: str, default: str | bool) -> html.Div:
     ident = f"{prefix}-{key}"
     if isinstance(default, bool):
         box = dcc.Checklist(id=ident, options=[{"label": " " + label, "value": "on"}], value=[])
         return html.Div(box, className="field")
+    control: dcc.Dropdown | dcc.Input
     if key == "dryden_severity":
         control = dcc.Dropdown(
             id=ident, options=["light", "moderate", "severe"], value=default, clearable=False
@@ -90,15 +97,15 @@ def _field(prefix, key, label, default):
     return html.Div([html.Label(label, htmlFor=ident), control], className="field")
 
 
-def _fields(prefix, fields):
+def _fields(prefix: str, fields: Mapping[str, tuple[str, str | bool]]) -> list[html.Div]:
     return [_field(prefix, k, label, default) for k, (label, default) in fields.items()]
 
 
-def _message(ident):
+def _message(ident: str) -> html.Div:
     return html.Div(id=ident, className="message", role="status")
 
 
-def _progress(prefix):
+def _progress(prefix: str) -> html.Div:
     return html.Div(
         [
             html.Button("Run", id=f"{prefix}-button", className="run"),
@@ -110,8 +117,8 @@ def _progress(prefix):
     )
 
 
-def _table(ident, columns=(), editable=False, **kw):
-    return dash_table.DataTable(
+def _table(ident: str, columns: Iterable[str] = (), editable: bool = False, **kw: Any) -> Component:
+    return dash_table.DataTable(  # type: ignore[attr-defined]  # untyped dash_table
         id=ident,
         columns=[{"name": c, "id": c} for c in columns],
         data=[],
@@ -122,11 +129,11 @@ def _table(ident, columns=(), editable=False, **kw):
     )
 
 
-def _tab(label, value, children):
+def _tab(label: str, value: str, children: list[Any]) -> dcc.Tab:
     return dcc.Tab(label=label, value=value, children=children)
 
 
-def vehicle_tab(presets):
+def vehicle_tab(presets: Sequence[str]) -> dcc.Tab:
     return _tab(
         "Vehicle",
         "vehicle",
@@ -155,7 +162,7 @@ def vehicle_tab(presets):
     )
 
 
-def setup_tab():
+def setup_tab() -> dcc.Tab:
     return _tab(
         "Environment & start",
         "setup",
@@ -168,7 +175,7 @@ def setup_tab():
     )
 
 
-def inputs_tab():
+def inputs_tab() -> dcc.Tab:
     return _tab(
         "Inputs & autopilot",
         "inputs",
@@ -182,7 +189,7 @@ def inputs_tab():
     )
 
 
-def run_tab():
+def run_tab() -> dcc.Tab:
     return _tab(
         "Run",
         "run",
@@ -215,7 +222,7 @@ def run_tab():
     )
 
 
-def trim_tab():
+def trim_tab() -> dcc.Tab:
     return _tab(
         "Trim & modes",
         "trim",
@@ -262,7 +269,7 @@ def trim_tab():
     )
 
 
-def record_tab():
+def record_tab() -> dcc.Tab:
     return _tab(
         "Flight record",
         "record",
@@ -326,7 +333,7 @@ def record_tab():
     )
 
 
-def fleet_tab():
+def fleet_tab() -> dcc.Tab:
     return _tab(
         "Fleet",
         "fleet",
@@ -344,7 +351,7 @@ def fleet_tab():
     )
 
 
-def make_layout(presets):
+def make_layout(presets: Sequence[str]) -> html.Div:
     """The whole page."""
     return html.Div(
         [

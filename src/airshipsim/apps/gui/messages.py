@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import functools
 import logging
+from collections.abc import Callable
+from typing import Any
 
 from dash import html, no_update
 from dash.exceptions import PreventUpdate
@@ -20,22 +22,22 @@ __all__ = ["guarded", "ok", "error", "LOG"]
 LOG = logging.getLogger("airshipsim.apps.gui")
 
 
-def ok(text):
+def ok(text: str) -> html.Div:
     """A success message."""
     return html.Div(text, className="ok")
 
 
-def error(text):
+def error(text: str) -> html.Div:
     """An error message (``className="error"``: red in the page, found by the tests)."""
     return html.Div(text, className="error")
 
 
-def guarded(n_outputs: int, message: int):
+def guarded(n_outputs: int, message: int) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
     """Decorator: exceptions of the callback become ``error(...)`` in output ``message``."""
 
-    def decorate(fn):
+    def decorate(fn: Callable[..., Any]) -> Callable[..., Any]:
         @functools.wraps(fn)
-        def wrapper(*args, **kwargs):
+        def wrapper(*args: Any, **kwargs: Any) -> Any:
             try:
                 return fn(*args, **kwargs)
             except PreventUpdate:
@@ -45,7 +47,7 @@ def guarded(n_outputs: int, message: int):
             except Exception as exc:  # a bug: logged in full, one line in the page
                 LOG.exception("unexpected error in %s", fn.__name__)
                 text = f"internal error ({type(exc).__name__}: {exc}); see the server log"
-            out = [no_update] * n_outputs
+            out: list[Any] = [no_update] * n_outputs
             out[message] = error(text)
             return out
 

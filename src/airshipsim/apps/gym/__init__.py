@@ -6,6 +6,8 @@ observation, action, reward, termination and truncation). Needs ``gymnasium`` (e
 ``gym``). See docs/gym.md.
 """
 
+from __future__ import annotations
+
 from airshipsim.apps.gym.env import AirshipEnv, AirshipVectorEnv
 from airshipsim.apps.gym.task import Task
 

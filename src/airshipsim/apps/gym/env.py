@@ -19,6 +19,7 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import functools
+from typing import TYPE_CHECKING, Any
 
 import equinox as eqx
 import gymnasium
@@ -31,10 +32,13 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from airshipsim.apps.gym.task import N_OBS, Task, task_dynamics
 from airshipsim.lanes import lane_vmap
 
+if TYPE_CHECKING:
+    import numpy.typing as npt
+
 __all__ = ["AirshipEnv", "AirshipVectorEnv"]
 
 
-def _spaces(n_inputs):
+def _spaces(n_inputs: int) -> tuple[spaces.Box, spaces.Box]:
     obs = spaces.Box(-np.inf, np.inf, (N_OBS,), np.float32)
     act = spaces.Box(-1.0, 1.0, (n_inputs,), np.float32)
     return obs, act
@@ -45,14 +49,17 @@ class AirshipEnv(gymnasium.Env):
 
     metadata = {"render_modes": []}
 
-    def __init__(self, task: Task | None = None, **task_options):
+    def __init__(self, task: Task | None = None, **task_options: Any):
         self.task = task if task is not None else Task(**task_options)
         self.dynamics = task_dynamics(self.task)
         self.observation_space, self.action_space = _spaces(self.dynamics.n_inputs)
         self._step, self._initial, self._observe = _compiled(self.task, False)
-        self._state = None
+        # (x, target index, t, turbulence origin, steps taken)
+        self._state: tuple[jax.Array, jax.Array, jax.Array, jax.Array, int] | None = None
 
-    def reset(self, *, seed=None, options=None):
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
         key_seed = seed if seed is not None else int(self.np_random.integers(2**31))
         key = jax.random.PRNGKey(key_seed)
@@ -61,7 +68,7 @@ class AirshipEnv(gymnasium.Env):
             self._state = (x, target, jnp.asarray(0.0), origin, 0)
             return np.asarray(self._observe(x, target)), {}
 
-    def step(self, action):
+    def step(self, action: npt.ArrayLike) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         if self._state is None:
             raise RuntimeError("AirshipEnv.step before reset")
         x, target, t, origin, steps = self._state
@@ -80,7 +87,7 @@ class AirshipVectorEnv(VectorEnv):
 
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
 
-    def __init__(self, num_envs: int, task: Task | None = None, **task_options):
+    def __init__(self, num_envs: int, task: Task | None = None, **task_options: Any):
         if not isinstance(num_envs, int) or num_envs < 1:
             raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
         self.task = task if task is not None else Task(**task_options)
@@ -92,9 +99,12 @@ class AirshipVectorEnv(VectorEnv):
         )
         self.action_space = gymnasium.vector.utils.batch_space(self.single_action_space, num_envs)
         self._step, self._initial, self._observe = _compiled(_kernel_task(self.task), True)
-        self._state = None
+        # (x, target, t, origin, steps, next keys, done): each with a leading num_envs axis
+        self._state: tuple[jax.Array, ...] | None = None
 
-    def reset(self, *, seed=None, options=None):
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
         if seed is None:
             seed = int(self.np_random.integers(2**31))
@@ -109,7 +119,9 @@ class AirshipVectorEnv(VectorEnv):
             self._state = (x, target, zeros, origin, steps, next_keys, done)
             return np.asarray(self._observe(x, target)), {}
 
-    def step(self, actions):
+    def step(
+        self, actions: npt.ArrayLike
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         if self._state is None:
             raise RuntimeError("AirshipVectorEnv.step before reset")
         with _scope(self.task):
@@ -147,7 +159,7 @@ def _compiled(task, vector):
     )
 
 
-def _scope(task):
+def _scope(task: Task) -> contextlib.AbstractContextManager[Any]:
     """Where a task's arrays are made and its functions traced and called (module notes)."""
     return jax.enable_x64(False) if task.precision == "float32" else contextlib.nullcontext()
 
@@ -158,7 +170,7 @@ def _single(leaf):
     return leaf
 
 
-def _kernel_task(task):
+def _kernel_task(task: Task) -> Task:
     """The task as the compiled vector step sees it: the episode length is an argument."""
     return dataclasses.replace(task, max_episode_steps=1)
 

@@ -39,10 +39,13 @@ of the float64 task to float32 rounding, except that the random draws of a reset
 (``jax.random`` uses 32 random bits per float32 number, 64 per float64 one).
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 import functools
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, cast
 
 import equinox as eqx
 import jax
@@ -51,6 +54,14 @@ import numpy as np
 
 from airshipsim.core.integrators import RunSettings, advance, initial_carry
 from airshipsim.frames import quat_to_dcm, quat_to_euler
+
+if TYPE_CHECKING:
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float, Int
+
+    from airshipsim.core.model import Model
+    from airshipsim.environment.environment import Environment
+    from airshipsim.environment.wind import Wind
 
 __all__ = ["Task", "TaskDynamics", "N_OBS", "PRECISIONS"]
 
@@ -88,7 +99,7 @@ class Task:
     reach_bonus: float = 10.0
     precision: str = "float64"
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if self.mode not in ("station_keeping", "waypoints"):
             raise ValueError(f"Task.mode must be 'station_keeping' or 'waypoints': {self.mode!r}")
         if not (self.control_dt > 0 and isinstance(self.substeps, int) and self.substeps >= 1):
@@ -114,10 +125,12 @@ class TaskDynamics(eqx.Module):
     task: Task = eqx.field(static=True)
 
     @property
-    def n_inputs(self):
-        return self.model.n_inputs
+    def n_inputs(self) -> int:
+        return cast("Model", self.model).n_inputs  # TaskDynamics declares eqx.Module fields
 
-    def initial(self, key):
+    def initial(
+        self, key: jax.Array
+    ) -> tuple[Float[Array, " n_x"], Float[Array, " 3"], Int[Array, ""]]:
         """``(x0, turbulence origin, target index 0)`` of a new episode from ``key``."""
         t = self.task
         k1, k2, k3 = jax.random.split(key, 3)
@@ -127,7 +140,7 @@ class TaskDynamics(eqx.Module):
         offset = jax.random.uniform(k3, (), maxval=self.field_period)
         return x0, jnp.array([-offset, 0.0, 0.0]), jnp.asarray(0)
 
-    def observe(self, x, target):
+    def observe(self, x: Float[Array, " n_x"], target: Int[Array, ""]) -> Float[Array, " 13"]:
         p_target = self.targets[jnp.minimum(target, self.targets.shape[0] - 1)]
         R_nb = quat_to_dcm(x[3:7])
         phi, theta, psi = quat_to_euler(x[3:7])
@@ -135,7 +148,21 @@ class TaskDynamics(eqx.Module):
         head = jnp.stack([phi, theta, jnp.sin(psi), jnp.cos(psi)])
         return jnp.concatenate([error_b, head, x[7:13]]).astype(jnp.float32)
 
-    def step(self, x, target, t, action, origin):
+    def step(
+        self,
+        x: Float[Array, " n_x"],
+        target: Int[Array, ""],
+        t: Float[Array, ""],
+        action: ArrayLike,
+        origin: Float[Array, " 3"],
+    ) -> tuple[
+        Float[Array, " n_x"],
+        Int[Array, ""],
+        Float[Array, ""],
+        Float[Array, " 13"],
+        Float[Array, ""],
+        jax.Array,
+    ]:
         """One control step: ``(x, target, t, observation, reward, terminated)``."""
         task = self.task
         a = jnp.clip(jnp.asarray(action, dtype=float), -1.0, 1.0)
@@ -145,9 +172,10 @@ class TaskDynamics(eqx.Module):
             env = eqx.tree_at(lambda e: e.wind.winds[1].origin, env, origin)
         dt = task.control_dt / task.substeps
         settings = RunSettings(1, task.substeps)
-        carry = initial_carry(self.model, x, None)
+        model, env = cast("Model", self.model), cast("Environment", env)
+        carry = initial_carry(model, x, None)
         carry, _, _ = advance(
-            carry, jnp.asarray(0), self.model, env, t, jnp.asarray(dt), lambda _: u, None, settings
+            carry, jnp.asarray(0), model, env, t, jnp.asarray(dt), lambda _: u, None, settings
         )
         x_new, diverged = carry.x, carry.fail_step >= 0
         last = self.targets.shape[0] - 1
@@ -182,7 +210,7 @@ class TaskDynamics(eqx.Module):
 
 
 @functools.lru_cache(maxsize=8)
-def _trimmed(vehicle, airspeed, altitude):
+def _trimmed(vehicle: str, airspeed: float, altitude: float) -> tuple[Model, np.ndarray]:
     """``(model, trimmed state)`` of level flight in calm air (shared by tasks)."""
     from airshipsim.analysis import trim
     from airshipsim.build.model import build_model
@@ -205,7 +233,7 @@ def task_dynamics(task: Task) -> TaskDynamics:
         wind_n = (-task.airspeed, 0.0, 0.0) if task.mode == "station_keeping" else (0.0, 0.0, 0.0)
     R_nb = np.asarray(quat_to_dcm(jnp.asarray(x[3:7])))
     x[7:10] += R_nb.T @ np.asarray(wind_n, dtype=float)  # same airspeed, ground speed shifted
-    wind = SteadyWind(list(wind_n))
+    wind: Wind = SteadyWind(list(wind_n))
     period = 1.0
     if task.turbulence is not None:  # 4 km of field: 8 min of flight at 8.3 m/s
         field = DrydenTurbulence.sample(

@@ -51,7 +51,11 @@ Frye, M. T., Gammon, S. M. & Qian, C. (2007). The 6-DOF dynamic model and simula
 Tri-Turbofan remote-controlled airship. ACC 2007 (seed 001).
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
 
 import equinox as eqx
 import jax
@@ -60,6 +64,11 @@ import jax.numpy as jnp
 from airshipsim.forces.aerodynamics.common import air_data, as_vector3, check_index, input_value
 from airshipsim.forces.context import FlightState, air_velocity_at
 from airshipsim.frames import transport_wrench
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
 
 __all__ = ["CoefficientAero", "COEFFICIENT_NAMES"]
 
@@ -153,27 +162,27 @@ class CoefficientAero(eqx.Module):
     def __init__(
         self,
         *,
-        C_X1=0.0,
-        C_X2=0.0,
-        C_Y1=0.0,
-        C_Y2=0.0,
-        C_Y3=0.0,
-        C_Y4=0.0,
-        C_Z1=0.0,
-        C_Z2=0.0,
-        C_Z3=0.0,
-        C_Z4=0.0,
-        C_L2=0.0,
-        C_L4=0.0,
-        C_M1=0.0,
-        C_M2=0.0,
-        C_M3=0.0,
-        C_M4=0.0,
-        C_N1=0.0,
-        C_N2=0.0,
-        C_N3=0.0,
-        C_N4=0.0,
-        r_ref=(0.0, 0.0, 0.0),
+        C_X1: ArrayLike = 0.0,
+        C_X2: ArrayLike = 0.0,
+        C_Y1: ArrayLike = 0.0,
+        C_Y2: ArrayLike = 0.0,
+        C_Y3: ArrayLike = 0.0,
+        C_Y4: ArrayLike = 0.0,
+        C_Z1: ArrayLike = 0.0,
+        C_Z2: ArrayLike = 0.0,
+        C_Z3: ArrayLike = 0.0,
+        C_Z4: ArrayLike = 0.0,
+        C_L2: ArrayLike = 0.0,
+        C_L4: ArrayLike = 0.0,
+        C_M1: ArrayLike = 0.0,
+        C_M2: ArrayLike = 0.0,
+        C_M3: ArrayLike = 0.0,
+        C_M4: ArrayLike = 0.0,
+        C_N1: ArrayLike = 0.0,
+        C_N2: ArrayLike = 0.0,
+        C_N3: ArrayLike = 0.0,
+        C_N4: ArrayLike = 0.0,
+        r_ref: npt.ArrayLike = (0.0, 0.0, 0.0),
         elevator_index: int | None = None,
         rudder_index: int | None = None,
         aileron_index: int | None = None,
@@ -194,7 +203,7 @@ class CoefficientAero(eqx.Module):
         self.name = name
 
     @classmethod
-    def from_dict(cls, coefficients: dict, **kwargs) -> CoefficientAero:
+    def from_dict(cls, coefficients: dict, **kwargs: Any) -> CoefficientAero:
         """Build from a mapping ``{"C_X1": ..., ...}``; unknown names raise ValueError."""
         unknown = sorted(set(coefficients) - set(COEFFICIENT_NAMES))
         if unknown:
@@ -203,7 +212,14 @@ class CoefficientAero(eqx.Module):
             )
         return cls(**coefficients, **kwargs)
 
-    def coefficients(self, alpha, beta, delta_e=0.0, delta_r=0.0, delta_a=0.0):
+    def coefficients(
+        self,
+        alpha: ArrayLike,
+        beta: ArrayLike,
+        delta_e: ArrayLike = 0.0,
+        delta_r: ArrayLike = 0.0,
+        delta_a: ArrayLike = 0.0,
+    ) -> Float[Array, " 6"]:
         """Dimensional ``[C_X, C_Y, C_Z] [m^2], [C_L, C_M, C_N] [m^3]`` at one incidence.
 
         Parameters
@@ -226,7 +242,7 @@ class CoefficientAero(eqx.Module):
         c_n = self.C_N1 * cb2 * s2b + self.C_N2 * s2b + self.C_N3 * sb_abs + self.C_N4 * delta_r
         return jnp.stack([c_x, c_y, c_z, c_l, c_m, c_n])
 
-    def __call__(self, s: FlightState):
+    def __call__(self, s: FlightState) -> Float[Array, " 6"]:
         """Body wrench about the origin [N, N m]."""
         ad = air_data(air_velocity_at(s, self.r_ref), s.air.density)
         tau_ref = ad.dynamic_pressure * self.coefficients(

@@ -23,15 +23,22 @@ Every function is pure ``jax.numpy`` (jit, vmap, grad); the guards use the "doub
 pattern so that no NaN enters a gradient through an unused branch.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import jax
 import jax.numpy as jnp
 import numpy as np
 
 from airshipsim.frames import dot
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
 
 __all__ = [
     "AirData",
@@ -68,7 +75,7 @@ class AirData(NamedTuple):
     dynamic_pressure: jax.Array
 
 
-def safe_norm(x, tiny=TINY_SPEED_SQ):
+def safe_norm(x: ArrayLike, tiny: float = TINY_SPEED_SQ) -> jax.Array:
     """Euclidean norm ``|x|`` with a finite (zero) gradient at ``x = 0``.
 
     Exact wherever ``x @ x >= tiny``; 0 below. The gradient of ``|x|`` is undefined at 0 (it
@@ -87,13 +94,15 @@ def safe_norm(x, tiny=TINY_SPEED_SQ):
     return jnp.where(small, 0.0, jnp.sqrt(jnp.where(small, 1.0, xx)))
 
 
-def safe_atan2(y, x, tiny=TINY_SPEED_SQ):
+def safe_atan2(
+    y: jax.Array | float, x: jax.Array | float, tiny: float = TINY_SPEED_SQ
+) -> jax.Array:
     """``atan2(y, x)`` with value 0 and a zero gradient where ``x^2 + y^2 < tiny``."""
     small = x * x + y * y < tiny
     return jnp.where(small, 0.0, jnp.arctan2(jnp.where(small, 0.0, y), jnp.where(small, 1.0, x)))
 
 
-def air_data(v_r, density) -> AirData:
+def air_data(v_r: Float[ArrayLike, " 3"], density: ArrayLike) -> AirData:
     """Airspeed, angle of attack, sideslip and dynamic pressure of an air-relative velocity.
 
     Parameters
@@ -120,7 +129,7 @@ def air_data(v_r, density) -> AirData:
     return AirData(airspeed, alpha, beta, 0.5 * jnp.asarray(density) * vv)
 
 
-def wind_to_body(alpha, beta):
+def wind_to_body(alpha: ArrayLike, beta: ArrayLike) -> Float[Array, "3 3"]:
     """Direction cosine matrix ``C_bw`` from wind axes to FRD body axes.
 
     Columns are the wind axes in body coordinates (the wind axes of Stevens, Lewis & Johnson
@@ -139,14 +148,14 @@ def wind_to_body(alpha, beta):
     )
 
 
-def input_value(u, index):
+def input_value(u: ArrayLike, index: int | None) -> jax.Array:
     """``u[index]`` [input units], or 0.0 when ``index`` is None (static choice)."""
     if index is None:
         return jnp.zeros((), dtype=jnp.result_type(float))
     return jnp.asarray(u)[index]
 
 
-def check_index(owner: str, field: str, index):
+def check_index(owner: str, field: str, index: object) -> int | None:
     """A static input index: None or a non-negative int (raises ValueError otherwise)."""
     if index is None:
         return None
@@ -155,7 +164,7 @@ def check_index(owner: str, field: str, index):
     return int(index)
 
 
-def as_vector3(owner: str, field: str, value):
+def as_vector3(owner: str, field: str, value: npt.ArrayLike) -> Float[Array, " 3"]:
     """``value`` as a float (3,) array (raises ValueError on another shape)."""
     arr = jnp.asarray(value, dtype=float)
     if arr.shape != (3,):
@@ -163,7 +172,9 @@ def as_vector3(owner: str, field: str, value):
     return arr
 
 
-def check_positive(owner: str, field: str, value, *, allow_zero=False):
+def check_positive(
+    owner: str, field: str, value: npt.ArrayLike, *, allow_zero: bool = False
+) -> jax.Array:
     """``value`` as a float array; checks ``> 0`` (``>= 0`` with allow_zero) when concrete.
 
     Traced values (a model built inside ``jit`` or differentiated with respect to its

@@ -31,7 +31,11 @@ Names are case-sensitive: ``C_L`` is lift, ``C_l`` rolling moment. The constant 
 written ``C_D0`` or ``C_D_0`` (both accepted).
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
+
+from typing import TYPE_CHECKING
 
 import equinox as eqx
 import jax
@@ -49,6 +53,11 @@ from airshipsim.forces.aerodynamics.common import (
 from airshipsim.forces.context import FlightState, air_velocity_at
 from airshipsim.frames import matvec, transport_wrench
 
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
+
 __all__ = ["DerivativeAero", "COEFFICIENTS", "VARIABLES", "derivative_names"]
 
 COEFFICIENTS = ("C_D", "C_Y", "C_L", "C_l", "C_m", "C_n")
@@ -64,7 +73,7 @@ def derivative_names() -> tuple[str, ...]:
     return tuple(names)
 
 
-def _parse(name: str):
+def _parse(name: str) -> tuple[int, int] | None:
     """(row, column) of a derivative name in the (6, 9) matrix, or None."""
     for i, k in enumerate(COEFFICIENTS):
         if name == f"{k}0":
@@ -120,12 +129,12 @@ class DerivativeAero(eqx.Module):
 
     def __init__(
         self,
-        reference_area,
-        span,
-        chord,
+        reference_area: ArrayLike,
+        span: ArrayLike,
+        chord: ArrayLike,
         coefficients: dict | None = None,
-        r_ref=(0.0, 0.0, 0.0),
-        v_min=0.1524,
+        r_ref: npt.ArrayLike = (0.0, 0.0, 0.0),
+        v_min: ArrayLike = 0.1524,
         elevator_index: int | None = None,
         aileron_index: int | None = None,
         rudder_index: int | None = None,
@@ -136,8 +145,9 @@ class DerivativeAero(eqx.Module):
         self.chord = check_positive("DerivativeAero", "chord", chord)
         self.v_min = check_positive("DerivativeAero", "v_min", v_min)
         table = np.zeros((len(COEFFICIENTS), len(VARIABLES)))
-        entries = {}
-        for key in coefficients or {}:
+        given = coefficients or {}
+        entries: dict[tuple[int, int], str] = {}
+        for key in given:
             where = _parse(key)
             if where is None:
                 raise ValueError(
@@ -149,7 +159,7 @@ class DerivativeAero(eqx.Module):
             entries[where] = key
         derivatives = jnp.asarray(table)
         for where, key in entries.items():
-            derivatives = derivatives.at[where].set(jnp.asarray(coefficients[key], dtype=float))
+            derivatives = derivatives.at[where].set(jnp.asarray(given[key], dtype=float))
         self.derivatives = derivatives
         self.r_ref = as_vector3("DerivativeAero", "r_ref", r_ref)
         self.elevator_index = check_index("DerivativeAero", "elevator_index", elevator_index)
@@ -157,14 +167,20 @@ class DerivativeAero(eqx.Module):
         self.rudder_index = check_index("DerivativeAero", "rudder_index", rudder_index)
         self.name = name
 
-    def coefficient(self, name: str):
+    def coefficient(self, name: str) -> jax.Array:
         """The value of one named derivative (e.g. ``"C_m_q"``)."""
         where = _parse(name)
         if where is None:
             raise KeyError(name)
         return self.derivatives[where]
 
-    def coefficients_at(self, alpha, beta, rates_hat, deflections=(0.0, 0.0, 0.0)):
+    def coefficients_at(
+        self,
+        alpha: ArrayLike,
+        beta: ArrayLike,
+        rates_hat: npt.ArrayLike,
+        deflections: npt.ArrayLike = (0.0, 0.0, 0.0),
+    ) -> Float[Array, " 6"]:
         """``[C_D, C_Y, C_L, C_l, C_m, C_n]`` [-] at given air data.
 
         Parameters
@@ -183,7 +199,7 @@ class DerivativeAero(eqx.Module):
         )
         return matvec(self.derivatives, x)
 
-    def __call__(self, s: FlightState):
+    def __call__(self, s: FlightState) -> Float[Array, " 6"]:
         """Body wrench about the origin [N, N m]."""
         ad = air_data(air_velocity_at(s, self.r_ref), s.air.density)
         p, q, r = s.nu_r[3], s.nu_r[4], s.nu_r[5]

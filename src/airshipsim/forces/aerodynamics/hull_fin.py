@@ -31,7 +31,11 @@ Fin normal ``n = x_b x e_r`` for the outward radial direction ``e_r``: ``+y`` fo
 with ``c_e = n . z_b`` and ``c_r = -n . y_b`` (docs/papers 002.1, control-surface forces).
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
+
+from typing import TYPE_CHECKING
 
 import equinox as eqx
 import jax
@@ -41,14 +45,18 @@ from airshipsim.constants import SQRT_GUARD
 from airshipsim.forces.context import FlightState, air_velocities_at, air_velocity_at
 from airshipsim.frames import dot, matvec
 
+if TYPE_CHECKING:
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
+
 __all__ = ["HullAero", "FinAero", "SurfaceAero", "GondolaAero", "stall_factor"]
 
 
-def _speed(v):
+def _speed(v: Float[Array, "*batch 3"]) -> Float[Array, "*batch"]:
     return jnp.sqrt(dot(v, v) + SQRT_GUARD)
 
 
-def stall_factor(v_axial, v_normal, alpha_stall):
+def stall_factor(v_axial: jax.Array, v_normal: jax.Array, alpha_stall: ArrayLike) -> jax.Array:
     """Smooth lift cut-off ``1 / (1 + (tan a / tan a_s)^8)``, ``tan a = |v_n| / |v_x|``.
 
     1 below stall, about 0 well past it; written without angles (and with the ratio capped)
@@ -58,7 +66,9 @@ def stall_factor(v_axial, v_normal, alpha_stall):
     return 1.0 / (1.0 + jnp.minimum(ratio, 1e4) ** 8)
 
 
-def _wrenches(F, r):
+def _wrenches(
+    F: tuple[jax.Array, jax.Array, jax.Array], r: Float[Array, "n 3"]
+) -> Float[Array, " 6"]:
     """Sum of point forces ``(Fx, Fy, Fz)`` (each (n,)) at points ``r`` (n, 3): one wrench.
 
     Written component by component and reduced once, so XLA fuses it into one kernel.
@@ -69,7 +79,9 @@ def _wrenches(F, r):
     return jnp.sum(terms, axis=1)
 
 
-def _point_velocities(s, r):
+def _point_velocities(
+    s: FlightState, r: Float[Array, "n 3"]
+) -> tuple[Float[Array, " n"], Float[Array, " n"], Float[Array, " n"]]:
     """Air-relative velocity components ``(vx, vy, vz)`` at body points ``r`` (n, 3) [m/s]."""
     v = air_velocities_at(s, r)
     return v[:, 0], v[:, 1], v[:, 2]
@@ -100,7 +112,7 @@ class HullAero(eqx.Module):
     subtract_ideal_munk: bool = eqx.field(static=True, default=True)
     name: str = eqx.field(static=True, default="aero_hull")
 
-    def __call__(self, s: FlightState):
+    def __call__(self, s: FlightState) -> Float[Array, " 6"]:
         rho = s.air.density
         v = air_velocity_at(s, self.r_cv)
         # The formulas are written for forward flight; flying backwards they are mirrored
@@ -145,7 +157,7 @@ class HullAero(eqx.Module):
         )
         return tau + self._crossflow(s, rho)
 
-    def _crossflow(self, s, rho):
+    def _crossflow(self, s: FlightState, rho: jax.Array) -> Float[Array, " 6"]:
         _, vy, vz = _point_velocities(s, self.strip_r)
         k = -0.5 * rho * self.strip_weight * jnp.sqrt(vy * vy + vz * vz + SQRT_GUARD)
         return _wrenches((0.0 * vy, k * vy, k * vz), self.strip_r)
@@ -174,7 +186,7 @@ class FinAero(eqx.Module):
     alpha_stall: jax.Array
     name: str = eqx.field(static=True, default="aero_fins")
 
-    def __call__(self, s: FlightState):
+    def __call__(self, s: FlightState) -> Float[Array, " 6"]:
         rho = s.air.density
         vx, vy, vz = _point_velocities(s, self.r_ac)
         ny, nz = self.normal[:, 1], self.normal[:, 2]  # fin normals have no x component
@@ -210,13 +222,13 @@ class SurfaceAero(eqx.Module):
     input_slice: tuple = eqx.field(static=True)
     name: str = eqx.field(static=True, default="aero_surfaces")
 
-    def deflections(self, u):
+    def deflections(self, u: Float[Array, " n_u"]) -> Float[Array, " n_fins"]:
         """Deflection of each fin's surface [rad] (n-convention), after the limits."""
         commands = u[self.input_slice[0] : self.input_slice[1]]
         delta = matvec(self.mixing, commands)
         return jnp.clip(delta, -self.max_deflection, self.max_deflection)
 
-    def __call__(self, s: FlightState):
+    def __call__(self, s: FlightState) -> Float[Array, " 6"]:
         rho = s.air.density
         delta = self.deflections(s.u)
         vx, vy, vz = _point_velocities(s, self.r_ac)
@@ -244,7 +256,7 @@ class GondolaAero(eqx.Module):
     cd_cross: jax.Array
     name: str = eqx.field(static=True, default="aero_gondola")
 
-    def __call__(self, s: FlightState):
+    def __call__(self, s: FlightState) -> Float[Array, " 6"]:
         rho = s.air.density
         r = self.r_g[None, :]
         vx, vy, vz = _point_velocities(s, r)

@@ -34,7 +34,12 @@ the polynomial (e.g. backwards, ``alpha`` near ``+-pi``), and a term odd in ``al
 where ``alpha`` wraps from pi to -pi.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import equinox as eqx
 import jax
@@ -44,6 +49,11 @@ import numpy as np
 from airshipsim.forces.aerodynamics.common import air_data, as_vector3, check_positive, wind_to_body
 from airshipsim.forces.context import FlightState, air_velocity_at
 from airshipsim.frames import matvec, transport_wrench
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
 
 __all__ = [
     "DAMPING_AXES",
@@ -63,7 +73,7 @@ DAMPING_AXES = ("body", "velocity")
 MAX_POWER = 12  # highest power of alpha or beta accepted (a sanity limit)
 
 
-def fade(airspeed, v_min):
+def fade(airspeed: jax.Array | float, v_min: ArrayLike) -> jax.Array:
     """Smooth fade ``s(V)`` [-]: 1 above ``v_min``, ``x^2 (3 - 2 x)`` below, ``x = V/v_min``.
 
     ``v_min = 0`` gives 1 everywhere (no fade). Finite gradients everywhere.
@@ -74,14 +84,16 @@ def fade(airspeed, v_min):
     return jnp.where(v_min > 0.0, smooth, 1.0)
 
 
-def _pow(x, n):
+def _pow(x: ArrayLike, n: int) -> jax.Array:
     # Integer powers with exact derivatives; x**0 = 1 with a zero gradient (no 0 * inf).
     if n == 0:
         return jnp.ones_like(x)
     return jax.lax.integer_pow(x, n)
 
 
-def monomials(alpha, beta, powers):
+def monomials(
+    alpha: ArrayLike, beta: ArrayLike, powers: Sequence[tuple[int, int]]
+) -> Float[Array, " n"]:
     """``[alpha^i beta^j for (i, j) in powers]`` as an array of shape ``(len(powers),)``."""
     return jnp.stack([_pow(alpha, i) * _pow(beta, j) for i, j in powers])
 
@@ -135,13 +147,13 @@ class PolynomialAero(eqx.Module):
     def __init__(
         self,
         terms: dict,
-        reference_area,
-        reference_length=1.0,
+        reference_area: ArrayLike,
+        reference_length: ArrayLike = 1.0,
         axes: str = "velocity",
-        damping=None,
+        damping: npt.ArrayLike | None = None,
         damping_axes: str = "body",
-        v_min=0.0,
-        r_ref=(0.0, 0.0, 0.0),
+        v_min: ArrayLike = 0.0,
+        r_ref: npt.ArrayLike = (0.0, 0.0, 0.0),
         name: str = "aero_polynomial",
     ):
         owner = "PolynomialAero"
@@ -176,11 +188,11 @@ class PolynomialAero(eqx.Module):
         self.damping_axes = damping_axes
         self.name = name
 
-    def coefficients_at(self, alpha, beta):
+    def coefficients_at(self, alpha: ArrayLike, beta: ArrayLike) -> Float[Array, " 6"]:
         """The six channel coefficients at ``alpha``, ``beta`` [rad], in ``axes`` order."""
         return matvec(self.coefficients, monomials(alpha, beta, self.powers))
 
-    def __call__(self, s: FlightState):
+    def __call__(self, s: FlightState) -> Float[Array, " 6"]:
         """Body wrench about the origin [N, N m]."""
         ad = air_data(air_velocity_at(s, self.r_ref), s.air.density)
         c = self.coefficients_at(ad.alpha, ad.beta)

@@ -25,7 +25,11 @@ correlation also in Morrison, "Data Correlation for Drag Coefficient for Sphere"
 Technological University, 2016 (valid for Re <= 1e6).
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
+
+from typing import TYPE_CHECKING
 
 import equinox as eqx
 import jax
@@ -35,6 +39,11 @@ import numpy as np
 from airshipsim.forces.aerodynamics.common import as_vector3, check_positive, safe_norm
 from airshipsim.forces.context import FlightState, air_velocity_at
 from airshipsim.frames import transport_wrench
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
 
 __all__ = [
     "SphereAero",
@@ -48,7 +57,7 @@ __all__ = [
 FRONTAL_TO_VOLUME_AREA = (np.pi / 4.0) / (np.pi / 6.0) ** (2.0 / 3.0)
 
 
-def morrison_sphere_drag(reynolds):
+def morrison_sphere_drag(reynolds: ArrayLike) -> jax.Array:
     """Sphere drag coefficient on the frontal area, Morrison (2013) correlation [-].
 
     ``C_D = 24/Re + 2.6 (Re/5) / (1 + (Re/5)^1.52)
@@ -72,7 +81,9 @@ def morrison_sphere_drag(reynolds):
     )
 
 
-def sphere_drag_curve(reynolds=None, reference: str = "volume"):
+def sphere_drag_curve(
+    reynolds: npt.ArrayLike | None = None, reference: str = "volume"
+) -> tuple[np.ndarray, np.ndarray]:
     """A ``(Re, C_D)`` table of the Morrison (2013) sphere drag curve for ``drag_curve``.
 
     Parameters
@@ -98,7 +109,7 @@ def sphere_drag_curve(reynolds=None, reference: str = "volume"):
     return re, cd
 
 
-def _log_re_table(drag_curve):
+def _log_re_table(drag_curve: npt.ArrayLike) -> tuple[jax.Array, jax.Array]:
     """(log Re, C_D) arrays of a user drag curve, checked (concrete values only)."""
     if isinstance(drag_curve, tuple | list) and len(drag_curve) == 2:
         re, cd = (np.asarray(c, dtype=float) for c in drag_curve)
@@ -163,11 +174,11 @@ class SphereAero(eqx.Module):
 
     def __init__(
         self,
-        volume,
-        drag_coefficient,
-        yaw_damping_coefficient,
-        drag_curve=None,
-        r_point=(0.0, 0.0, 0.0),
+        volume: ArrayLike,
+        drag_coefficient: ArrayLike | None,
+        yaw_damping_coefficient: ArrayLike,
+        drag_curve: npt.ArrayLike | None = None,
+        r_point: npt.ArrayLike = (0.0, 0.0, 0.0),
         spin_damping_all_axes: bool = False,
         name: str = "aero_sphere",
     ):
@@ -190,20 +201,21 @@ class SphereAero(eqx.Module):
         self.name = name
 
     @property
-    def diameter(self):
+    def diameter(self) -> jax.Array:
         """Sphere diameter ``D = (6 Vol / pi)^(1/3)`` [m] (docs/papers 000.1 eq 9)."""
         return (6.0 * self.volume / jnp.pi) ** (1.0 / 3.0)
 
-    def drag_coefficient_at(self, reynolds):
+    def drag_coefficient_at(self, reynolds: ArrayLike) -> jax.Array:
         """C_D on ``Vol^(2/3)`` [-] at Reynolds number ``reynolds`` [-] (constant if no curve)."""
         if self.log_reynolds is None:
             return self.drag_coefficient * jnp.ones_like(jnp.asarray(reynolds, dtype=float))
         # Clamp below the table (Re -> 0 in hover) before the log: finite value and gradient.
         re_min = jnp.exp(self.log_reynolds[0])
         log_re = jnp.log(jnp.maximum(jnp.asarray(reynolds, dtype=float), re_min))
-        return jnp.interp(log_re, self.log_reynolds, self.curve_drag_coefficient)
+        # curve_drag_coefficient is set together with log_reynolds
+        return jnp.interp(log_re, self.log_reynolds, self.curve_drag_coefficient)  # type: ignore[arg-type]
 
-    def __call__(self, s: FlightState):
+    def __call__(self, s: FlightState) -> Float[Array, " 6"]:
         """Body wrench about the origin [N, N m]."""
         rho = s.air.density
         v_r = air_velocity_at(s, self.r_point)

@@ -25,12 +25,16 @@ Every combination of the distinct alpha, beta (and Mach) values must appear exac
 Errors (:class:`AeroTableError`) start with the file name and name the column and line.
 """
 
+# ruff: noqa: F722 (jaxtyping shape strings are not forward references)
+
 from __future__ import annotations
 
 import csv
 import itertools
 import math
 import os
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, NoReturn
 
 import equinox as eqx
 import jax
@@ -40,6 +44,11 @@ import numpy as np
 from airshipsim.forces.aerodynamics.common import air_data, as_vector3, check_positive
 from airshipsim.forces.context import FlightState, air_velocity_at
 from airshipsim.frames import transport_wrench
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from jax.typing import ArrayLike
+    from jaxtyping import Array, Float
 
 __all__ = [
     "TableAero",
@@ -57,7 +66,7 @@ class AeroTableError(ValueError):
     """A bad aerodynamic table file; the message starts with the file name."""
 
 
-def _axis_weights(grid, x):
+def _axis_weights(grid: Float[Array, " n"], x: jax.Array) -> tuple[jax.Array, jax.Array]:
     """Lower index and fraction of ``x`` on a 1-D increasing grid, clamped to its ends."""
     n = grid.shape[0]
     if n == 1:
@@ -67,7 +76,9 @@ def _axis_weights(grid, x):
     return i, jnp.clip((x - g0) / (g1 - g0), 0.0, 1.0)
 
 
-def interpolate_grid(grids, values, point):
+def interpolate_grid(
+    grids: Sequence[Float[Array, " n_k"]], values: jax.Array, point: Sequence[ArrayLike]
+) -> Float[Array, " m"]:
     """Multilinear interpolation on a rectilinear grid, clamped at the edges.
 
     Parameters
@@ -86,6 +97,8 @@ def interpolate_grid(grids, values, point):
     ]
     out = jnp.zeros(values.shape[-1], dtype=values.dtype)
     for corner in itertools.product((0, 1), repeat=len(grids)):
+        weight: float | jax.Array
+        index: list[jax.Array]
         weight, index = 1.0, []
         for bit, g, (i, t) in zip(corner, grids, idx_t, strict=True):
             if g.shape[0] == 1:
@@ -132,13 +145,13 @@ class TableAero(eqx.Module):
 
     def __init__(
         self,
-        alpha,
-        beta,
-        coefficients,
-        reference_area,
-        reference_length,
-        r_ref=(0.0, 0.0, 0.0),
-        mach=None,
+        alpha: npt.ArrayLike,
+        beta: npt.ArrayLike,
+        coefficients: npt.ArrayLike,
+        reference_area: ArrayLike,
+        reference_length: npt.ArrayLike,
+        r_ref: npt.ArrayLike = (0.0, 0.0, 0.0),
+        mach: npt.ArrayLike | None = None,
         name: str = "aero_table",
     ):
         grids = [("alpha", alpha), ("beta", beta)] + ([] if mach is None else [("mach", mach)])
@@ -169,10 +182,10 @@ class TableAero(eqx.Module):
     @classmethod
     def from_csv(
         cls,
-        path,
-        reference_area,
-        reference_length,
-        r_ref=(0.0, 0.0, 0.0),
+        path: str | os.PathLike[str],
+        reference_area: ArrayLike,
+        reference_length: npt.ArrayLike,
+        r_ref: npt.ArrayLike = (0.0, 0.0, 0.0),
         name: str = "aero_table",
     ) -> TableAero:
         """Load a table from CSV (module docstring for the format).
@@ -195,13 +208,15 @@ class TableAero(eqx.Module):
             name=name,
         )
 
-    def coefficients_at(self, alpha, beta, mach=0.0):
+    def coefficients_at(
+        self, alpha: ArrayLike, beta: ArrayLike, mach: ArrayLike = 0.0
+    ) -> Float[Array, " 6"]:
         """Interpolated ``[C_X, C_Y, C_Z, C_l, C_m, C_n]`` [-] at alpha, beta [rad], Mach [-]."""
         if self.mach is None:
             return interpolate_grid((self.alpha, self.beta), self.table, (alpha, beta))
         return interpolate_grid((self.alpha, self.beta, self.mach), self.table, (alpha, beta, mach))
 
-    def __call__(self, s: FlightState):
+    def __call__(self, s: FlightState) -> Float[Array, " 6"]:
         """Body wrench about the origin [N, N m]."""
         ad = air_data(air_velocity_at(s, self.r_ref), s.air.density)
         mach = ad.airspeed / s.air.speed_of_sound
@@ -211,7 +226,9 @@ class TableAero(eqx.Module):
         return transport_wrench(tau, self.r_ref)
 
 
-def read_table_csv(path):
+def read_table_csv(
+    path: str | os.PathLike[str],
+) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, np.ndarray]:
     """Parse a coefficient CSV into grids and a dense table.
 
     Returns
@@ -223,7 +240,7 @@ def read_table_csv(path):
     """
     source = os.fspath(path)
 
-    def fail(message):
+    def fail(message: str) -> NoReturn:
         raise AeroTableError(f"{source}: {message}")
 
     try:
@@ -239,7 +256,7 @@ def read_table_csv(path):
     if not numbered:
         fail("empty file: expected a header row and data rows")
     header_line, header = numbered[0]
-    seen = set()
+    seen: set[str] = set()
     for column in header:
         if column in seen:
             fail(f"line {header_line}: column {column!r} appears twice in the header")
@@ -260,6 +277,7 @@ def read_table_csv(path):
             fail(f"line {line}: expected {len(header)} fields like the header, got {len(fields)}")
         for k, column in enumerate(required):
             text = fields[position[column]]
+            value: float | None
             try:
                 value = float(text)
             except ValueError:
@@ -279,7 +297,7 @@ def read_table_csv(path):
     grids = [np.unique(data[:, k]) for k in range(len(axes))]
     shape = tuple(g.size for g in grids)
     table = np.full(shape + (6,), np.nan)
-    first_line = {}
+    first_line: dict[tuple[int, ...], int] = {}
     for r, (line, _) in enumerate(rows):
         index = tuple(int(np.searchsorted(g, data[r, k])) for k, g in enumerate(grids))
         if index in first_line:

@@ -17,9 +17,18 @@ it into its identified parameters), a named assumption: the envelope's shape is 
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Iterable
+from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
+
+if TYPE_CHECKING:
+    from airshipsim.analysis.estimation import FitResult
+    from airshipsim.io.records import FlightRecord
+    from airshipsim.io.rgblimp import RGBlimpFlight
+    from airshipsim.vehicle import VehicleSpec
 
 __all__ = ["PARAMETERS", "TRAIN", "HELD_OUT", "flight_record", "fit_rgblimp", "predict"]
 
@@ -42,7 +51,7 @@ CHANNELS = ("north", "east", "down", "phi", "theta", "psi")
 SIGMA = {"north": 0.01, "east": 0.01, "down": 0.01, "phi": 0.01, "theta": 0.01, "psi": 0.01}
 
 
-def flight_record(flight, window=None):
+def flight_record(flight: RGBlimpFlight, window: float | None = None) -> FlightRecord:
     """An ``RGBlimpFlight`` as a ``FlightRecord`` (thrusts as inputs), cut to ``window`` [s]."""
     from airshipsim.io.records import FlightRecord
 
@@ -53,17 +62,19 @@ def flight_record(flight, window=None):
     return FlightRecord(flight.name, data.reset_index(drop=True), flight.name)
 
 
-def lamb_added_mass(spec):
+def lamb_added_mass(spec: VehicleSpec) -> VehicleSpec:
     """``spec`` with Lamb's sphere added mass of its envelope volume (module docstring)."""
     from airshipsim.io.rgblimp import DENSITY
     from airshipsim.vehicle.added_mass_spec import AddedMass
 
-    a = 0.5 * DENSITY * spec.envelope.volume
+    # the envelope and its volume are typed Optional; AddedMass.matrix is typed tuple | None
+    # but takes any (6, 6) array
+    a = 0.5 * DENSITY * spec.envelope.volume  # type: ignore[union-attr, operator]
     matrix = np.diag([a, a, a, 0.0, 0.0, 0.0])
-    return dataclasses.replace(spec, added_mass=AddedMass(method="explicit", matrix=matrix))
+    return dataclasses.replace(spec, added_mass=AddedMass(method="explicit", matrix=matrix))  # type: ignore[arg-type]
 
 
-def _flights(names, folder):
+def _flights(names: Iterable[str], folder: Path | str) -> list[RGBlimpFlight]:
     from pathlib import Path
 
     from airshipsim.io.rgblimp import read_rgblimp_csv
@@ -71,7 +82,13 @@ def _flights(names, folder):
     return [read_rgblimp_csv(Path(folder) / f"{n}.csv") for n in names]
 
 
-def fit_rgblimp(folder, train=TRAIN, added_mass="none", window=5.0, parameters=PARAMETERS):
+def fit_rgblimp(
+    folder: Path | str,
+    train: Iterable[str] = TRAIN,
+    added_mass: str = "none",
+    window: float | None = 5.0,
+    parameters: Iterable[tuple[str, float, float]] = PARAMETERS,
+) -> tuple[FitResult, VehicleSpec]:
     """Fit ``parameters`` of the ``rgblimp`` preset on the ``train`` flights in ``folder``.
 
     Returns ``(FitResult, fitted spec)``.
@@ -98,7 +115,7 @@ def fit_rgblimp(folder, train=TRAIN, added_mass="none", window=5.0, parameters=P
     return result, spec
 
 
-def predict(folder, spec, names=HELD_OUT):
+def predict(folder: Path | str, spec: VehicleSpec, names: Iterable[str] = HELD_OUT) -> pd.DataFrame:
     """Open-loop replays of ``names`` with ``spec``: a DataFrame of ``replay_metrics`` per
     flight (position RMSE over 5 s [m], mean speeds [m/s], final pitch [rad]) and the pitch
     error."""

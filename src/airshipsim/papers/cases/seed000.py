@@ -1,11 +1,17 @@
-"""Seed 000's fleet missions (BLIMPAGE.m, docs/papers 000.2) and, re-exported, its
-calibrations (``seed000_calibration``)."""
+"""Seed 000's fleet missions (BLIMPAGE.m, docs/papers 000.2); its calibrations are in
+``seed000_calibration``."""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 
-__all__ = ["mission1", "mission2", "mission_summary"]  # and, re-exported, the calibrations
+if TYPE_CHECKING:
+    from airshipsim.fleet.contacts import FleetContacts
+    from airshipsim.fleet.trajectory import FleetTrajectory
+
+__all__ = ["mission1", "mission2", "mission_summary"]
 
 
 # Mission 1 (BLIMPAGE.m; docs/papers 000.2): five airships at rest in the 5 m hallway, all to
@@ -17,8 +23,13 @@ HALLWAY_WIDTH = 5.0  # [m]
 
 
 def mission1(
-    duration=100.0, dt=0.01, law="seed000", coupling="frozen", planar=True, broad_phase="all_pairs"
-):
+    duration: float = 100.0,
+    dt: float = 0.01,
+    law: str = "seed000",
+    coupling: str = "frozen",
+    planar: bool = True,
+    broad_phase: str = "all_pairs",
+) -> tuple[FleetTrajectory, FleetContacts]:
     """Seed 000's mission 1 on the ``micro_sphere``: ``(FleetTrajectory, contacts)``.
 
     The bundled scenario ``seed000-mission1`` (``airshipsim/scenarios``) with these settings.
@@ -33,13 +44,26 @@ def mission1(
 
 
 def mission2(
-    duration=100.0, dt=0.01, law="seed000", coupling="frozen", planar=True, broad_phase="all_pairs"
-):
+    duration: float = 100.0,
+    dt: float = 0.01,
+    law: str = "seed000",
+    coupling: str = "frozen",
+    planar: bool = True,
+    broad_phase: str = "all_pairs",
+) -> tuple[FleetTrajectory, FleetContacts]:
     """Seed 000's mission 2 (five waypoints from x = -1 to 21 m, y chosen: docs/fleet.md)."""
     return _mission("seed000-mission2", duration, dt, law, coupling, planar, broad_phase)
 
 
-def _mission(name, duration, dt, law, coupling, planar, broad_phase):
+def _mission(
+    name: str,
+    duration: float,
+    dt: float,
+    law: str,
+    coupling: str,
+    planar: bool,
+    broad_phase: str,
+) -> tuple[FleetTrajectory, FleetContacts]:
     import dataclasses
 
     from airshipsim.config.fleet import load_scenario, run_scenario
@@ -52,7 +76,11 @@ def _mission(name, duration, dt, law, coupling, planar, broad_phase):
     return run_scenario(scenario)
 
 
-def mission_summary(fleet, contacts, waypoint=MISSION1_WAYPOINT):
+def mission_summary(
+    fleet: FleetTrajectory,
+    contacts: FleetContacts,
+    waypoint: tuple[float, float] = MISSION1_WAYPOINT,
+) -> dict[str, Any]:
     """``fleet_summary`` of a mission run: ``first_contact_time`` [s], ``first_contact_x`` [m]
     (mean x of the airships in the first contact), ``arrival_times`` [s] (first within 1 m of
     the waypoint (x, y), None if never), ``min_wall_clearance`` [m], the number of

@@ -10,8 +10,18 @@ m/s, docs/papers 000.3 R0-3).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any, Literal, overload
+
 import numpy as np
 import pandas as pd
+
+if TYPE_CHECKING:
+    from airshipsim.analysis.estimation import FitResult, GridResult, Parameter
+    from airshipsim.environment import Environment
+    from airshipsim.forces.contact import WallContact
+    from airshipsim.io.records import FlightRecord
+    from airshipsim.vehicle import VehicleSpec
 
 __all__ = [
     "video_table",
@@ -36,7 +46,7 @@ FT = 0.3048  # [m]
 SPIN_ON = 7.94  # [s] thruster on from the first mark
 
 
-def video_table(name):
+def video_table(name: str) -> pd.DataFrame:
     """The bundled video table ``name`` (``"push"``, ``"spin"``, ``"wall"``) as a DataFrame,
     with ``t`` [s] from the first mark and ``x`` [m] or ``psi`` [rad]."""
     from importlib.resources import files
@@ -50,14 +60,14 @@ def video_table(name):
     return out
 
 
-def PLANAR():
+def PLANAR() -> Environment:
     """Seed 000's air (rho 1.225) with gravity off: its model is planar (docs/papers 000.4)."""
     from airshipsim.environment import ConstantDensityAtmosphere, ConstantGravity, Environment
 
     return Environment(atmosphere=ConstantDensityAtmosphere(1.225), gravity=ConstantGravity(0.0))
 
 
-def push_record(initial_speed=None):
+def push_record(initial_speed: float | None = None) -> FlightRecord:
     """The push test as a ``FlightRecord``: x [m] at the video times, starting at 0 s.
 
     The initial speed [m/s] is ``initial_speed`` or, by default, the slope at the first sample
@@ -75,7 +85,7 @@ def push_record(initial_speed=None):
     return FlightRecord("seed000-push", data, "docs/papers 000.1, Drag.m")
 
 
-def quadratic_initial_speed(table="push"):
+def quadratic_initial_speed(table: str = "push") -> float | tuple[float, float]:
     """``(slope at t = 0 [m/s], its standard error [m/s])`` of the least-squares quadratic
     through the video's x(t) (``Drag.m``'s start) when ``table`` is given as ``"push-se"``;
     the slope alone otherwise."""
@@ -89,14 +99,16 @@ def quadratic_initial_speed(table="push"):
     return float(coef[1]), float(np.sqrt(s2 * cov[1, 1]))
 
 
-def _physics(spec, as_coded):
+def _physics(spec: VehicleSpec, as_coded: bool) -> tuple[VehicleSpec, dict[str, Any]]:
     """Options of the seed 000 codes (``as_coded``: forward Euler, their apparent mass) or of
     the library (RK4 at the same 0.01 s, the preset's potential-flow added mass)."""
     spec = code_added_mass(spec) if as_coded else spec
     return spec, dict(env=PLANAR(), dt=0.01, method="euler" if as_coded else "rk4")
 
 
-def push_problem(as_coded=False, initial_speed=None):
+def push_problem(
+    as_coded: bool = False, initial_speed: float | None = None
+) -> tuple[VehicleSpec, FlightRecord, list[Parameter], dict[str, Any]]:
     """``(spec, record, parameters, options)`` of the push test: C_D in [0.01, 2] on x(t)."""
     from airshipsim.analysis.estimation import Parameter
     from airshipsim.vehicle import load_vehicle
@@ -106,7 +118,7 @@ def push_problem(as_coded=False, initial_speed=None):
     return spec, push_record(initial_speed), [par], {**options, "channels": ("north",)}
 
 
-def fit_push(as_coded=False, initial_speed=None):
+def fit_push(as_coded: bool = False, initial_speed: float | None = None) -> FitResult:
     """C_D of ``micro_sphere`` from the push test (Gauss-Newton on the marker positions)."""
     from airshipsim.analysis.estimation import fit
 
@@ -114,7 +126,7 @@ def fit_push(as_coded=False, initial_speed=None):
     return fit(spec, record, pars, **options)
 
 
-def spin_record():
+def spin_record() -> FlightRecord:
     """The spin test as a record: psi [rad] at the video times (0 at the first mark), the
     left thruster commanded above its limit (so it gives ``T_max``) until 7.94 s, then off."""
     from airshipsim.io.records import FlightRecord
@@ -128,7 +140,9 @@ def spin_record():
     return FlightRecord("seed000-spin", data, "docs/papers 000.1, Rotation.m")
 
 
-def spin_problem(as_coded=False):
+def spin_problem(
+    as_coded: bool = False,
+) -> tuple[VehicleSpec, FlightRecord, list[Parameter], dict[str, Any]]:
     """``(spec, record, parameters, options)`` of the spin test: the left thruster's ``T_max``
     and ``C_nr`` on the heading (the right thruster is off throughout)."""
     from airshipsim.analysis.estimation import Parameter
@@ -142,7 +156,7 @@ def spin_problem(as_coded=False):
     return spec, spin_record(), pars, {**options, "channels": ("psi",)}
 
 
-def fit_spin(as_coded=False):
+def fit_spin(as_coded: bool = False) -> FitResult:
     """``T_max`` and ``C_nr`` of ``micro_sphere`` from the spin test."""
     from airshipsim.analysis.estimation import fit
 
@@ -156,7 +170,7 @@ WALL_DISTANCE = (50 / 12) / 3.28  # [m] 1.270 from the start, in Contact.m's fee
 WALL_GRID = np.round(np.arange(5.0, 7.0 + 1e-9, 0.05), 2)  # getKC.m's k and c values
 
 
-def wall_record():
+def wall_record() -> FlightRecord:
     """The wall test as a record: x [m] at the video times from 0 s; the initial speed is the
     mean of the first four finite differences (2.268 m/s), as ``Contact.m`` starts."""
     from airshipsim.io.records import FlightRecord
@@ -170,19 +184,21 @@ def wall_record():
     return FlightRecord("seed000-wall", data, "docs/papers 000.1, Contact.m")
 
 
-def code_added_mass(spec):
+def code_added_mass(spec: VehicleSpec) -> VehicleSpec:
     """``spec`` with Contact.m's "apparent mass" (8/3)(b/2)^3 = 0.29996 in surge, sway and heave
     (a volume used as a mass, docs/papers 000.4 item 3) instead of the potential-flow 0.2886 kg."""
     import dataclasses
 
     from airshipsim.vehicle.added_mass_spec import AddedMass
 
-    a = 8 / 3 * (0.5 * spec.envelope.diameter) ** 3
+    # the sphere's envelope and diameter are typed Optional; AddedMass.matrix is typed
+    # tuple | None but takes any (6, 6) array
+    a = 8 / 3 * (0.5 * spec.envelope.diameter) ** 3  # type: ignore[union-attr, operator]
     matrix = np.diag([a, a, a, 0.0, 0.0, 0.0])
-    return dataclasses.replace(spec, added_mass=AddedMass(method="explicit", matrix=matrix))
+    return dataclasses.replace(spec, added_mass=AddedMass(method="explicit", matrix=matrix))  # type: ignore[arg-type]
 
 
-def wall_forces(scenario):
+def wall_forces(scenario: Mapping[str, Any]) -> list[WallContact]:
     """The sphere against the wall at ``WALL_DISTANCE`` (normal south) with
     ``scenario["contact"]`` (a ``ContactParameters``): the estimation's ``forces`` hook."""
     from airshipsim.forces.contact import WallContact
@@ -193,7 +209,9 @@ def wall_forces(scenario):
     return [WallContact(shape, walls, scenario["contact"])]
 
 
-def wall_problem(as_coded=True):
+def wall_problem(
+    as_coded: bool = True,
+) -> tuple[VehicleSpec, FlightRecord, list[Parameter], dict[str, Any]]:
     """``(spec, record, parameters, options)`` of the wall calibration for ``fit`` and
     ``grid_search``: ``contact.k``, ``contact.c`` of the calibration law in [5, 7].
 
@@ -206,13 +224,13 @@ def wall_problem(as_coded=True):
     from airshipsim.vehicle import load_vehicle
 
     spec, options = _physics(load_vehicle("micro_sphere"), as_coded)
-    contact = ContactParameters(k=6.0, c=6.0, law="seed000_calibration")
+    contact = ContactParameters(k=6.0, c=6.0, law="seed000_calibration")  # type: ignore[arg-type]
     pars = [Parameter("contact.k", 5.0, 7.0), Parameter("contact.c", 5.0, 7.0)]
     options.update(channels=("north",), scenario={"contact": contact}, forces=wall_forces)
     return spec, wall_record(), pars, options
 
 
-def fit_wall(as_coded=True):
+def fit_wall(as_coded: bool = True) -> FitResult:
     """k and c of the wall test by least squares with JAX Jacobians from (6, 6)."""
     from airshipsim.analysis.estimation import fit
 
@@ -236,7 +254,21 @@ CALIBRATIONS = {
 AS_CODED_DEFAULT = {"seed000-push": False, "seed000-spin": False, "seed000-wall": True}
 
 
-def calibrate(name, method="gradient", as_coded=None):
+@overload
+def calibrate(
+    name: str, method: Literal["gradient"] = ..., as_coded: bool | None = ...
+) -> tuple[FitResult, None]: ...
+@overload
+def calibrate(
+    name: str, method: Literal["grid"], as_coded: bool | None = ...
+) -> tuple[FitResult, GridResult]: ...
+@overload
+def calibrate(
+    name: str, method: str = ..., as_coded: bool | None = ...
+) -> tuple[FitResult, GridResult | None]: ...
+def calibrate(
+    name: str, method: str = "gradient", as_coded: bool | None = None
+) -> tuple[FitResult, GridResult | None]:
     """Run a seed 000 calibration by name (``CALIBRATIONS``): ``(FitResult, GridResult or
     None)``. ``method`` is ``"gradient"`` or ``"grid"``; ``as_coded`` (default per test,
     ``AS_CODED_DEFAULT``) takes the paper code's Euler integrator and apparent mass."""

@@ -12,7 +12,14 @@ model is from the printed ``A``.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+
+    from airshipsim.analysis import LinearModel, Mode, TrimResult
 
 __all__ = [
     "PAPER_A",
@@ -47,21 +54,23 @@ V_REF = 3.0  # [in/s]
 ATMOSPHERE_RHO = 1.2254  # [kg/m^3], 0.0765 lb/ft^3 (Table I)
 
 
-def paper_linear_model(B=PAPER_B):
+def paper_linear_model(B: npt.ArrayLike = PAPER_B) -> LinearModel:
     """The printed longitudinal model as a ``LinearModel`` (output u)."""
     from airshipsim.analysis import LinearModel
 
-    return LinearModel(
-        PAPER_A,
-        B,
-        C=[[1.0, 0.0, 0.0, 0.0]],
+    return LinearModel(  # A, B, C are typed ndarray; LinearModel takes any array-like
+        PAPER_A,  # type: ignore[arg-type]
+        B,  # type: ignore[arg-type]
+        C=[[1.0, 0.0, 0.0, 0.0]],  # type: ignore[arg-type]
         state_names=["u", "w", "q", "theta"],
         input_names=["thrust"],
         output_names=["u"],
     )
 
 
-def pi_velocity_hold(B=PAPER_B_U_ONLY, duration=30.0, n=3001):
+def pi_velocity_hold(
+    B: npt.ArrayLike = PAPER_B_U_ONLY, duration: float = 30.0, n: int = 3001
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     """Fig. 6's closed loop from rest to ``V_REF``: ``(t [s], u, closed-loop poles, DC gain of
     the plant)`` (python-control)."""
     import control
@@ -73,7 +82,7 @@ def pi_velocity_hold(B=PAPER_B_U_ONLY, duration=30.0, n=3001):
     return t, np.asarray(u), np.asarray(closed.poles()), float(control.dcgain(plant))
 
 
-def preset_longitudinal_modes():
+def preset_longitudinal_modes() -> tuple[TrimResult, list[Mode]]:
     """``(trim result, modes)`` of ``tri_turbofan`` hovering at sea level in the paper's air,
     linearized and restricted to (u, w, q, theta) like the printed ``A``."""
     from airshipsim.analysis import linearize, modes, trim

@@ -9,8 +9,16 @@ paper does not give that its eigenvalue implies (docs/linear.md, "UETT against t
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from airshipsim.analysis import TrimResult
+    from airshipsim.core.model import Model
+    from airshipsim.environment import Environment
 
 __all__ = [
     "UETT_PAPER_EIGENVALUES",
@@ -32,7 +40,7 @@ UETT_PAPER_EIGENVALUES = {
 UETT_ALTITUDE = 67.0  # [m], docs/papers 002.1 "Atmosphere"
 
 
-def uett_environment():
+def uett_environment() -> Environment:
     """rho = 1.225 kg/m^3, g = 9.8 m/s^2: the values with which the paper's mass table balances
     W = B (docs/papers 002.2)."""
     from airshipsim.environment import ConstantDensityAtmosphere, ConstantGravity, Environment
@@ -40,7 +48,9 @@ def uett_environment():
     return Environment(atmosphere=ConstantDensityAtmosphere(1.225), gravity=ConstantGravity(9.8))
 
 
-def uett_operating_point(airspeed=8.3, model=None):
+def uett_operating_point(
+    airspeed: float = 8.3, model: Model | None = None
+) -> tuple[Model, Environment, TrimResult]:
     """``(model, env, trim result)`` of the UETT in level flight at 67 m.
 
     The paper does not state its trim speed; 8.3 m/s is the speed its surge eigenvalue implies
@@ -55,7 +65,7 @@ def uett_operating_point(airspeed=8.3, model=None):
     return model, env, op
 
 
-def _implied(name, paper, model, op):
+def _implied(name: str, paper: complex, model: Model, op: TrimResult) -> str:
     """What the paper's eigenvalue needs of the parameters it does not give (text)."""
     W = float(model.mass) * 9.8
     BG = float(model.r_g[2] - model.r_b[2])
@@ -86,7 +96,9 @@ def _implied(name, paper, model, op):
     return f"a sideslip damping Y_v = {-paper.real * m_y:.1f} N s/m (with m_y = {m_y:.1f} kg)"
 
 
-def uett_mode_comparison(airspeed=8.3, point=None):
+def uett_mode_comparison(
+    airspeed: float = 8.3, point: tuple[Model, Environment, TrimResult] | None = None
+) -> pd.DataFrame:
     """A DataFrame: mode, paper eigenvalue, ours, differences [%], implied parameter.
 
     Differences are in the real part and, for oscillatory modes, in the natural frequency,

@@ -20,11 +20,20 @@ checked (and shown by the report):
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
 from airshipsim.papers.cases.seed002 import uett_operating_point
+
+if TYPE_CHECKING:
+    from airshipsim.analysis import TrimResult
+    from airshipsim.analysis.trim_variables import TrimVariable
+    from airshipsim.core.model import Model
+    from airshipsim.environment import Environment
+    from airshipsim.sim.trajectory import Trajectory
 
 __all__ = [
     "Response",
@@ -54,16 +63,21 @@ RESPONSES = {
 }
 
 
-def _gains(model, group):
+def _gains(model: Model, group: str) -> np.ndarray:
     from airshipsim.analysis.trim_variables import default_trim_variables, surface_trim_groups
 
-    for v in (*default_trim_variables(model), *surface_trim_groups(model)):
+    # no "beta" (a str) among the default variables but in a turn
+    for v in cast(
+        "tuple[TrimVariable, ...]", (*default_trim_variables(model), *surface_trim_groups(model))
+    ):
         if v.name == group:
             return np.array([v.members.get(n, 0.0) for n in model.input_names])
     raise ValueError(f"uett: no input group {group!r}")
 
 
-def uett_input_response(name, point=None, dt=0.01):
+def uett_input_response(
+    name: str, point: tuple[Model, Environment, TrimResult] | None = None, dt: float = 0.01
+) -> tuple[Trajectory, tuple[Model, Environment, TrimResult], Response]:
     """``(trajectory, point, Response)`` of the UETT for the input ``name`` of ``RESPONSES``;
     ``point`` is ``uett_operating_point()`` (computed if not given: pass it on to share one
     trim between the responses)."""
@@ -86,7 +100,9 @@ def uett_input_response(name, point=None, dt=0.01):
     return traj, point, spec
 
 
-def response_metrics(name, traj, point, spec):
+def response_metrics(
+    name: str, traj: Trajectory, point: tuple[Model, Environment, TrimResult], spec: Response
+) -> dict[str, float]:
     """The numbers that carry each fact (angles in deg, rates in deg/s, times in s)."""
     t = traj.time
     theta, psi, phi, r = (np.degrees(traj[c]) for c in ("theta", "psi", "phi", "r"))
@@ -120,7 +136,9 @@ def response_metrics(name, traj, point, spec):
     }
 
 
-def linear_response(name, point, t):
+def linear_response(
+    name: str, point: tuple[Model, Environment, TrimResult], t: np.ndarray
+) -> dict[str, np.ndarray]:
     """The same input through the Euler-form linearization at the trim ``point``:
     ``{state: deviation}`` [SI] at the times ``t`` (a second method for small inputs)."""
     from airshipsim.analysis import linearize
@@ -131,4 +149,4 @@ def linear_response(name, point, t):
     on = (t >= spec.start) & (t < spec.start + spec.length)
     U = on[:, None] * (spec.amount * _gains(model, spec.group))[None, :]
     z, _ = lin.simulate(t - t[0], u=U)
-    return {n: z[:, i] for i, n in enumerate(lin.state_names)}
+    return {n: z[:, i] for i, n in enumerate(cast("Sequence[str]", lin.state_names))}

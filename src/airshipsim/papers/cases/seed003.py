@@ -22,8 +22,16 @@ hover is an equilibrium (trim is a snapshot of the mass).
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from airshipsim.analysis import TrimResult
+    from airshipsim.core.model import Model
+    from airshipsim.sim.trajectory import Trajectory
+    from airshipsim.vehicle import VehicleSpec
 
 __all__ = [
     "HOVER_ALTITUDE",
@@ -40,7 +48,7 @@ ROTOR_KF = 0.01571  # [N/(rad/s)^2], rotor thrust coefficient (docs/presets.md)
 ROTORS = ("front", "left", "back", "right")
 
 
-def mc500_steady_spec():
+def mc500_steady_spec() -> VehicleSpec:
     """The ``mc500`` preset with no fuel burn and no helium leak."""
     from airshipsim.vehicle import load_vehicle
 
@@ -48,11 +56,11 @@ def mc500_steady_spec():
     return dataclasses.replace(
         spec,
         tanks=(dataclasses.replace(spec.tanks[0], burn_rate=0.0),),
-        pressure=dataclasses.replace(spec.pressure, helium_leak_rate=0.0),
+        pressure=dataclasses.replace(spec.pressure, helium_leak_rate=0.0),  # type: ignore[type-var]
     )
 
 
-def mc500_hover(altitude=HOVER_ALTITUDE):
+def mc500_hover(altitude: float = HOVER_ALTITUDE) -> tuple[Model, TrimResult, dict[str, Any]]:
     """``(model, trim result, numbers)``: rotor speeds [rad/s], total rotor thrust and the
     excess weight [N], the front-back thrust difference and the CG's moment share [N]."""
     import jax.numpy as jnp
@@ -83,7 +91,13 @@ def mc500_hover(altitude=HOVER_ALTITUDE):
     return model, op, numbers
 
 
-def mc500_yaw_manoeuvre(delta_speed=2.0, start=1.0, duration=60.0, dt=0.05, hover=None):
+def mc500_yaw_manoeuvre(
+    delta_speed: float = 2.0,
+    start: float = 1.0,
+    duration: float = 60.0,
+    dt: float = 0.05,
+    hover: tuple[Model, TrimResult, dict[str, Any]] | None = None,
+) -> tuple[Trajectory, dict[str, float]]:
     """``(trajectory, numbers)`` of a yaw turn from the hover: front and back rotors
     ``+delta_speed``, left and right ``-delta_speed`` [rad/s] from ``start`` [s] on.
 
@@ -116,7 +130,7 @@ def mc500_yaw_manoeuvre(delta_speed=2.0, start=1.0, duration=60.0, dt=0.05, hove
     t = traj.time
     lin = linearize(model, op, env=env)
     z, _ = lin.simulate(t - t[0], u=(t >= start)[:, None] * du[None, :])
-    psi_linear = z[:, lin.state_names.index("psi")]
+    psi_linear = z[:, cast("Sequence[str]", lin.state_names).index("psi")]  # always set
     M = jnp.asarray(model.mass_matrix)
     nu = jnp.asarray(traj.states[:, 7:13])
     work = jax.vmap(lambda n: n @ coriolis_force(M, n))(nu)

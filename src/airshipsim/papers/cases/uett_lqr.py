@@ -11,9 +11,19 @@ without the autopilot.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from airshipsim.papers.cases.seed002 import uett_environment, uett_operating_point
+
+if TYPE_CHECKING:
+    from airshipsim.analysis import TrimResult
+    from airshipsim.control import ScheduledLQR
+    from airshipsim.core.model import Model
+    from airshipsim.environment import Environment
+    from airshipsim.sim.trajectory import Trajectory
 
 __all__ = ["FEEDBACK_STATES", "design_uett_lqr", "uett_gust_environment", "fly_uett_gust"]
 
@@ -25,7 +35,12 @@ _SURFACE_SCALE = 0.2  # [rad]
 _THRUST_SCALE = 5.0  # [N]
 
 
-def design_uett_lqr(airspeeds=(6.0, 8.3, 11.0), dt=0.01, air_data=None, hold=8.3):
+def design_uett_lqr(
+    airspeeds: Sequence[float] = (6.0, 8.3, 11.0),
+    dt: float = 0.01,
+    air_data: Environment | None = None,
+    hold: float = 8.3,
+) -> tuple[Model, ScheduledLQR, TrimResult]:
     """``(model, ScheduledLQR, operating point at the middle airspeed)``.
 
     ``air_data`` is the environment the controller measures its airspeed in (its air-data
@@ -73,7 +88,9 @@ def design_uett_lqr(airspeeds=(6.0, 8.3, 11.0), dt=0.01, air_data=None, hold=8.3
     return model, controller, ops[len(ops) // 2]
 
 
-def uett_gust_environment(amplitude=2.0, length=25.0, start_north=40.0):
+def uett_gust_environment(
+    amplitude: float = 2.0, length: float = 25.0, start_north: float = 40.0
+) -> Environment:
     """Seed 002's air with a frozen 1 - cos gust of ``amplitude`` [m/s] from the north-west."""
     from airshipsim.environment import DiscreteGust, Environment
 
@@ -89,7 +106,9 @@ def uett_gust_environment(amplitude=2.0, length=25.0, start_north=40.0):
     return Environment(atmosphere=base.atmosphere, gravity=base.gravity, wind=gust)
 
 
-def fly_uett_gust(controlled=True, duration=60.0, dt=0.01):
+def fly_uett_gust(
+    controlled: bool = True, duration: float = 60.0, dt: float = 0.01
+) -> tuple[Trajectory, TrimResult]:
     """``(trajectory, operating point)`` of the UETT flying north through the gust."""
     from airshipsim.sim.simulate import simulate
 

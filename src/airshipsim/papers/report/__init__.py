@@ -9,6 +9,9 @@ from __future__ import annotations
 
 import time
 import traceback
+from collections.abc import Callable, Iterable
+from pathlib import Path
+from typing import Any
 
 from airshipsim.papers.report import seed000, seed000_more, seed001, seed002, seed003  # noqa: F401  (register the sections)
 from airshipsim.papers.report.registry import SECTIONS, Row, Section, SectionResult, section
@@ -16,7 +19,12 @@ from airshipsim.papers.report.registry import SECTIONS, Row, Section, SectionRes
 __all__ = ["SECTIONS", "Row", "Section", "SectionResult", "section", "build_report"]
 
 
-def build_report(path, fast=False, only=None, progress=None):
+def build_report(
+    path: Path | str,
+    fast: bool = False,
+    only: Iterable[str] | None = None,
+    progress: Callable[[str, int, int], None] | None = None,
+) -> list[dict[str, Any]]:
     """Run the case studies and write the HTML report to ``path`` atomically.
 
     Parameters
@@ -43,11 +51,15 @@ def build_report(path, fast=False, only=None, progress=None):
     unknown = [k for k in keys if k not in SECTIONS]
     if unknown:
         raise KeyError(f"no report section {unknown}; the sections are {list(SECTIONS)}")
+    done: list[dict[str, Any]]
+    shared: dict[str, Any]
     done, shared = [], {}
     for i, key in enumerate(keys):
         if progress is not None:
             progress(key, i, len(keys))
         start = time.perf_counter()
+        result: SectionResult | None
+        error: str | None
         result, error = None, None
         try:
             with warnings.catch_warnings():

@@ -7,6 +7,11 @@ import base64
 import html
 import platform
 import time
+from collections.abc import Iterable
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from airshipsim.papers.report.registry import Row
 
 __all__ = ["render"]
 
@@ -24,7 +29,7 @@ img { max-width: 100%; }
 _HEADER = ("quantity", "paper", "airshipsim", "difference", "what the tests check", "note")
 
 
-def _table(rows):
+def _table(rows: Iterable[Row]) -> str:
     out = ["<table><tr>" + "".join(f"<th>{h}</th>" for h in _HEADER) + "</tr>"]
     for row in rows:
         cells = row.cells()
@@ -36,7 +41,7 @@ def _table(rows):
     return "\n".join(out + ["</table>"])
 
 
-def _section(done):
+def _section(done: dict[str, Any]) -> str:
     sec = done["section"]
     parts = [
         f'<h2 id="{sec.key}">Seed {sec.seed}: {html.escape(sec.title)}</h2>',
@@ -60,7 +65,7 @@ def _section(done):
     return "\n".join(parts)
 
 
-def render(done, fast, version):
+def render(done: list[dict[str, Any]], fast: bool, version: str) -> str:
     """HTML text of the report from the list of finished sections (dicts with ``section``,
     ``result``, ``error``, ``seconds``)."""
     total = sum(d["seconds"] for d in done)

@@ -10,6 +10,10 @@ import io
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, TypeVar
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = [
     "Row",
@@ -22,8 +26,11 @@ __all__ = [
     "subplots",
 ]
 
+_Run = TypeVar("_Run", bound=Callable[..., "SectionResult"])
+_T = TypeVar("_T")
 
-def _text(value, digits=4):
+
+def _text(value: object, digits: int = 4) -> str:
     if value is None:
         return "not given"
     if isinstance(value, str):
@@ -105,13 +112,13 @@ class Section:
     run: Callable
 
 
-SECTIONS: dict = {}
+SECTIONS: dict[str, Section] = {}
 
 
-def section(key, seed, title, tests):
+def section(key: str, seed: str, title: str, tests: str) -> Callable[[_Run], _Run]:
     """Register ``run(fast, shared) -> SectionResult`` as the case study ``key``."""
 
-    def register(run):
+    def register(run: _Run) -> _Run:
         if key in SECTIONS:
             raise ValueError(f"report section {key!r} is registered twice")
         SECTIONS[key] = Section(key, seed, title, tests, run)
@@ -120,14 +127,14 @@ def section(key, seed, title, tests):
     return register
 
 
-def shared_value(shared, key, make):
+def shared_value(shared: dict[str, Any], key: str, make: Callable[[], _T]) -> _T:
     """``shared[key]``, made by ``make()`` the first time in this report run."""
     if key not in shared:
         shared[key] = make()
     return shared[key]
 
 
-def png(fig, dpi=110) -> bytes:
+def png(fig: Figure, dpi: float = 110) -> bytes:
     """A matplotlib figure as PNG bytes (the figure is closed)."""
     import matplotlib.pyplot as plt
 
@@ -137,7 +144,7 @@ def png(fig, dpi=110) -> bytes:
     return buffer.getvalue()
 
 
-def subplots(*args, **kwargs):
+def subplots(*args: Any, **kwargs: Any) -> tuple[Figure, Any]:
     """``matplotlib.pyplot.subplots`` on the file-only Agg backend."""
     import matplotlib
 

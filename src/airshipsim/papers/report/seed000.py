@@ -2,17 +2,28 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 
 from airshipsim.papers.report.registry import Row, SectionResult, png, section, subplots
 
+if TYPE_CHECKING:
+    from airshipsim.analysis.estimation import FitResult
+    from airshipsim.fleet.trajectory import FleetTrajectory
+    from airshipsim.io.records import FlightRecord
+    from airshipsim.sim.trajectory import Trajectory
 
-def _fitted(record_of, fit):
+
+def _fitted(
+    record_of: Callable[[], FlightRecord], fit: Callable[[], FitResult]
+) -> tuple[FlightRecord, FitResult, Trajectory]:
     """``(record, FitResult, trajectory)``: the fit of ``micro_sphere`` to a video record and
     the fitted model flown from the record's first sample with its inputs."""
     from airshipsim.analysis.estimation import set_path
     from airshipsim.build.model import build_model
-    from airshipsim.papers.cases.seed000 import PLANAR
+    from airshipsim.papers.cases.seed000_calibration import PLANAR
     from airshipsim.sim.inputs import InputSchedule
     from airshipsim.sim.simulate import simulate
     from airshipsim.vehicle import load_vehicle
@@ -30,7 +41,9 @@ def _fitted(record_of, fit):
     return record, result, traj
 
 
-def _overlay(record, traj, channel, scale, label, title):
+def _overlay(
+    record: FlightRecord, traj: Trajectory, channel: str, scale: float, label: str, title: str
+) -> bytes:
     fig, ax = subplots(figsize=(6.5, 3.4))
     ax.plot(record.time, scale * record[channel], "ko", ms=4, label="video (paper's data)")
     ax.plot(traj.time, scale * traj[channel], "C0-", label="airshipsim, fitted")
@@ -48,8 +61,8 @@ def _overlay(record, traj, channel, scale, label, title):
     "Push test: drag coefficient C_D from the coasting sphere",
     "tests/test_estimation.py",
 )
-def push_test(fast=False, shared=None):
-    from airshipsim.papers.cases.seed000 import fit_push, push_record
+def push_test(fast: bool = False, shared: dict[str, Any] | None = None) -> SectionResult:
+    from airshipsim.papers.cases.seed000_calibration import fit_push, push_record
 
     record, result, traj = _fitted(push_record, fit_push)
     (lo, hi) = result.interval[0]
@@ -80,8 +93,8 @@ def push_test(fast=False, shared=None):
     "Spin test: thrust T_max and yaw damping C_nr from the spinning sphere",
     "tests/test_estimation.py",
 )
-def spin_test(fast=False, shared=None):
-    from airshipsim.papers.cases.seed000 import fit_spin, spin_record
+def spin_test(fast: bool = False, shared: dict[str, Any] | None = None) -> SectionResult:
+    from airshipsim.papers.cases.seed000_calibration import fit_spin, spin_record
 
     record, result, traj = _fitted(spin_record, fit_spin)
     (t_lo, t_hi), (c_lo, c_hi) = result.interval
@@ -111,7 +124,7 @@ def spin_test(fast=False, shared=None):
     return SectionResult(rows, [("psi(t): video quarter turns and the fitted model", figure)])
 
 
-def _mission_figure(fleet, waypoint, radius):
+def _mission_figure(fleet: FleetTrajectory, waypoint: tuple[float, float], radius: float) -> bytes:
     x, y, t = fleet["north"], -fleet["east"], fleet.time
     fig, (a1, a2) = subplots(2, 1, figsize=(6.5, 5.0), sharex=True)
     for i in range(x.shape[1]):
@@ -139,7 +152,7 @@ def _mission_figure(fleet, waypoint, radius):
     "Mission 1: five airships to one waypoint in a 5 m hallway, with contacts",
     "tests/test_seed000_mission.py",
 )
-def mission_1(fast=False, shared=None):
+def mission_1(fast: bool = False, shared: dict[str, Any] | None = None) -> SectionResult:
     from airshipsim.papers.cases.seed000 import MISSION1_WAYPOINT, mission1, mission_summary
 
     fleet, contacts = mission1(duration=60.0 if fast else 100.0)

@@ -2,9 +2,14 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 
 from airshipsim.papers.report.registry import Row, SectionResult, png, section, subplots
+
+if TYPE_CHECKING:
+    from airshipsim.analysis.estimation import GridResult
 
 
 @section(
@@ -13,7 +18,7 @@ from airshipsim.papers.report.registry import Row, SectionResult, png, section, 
     "Wall test: contact stiffness k and damping c from the calibration collision",
     "tests/test_calibration.py",
 )
-def wall_test(fast=False, shared=None):
+def wall_test(fast: bool = False, shared: dict[str, Any] | None = None) -> SectionResult:
     from airshipsim.papers.cases.seed000_calibration import calibrate
 
     fitted, _ = calibrate("seed000-wall", "gradient")
@@ -50,7 +55,7 @@ def wall_test(fast=False, shared=None):
     return SectionResult(rows, figures, notes)
 
 
-def _cost_figure(grid):
+def _cost_figure(grid: GridResult) -> bytes:
     fig, ax = subplots(figsize=(5.5, 4.2))
     k, c = (np.asarray(v) for v in grid.grids)
     cost = np.asarray(grid.cost)
@@ -70,7 +75,7 @@ def _cost_figure(grid):
     "Mission 2: five airships to five waypoints from x = -1 to 21 m (y chosen: docs/fleet.md)",
     "tests/test_fleet_scenarios.py",
 )
-def mission_2(fast=False, shared=None):
+def mission_2(fast: bool = False, shared: dict[str, Any] | None = None) -> SectionResult:
     from airshipsim.config.fleet import load_scenario
     from airshipsim.fleet.plots import plot_fleet_top_down
     from airshipsim.fleet.summary import contact_events, fleet_summary

@@ -3,12 +3,15 @@ hold (docs/papers 001.3)."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import Any
+
 import numpy as np
 
 from airshipsim.papers.report.registry import Row, SectionResult, png, section, subplots
 
 
-def eigen_figure(pairs, title):
+def eigen_figure(pairs: Sequence[tuple[str, complex | None, complex | None]], title: str) -> bytes:
     """Paper (crosses) and ours (circles) in the complex plane."""
     fig, ax = subplots(figsize=(7.5, 4.0))
     for k, (name, paper, ours) in enumerate(pairs):
@@ -44,7 +47,7 @@ def eigen_figure(pairs, title):
     "Linear longitudinal model: the printed A and the tri_turbofan preset",
     "tests/test_modes.py, tests/test_seed001_preset.py",
 )
-def linear_model(fast=False, shared=None):
+def linear_model(fast: bool = False, shared: dict[str, Any] | None = None) -> SectionResult:
     from airshipsim.analysis import modes
     from airshipsim.papers.cases.seed001 import (
         PAPER_EIGENVALUES,
@@ -80,7 +83,9 @@ def linear_model(fast=False, shared=None):
             ),
         )
     )
-    pairs = [(n, p, found.get(n)) for n, p in PAPER_EIGENVALUES.items()]
+    pairs: list[tuple[str, complex | None, complex | None]] = [
+        (n, p, found.get(n)) for n, p in PAPER_EIGENVALUES.items()
+    ]
     pairs.append(("preset pendulum", None, pendulum.eigenvalue))
     figure = eigen_figure(pairs, "Seed 001: longitudinal eigenvalues")
     return SectionResult(rows, [("Eigenvalues: paper (x) and airshipsim (o)", figure)])
@@ -92,7 +97,7 @@ def linear_model(fast=False, shared=None):
     "PI velocity hold (Fig. 6-7)",
     "tests/test_modes.py",
 )
-def velocity_hold(fast=False, shared=None):
+def velocity_hold(fast: bool = False, shared: dict[str, Any] | None = None) -> SectionResult:
     from airshipsim.papers.cases.seed001 import FIG7_READINGS, PAPER_B, pi_velocity_hold
 
     t, u, _, _ = pi_velocity_hold()

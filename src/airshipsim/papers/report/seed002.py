@@ -3,6 +3,8 @@ responses (docs/papers 002.3)."""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 
 from airshipsim.papers.report.registry import (
@@ -15,15 +17,21 @@ from airshipsim.papers.report.registry import (
 )
 from airshipsim.papers.report.seed001 import eigen_figure
 
+if TYPE_CHECKING:
+    from airshipsim.analysis import TrimResult
+    from airshipsim.core.model import Model
+    from airshipsim.environment import Environment
+    from airshipsim.sim.trajectory import Trajectory
 
-def _point(shared):
+
+def _point(shared: dict[str, Any] | None) -> tuple[Model, Environment, TrimResult]:
     from airshipsim.papers.cases.seed002 import uett_operating_point
 
     return shared_value({} if shared is None else shared, "uett 8.3", uett_operating_point)
 
 
 @section("seed002-trim", "002", "UETT level trim at 67 m", "tests/test_uett_modes.py")
-def uett_trim(fast=False, shared=None):
+def uett_trim(fast: bool = False, shared: dict[str, Any] | None = None) -> SectionResult:
     model, env, op = _point(shared)
     v = op.variables
     rows = [
@@ -58,7 +66,7 @@ def uett_trim(fast=False, shared=None):
     "UETT modes beside the paper's eigenvalue table",
     "tests/test_uett_modes.py",
 )
-def uett_modes(fast=False, shared=None):
+def uett_modes(fast: bool = False, shared: dict[str, Any] | None = None) -> SectionResult:
     from airshipsim.papers.cases.seed002 import uett_mode_comparison
 
     table = uett_mode_comparison(point=_point(shared))
@@ -105,7 +113,7 @@ _FACTS = {
 }
 
 
-def _response_figure(traj, linear, title):
+def _response_figure(traj: Trajectory, linear: dict[str, np.ndarray], title: str) -> bytes:
     fig, axes = subplots(4, 1, figsize=(6.5, 7.0), sharex=True)
     for ax, c, unit in zip(
         axes, ("theta", "phi", "psi", "r"), ("deg", "deg", "deg", "deg/s"), strict=True
@@ -126,7 +134,7 @@ def _response_figure(traj, linear, title):
     "UETT responses to an elevator pulse, a rudder input and a thrust step",
     "tests/test_seed002_responses.py",
 )
-def uett_responses(fast=False, shared=None):
+def uett_responses(fast: bool = False, shared: dict[str, Any] | None = None) -> SectionResult:
     from airshipsim.papers.cases.seed002_responses import (
         RESPONSES,
         linear_response,
@@ -147,8 +155,8 @@ def uett_responses(fast=False, shared=None):
         amount = spec.amount if spec.group == "thrust" else np.degrees(spec.amount)
         unit = "N per thruster" if spec.group == "thrust" else "deg"
         notes.append(f"{name}: {spec.group} +{amount:g} {unit} from {spec.start:g} s, {length}.")
-        linear = linear_response(name, point, traj.time)
-        figures.append((name, _response_figure(traj, linear, f"UETT: {name}")))
+        linearized = linear_response(name, point, traj.time)
+        figures.append((name, _response_figure(traj, linearized, f"UETT: {name}")))
     notes.append(
         "The paper's input amplitudes and durations were lost (002.3): these are assumed, and "
         "the paper's facts are qualitative."

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 
 from airshipsim.papers.report.registry import (
@@ -13,15 +15,19 @@ from airshipsim.papers.report.registry import (
     subplots,
 )
 
+if TYPE_CHECKING:
+    from airshipsim.analysis import TrimResult
+    from airshipsim.core.model import Model
 
-def _hover(shared):
+
+def _hover(shared: dict[str, Any] | None) -> tuple[Model, TrimResult, dict[str, Any]]:
     from airshipsim.papers.cases.seed003 import mc500_hover
 
     return shared_value({} if shared is None else shared, "mc500 hover", mc500_hover)
 
 
 @section("seed003-hover", "003", "MC500 hover at 1000 m on four rotors", "tests/test_seed003.py")
-def hover(fast=False, shared=None):
+def hover(fast: bool = False, shared: dict[str, Any] | None = None) -> SectionResult:
     _, op, n = _hover(shared)
     rows = [
         Row(
@@ -62,7 +68,7 @@ def hover(fast=False, shared=None):
     "MC500 rotor yaw manoeuvre from the hover",
     "tests/test_seed003.py",
 )
-def manoeuvre(fast=False, shared=None):
+def manoeuvre(fast: bool = False, shared: dict[str, Any] | None = None) -> SectionResult:
     from airshipsim.papers.cases.seed003 import mc500_yaw_manoeuvre
     from airshipsim.viz.animation import plot_trajectory_3d
     from airshipsim.viz.plots import plot_trajectory
