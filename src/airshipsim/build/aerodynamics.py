@@ -5,8 +5,12 @@ Several tables are summed (e.g. ``hull_fin`` plus a table correction).
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
+import equinox as eqx
+import jax
 import jax.numpy as jnp
 import numpy as np
 
@@ -17,17 +21,18 @@ from airshipsim.forces.aerodynamics.polynomial import PolynomialAero
 from airshipsim.forces.aerodynamics.sphere import SphereAero, sphere_drag_curve
 from airshipsim.forces.aerodynamics.tables import TableAero
 from airshipsim.forces.drag import QuadraticDrag
+from airshipsim.vehicle.aero_spec import SIMPLE_MODELS
 from airshipsim.vehicle.validation import SpecError
 
 if TYPE_CHECKING:
-    import equinox as eqx
     import numpy.typing as npt
 
     from airshipsim.vehicle.spec import VehicleSpec
 
-__all__ = ["aerodynamic_modules"]
+__all__ = ["AERODYNAMIC_BUILDERS", "aerodynamic_modules"]
 
 _CONTROLS = ("elevator", "rudder", "aileron")
+_Built = tuple[list[eqx.Module], tuple[str, ...]]
 
 
 def _simple_module(spec, table, r_ref, names):
@@ -80,6 +85,65 @@ def _polynomial_names(tables):
     return iter(names)
 
 
+@dataclass(frozen=True)
+class _Context:
+    """What every aerodynamic builder may read besides its own table."""
+
+    spec: VehicleSpec
+    origin: np.ndarray  # (3,) datum position of the body origin [m]
+    centre: np.ndarray  # (3,) datum position of the centre of volume [m]
+    M_A: npt.ArrayLike  # (6, 6) added mass about the origin
+    polynomial_names: Iterator[str]
+
+
+def _reference_point(context: _Context, table: Any) -> jax.Array:
+    """Lever arm of the table's reference point (its ``point``, else the centre) [m]."""
+    point = np.asarray(table.point) if table.point is not None else context.centre
+    return jnp.asarray(point - context.origin)
+
+
+def _constant_drag(context: _Context, table: Any, names: tuple[str, ...]) -> _Built:
+    drag = QuadraticDrag(
+        reference_area=jnp.asarray(table.reference_area),
+        drag_coefficient=jnp.asarray(table.drag_coefficient),
+        r_point=_reference_point(context, table),
+    )
+    return [drag], names
+
+
+def _polynomial(context: _Context, table: Any, names: tuple[str, ...]) -> _Built:
+    r_ref = _reference_point(context, table)
+    return [_polynomial_module(table, r_ref, next(context.polynomial_names))], names
+
+
+def _hull_fin(context: _Context, table: Any, names: tuple[str, ...]) -> _Built:
+    parts, surface_names = hull_fin_modules(
+        context.spec, table, context.origin, context.M_A, len(names)
+    )
+    return list(parts), names + surface_names
+
+
+def _simple(context: _Context, table: Any, names: tuple[str, ...]) -> _Built:
+    try:
+        module, names = _simple_module(context.spec, table, _reference_point(context, table), names)
+    except (TypeError, ValueError) as exc:
+        if isinstance(exc, SpecError):
+            raise
+        raise SpecError("aerodynamics", "parameters", f"{table.model}: {exc}") from None
+    return [module], names
+
+
+#: The builder of each ``[[aerodynamics]] model = ...`` name: ``(context, table, input names
+#: so far) -> (force modules, input names after them)``. The same names as
+#: ``vehicle.spec.AERODYNAMIC_MODELS``, which maps each to the dataclass of its table.
+AERODYNAMIC_BUILDERS: dict[str, Callable[[_Context, Any, tuple[str, ...]], _Built]] = {
+    "constant_drag": _constant_drag,
+    "polynomial": _polynomial,
+    "hull_fin": _hull_fin,
+    **dict.fromkeys(SIMPLE_MODELS, _simple),
+}
+
+
 def aerodynamic_modules(
     spec: VehicleSpec, origin: np.ndarray, centre: np.ndarray, M_A: npt.ArrayLike
 ) -> tuple[list[eqx.Module], tuple[str, ...]]:
@@ -97,36 +161,10 @@ def aerodynamic_modules(
     modules : list of force models
     input_names : tuple of the inputs they read (control surfaces)
     """
-    modules: list[eqx.Module]
-    names: tuple[str, ...]
-    modules, names = [], ()
-    polynomial_names = _polynomial_names(spec.aerodynamics)
+    context = _Context(spec, origin, centre, M_A, _polynomial_names(spec.aerodynamics))
+    modules: list[eqx.Module] = []
+    names: tuple[str, ...] = ()
     for table in spec.aerodynamics:
-        if table.model == "constant_drag":
-            point = np.asarray(table.point) if table.point is not None else centre
-            modules.append(
-                QuadraticDrag(
-                    reference_area=jnp.asarray(table.reference_area),
-                    drag_coefficient=jnp.asarray(table.drag_coefficient),
-                    r_point=jnp.asarray(point - origin),
-                )
-            )
-        elif table.model == "polynomial":
-            point = np.asarray(table.point) if table.point is not None else centre
-            modules.append(
-                _polynomial_module(table, jnp.asarray(point - origin), next(polynomial_names))
-            )
-        elif table.model == "hull_fin":
-            parts, surface_names = hull_fin_modules(spec, table, origin, M_A, len(names))
-            modules.extend(parts)
-            names = names + surface_names
-        else:
-            point = np.asarray(table.point) if table.point is not None else centre
-            try:
-                module, names = _simple_module(spec, table, jnp.asarray(point - origin), names)
-            except (TypeError, ValueError) as exc:
-                if isinstance(exc, SpecError):
-                    raise
-                raise SpecError("aerodynamics", "parameters", f"{table.model}: {exc}") from None
-            modules.append(module)
+        built, names = AERODYNAMIC_BUILDERS[table.model](context, table, names)
+        modules.extend(built)
     return modules, names

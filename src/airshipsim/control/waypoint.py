@@ -242,5 +242,6 @@ class WaypointPD(Controller):
         state = jnp.where(dot(offset, offset) < self.radius**2, (state + 1) % count, state)
         heading = body_x_heading(x[RIGID_BODY_LAYOUT.slice("q_nb")])
         left, right = self._thrusts(position, heading, nu[0], nu[5], self.waypoints[state])
-        u = jnp.zeros(self.n_inputs).at[self.indices[0]].set(left)
-        return state, u.at[self.indices[1]].set(right)
+        given = {self.indices[0]: left, self.indices[1]: right}
+        zero = jnp.zeros(())
+        return state, jnp.stack([given.get(i, zero) for i in range(self.n_inputs)])

@@ -173,9 +173,13 @@ def planar_accelerations(M: Float[Array, "6 6"], tau: Float[Array, " 6"]) -> Flo
     jax.Array, shape (6,)
         ``[u_dot, v_dot, 0, 0, 0, r_dot]`` [m/s^2, rad/s^2].
     """
-    P = np.asarray(PLANAR_DOF)
-    a = solve_3x3(M[np.ix_(P, P)], tau[P])
-    return jnp.zeros(6, dtype=a.dtype).at[P].set(a)
+    # Static element reads and a stack (no gather or scatter): the same numbers, and a
+    # program ``lanes`` runs element by element.
+    M_PP = jnp.stack([jnp.stack([M[i, j] for j in PLANAR_DOF]) for i in PLANAR_DOF])
+    a = solve_3x3(M_PP, jnp.stack([tau[i] for i in PLANAR_DOF]))
+    full = dict(zip(PLANAR_DOF, a, strict=True))
+    zero = jnp.zeros((), dtype=a.dtype)
+    return jnp.stack([full.get(i, zero) for i in range(6)])
 
 
 def solve_3x3(A: Float[Array, "3 3"], b: Float[Array, " 3"]) -> Float[Array, " 3"]:

@@ -63,7 +63,7 @@ def normalize_quaternion(x: Float[Array, " n_x"], model: Model) -> Float[Array, 
     """``x`` with its attitude quaternion scaled to unit norm (after every step)."""
     sl = model.layout.slice("q_nb")
     q = x[sl]
-    return x.at[sl].set(q / jnp.sqrt(dot(q, q)))
+    return jnp.concatenate([x[: sl.start], q / jnp.sqrt(dot(q, q)), x[sl.stop :]])
 
 
 def rk4(

@@ -28,6 +28,7 @@ from airshipsim.forces.broad_phase import (
 )
 from airshipsim.forces.contact import ContactParameters, contact_wrenches, wall_candidates
 from airshipsim.forces.contact_geometry import CollisionShapes, Walls, as_dcm, world_centres
+from airshipsim.lanes import resolve_batching
 
 if TYPE_CHECKING:
     from jaxtyping import Array, Bool, Float
@@ -66,7 +67,8 @@ class FleetContacts(eqx.Module):
     overflows its ``max_per_cell``, a list its slots, or a sphere moves by ``skin / 2`` within
     a step, the wrenches are NaN, so the run stops as diverged instead of losing contacts
     silently, and ``check(fleet)`` names the first saved time at which a cell or a list
-    overflowed.
+    overflowed. ``batching`` (``"auto"``, ``"vmap"`` or ``"lanes"``, ``airshipsim.lanes``)
+    says how the pair and wall wrenches are batched.
     """
 
     shapes: CollisionShapes
@@ -79,6 +81,7 @@ class FleetContacts(eqx.Module):
     max_pairs: int = eqx.field(static=True)
     max_wall_pairs: int = eqx.field(static=True)
     planar: bool = eqx.field(static=True)
+    batching: str = eqx.field(static=True)
 
     def __init__(
         self,
@@ -92,6 +95,7 @@ class FleetContacts(eqx.Module):
         max_pairs: int | None = None,
         max_wall_pairs: int | None = None,
         planar: bool = False,
+        batching: str = "auto",
     ):
         if broad_phase not in BROAD_PHASES:
             raise ValueError(f"broad_phase must be one of {BROAD_PHASES}, got {broad_phase!r}")
@@ -108,6 +112,7 @@ class FleetContacts(eqx.Module):
         self.max_pairs = n_spheres if max_pairs is None else int(max_pairs)
         self.max_wall_pairs = n_spheres if max_wall_pairs is None else int(max_wall_pairs)
         self.planar = bool(planar)
+        self.batching = resolve_batching(batching)
 
     def _centres(self, X: Float[Array, "N n_x"]) -> jax.Array:
         return world_centres(X[:, 0:3], as_dcm(X[:, 3:7]), self.shapes)
@@ -152,7 +157,10 @@ class FleetContacts(eqx.Module):
         """``(N, 6)`` contact wrenches [N, N m]; ``prepared`` from ``prepare`` at step start."""
         p_n, q_nb, nu = X[:, 0:3], X[:, 3:7], X[:, 7:13]
         if self.pairs is not None:
-            return contact_wrenches(p_n, q_nb, nu, self.shapes, self.walls, self.params, self.pairs)
+            return contact_wrenches(
+                p_n, q_nb, nu, self.shapes, self.walls, self.params, self.pairs,
+                batching=self.batching,
+            )  # fmt: skip
         walled = None
         if self.broad_phase == "grid":
             pairs, overflow = grid_pairs(
@@ -167,7 +175,9 @@ class FleetContacts(eqx.Module):
             with jax.named_scope("skin_check"):
                 moved = moved_beyond(self._centres(X), c_ref, radii, 0.5 * self.skin)
             overflow = overflow | moved
-        tau = contact_wrenches(p_n, q_nb, nu, self.shapes, self.walls, self.params, pairs, walled)
+        tau = contact_wrenches(
+            p_n, q_nb, nu, self.shapes, self.walls, self.params, pairs, walled, self.batching
+        )
         return jnp.where(overflow, jnp.nan, tau)
 
     def check(self, fleet: FleetTrajectory) -> None:

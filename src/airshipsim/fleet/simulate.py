@@ -39,7 +39,7 @@ from airshipsim.core.dynamics import derivatives, require_planar
 from airshipsim.core.integrators import LoopState, normalize_quaternion, rk4
 from airshipsim.environment.environment import Environment
 from airshipsim.fleet.trajectory import FleetTrajectory
-from airshipsim.lanes import lane_vmap
+from airshipsim.lanes import batch_map, resolve_batching
 from airshipsim.sim.batch import stack_models, stack_trees
 from airshipsim.sim.inputs import InitialState
 from airshipsim.sim.simulate import SimulationDivergedWarning, as_model, run_status, step_count
@@ -68,6 +68,7 @@ def fleet_derivatives(
     *,
     batched: bool = False,
     frozen: Float[Array, "N n_x"] | None = None,
+    batching: str = "auto",
 ) -> Float[Array, "N n_x"]:
     """``(N, n_x)`` state derivatives of a fleet: per-vehicle ``derivatives`` + interaction.
 
@@ -111,7 +112,7 @@ def fleet_derivatives(
 
     axes = (0, 0, 0 if batched else None, None if tau is None else 0)
     with jax.named_scope("vehicle_dynamics"):  # phase names: bench/profile_fleet.py
-        return lane_vmap(one, in_axes=axes)(X, U, params, tau)
+        return batch_map(one, in_axes=axes, batching=batching)(X, U, params, tau)
 
 
 class _ConstantInputs(eqx.Module):
@@ -129,6 +130,7 @@ class _FleetSettings:
     coupling: str
     batched_model: bool
     batched_controller: bool
+    batching: str
 
 
 @eqx.filter_jit
@@ -139,8 +141,10 @@ def _fleet_loop(X0, model, env, t0, dt, inputs, controller, interaction, setting
         c_params, c_static = eqx.partition(controller, eqx.is_array)
         c_axis = 0 if settings.batched_controller else None
         c_init = jax.vmap(lambda p, x: eqx.combine(p, c_static).init(x), in_axes=(c_axis, 0))
-        c_step = lane_vmap(
-            lambda p, c, t, x: eqx.combine(p, c_static).step(c, t, x), in_axes=(c_axis, 0, None, 0)
+        c_step = batch_map(
+            lambda p, c, t, x: eqx.combine(p, c_static).step(c, t, x),
+            in_axes=(c_axis, 0, None, 0),
+            batching=settings.batching,
         )
         C0 = c_init(c_params, X0)
     else:
@@ -170,7 +174,7 @@ def _fleet_loop(X0, model, env, t0, dt, inputs, controller, interaction, setting
             stage_interaction = lambda tt, XX: interaction(tt, XX, P)
         f = lambda tt, XX: fleet_derivatives(
             tt, XX, U, model, env, stage_interaction, batched=settings.batched_model,
-            frozen=frozen,
+            frozen=frozen, batching=settings.batching,
         )  # fmt: skip
         return (normalize(rk4(f, t, X, dt)), C, U, P), U
 
@@ -258,6 +262,7 @@ def simulate_fleet(
     coupling: str = "synchronous",
     t0: float = 0.0,
     divergence_limit: float = 1e8,
+    batching: str = "auto",
 ) -> FleetTrajectory:
     """Simulate N vehicles together: synchronous RK4 in one compiled ``lax.scan``.
 
@@ -297,6 +302,10 @@ def simulate_fleet(
         Start time [s].
     divergence_limit : float
         As in ``simulate``; the first vehicle beyond it stops the record.
+    batching : {"auto", "vmap", "lanes"}
+        How the per-vehicle dynamics and controllers are batched (``airshipsim.lanes``):
+        ``"auto"`` is lanes on a CPU and ``jax.vmap`` elsewhere; the results agree to
+        rounding.
 
     Returns
     -------
@@ -306,6 +315,7 @@ def simulate_fleet(
     """
     if coupling not in COUPLINGS:
         raise ValueError(f"coupling must be one of {COUPLINGS}, got {coupling!r}")
+    batching = resolve_batching(batching)
     model, models, batched_model = _models(models_or_model)
     template = models[0] if models else model
     if initial_states is None:
@@ -321,7 +331,7 @@ def simulate_fleet(
         raise TypeError("interaction must be a callable (t, X) -> (N, 6)")
     settings = _FleetSettings(
         n_steps // save_every, save_every, control_every, coupling, batched_model,
-        batched_controller,
+        batched_controller, batching,
     )  # fmt: skip
     env = env if env is not None else Environment()
     Xs, Us = _fleet_loop(

@@ -75,7 +75,7 @@ from airshipsim.forces.contact_geometry import (
 )
 from airshipsim.forces.context import FlightState
 from airshipsim.frames import dot, matvec
-from airshipsim.lanes import lane_vmap
+from airshipsim.lanes import batch_map
 
 if TYPE_CHECKING:
     from jax.typing import ArrayLike
@@ -260,6 +260,7 @@ def _listed_wall_wrenches(
     centres: Float[Array, "M 3"],
     radii: Float[Array, " M"],
     kin: Float[Array, "M 9"],
+    batching: str = "auto",
 ) -> Float[Array, "M 6"]:
     """(M, 6) NED wall wrenches per sphere from the listed (sphere, primitive) pairs only."""
     sphere, prim, valid = listed
@@ -268,7 +269,7 @@ def _listed_wall_wrenches(
     one = lambda i, k: _wall_wrench(
         params, geometry, tuple(a[k] for a in primitives), centres[i], radii[i], kin[i]
     )
-    w = lane_vmap(one)(sphere, prim)
+    w = batch_map(one, batching=batching)(sphere, prim)
     return jnp.zeros((centres.shape[0], 6)).at[sphere].add(jnp.where(valid[:, None], w, 0.0))
 
 
@@ -344,6 +345,7 @@ def contact_wrenches(
     params: ContactParameters,
     pairs: SpherePairs | None = None,
     wall_pairs: Sequence[_Listed] | None = None,
+    batching: str = "auto",
 ) -> Float[Array, "N 6"]:
     """Total contact wrench on each of N vehicles, body axes, about each body origin.
 
@@ -379,14 +381,14 @@ def contact_wrenches(
         centres = world_centres(p_n, R, shapes)
         kin = _kinematics(p_n, R, nu)
     with jax.named_scope("pair_contacts"):
-        w_i, w_j = lane_vmap(lambda i, j: _pair_wrenches(params, i, j, centres, radii, veh, kin))(
-            pairs.i, pairs.j
-        )
+        w_i, w_j = batch_map(
+            lambda i, j: _pair_wrenches(params, i, j, centres, radii, veh, kin), batching=batching
+        )(pairs.i, pairs.j)
         keep = pairs.valid[:, None]
         out = jnp.zeros((n_veh, 6))  # NED wrenches about each origin
         out = out.at[veh[pairs.i]].add(jnp.where(keep, w_i, 0.0))
         out = out.at[veh[pairs.j]].add(jnp.where(keep, w_j, 0.0))
-    out = _add_wall_wrenches(out, walls, params, wall_pairs, centres, radii, veh, kin)
+    out = _add_wall_wrenches(out, walls, params, wall_pairs, centres, radii, veh, kin, batching)
     with jax.named_scope("contact_to_body"):
         to_body = jax.vmap(
             lambda R_i, w: jnp.concatenate([matvec(R_i.T, w[:3]), matvec(R_i.T, w[3:])])
@@ -404,6 +406,7 @@ def _add_wall_wrenches(
     radii: Float[Array, " M"],
     veh: jax.Array,
     kin: Float[Array, "N 9"],
+    batching: str = "auto",
 ) -> Float[Array, "N 6"]:
     """``out`` (N, 6) NED wrenches plus those of every sphere against ``walls`` (or None)."""
     if walls is None:
@@ -416,7 +419,7 @@ def _add_wall_wrenches(
         )
     else:
         per_sphere = sum(
-            _listed_wall_wrenches(params, geometry, prims, listed, centres, radii, kin_s)
+            _listed_wall_wrenches(params, geometry, prims, listed, centres, radii, kin_s, batching)
             for (geometry, prims), listed in zip(_wall_kinds(walls), wall_pairs, strict=True)
         )
     per_sphere = jnp.where((radii > 0.0)[:, None], per_sphere, 0.0)

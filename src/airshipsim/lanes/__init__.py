@@ -13,7 +13,13 @@ equal ``jax.vmap``'s up to the order of summation in ``dot_general`` and reducti
 Same call as ``jax.vmap(f, in_axes)(*args)`` with ``out_axes=0``; ``in_axes`` is ``0`` or
 ``None`` per positional argument (applied to all its leaves). It composes with ``jit``
 (trace inside it). Primitives without a lane rule fall back to ``jax.vmap`` of that
-primitive (``interpret`` notes): a different program never gives a different answer.
+primitive (``interpret`` notes): a different program never gives a different answer. Inside
+``with strict():`` a fallback is an error instead (``LaneFallbackError``), which the tests use
+to show that the fleet and Gymnasium hot paths need none.
+
+``batch_map(f, in_axes, batching=...)`` is the choice the rest of the package offers its
+users: ``"vmap"`` (XLA's own batching), ``"lanes"`` (``lane_vmap``) or ``"auto"`` (lanes on a
+CPU, where they are faster, vmap on an accelerator, where XLA's wide kernels are).
 """
 
 from __future__ import annotations
@@ -25,12 +31,49 @@ import jax
 import numpy as np
 
 from airshipsim.lanes.graph import emit
-from airshipsim.lanes.interpret import Context, Lanes, Stacked, run_jaxpr
+from airshipsim.lanes.interpret import (
+    Context,
+    LaneFallbackError,
+    Lanes,
+    Stacked,
+    run_jaxpr,
+    strict,
+)
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Sequence
 
-__all__ = ["lane_vmap"]
+__all__ = ["BATCHING", "LaneFallbackError", "batch_map", "lane_vmap", "resolve_batching", "strict"]
+
+#: The batching choices of ``batch_map`` (and of ``simulate_fleet``, ``FleetContacts`` and
+#: ``AirshipVectorEnv``, which pass theirs on).
+BATCHING = ("auto", "vmap", "lanes")
+
+
+def resolve_batching(batching: str) -> str:
+    """``"vmap"`` or ``"lanes"`` for a choice of ``BATCHING``: ``"auto"`` is lanes on a CPU."""
+    if batching not in BATCHING:
+        raise ValueError(f"batching must be one of {BATCHING}, got {batching!r}")
+    if batching == "auto":
+        return "lanes" if jax.default_backend() == "cpu" else "vmap"
+    return batching
+
+
+def batch_map(
+    f: Callable[..., Any],
+    in_axes: int | None | Sequence[int | None] = 0,
+    *,
+    batching: str = "auto",
+    **options: Any,
+) -> Callable[..., Any]:
+    """``jax.vmap(f, in_axes)`` computed the way ``batching`` says (``BATCHING``).
+
+    ``options`` go to ``lane_vmap`` when lanes are chosen. The results are the same either way
+    up to rounding (the order of summation in reductions).
+    """
+    if resolve_batching(batching) == "vmap":
+        return jax.vmap(f, in_axes=in_axes if isinstance(in_axes, int | None) else tuple(in_axes))
+    return lane_vmap(f, in_axes, **options)
 
 
 def lane_vmap(

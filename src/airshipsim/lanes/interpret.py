@@ -14,6 +14,9 @@ result is always that of ``vmap`` (the fallback is only slower).
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
+from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
 
 import jax
@@ -31,7 +34,7 @@ if TYPE_CHECKING:
 
     from jax.typing import DTypeLike
 
-__all__ = ["Lanes", "Stacked", "Context", "run_jaxpr"]
+__all__ = ["Lanes", "Stacked", "Context", "LaneFallbackError", "run_jaxpr", "strict"]
 
 ELEMENTWISE = frozenset(
     """add add_any sub mul div neg abs sign sqrt rsqrt cbrt exp exp2 log log1p expm1 sin cos
@@ -198,6 +201,26 @@ def _reduce(ctx, prim, a, axes, dtype):
     return out
 
 
+def _argmax(ctx, a, axis, index_dtype):
+    """``argmax`` of booleans or integers along ``axis``: the first index of the largest, by a
+    left-to-right pass (no NaN to order); ``None`` for an empty axis."""
+    if a.shape[axis] == 0:
+        return None
+    t = np.moveaxis(a, axis, -1)
+    out = np.empty(t.shape[:-1], dtype=object)
+    for idx in np.ndindex(*out.shape):
+        row = t[idx]
+        best, where = row[0], np.asarray(0, index_dtype)
+        for k in range(1, row.shape[0]):
+            better = _scalar(ctx, lax.gt_p, {}, [row[k], best], np.bool_)
+            best = _scalar(ctx, lax.select_n_p, {}, [better, best, row[k]], row[k].dtype
+                           if hasattr(row[k], "dtype") else np.asarray(row[k]).dtype)  # fmt: skip
+            where = _scalar(ctx, lax.select_n_p, {}, [better, where, np.asarray(k, index_dtype)],
+                            index_dtype)  # fmt: skip
+        out[idx] = where
+    return out
+
+
 def _dot_general(ctx, a, b, params, dtype):
     (lc, rc), (lb, rb) = params["dimension_numbers"]
     lf = [d for d in range(a.ndim) if d not in lc and d not in lb]
@@ -299,6 +322,9 @@ def _apply(ctx, eqn, ins):
     if any(isinstance(a, Stacked) for a in ins):
         return _fallback(ctx, eqn, ins)
     dtype = eqn.outvars[0].aval.dtype
+    if name == "dynamic_slice" and _batched(ins[0]):
+        out = _batched_dynamic_slice(ctx, eqn, [_objects(a) for a in ins], dtype)
+        return _fallback(ctx, eqn, ins) if out is None else Lanes(out)
     if name in ("dynamic_slice", "gather") and not _batched(ins[0]):
         # an unbatched table read at batched indices: only the indices are split into
         # elements (splitting a traced table of a 10,000-vehicle fleet took minutes)
@@ -307,6 +333,9 @@ def _apply(ctx, eqn, ins):
     objs = [_objects(a) for a in ins]
     if name in ELEMENTWISE:
         return Lanes(_elementwise(ctx, prim, params, objs, dtype))
+    if name == "argmax" and np.dtype(eqn.invars[0].aval.dtype).kind in "biu":
+        out = _argmax(ctx, objs[0], params["axes"][0], dtype)
+        return _fallback(ctx, eqn, ins) if out is None else Lanes(out)
     if name in REDUCTIONS:
         out = _reduce(ctx, REDUCTIONS[name], objs[0], tuple(params["axes"]), dtype)
         return _fallback(ctx, eqn, ins) if out is None else Lanes(out)
@@ -318,6 +347,41 @@ def _apply(ctx, eqn, ins):
     if out is None:
         return _fallback(ctx, eqn, ins)
     return [Lanes(o) for o in out] if isinstance(out, list) else Lanes(out)
+
+
+MAX_SLICE_CASES = 16  # starts a batched table's dynamic_slice may select between
+
+
+def _batched_dynamic_slice(ctx, eqn, objs, dtype):
+    """A table of its own per lane (a vehicle's waypoints) read at per-lane starts: every
+    element of the slice is a ``select_n`` over the starts XLA's clamp allows, at most
+    ``MAX_SLICE_CASES`` of them (else ``None``: the fallback). The same values as the slice."""
+    table, starts = objs[0], [o[()] for o in objs[1:]]
+    sizes, shape = eqn.params["slice_sizes"], table.shape
+    counts = [dim - size + 1 for dim, size in zip(shape, sizes, strict=True)]
+    if int(np.prod(counts)) > MAX_SLICE_CASES:
+        return None
+
+    def scalar(prim, args, out_dtype, **p):
+        return _scalar(ctx, prim, p, args, out_dtype)
+
+    begin = [
+        lookup.clamped_start(scalar, start, size, dim) if count > 1 else None
+        for start, size, dim, count in zip(starts, sizes, shape, counts, strict=True)
+    ]
+
+    def pick(offset, d, index):
+        if d == len(shape):
+            return table[tuple(index)]
+        if counts[d] == 1:
+            return pick(offset, d + 1, [*index, offset[d]])
+        cases = [pick(offset, d + 1, [*index, k + offset[d]]) for k in range(counts[d])]
+        return _scalar(ctx, lax.select_n_p, {}, [begin[d], *cases], dtype)
+
+    out = np.empty(tuple(sizes), dtype=object)
+    for offset in np.ndindex(*sizes):
+        out[offset] = pick(offset, 0, [])
+    return out
 
 
 def _lookup(ctx, eqn, ins, objs, dtype):
@@ -388,9 +452,37 @@ def _cond(ctx, eqn, ins):
     return outs
 
 
+class LaneFallbackError(RuntimeError):
+    """A primitive without a lane rule met while tracing under ``strict()``."""
+
+
+_STRICT: contextvars.ContextVar[bool] = contextvars.ContextVar("lanes_strict", default=False)
+
+
+@contextlib.contextmanager
+def strict() -> Iterator[None]:
+    """Refuse every fallback to ``jax.vmap`` while tracing inside this block.
+
+    A fallback gives the same answer, only slower; under ``strict()`` the trace stops with a
+    ``LaneFallbackError`` naming the primitive instead, so that a test can show a hot path runs
+    on lane rules alone (a new JAX release renaming a primitive or a parameter is caught).
+    Only tracing is affected: code compiled before the block is not traced again.
+    """
+    token = _STRICT.set(True)
+    try:
+        yield
+    finally:
+        _STRICT.reset(token)
+
+
 def _fallback(ctx, eqn, ins):
     """``jax.vmap`` of the primitive itself on stacked operands: always right, slower."""
     prim, params = eqn.primitive, eqn.params
+    if _STRICT.get():
+        shapes = [tuple(v.aval.shape) for v in eqn.invars]
+        raise LaneFallbackError(
+            f"lanes: no lane rule for primitive {prim.name!r} (operand shapes {shapes})"
+        )
     axes, arrays = [], []
     for v, a in zip(eqn.invars, ins, strict=True):
         if _batched(a):

@@ -6,7 +6,9 @@ only the index differs. Each element of the result is one lane-wise read of
 clamping of XLA's semantics (``dynamic_slice`` always clamps the start into the operand;
 ``gather`` in modes ``clip`` and ``promise_in_bounds``, which JAX implements by clamping as
 well), once per start, and ``c`` the element's constant offset in the slice. Other modes,
-batched tables and batched operands fall back to ``jax.vmap`` (``interpret``).
+batched operands of ``gather`` fall back to ``jax.vmap`` (``interpret``); a small batched
+table read by ``dynamic_slice`` (one waypoint list per vehicle) is a select over the starts
+the clamp allows (``interpret``).
 
 Windows. When the elements of one start fill at least half of their flat span (a row of a
 table, a block of rows), they are read as one contiguous window ``flat[k : k + span]`` per
@@ -36,7 +38,7 @@ if TYPE_CHECKING:
     # ``scalar(prim, args, dtype, **params)``: one element of the program (a node or a value)
     Scalar = Callable[..., Any]
 
-__all__ = ["TAKE", "dynamic_slice", "gather"]
+__all__ = ["TAKE", "clamped_start", "dynamic_slice", "gather"]
 
 
 class _Take:
@@ -91,7 +93,7 @@ def _int32(scalar, x):
     return scalar(lax.convert_element_type_p, [x], np.int32, **params)
 
 
-def _start(scalar, index, size, dim):
+def clamped_start(scalar, index, size, dim):
     """``clamp(index, 0, dim - size)`` in the index's own type (as XLA clamps), as int32."""
     kind = _dtype(index)
     low = scalar(lax.max_p, [index, np.asarray(0, kind)], kind)
@@ -133,7 +135,9 @@ def dynamic_slice(
 ) -> np.ndarray:
     """Object array of the slice ``table[starts : starts + slice_sizes]`` per lane."""
     shape = np.shape(table)
-    begin = [_start(scalar, s, z, d) for s, z, d in zip(starts, slice_sizes, shape, strict=True)]
+    begin = [
+        clamped_start(scalar, s, z, d) for s, z, d in zip(starts, slice_sizes, shape, strict=True)
+    ]
     offsets = list(np.ndindex(*slice_sizes))
     out = np.empty(tuple(slice_sizes), dtype=object)
     for off, value in zip(offsets, _reads(scalar, jnp.ravel(table), shape, begin, offsets, dtype),
@@ -167,7 +171,7 @@ def gather(
     for batch, items in elements.items():
         starts = [np.asarray(0, np.int32)] * len(shape)
         for k, d in enumerate(dn.start_index_map):
-            starts[d] = _start(scalar, indices[batch + (k,)], sizes[d], shape[d])
+            starts[d] = clamped_start(scalar, indices[batch + (k,)], sizes[d], shape[d])
         values = _reads(scalar, flat, shape, starts, [off for _, off in items], dtype)
         for (o, _), value in zip(items, values, strict=True):
             out[o] = value

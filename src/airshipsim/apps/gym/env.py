@@ -30,7 +30,7 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 
 from airshipsim.apps.gym.task import N_OBS, Task, task_dynamics
-from airshipsim.lanes import lane_vmap
+from airshipsim.lanes import batch_map, resolve_batching
 
 if TYPE_CHECKING:
     import numpy.typing as npt
@@ -53,7 +53,7 @@ class AirshipEnv(gymnasium.Env):
         self.task = task if task is not None else Task(**task_options)
         self.dynamics = task_dynamics(self.task)
         self.observation_space, self.action_space = _spaces(self.dynamics.n_inputs)
-        self._step, self._initial, self._observe = _compiled(self.task, False)
+        self._step, self._initial, self._observe = _compiled(self.task, False, "vmap")
         # (x, target index, t, turbulence origin, steps taken)
         self._state: tuple[jax.Array, jax.Array, jax.Array, jax.Array, int] | None = None
 
@@ -83,22 +83,36 @@ class AirshipEnv(gymnasium.Env):
 
 
 class AirshipVectorEnv(VectorEnv):
-    """``num_envs`` airships on one ``Task``, stepped together in one compiled call."""
+    """``num_envs`` airships on one ``Task``, stepped together in one compiled call.
+
+    ``batching`` (``"auto"``, ``"vmap"`` or ``"lanes"``; ``airshipsim.lanes.batch_map``) says
+    how the airships' steps are batched: ``"auto"`` is lanes on a CPU, ``jax.vmap`` elsewhere.
+    """
 
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
 
-    def __init__(self, num_envs: int, task: Task | None = None, **task_options: Any):
+    def __init__(
+        self,
+        num_envs: int,
+        task: Task | None = None,
+        *,
+        batching: str = "auto",
+        **task_options: Any,
+    ):
         if not isinstance(num_envs, int) or num_envs < 1:
             raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
         self.task = task if task is not None else Task(**task_options)
         self.dynamics = task_dynamics(self.task)
         self.num_envs = num_envs
+        self.batching = resolve_batching(batching)
         self.single_observation_space, self.single_action_space = _spaces(self.dynamics.n_inputs)
         self.observation_space = gymnasium.vector.utils.batch_space(
             self.single_observation_space, num_envs
         )
         self.action_space = gymnasium.vector.utils.batch_space(self.single_action_space, num_envs)
-        self._step, self._initial, self._observe = _compiled(_kernel_task(self.task), True)
+        self._step, self._initial, self._observe = _compiled(
+            _kernel_task(self.task), True, self.batching
+        )
         # (x, target, t, origin, steps, next keys, done): each with a leading num_envs axis
         self._state: tuple[jax.Array, ...] | None = None
 
@@ -139,9 +153,9 @@ class AirshipVectorEnv(VectorEnv):
 
 
 @functools.lru_cache(maxsize=16)
-def _compiled(task, vector):
-    """``(step, initial, observe)`` compiled once per task and kind, shared by every
-    environment of that task; the model's numbers are compile-time constants."""
+def _compiled(task, vector, batching):
+    """``(step, initial, observe)`` compiled once per task, kind and batching, shared by
+    every environment of that task; the model's numbers are compile-time constants."""
     dyn = task_dynamics(task)
     if task.precision == "float32":
         with _scope(task):
@@ -153,7 +167,7 @@ def _compiled(task, vector):
             jax.jit(lambda x, target: dyn.observe(x, target)),
         )
     return (
-        jax.jit(_vector_step(dyn)),
+        jax.jit(_vector_step(dyn, batching)),
         jax.jit(jax.vmap(lambda key: dyn.initial(key))),
         jax.jit(jax.vmap(lambda x, target: dyn.observe(x, target))),
     )
@@ -175,13 +189,14 @@ def _kernel_task(task: Task) -> Task:
     return dataclasses.replace(task, max_episode_steps=1)
 
 
-def _vector_step(dyn):
+def _vector_step(dyn, batching):
     """``(state, actions, max_steps) -> (state, obs, reward, terminated, truncated)`` for the
     batch; sub-environments whose episode ended at the previous step start a new one
     instead (the new episodes and the next keys are drawn only on steps where some are due:
-    ``lax.cond``). The step of every airship is ``lane_vmap``ped (``airshipsim.lanes``:
-    the same arithmetic as ``jax.vmap``, 2-3x faster on CPU)."""
-    step_all = lane_vmap(dyn.step)
+    ``lax.cond``). The step of every airship is batched as ``batching`` says
+    (``airshipsim.lanes``: lanes, the same arithmetic as ``jax.vmap``, are 2-3x faster on
+    CPU)."""
+    step_all = batch_map(dyn.step, batching=batching)
 
     def fresh_all(keys, x, origin, target):
         x0, origin0, target0 = jax.vmap(dyn.initial)(keys)
