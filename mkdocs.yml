@@ -29,7 +29,7 @@ plugins:
             show_source: false
             show_root_heading: true
             members_order: source
-            filters: ["!^_"]
+            filters: public
             show_if_no_docstring: false
             heading_level: 2
 exclude_docs: |

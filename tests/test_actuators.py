@@ -26,6 +26,7 @@ def test_actuator_states_join_the_layout(model):
     assert model.n_states == 15
 
 
+@pytest.mark.slow
 def test_first_order_step_response(model):
     # a(t) = c (1 - exp(-t/tau)) for a step command c. RK4 with z = dt/tau = 0.02 errs by
     # z^5/120 per step (2.7e-11): 1e-8 relative bounds the accumulated error.

@@ -18,6 +18,8 @@ from airshipsim.papers.cases.seed000_calibration import (
     wall_problem,
 )
 
+pytestmark = pytest.mark.slow  # compiles large programs: make test, not test-fast
+
 
 def contact_m(k, c, record, dt=0.01):
     """Contact.m transcribed independently (NumPy): forward Euler at 0.01 s, drag C_D 0.125 on

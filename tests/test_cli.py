@@ -92,6 +92,7 @@ def test_describe_lists_the_varying_mass_states():
     assert "release_pod" in result.output
 
 
+@pytest.mark.slow
 def test_fleet_scenario_writes_trajectories_and_summary(tmp_path):
     import json
 

@@ -40,6 +40,7 @@ def clean_failure(result, message):
     assert "Traceback" not in result.stderr
 
 
+@pytest.mark.slow
 def test_trim_linearize_and_modes(tmp_path):
     """The CLI gives what the library computes: the trim of cases.seed002 (8.3 m/s, seed
     002's air) to the solver tolerance, and the modes table with every mode of the paper
@@ -93,6 +94,7 @@ def test_impossible_trim_fails_with_the_trim_error():
     assert result.returncode == 1
 
 
+@pytest.mark.slow
 def test_scenario_file_and_compare_round_trip(tmp_path):
     """A scenario (state, air, outputs) runs and writes what it declares; its CSV,
     replayed by ``compare`` with the same vehicle and air, agrees to the CSV's round trip
@@ -152,6 +154,7 @@ def test_vehicle_form_of_simulate_still_works(tmp_path):
     assert len(pd.read_parquet(out)) == 101
 
 
+@pytest.mark.slow
 def test_bench_prints_steps_per_second(tmp_path):
     out = tmp_path / "bench.json"
     result = airshipsim("bench", "spheroid", "--duration", "1", "--repeats", "2", "--out", out)
@@ -164,6 +167,7 @@ def test_bench_prints_steps_per_second(tmp_path):
     assert airshipsim("bench", "--duration", "0.05", "--repeats", "1").returncode == 0
 
 
+@pytest.mark.slow
 def test_report_single_section_and_list(tmp_path):
     out = tmp_path / "r" / "report.html"
     result = airshipsim("report", "--only", "seed001-velocity-hold", "--out", out)

@@ -33,6 +33,7 @@ high = 2.0
 """
 
 
+@pytest.mark.slow
 def test_bundled_example_by_name_prints_json(tmp_path):
     out = tmp_path / "mc"
     args = ["sweep", "uett-dispersion", "--runs", "4", "--json", "--out", str(out)]

@@ -29,6 +29,7 @@ from test_contact import EYE, random_fleet
 # --- cell list against all pairs -------------------------------------------------------------
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("n_veh", "spread"), [(25, 6.0), (120, 12.0), (200, 12.0)])
 def test_grid_equals_all_pairs_on_random_fleets(n_veh, spread):
     """Cell list and all pairs give the same wrenches to 1e-12 (relative to the largest) on
@@ -44,6 +45,7 @@ def test_grid_equals_all_pairs_on_random_fleets(n_veh, spread):
     np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
 
 
+@pytest.mark.slow
 def test_grid_on_cell_boundaries_and_overflow_reported():
     """Spheres on cell faces, edges and a corner (cell h = 1.1 m, centres at multiples of h/2,
     overlapping across the faces) give the all-pairs wrenches to 1e-12; a crowded cell sets

@@ -253,6 +253,7 @@ def test_velocity_hold_measures_airspeed_in_wind(sphere):
 # --- FunctionController -----------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_function_controller_equals_the_built_in_hold(sphere):
     # A P and a PI speed hold written as plain functions give the trajectories of
     # VelocityHold (same arithmetic up to ordering: atol 1e-12 m, m/s).
@@ -324,6 +325,7 @@ def hover_design(model):
     return A, B, Q, np.eye(6) / 100.0, u_op, env
 
 
+@pytest.mark.slow
 def test_lqr_holds_position_and_attitude_of_the_hovering_spheroid(actuated_spheroid):
     model = actuated_spheroid
     A, B, Q, R, u_op, env = hover_design(model)

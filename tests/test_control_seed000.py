@@ -101,6 +101,7 @@ def _distance(traj, waypoint):
     return np.hypot(traj["north"] - waypoint[0], traj["east"] - waypoint[1])
 
 
+@pytest.mark.slow
 def test_r0_6_waypoint_10_m_ahead_and_the_steady_speed(sphere):
     # R0-6: within 1 m after 30.7 +- 2 s. The preset's added mass is the potential-flow
     # 1/2 rho Vol = 0.2886 kg (000.4 item 3); the paper's code uses (8/3)(b/2)^3 = 0.29996.

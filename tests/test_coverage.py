@@ -12,6 +12,8 @@ from airshipsim.analysis.batch_fit import fit_batch
 from airshipsim.analysis.estimation import Parameter, fit
 from airshipsim.io.records import synthetic_record
 
+pytestmark = pytest.mark.slow  # compiles large programs: make test, not test-fast
+
 PLANAR = asim.Environment(
     atmosphere=asim.ConstantDensityAtmosphere(1.225), gravity=asim.ConstantGravity(0.0)
 )

@@ -10,6 +10,8 @@ import airshipsim as asim
 from airshipsim.analysis.estimation import Parameter, fit, get_path, grid_search, set_path
 from airshipsim.io.records import FlightRecord
 
+pytestmark = pytest.mark.slow  # compiles large programs: make test, not test-fast
+
 PLANAR = asim.Environment(
     atmosphere=asim.ConstantDensityAtmosphere(1.225), gravity=asim.ConstantGravity(0.0)
 )

@@ -5,6 +5,7 @@ import sys
 from pathlib import Path
 
 import pandas as pd
+import pytest
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
@@ -19,6 +20,7 @@ def test_demo_writes_its_outputs(tmp_path, monkeypatch, capsys):
     assert (tmp_path / "demo_trajectory.csv").exists()
 
 
+@pytest.mark.slow
 def test_rgblimp_replay_prints_the_table_and_plots(tmp_path, monkeypatch, capsys):
     """The 11 flights in the table (values checked in tests/test_rgblimp.py) and the plot."""
     monkeypatch.setattr(sys, "argv", ["rgblimp_replay.py", str(tmp_path)])

@@ -42,6 +42,7 @@ INITS = [
 ]
 
 
+@pytest.mark.slow
 def test_identical_vehicles_equal_single_runs(sphere):
     # No interaction: the fleet is N independent simulate runs in one vmapped scan; the same
     # operations in another order of batching, so equal to rounding (atol 1e-12). Gravity on:
@@ -57,6 +58,7 @@ def test_identical_vehicles_equal_single_runs(sphere):
     np.testing.assert_allclose(fleet["altitude"][:, 2], fleet.vehicle(2)["altitude"], atol=1e-12)
 
 
+@pytest.mark.slow
 def test_different_specs_in_one_fleet(sphere):
     # Three masses and added masses of one structure (stack_models): each vehicle equals its
     # own single run (atol 1e-12, as above), and the heavier one accelerates less.
@@ -71,6 +73,7 @@ def test_different_specs_in_one_fleet(sphere):
     assert north[0] > north[1] > north[2] > 0
 
 
+@pytest.mark.slow
 def test_per_vehicle_waypoint_controllers_match_single_runs(sphere):
     # Seed 000's WaypointPD (eq. 12) with its own waypoints per airship, stacked and vmapped;
     # each airship equals its single-airship run (atol 1e-12) when nothing couples them.
@@ -128,6 +131,7 @@ def ned_momentum(model, states):
     return np.einsum("tnij,jk,tnk->ti", R, M, v_b)
 
 
+@pytest.mark.slow
 def test_spring_interaction_conserves_momentum_and_oscillates(sphere):
     # Two free spheres joined by a spring, with velocities in all three axes and no rotation
     # (a force at the origin of an isotropic sphere makes no moment): the NED impulse is a
@@ -252,6 +256,7 @@ def test_divergence_names_the_vehicle_and_truncates(sphere):
     assert any(issubclass(w.category, asim.SimulationDivergedWarning) for w in caught)
 
 
+@pytest.mark.slow
 def test_dataframe_and_parquet_export(sphere, tmp_path):
     fleet = asim.simulate_fleet(sphere, 1.0, 0.01, INITS[:2], env=ENV_000, save_every=10)
     frame = fleet.to_dataframe()
@@ -265,6 +270,7 @@ def test_dataframe_and_parquet_export(sphere, tmp_path):
     assert not list(tmp_path.glob(".*.tmp"))  # atomic: no temporary file left
 
 
+@pytest.mark.slow
 def test_each_vehicle_meets_the_wind_at_its_own_position(planar):
     # A horizontal shear (east wind growing 0.05 1/s with north): the shared environment is
     # sampled by each vehicle at its own centre, so the fleet equals single runs in the same

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 import airshipsim as asim
 from airshipsim.fleet.contacts import FleetContacts
@@ -19,6 +20,7 @@ def _planar_sphere():
     return asim.build_model("micro_sphere", options=asim.ModelOptions(planar=True))
 
 
+@pytest.mark.slow
 def test_head_on_collision_in_a_fleet_conserves_momentum_and_separates():
     """Two micro_spheres 3 m apart closing at 0.5 m/s each, clean law (k = 5.95, c = 1): they
     touch, compress a little, rebound, and the pair's centre of mass does not move."""
@@ -42,6 +44,7 @@ def test_head_on_collision_in_a_fleet_conserves_momentum_and_separates():
     assert fleet["u"][-1, 0] < 0.0  # vehicle 1 moves back south after the rebound
 
 
+@pytest.mark.slow
 def test_one_vehicle_fleet_against_a_wall_equals_the_wall_force_model():
     """The interaction route and the WallContact force model give the same run (1e-12)."""
     model = _planar_sphere()
@@ -63,6 +66,7 @@ def test_one_vehicle_fleet_against_a_wall_equals_the_wall_force_model():
     assert single["u"][-1] < 0.0  # and rebounded
 
 
+@pytest.mark.slow
 def test_grid_overflow_stops_the_run_and_is_named():
     """Capacity 1 with two spheres in one cell: the wrenches turn NaN (the run stops as
     diverged instead of losing the contact) and check() names the time."""

@@ -37,6 +37,8 @@ from airshipsim.forces.contact_geometry import (
 from airshipsim.papers.cases.seed000 import mission1
 from test_fleet_contacts import PLANAR, _planar_sphere
 
+pytestmark = pytest.mark.slow  # compiles large programs: make test, not test-fast
+
 RADIUS = 0.4825  # micro_sphere [m]
 PARAMS = ContactParameters(mu=0.3, c=1.0)
 

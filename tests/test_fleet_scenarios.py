@@ -16,6 +16,8 @@ from airshipsim.config.tables import ScenarioError
 from airshipsim.fleet.summary import contact_events, wall_depths
 from airshipsim.papers.cases.seed000 import MISSION1_START, MISSION1_WAYPOINT, mission2
 
+pytestmark = pytest.mark.slow  # compiles large programs: make test, not test-fast
+
 runner = CliRunner()
 
 SMALL = """

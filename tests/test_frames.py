@@ -37,6 +37,7 @@ def test_dcm_matches_scipy_zyx(phi, theta, psi):
     np.testing.assert_allclose(frames.euler_to_dcm(phi, theta, psi), R_ref, atol=1e-12)
 
 
+@pytest.mark.slow
 def test_pitch_of_exactly_90_degrees_has_no_singularity():
     q = frames.euler_to_quat(0.3, np.pi / 2, -0.4)
     e = frames.quat_to_euler(q)

@@ -35,6 +35,8 @@ from playwright import sync_api as playwright
 
 from reference import RGBLIMP
 
+pytestmark = pytest.mark.slow  # compiles large programs: make test, not test-fast
+
 CHROMIUM = "/usr/bin/chromium"
 RECORD = RGBLIMP / "data_121.csv"
 TIMEOUT = 120_000  # [ms] for a job's first run: spawn, import and JAX compilation under load

@@ -8,6 +8,8 @@ from gymnasium.utils.env_checker import check_env  # dev dependency: fails, neve
 from airshipsim.apps.gym import AirshipEnv, AirshipVectorEnv, Task
 from airshipsim.apps.gym.task import PRECISIONS
 
+pytestmark = pytest.mark.slow  # compiles large programs: make test, not test-fast
+
 
 @pytest.mark.parametrize(
     "mode, precision",

@@ -59,8 +59,7 @@ def test_fleet_batching_choices_agree_to_rounding():
         for p, h in zip(scenario.positions, scenario.headings, strict=True)
     ]
     runs = {
-        b: asim.simulate_fleet(models, 1.0, 0.01, initial, batching=b)
-        for b in ("vmap", "lanes")
+        b: asim.simulate_fleet(models, 1.0, 0.01, initial, batching=b) for b in ("vmap", "lanes")
     }
     np.testing.assert_allclose(
         np.asarray(runs["lanes"].states), np.asarray(runs["vmap"].states), rtol=1e-12, atol=1e-12

@@ -94,6 +94,7 @@ def _hover(model, env=STILL_AIR, form="euler"):
     return linearize(model, x, env=env, form=form)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("form", ["euler", "quaternion"])
 def test_hover_pendulum_frequencies(spheroid_model, form):
     """Spheroid at rest, exactly neutrally buoyant (``neutral_air``, rho = m / V = 1.225 kg/m^3),
@@ -159,6 +160,7 @@ def uett():
     return asim.build_model("uett")
 
 
+@pytest.mark.slow
 def test_uett_mode_names_in_steady_flight(uett):
     """UETT in steady flight at 8.3 m/s (the trim speed implied by the paper's surge mode,
     docs/papers 002.3): the rules give the paper's mode set, surge, heave, pendulum;
@@ -187,6 +189,7 @@ def test_uett_mode_names_in_steady_flight(uett):
     assert "altitude subsidence" in {m.name for m in modes(isa)}
 
 
+@pytest.mark.slow
 def test_mode_sweep_and_root_locus(uett, tmp_path):
     """Over 4-8.3 m/s the UETT keeps its six named modes; the surge eigenvalue follows
     -2 T / (m_x V) (quadratic drag balanced by the total thrust T, m_x = m + A11) within

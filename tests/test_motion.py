@@ -29,6 +29,7 @@ def _energy_and_impulse(model, xs):
     return np.array(energy), np.array(linear), np.array(angular)
 
 
+@pytest.mark.slow
 def test_free_motion_in_ideal_fluid_conserves_energy_and_kirchhoff_impulse(rng):
     # Kirchhoff's equations (Lamb 1932 §124): no gravity, no damping, calm air. Kinetic
     # energy 0.5 nu^T (M_RB + M_A) nu and the NED impulse are constants of motion; the
@@ -66,6 +67,7 @@ def _oscillation_frequency(t, signal):
     return 2 * np.pi / np.mean(np.diff(crossings))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("axis", ["roll", "pitch"])
 def test_small_oscillation_at_the_pendulum_frequency(axis, spheroid_model):
     # omega = sqrt(W BG / I_eff) (Fossen 2021, eq. 4.30). For a free body the rotation
@@ -144,6 +146,7 @@ def _spinning_sphere():
     return asim.build_model(spec)
 
 
+@pytest.mark.slow
 def test_rk4_converges_with_order_four():
     model = _spinning_sphere()
     omega = np.array([0.9, -1.3, 1.7])
@@ -165,6 +168,7 @@ def test_rk4_converges_with_order_four():
     assert np.all((slopes > 3.8) & (slopes < 4.2)), (errors, slopes)
 
 
+@pytest.mark.slow
 def test_rk4_agrees_with_the_adaptive_method(spheroid_model):
     # Second method: RK4 at dt = 0.01 s against Dormand-Prince at rtol 1e-11 over 60 s.
     init = asim.InitialState(
@@ -188,6 +192,7 @@ def test_rk4_agrees_with_the_adaptive_method(spheroid_model):
     np.testing.assert_allclose(rk4.states[::100], ref.states, atol=1e-7)
 
 
+@pytest.mark.slow
 def test_a_body_of_air_moves_with_any_uniform_unsteady_wind():
     # docs/theory.md: density and mass distribution of air (m = rho V, CG at CB) in a
     # spatially uniform, time-varying wind: it moves exactly with the air. Constant density
@@ -225,6 +230,7 @@ def test_a_body_of_air_moves_with_any_uniform_unsteady_wind():
     assert np.max(np.abs(v_lag - v_wind)) > 0.1
 
 
+@pytest.mark.slow
 def test_a_body_of_air_follows_the_particle_path_of_a_steady_strain_field():
     # The spatial-gradient term of the wind the body meets, dv/dt + J p_dot (Thomasson 2000,
     # dynamics.py): in the steady irrotational strain v = G p, G = diag(0.1, -0.1, 0) [1/s],
@@ -258,6 +264,7 @@ def test_a_body_of_air_follows_the_particle_path_of_a_steady_strain_field():
     assert np.max(np.abs(lazy.states[:, :3] - exact)) > 1.0
 
 
+@pytest.mark.slow
 def test_galilean_invariance_in_steady_wind(spheroid_model):
     # Same air-relative initial condition with and without a steady horizontal wind: the
     # motion relative to the air is identical (position shifted by wind * t).

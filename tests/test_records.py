@@ -134,6 +134,7 @@ def test_bad_records_fail_with_clear_messages(tmp_path):
         read_record(path, cmap).initial_state()
 
 
+@pytest.mark.slow
 def test_rgblimp_through_the_general_importer_replays_as_its_own_reader(tmp_path):
     """File 121 read with a ColumnMap and replayed by compare() gives the RGBlimp reader's
     position RMSE (same simulation: 1e-12)."""

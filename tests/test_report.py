@@ -11,6 +11,8 @@ import pytest
 from airshipsim.papers.report import SECTIONS, Row, build_report
 from airshipsim.papers.report.registry import SectionResult, section
 
+pytestmark = pytest.mark.slow  # compiles large programs: make test, not test-fast
+
 SEEDS = {"000", "001", "002", "003"}
 # The case studies the issue asks for (issue 9 item 3), by section key.
 REQUIRED = {

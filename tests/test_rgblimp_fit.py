@@ -13,6 +13,8 @@ import airshipsim as asim
 from airshipsim.papers.cases.rgblimp_fit import HELD_OUT, PARAMETERS, fit_rgblimp, predict
 from reference import RGBLIMP
 
+pytestmark = pytest.mark.slow  # compiles large programs: make test, not test-fast
+
 REFERENCE_DIR = RGBLIMP
 
 

@@ -17,6 +17,8 @@ from airshipsim import scale as sc
 from airshipsim.scale.scenario import ChunkInputs
 from vehicles import vehicle
 
+pytestmark = pytest.mark.slow  # compiles large programs: make test, not test-fast
+
 TRIM_U = (0.0, 0.091, 0.0, -0.091, 5.43, 5.43)  # UETT near-trim inputs at 8.3 m/s (seed002)
 
 

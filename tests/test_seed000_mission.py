@@ -7,6 +7,8 @@ import pytest
 
 from airshipsim.papers.cases.seed000 import HALLWAY_WIDTH, mission1, mission_summary
 
+pytestmark = pytest.mark.slow  # compiles large programs: make test, not test-fast
+
 
 @pytest.fixture(scope="module")
 def run():

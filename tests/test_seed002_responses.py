@@ -14,6 +14,8 @@ from airshipsim.papers.cases.seed002_responses import (
     uett_input_response,
 )
 
+pytestmark = pytest.mark.slow  # compiles large programs: make test, not test-fast
+
 
 @pytest.fixture(scope="module")
 def point():

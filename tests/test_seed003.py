@@ -9,6 +9,8 @@ import pytest
 
 from airshipsim.papers.cases.seed003 import mc500_hover, mc500_yaw_manoeuvre
 
+pytestmark = pytest.mark.slow  # compiles large programs: make test, not test-fast
+
 
 @pytest.fixture(scope="module")
 def hover():

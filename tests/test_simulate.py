@@ -45,6 +45,7 @@ def test_input_schedule_is_zero_order_hold(pushed):
     assert traj["north"][-1] > still["north"][-1]
 
 
+@pytest.mark.slow
 def test_saved_samples_are_the_step_by_step_states(pushed):
     """The loop writes samples in packs (``integrators._saves_per_pack``: 4 states of 13 per
     outer iteration) and the rest one by one: 23 steps are 5 packs and 3 single saves. Each
@@ -114,6 +115,7 @@ def test_controller_runs_at_its_own_rate_and_owns_its_state(pushed):
         asim.simulate(pushed, 1.0, 0.01, controller=SurgeHold(dt=0.015, gain=1.0, target=1.0))
 
 
+@pytest.mark.slow
 def test_vmapped_batch_equals_the_loop_of_single_runs(spheroid_model, rng):
     inits = [
         asim.InitialState(
@@ -140,6 +142,7 @@ def test_vmapped_batch_equals_the_loop_of_single_runs(spheroid_model, rng):
     assert pbatch.states[2, -1, 2] > pbatch.states[0, -1, 2]  # heavier sinks (down grows)
 
 
+@pytest.mark.slow
 def test_gradient_of_final_position_with_respect_to_mass(spheroid_model):
     x0 = INIT.to_state(spheroid_model)
 

@@ -52,6 +52,7 @@ def test_uett_trims_level_and_stays_there_for_60_s(uett, airspeed):
     assert drift < 1e-6
 
 
+@pytest.mark.slow
 def test_uett_climb_and_turn_are_steady(uett):
     climb = trim(uett, "climb", airspeed=8.0, gamma=0.05, altitude=67.0, env=UETT_ENV)
     np.testing.assert_allclose(

@@ -8,6 +8,8 @@ import pytest
 
 from airshipsim.papers.cases.uett_lqr import fly_uett_gust
 
+pytestmark = pytest.mark.slow  # compiles large programs: make test, not test-fast
+
 
 @pytest.fixture(scope="module")
 def flights():

@@ -12,6 +12,8 @@ from airshipsim.papers.cases.seed002 import (
     uett_operating_point,
 )
 
+pytestmark = pytest.mark.slow  # compiles large programs: make test, not test-fast
+
 
 @pytest.fixture(scope="module")
 def table():

@@ -268,6 +268,7 @@ def _air_mass_at_constant_superpressure(h, m_gas, volume, dp=300.0):
     return max(volume - v_gas, 0.0) * p / (R_AIR * T)
 
 
+@pytest.mark.slow
 def test_ballonets_follow_the_ideal_gas_law_and_empty_at_the_pressure_altitude():
     """A light airship climbs; the regulator vents the ballonets as the gas expands.
 
@@ -445,6 +446,7 @@ def test_varying_mass_tables_round_trip_and_errors():
         asim.InitialState(extra={"mass_water": 1.0}).to_state(asim.build_model(spec))
 
 
+@pytest.mark.slow
 def test_varying_mass_rhs_is_differentiable():
     """The gradient of the climb rate with respect to the ballonet air is finite."""
     model = _balloon(240.0)

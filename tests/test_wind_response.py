@@ -38,6 +38,7 @@ def trim(airship):
     return x, env
 
 
+@pytest.mark.slow
 def test_galilean_invariance_with_the_full_aerodynamics(airship, trim):
     # Same air-relative start with and without a steady horizontal wind: the air-relative
     # motion is identical and the ground track is shifted by wind * t (1e-9, the issue).
@@ -68,6 +69,7 @@ def test_galilean_invariance_with_the_full_aerodynamics(airship, trim):
     np.testing.assert_allclose(windy["airspeed"], still["airspeed"], atol=1e-9)
 
 
+@pytest.mark.slow
 def test_vertical_one_minus_cosine_gust_from_trim_is_smooth_and_returns_to_trim(airship, trim):
     x_trim, env = trim
     north = float(x_trim[0])

@@ -59,7 +59,7 @@ def body_x_heading(q_nb: Float[Array, " 4"]) -> Float[Array, " 2"]:
 
 
 def wrap_angle(angle: ArrayLike) -> jax.Array:
-    """Angle wrapped to [-pi, pi] [rad], ``atan2(sin a, cos a)``: exact and traceable.
+    """Angle wrapped to -pi..pi [rad], ``atan2(sin a, cos a)``: exact and traceable.
 
     Half a turn maps to ``+pi`` or ``-pi`` depending on the rounding of ``sin``; every
     other angle to its unique representative in (-pi, pi).

@@ -64,7 +64,7 @@ def euler_state(x: Float[Array, " n_x"]) -> Float[Array, " n_z"]:
 
 
 def euler_error(z: ArrayLike, z_op: ArrayLike) -> jax.Array:
-    """``z - z_op`` with the roll and yaw differences wrapped to [-pi, pi] [rad]."""
+    """``z - z_op`` with the roll and yaw differences wrapped to -pi..pi [rad]."""
     dz = jnp.asarray(z, dtype=float) - jnp.asarray(z_op, dtype=float)
     return dz.at[_ANGLES].set(wrap_angle(dz[_ANGLES]))
 

@@ -62,15 +62,15 @@ class LocalBackend:
 class DaskBackend:
     """Chunks as tasks on a Dask distributed cluster.
 
-    Parameters
-    ----------
-    client : dask.distributed.Client or str
-        A client, or a scheduler address (``"tcp://host:8786"``) to connect to.
-
     The sweep is sent once to every worker (``Client.scatter(broadcast=True)``); results
     come back to this process, which writes the files, so workers need no shared disk. The
     scheduler reruns the tasks of a worker that dies (up to its ``allowed-failures``); a
     task that still fails is reported and retried by the runner.
+
+    Parameters
+    ----------
+    client : dask.distributed.Client or str
+        A client, or a scheduler address (``"tcp://host:8786"``) to connect to.
     """
 
     name = "dask"

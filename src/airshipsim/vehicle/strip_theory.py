@@ -79,7 +79,7 @@ def cruciform_roll_factor(ratio: npt.ArrayLike) -> float | np.ndarray:
     Parameters
     ----------
     ratio : float or array_like
-        ``R/b`` in [0, 1] [-].
+        ``R/b`` in 0..1 [-].
 
     Returns
     -------
