@@ -185,3 +185,24 @@ def test_scenario_outputs_are_checked_before_the_run(tmp_path):
 def test_analysis_outputs_are_checked_before_trimming(tmp_path, command):
     result = runner.invoke(app, [command, "uett", "--airspeed", "8.3", "--out", str(tmp_path)])
     assert result.exit_code == 2 and "is a folder; give a file name" in result.output
+
+
+def test_a_missing_optional_part_names_its_extra():
+    """Without dash, ``airshipsim gui`` says which extra to install, in one line, exit 2."""
+    import socket
+    import subprocess
+    import sys
+
+    with socket.socket() as free:
+        free.bind(("127.0.0.1", 0))
+        port = free.getsockname()[1]
+    code = (
+        "import sys; sys.modules['dash'] = None\n"
+        f"sys.argv = ['airshipsim', 'gui', '--port', '{port}']\n"
+        "from airshipsim.apps.cli import main; main()"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 2
+    assert done.stderr.strip().splitlines() == [
+        "airshipsim: error: this needs the optional package 'dash': pip install 'airshipsim[gui]'"
+    ]

@@ -23,7 +23,19 @@ from airshipsim.apps.cli import (  # noqa: F401
 )
 from airshipsim.apps.cli.common import app
 
-__all__ = ["app", "main"]
+__all__ = ["EXTRAS", "app", "main"]
+
+#: The optional packages and the extra of airshipsim that installs each (pyproject.toml).
+EXTRAS = {
+    "dash": "gui",
+    "plotly": "gui",
+    "ezc3d": "c3d",
+    "control": "control",
+    "dask": "dask",
+    "distributed": "dask",
+    "gymnasium": "gym",
+    "jsbsim": "bench",
+}
 
 
 def main() -> NoReturn:
@@ -31,7 +43,8 @@ def main() -> NoReturn:
     stderr, ``airshipsim: error: ...``: a bad command, option or option value (exit code 2,
     with the command whose ``--help`` to read), and an output that cannot be written (a folder
     in its place, a read-only or virtual file system; exit code 2, naming it) instead of a
-    traceback; atomic writes leave nothing behind. A warning is one line too,
+    traceback; atomic writes leave nothing behind; an optional part that is not installed
+    names the extra that installs it (exit code 2). A warning is one line too,
     ``airshipsim: warning: ...``, without Python's file and source line."""
     import sys
     import warnings
@@ -61,6 +74,17 @@ def main() -> NoReturn:
         if message:  # none after the help shown for a bare command
             print(f"airshipsim: error: {message}{hint}", file=sys.stderr)
         sys.exit(getattr(exc, "exit_code", 2))
+    except ModuleNotFoundError as exc:  # an optional part that is not installed
+        package = (exc.name or "").split(".")[0]
+        if package not in EXTRAS:
+            raise
+        extra = EXTRAS[package]
+        print(
+            f"airshipsim: error: this needs the optional package {package!r}: "
+            f"pip install 'airshipsim[{extra}]'",
+            file=sys.stderr,
+        )
+        sys.exit(2)
     except OSError as exc:
         print(f"airshipsim: error: {exc}", file=sys.stderr)
         sys.exit(2)

@@ -29,5 +29,6 @@ def gui(
     enable_compilation_cache()
     from airshipsim.apps.gui import create_app
 
+    served = create_app()
     typer.echo(f"airshipsim gui: serving on http://{host}:{port}", err=True)
-    create_app().run(host=host, port=port, debug=debug, use_reloader=False)
+    served.run(host=host, port=port, debug=debug, use_reloader=False)
