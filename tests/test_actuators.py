@@ -43,6 +43,7 @@ def test_first_order_step_response(model):
     )
 
 
+@pytest.mark.slow
 def test_rate_limit_is_respected(model):
     u = np.zeros(model.n_inputs)
     u[model.input_names.index("elevator")] = 0.3

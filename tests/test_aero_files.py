@@ -18,6 +18,7 @@ parameters = { drag_coefficient = 0.125, yaw_damping_coefficient = 0.023 }
 )
 
 
+@pytest.mark.slow
 def test_sphere_model_from_the_file_decelerates_as_the_analytic_solution():
     # (m + A) x'' = -k x'^2, k = 1/2 rho Vol^(2/3) C_D: x(t) = ((m + A)/k) ln(1 + k v0 t/(m + A))
     model = asim.build_model(asim.load_vehicle_text(SPHERE_AERO))
@@ -37,6 +38,7 @@ def test_sphere_model_from_the_file_decelerates_as_the_analytic_solution():
     assert "aero_sphere_X" in traj.names
 
 
+@pytest.mark.slow
 def test_models_combine_and_controls_are_inputs(tmp_path):
     csv = tmp_path / "aero.csv"
     rows = ["alpha_deg,beta_deg,CX,CY,CZ,Cl,Cm,Cn"]

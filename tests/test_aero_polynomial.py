@@ -78,6 +78,7 @@ def nu_for(a, b, V, omega, r_ref):
     return np.concatenate([v_ref - np.cross(omega, r_ref), omega])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("damping_axes", ["body", "velocity"])
 @pytest.mark.parametrize("length", [1.0, 0.7])
 def test_hand_computed_wrench(damping_axes, length):
@@ -114,6 +115,7 @@ def test_body_axes_hand_value_and_wind_sampled_at_the_point():
     np.testing.assert_allclose(np.asarray(model(s)), expected, rtol=0, atol=1e-12)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("v_min", [0.0, 0.05])
 def test_zero_airspeed_is_finite_with_finite_gradients(v_min):
     """V = 0 (beta = asin(v/V) undefined): the wrench is exactly the rate damping K omega,
@@ -167,6 +169,7 @@ def test_fade_below_v_min():
     assert float(fade(0.0, 0.0)) == 1.0
 
 
+@pytest.mark.slow
 def test_gradient_with_respect_to_the_coefficients_matches_finite_differences():
     """The coefficients are pytree leaves: d wrench / d coefficient by autodiff equals a
     central difference to 1e-9 relative (the wrench is linear in them: the difference is

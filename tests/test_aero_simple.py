@@ -93,6 +93,7 @@ SPECIAL_DIRECTIONS = [
 # --- air data ---------------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_air_data_conventions_and_safe_limits():
     """alpha = atan2(w, u), beta = asin(v/V), qbar = rho V^2/2 to 1e-15; V = 0 and 90 deg
     sideslip give alpha = beta = 0 and alpha = 0, beta = pi/2 with finite Jacobians."""
@@ -140,6 +141,7 @@ def analytic_push(t, v0, m_total, volume):
     return x, v
 
 
+@pytest.mark.slow
 def test_sphere_push_test_matches_analytic_deceleration():
     """Seed 000 push test (docs/papers 000.1 "Parameter-estimation procedure" 1, eqs 4 and 6):
     1-D free deceleration of the micro-airship, A = 1/2 rho Vol ([added_mass] ellipsoid), v0
@@ -160,6 +162,7 @@ def test_sphere_push_test_matches_analytic_deceleration():
     np.testing.assert_allclose(traj["r"], 0.0, atol=1e-15)
 
 
+@pytest.mark.slow
 def test_sphere_push_test_reproduces_the_printed_distance():
     """docs/papers 000.3 R0-3: x(2.16 s) = 1.552 m with C_D = 0.125 and the code's apparent mass
     A = (8/3)(b/2)^3 = 0.29996 (taken as kg). What we find (analytic and simulated agree to
@@ -191,6 +194,7 @@ def test_sphere_push_test_reproduces_the_printed_distance():
     assert found[2.54 / 3.28] == pytest.approx(1.552, abs=5e-4)
 
 
+@pytest.mark.slow
 def test_sphere_spin_down_matches_analytic():
     """docs/papers 000.1 eq (8), spin test after thrust cut-off: (I + R) r' = -1/2 rho
     Vol^(5/3) C_nr |r| r, so r(t) = r0 / (1 + c r0 t) with c = 1/2 rho Vol^(5/3) C_nr / (I + R)
@@ -239,6 +243,7 @@ def test_sphere_wrench_equals_eq_6_to_8_and_quadratic_drag():
     np.testing.assert_allclose(wrench(centred, [0, 0, 0, *nu[3:]])[3:5], 0.0, atol=0)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("direction", SPECIAL_DIRECTIONS)
 def test_sphere_vanishes_smoothly_at_rest(direction):
     """|F| ~ V^2 and |N| ~ r^2 at rest: the wrench at scale 1e-4 is 1e-8 times the wrench at
@@ -387,6 +392,7 @@ def test_coefficient_hand_value():
     speed=st.floats(0.1, 40.0),
     x_ref=st.floats(-2.0, 2.0),
 )
+@pytest.mark.slow
 def test_coefficient_roll_symmetry_in_forward_flight(alpha, speed, x_ref):
     """docs/papers 002.1: with C_Y_i = C_Z_i and C_N_i = -C_M_i, a 90 deg roll maps the
     incidence (u, 0, w) onto the sideslip (u, w, 0): X equal, Y(beta) = Z(alpha),
@@ -412,6 +418,7 @@ def test_coefficient_zero_lateral_force_at_zero_sideslip(alpha, speed):
     assert tau[1] == 0.0 and tau[3] == 0.0 and tau[5] == 0.0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("direction", SPECIAL_DIRECTIONS)
 def test_coefficient_vanishes_smoothly_at_rest(direction):
     """Hover, backwards, 90 deg sideslip: the wrench scales exactly as V^2 along a ray
@@ -429,6 +436,7 @@ def test_coefficient_vanishes_smoothly_at_rest(direction):
     assert np.all(np.isfinite(np.asarray(g)))
 
 
+@pytest.mark.slow
 def test_coefficient_model_jits_vmaps_and_simulates():
     """jit and vmap give the eager values (1e-14); build_model accepts it with inputs."""
     model = CoefficientAero(**HULL, C_Z4=-0.5, elevator_index=0)
@@ -464,6 +472,7 @@ def test_derivative_pure_pitch_rate_hand_value():
     assert tau[5] == pytest.approx(61.25 * 2 * 3 * -0.2 * -0.1 * 3 / 20, rel=1e-14)
 
 
+@pytest.mark.slow
 def test_derivative_rate_damping_uses_v_min_in_hover():
     """Below v_min the rate non-dimensionalisation uses v_min (NESC brick: trueAirspeed
     minValue 0.5 ft/s): at V = 0.05 < v_min = 0.2 m/s, M = 1/2 rho V^2 S c C_m_q q c/(2 v_min)
@@ -551,6 +560,7 @@ NESC3_SIM04_RATES = {
 NESC3_SIM04_ALTITUDE_30S_FT = 15598.9043522
 
 
+@pytest.mark.slow
 def test_nesc_case3_tumbling_brick_with_damping():
     """NESC check case 3: the case 2 brick (m = 0.155404754 slug, I = diag(0.00189422,
     0.006211019, 0.007194665) slug ft^2) dropped from 30,000 ft with p, q, r = 10, 20, 30 deg/s
@@ -694,6 +704,7 @@ def test_table_exact_at_nodes_bilinear_between_and_clamped(tmp_path):
         np.testing.assert_allclose(got, bilinear(a, b), rtol=1e-12, atol=1e-12)
 
 
+@pytest.mark.slow
 def test_table_wrench_and_smooth_hover(tmp_path):
     """Wrench = qbar S C (forces) and qbar S l C (moments, per-axis lengths) about r_ref,
     transported to the origin (1e-13); zero with finite Jacobians at rest; finite on every

@@ -51,6 +51,7 @@ def test_hull_outline_has_the_size_given():
         attitude_glyphs(traj, 1, 1.0, glyph="arrow")
 
 
+@pytest.mark.slow
 def test_files(tmp_path):
     n = 12
     traj = fake_trajectory(

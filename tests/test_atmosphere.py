@@ -350,6 +350,7 @@ def test_array_input_matches_scalar_calls():
     assert isa(0).temperature.dtype == jnp.float64  # integer input
 
 
+@pytest.mark.slow
 def test_jit_and_vmap_match_eager():
     z = jnp.linspace(-2000.0, 86000.0, 97)
     eager = isa(z)

@@ -10,6 +10,7 @@ from airshipsim.apps.cli import app
 runner = CliRunner()
 
 
+@pytest.mark.slow
 def test_simulate_writes_parquet_and_csv(tmp_path):
     out = tmp_path / "run.parquet"
     result = runner.invoke(
@@ -187,6 +188,7 @@ def test_analysis_outputs_are_checked_before_trimming(tmp_path, command):
     assert result.exit_code == 2 and "is a folder; give a file name" in result.output
 
 
+@pytest.mark.slow
 def test_a_missing_optional_part_names_its_extra():
     """Without dash, ``airshipsim gui`` says which extra to install, in one line, exit 2."""
     import socket

@@ -87,6 +87,7 @@ def test_trim_linearize_and_modes(tmp_path):
     assert png.read_bytes()[:4] == b"\x89PNG"
 
 
+@pytest.mark.slow
 def test_impossible_trim_fails_with_the_trim_error():
     """50 m/s is beyond the UETT's two 15 N thrusters: the TrimError names the limit."""
     result = airshipsim("trim", "uett", "--airspeed", "50", "--density", "1.225", "--no-progress")
@@ -147,6 +148,7 @@ def test_scenario_file_and_compare_round_trip(tmp_path):
     assert json.loads(thin.read_text())["channels"]["down"]["max_error"] > 1.0
 
 
+@pytest.mark.slow
 def test_vehicle_form_of_simulate_still_works(tmp_path):
     out = tmp_path / "run.parquet"
     result = airshipsim("simulate", "spheroid", "--duration", "1", "--out", out, "--no-progress")
@@ -177,6 +179,7 @@ def test_report_single_section_and_list(tmp_path):
     assert "seed003-manoeuvre" in listing.stdout
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("args", "message"),
     [
@@ -200,6 +203,7 @@ def test_bad_input_fails_cleanly(args, message, tmp_path):
     clean_failure(airshipsim(*args, *quiet, cwd=tmp_path), message)
 
 
+@pytest.mark.slow
 def test_run_options_beside_a_scenario_file_are_refused(tmp_path):
     """A scenario file sets its own duration, step, state and air: --duration or --wind next
     to it is named and nothing runs, rather than dropped without a word."""
@@ -214,6 +218,7 @@ def test_run_options_beside_a_scenario_file_are_refused(tmp_path):
 BAD_SCENARIO = 'vehicle = "spheroid"\nduration = 1.0\n'
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "args, files, code, message",
     [
@@ -281,6 +286,7 @@ def test_bad_runs_end_in_one_error_line_with_the_right_code(tmp_path, args, file
         assert not (tmp_path / "m.csv").exists()
 
 
+@pytest.mark.slow
 def test_a_warning_is_one_line_without_python_source(tmp_path):
     """compare drops a row with a non-numeric cell and says so: one ``airshipsim: warning:``
     line on stderr, not Python's file, line number and source line."""

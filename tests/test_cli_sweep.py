@@ -47,6 +47,7 @@ def test_bundled_example_by_name_prints_json(tmp_path):
     assert "vehicle.mass_properties.mass" in table and table["run"].tolist() == [0, 1, 2, 3]
 
 
+@pytest.mark.slow
 def test_sweep_file_resumes(tmp_path):
     path = tmp_path / "small.toml"
     path.write_text(SMALL)
@@ -168,6 +169,7 @@ values = [27.9, 28.1]
 """
 
 
+@pytest.mark.slow
 def test_each_run_trims_fly_level_from_a_file(tmp_path):
     """trim = {..., each_run = true}: every run starts from its own trim (Scenario.trim), so
     each speed and mass holds 67 m (an equilibrium of the same right-hand side)."""
@@ -231,6 +233,7 @@ metrics = ["final:north", "final:east", "final:u", "final:psi"]
 """
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "extra",
     [

@@ -155,6 +155,7 @@ def reference_1d(law_rate, m_total, t_end):
     return t_c, float(np.max(hit.sol(tt)[0] + R_000 - X_WALL)), hit.y_events[0][0][1]
 
 
+@pytest.mark.slow
 def test_r04_through_simulate_and_an_external_wrench():
     """The micro_sphere preset (m = 0.18481 kg, A = rho V / 2, C_D 0.125; planar, no gravity)
     driven at 2.268 m/s into the R0-4 wall by ``simulate`` + ``ExternalWrench`` calling
@@ -248,6 +249,7 @@ def restitution_closed_form(mu_red, k, c):
     return -dd(t_star), math.exp(-z * math.pi / math.sqrt(1 - z * z))
 
 
+@pytest.mark.slow
 def test_kelvin_voigt_head_on_momentum_and_restitution():
     """Momentum conserved to 1e-12 relative (equal and opposite forces); restitution equals the
     closed form of the clamped law to 1e-6 (RK4 at 0.5 ms; the force kink at separation is
@@ -266,6 +268,7 @@ def test_kelvin_voigt_head_on_momentum_and_restitution():
     assert np.all(np.abs(hist[:, [1, 2, 4, 5]]) < 1e-15)  # stays on the line of centres
 
 
+@pytest.mark.slow
 def test_seed_laws_in_pairs_use_half_the_overlap_and_the_full_rate():
     """docs/papers 000.1 eq 10: delta = (2R - rho)/2 and delta'_n = dv . e_p (full); force on i
     is (k delta + c |delta'_n|) e_p; seed000_calibration damps only while compressing."""
@@ -327,6 +330,7 @@ def test_seed_law_pair_friction_and_spin_moment_follow_eq_10():
 # --- friction ------------------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("nu", "law", "mu"),
     [
@@ -362,6 +366,7 @@ def test_friction_on_a_sphere_pressed_into_the_floor(nu, law, mu):
 # --- walls ---------------------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_one_sided_segment_front_back_and_ends():
     """Wall from (0,0) to (4,0) (north-east): its front is the right of a -> b seen from above,
     +east here. Front: pushed east by k d; behind: no force; two-sided: pushed west; beyond
@@ -383,6 +388,7 @@ def test_one_sided_segment_front_back_and_ends():
     np.testing.assert_allclose(one([4.6, 0.2, 0.0], walls=seg, **kw), 0.0, atol=0)  # clear
 
 
+@pytest.mark.slow
 def test_room_corner_box_obstacle_floor_and_ceiling():
     """Room corner: two inward faces push (each k d); solid box: face, edge (radial from the
     edge), centre inside (out through the nearest face); ceiling pushes down (hand, 1e-13)."""
@@ -406,6 +412,7 @@ def test_room_corner_box_obstacle_floor_and_ceiling():
     np.testing.assert_allclose(one([0, 0, -2.8], walls=top, **kw)[:3], [0, 0, 3.0], atol=1e-13)
 
 
+@pytest.mark.slow
 def test_wall_force_at_the_wall_point_gives_the_moment_on_an_offset_sphere():
     """A hull's nose sphere (chain of 3, 4 m x 1 m) touching a wall ahead, the vehicle yawed
     30 deg: the body moment is r_b x F_b with r_b the wall point in body axes (1e-13)."""
@@ -484,6 +491,7 @@ def random_fleet(n_veh, seed, spread):
 # --- JAX: jit, vmap, grad ------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_gradients_match_finite_differences_and_vmap_matches_a_loop():
     """d(wrench)/dk and d(wrench)/dp by autodiff equal central differences to 1e-6 relative;
     vmap over a batch of fleets equals one call per fleet to 1e-14."""

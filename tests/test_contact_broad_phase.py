@@ -75,6 +75,7 @@ def test_grid_on_cell_boundaries_and_overflow_reported():
     assert bool(small)
 
 
+@pytest.mark.slow
 def test_grid_pairs_vmaps_over_fleets():
     """vmap of the cell list over three fleets equals one call per fleet (1e-12 relative)."""
     p, q, nu, shapes = random_fleet(30, seed=7, spread=5.0)

@@ -194,6 +194,7 @@ def test_heading_error_wraps_from_350_to_10_deg(sphere):
     assert hold.pid.angle  # the hold differentiates a wrapped heading
 
 
+@pytest.mark.slow
 def test_speed_and_heading_holds_on_the_thruster_pair(sphere):
     # Autopilot = VelocityHold (PI, total thrust split equally) + HeadingHold (PID, yaw
     # moment split 1 / (2 d), -1 / (2 d)) on micro_sphere. Integral action removes the
@@ -218,6 +219,7 @@ def test_speed_and_heading_holds_on_the_thruster_pair(sphere):
         VelocityHold(sphere, PID(kp=1.0), "thrust_middle", 0.3)
 
 
+@pytest.mark.slow
 def test_altitude_hold_finds_the_heaviness(actuated_spheroid):
     # A 1 % heavy spheroid, gravity on, altitude PID -> body Z force (gain -1: up). At
     # steady state the integral supplies the heaviness W - B at the set altitude exactly
@@ -359,6 +361,7 @@ def test_lqr_holds_position_and_attitude_of_the_hovering_spheroid(actuated_spher
     assert errors[1] / errors[0] == pytest.approx(10.0, rel=0.2)
 
 
+@pytest.mark.slow
 def test_lqr_on_a_subset_of_states_ignores_position(actuated_spheroid):
     # Attitude and velocity feedback only (9 states, position excluded): the velocities
     # and angles go to zero (slowest pole -0.45 /s: below 1e-4 after 30 s), the position
@@ -423,6 +426,7 @@ def test_scheduled_lqr_interpolates_linearly_and_clamps(actuated_spheroid, rng):
         ScheduledLQR([1.0, 1.0], gains[:2], z_ops[:2], u_ops[:2])
 
 
+@pytest.mark.slow
 def test_scheduled_lqr_with_equal_points_flies_like_lqr(actuated_spheroid):
     # Two design points with the same design are the fixed-gain controller (atol 1e-12).
     A, B, Q, R, u_op, env = hover_design(actuated_spheroid)

@@ -67,6 +67,7 @@ def without_lower_clip(model):
     return eqx.tree_at(leaves, model, [jnp.asarray(-jnp.inf)] * 2 + [jnp.asarray(1.0)] * 2)
 
 
+@pytest.mark.slow
 def test_r0_5_pure_yaw_step_to_45_deg(sphere):
     # R0-5: "almost critically damped, reaches the command in about 10 s"; test
     # overshoot < 5 deg and |psi(10 s) - 45 deg| < 0.5 deg. No translation: k_p = 0 and a
@@ -134,6 +135,7 @@ def test_r0_6_waypoint_10_m_ahead_and_the_steady_speed(sphere):
     assert traj.inputs[-1][0] < 0.045  # not saturated
 
 
+@pytest.mark.slow
 def test_r0_7_waypoint_10_10_is_passed_then_circled(sphere):
     # R0-7: paper waypoint (10, 10) (y to the left) is NED (10, -10). The paper gets within
     # ~0.5 m, the port 0.77 m at 42.7 s (with A = 0.29996); target 0.5-0.9 m. Then the
@@ -154,6 +156,7 @@ def test_r0_7_waypoint_10_10_is_passed_then_circled(sphere):
     assert d[k:].max() < 4.0
 
 
+@pytest.mark.slow
 def test_controllers_vmap_through_integrate(sphere):
     # simulate_batch takes no controller; integrate is the traceable core, so a batch of
     # closed-loop runs is jax.vmap over initial states, equal to single runs (atol 1e-12).

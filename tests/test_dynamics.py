@@ -23,6 +23,7 @@ nus = arrays(np.float64, 6, elements=finite)
 seeds = st.integers(0, 2**31 - 1)
 
 
+@pytest.mark.slow
 @given(nu=nus, seed=seeds)
 def test_coriolis_does_no_work(nu, seed):
     # Skew-symmetry of the Kirchhoff form (Fossen 2021, Thm 3.2): exact up to round-off,
@@ -107,6 +108,7 @@ def _mirror(x):
     return x * np.array([1, -1, 1, 1, -1, 1, -1, 1, -1, 1, -1, 1, -1.0])
 
 
+@pytest.mark.slow
 @given(state=arrays(np.float64, 13, elements=st.floats(-3, 3, allow_nan=False)))
 def test_mirror_symmetry(state, spheroid_model):
     # A vehicle symmetric about its x-z plane: mirrored state gives mirrored derivatives.
@@ -131,6 +133,7 @@ def test_no_lateral_wrench_without_sideslip_roll_or_yaw(spheroid_model):
         np.testing.assert_allclose(np.asarray(tau)[[1, 3, 5]], 0.0, atol=1e-10, err_msg=name)
 
 
+@pytest.mark.slow
 @given(psi=st.floats(-np.pi, np.pi), north=finite, east=finite)
 def test_heading_and_horizontal_position_invariance(psi, north, east, spheroid_model):
     # Flat earth, calm air: body accelerations do not depend on heading or position.

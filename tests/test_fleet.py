@@ -165,6 +165,7 @@ def test_spring_interaction_conserves_momentum_and_oscillates(sphere):
     assert drift > 1e-6
 
 
+@pytest.mark.slow
 def test_planar_equals_6dof_for_the_symmetric_sphere_without_gravity(sphere, planar):
     # Gravity and buoyancy off, CG = CV, thrusters in the centre plane, isotropic drag: the
     # 6-DOF motion stays planar, so the restriction changes nothing (atol 1e-12; the planar
@@ -177,6 +178,7 @@ def test_planar_equals_6dof_for_the_symmetric_sphere_without_gravity(sphere, pla
     assert np.ptp(six["psi"]) > 1.0  # it did turn
 
 
+@pytest.mark.slow
 def test_planar_stays_level_with_gravity_while_6dof_rises(sphere, planar):
     # The sphere has 3.85 N of free lift (docs/presets.md): in 6-DOF it climbs; the planar
     # restriction takes the vertical balance by the constraint, exactly (down, w, p, q = 0).
@@ -196,6 +198,7 @@ def test_planar_stays_level_with_gravity_while_6dof_rises(sphere, planar):
         )
 
 
+@pytest.mark.slow
 def test_planar_state_obeys_seed_000_equations(planar):
     # docs/papers 000.1 eqs. 4-8 by hand (A = B, R = 0, in NED/FRD: the paper's z-up signs
     # flipped as in waypoint.py): (m + A) u' = X + (m + A) r v, (m + A) v' = Y - (m + A) r u,
@@ -241,6 +244,7 @@ def test_planar_restriction_is_the_constrained_solve(sphere):
     np.testing.assert_allclose(planar_accelerations(jnp.asarray(M), jnp.asarray(tau)), nu_dot)
 
 
+@pytest.mark.slow
 def test_divergence_names_the_vehicle_and_truncates(sphere):
     # An interaction that turns non-finite at t = 0.5 s on vehicle 1 only.
     def bad(t, X):

@@ -15,6 +15,7 @@ angle = st.floats(-np.pi, np.pi, allow_nan=False)
 pitch = st.floats(-np.pi / 2 + 1e-3, np.pi / 2 - 1e-3, allow_nan=False)
 
 
+@pytest.mark.slow
 @given(phi=angle, theta=pitch, psi=angle)
 def test_euler_quaternion_dcm_round_trip(phi, theta, psi):
     q = frames.euler_to_quat(phi, theta, psi)

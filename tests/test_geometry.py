@@ -295,6 +295,7 @@ def test_gertler_constraints_and_standard_profiles():
 # ---------------------------------------------------------------------------- property checks
 
 
+@pytest.mark.slow
 @given(
     a1=st.floats(0.3, 10.0),
     a2=st.floats(0.3, 10.0),

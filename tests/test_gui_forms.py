@@ -103,6 +103,7 @@ def test_dryden_seed_gives_the_same_field_and_must_be_whole():
         forms.parse_environment({**f, "dryden_seed": "1.5"}, altitude=50, duration=5)
 
 
+@pytest.mark.slow
 def test_dryden_field_runs_along_the_initial_heading():
     """The MIL field is one-dimensional: sampled along north, a run heading east met a
     steady wind. It now varies along the heading given (the GUI passes the initial one)."""

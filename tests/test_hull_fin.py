@@ -81,6 +81,7 @@ def _total(model, x, u=None):
     )
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("angle_deg", [2.0, 10.0, 35.0, 80.0])
 def test_cruciform_symmetry(airship, angle_deg):
     # Rotating the flow by 90 deg about x maps (w, M) to (v, -N): Y(beta) = Z(alpha), N = -M.
@@ -150,6 +151,7 @@ def test_control_surfaces_signs_and_limits(airship):
     np.testing.assert_allclose(hover, 0.0, atol=1e-12)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "velocity",
     [[0.0, 0.0, 0.0], [-6.0, 0.0, 0.5], [0.0, 7.0, 0.0], [0.0, 0.0, -3.0], [1e-9, 1e-9, 0.0]],

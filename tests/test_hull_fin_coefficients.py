@@ -86,6 +86,7 @@ def test_uett_hull_coefficients_are_table_4s(uett):
     assert float(jnp.sum(hull.strip_weight)) == pytest.approx(CD_CH * c["J1"] * c["S_h"], rel=1e-3)
 
 
+@pytest.mark.slow
 def test_uett_hull_wrench_at_incidence_follows_eq_002_1(uett):
     """Z and M of ``aero_hull`` at alpha = 10 deg, V = 8.3 m/s, no rotation, calm air, against
     docs/papers 002.1 with the closed-form integrals::

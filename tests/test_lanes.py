@@ -48,6 +48,7 @@ def _close(a, b, rtol=1e-12):
     assert worst <= rtol, f"largest difference {worst:.2e} of the largest value"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", PRESETS)
 def test_derivatives_of_every_preset_equal_vmap(name, rng):
     model = asim.build_model(name)
@@ -60,6 +61,7 @@ def test_derivatives_of_every_preset_equal_vmap(name, rng):
     _close(jax.jit(lane_vmap(f))(X, U), jax.jit(jax.vmap(f))(X, U))
 
 
+@pytest.mark.slow
 def test_derivatives_in_dryden_turbulence_read_the_field_like_vmap(rng):
     """The wind table is read at per-lane indices (``lookup``): same values as vmap."""
     model = asim.build_model("uett")
@@ -73,6 +75,7 @@ def test_derivatives_in_dryden_turbulence_read_the_field_like_vmap(rng):
     _close(jax.jit(lane_vmap(f))(X, U), jax.jit(jax.vmap(f))(X, U))
 
 
+@pytest.mark.slow
 def test_planar_derivatives_with_an_interaction_wrench_equal_vmap(rng):
     model = asim.build_model("micro_sphere", options=asim.ModelOptions(planar=True))
     X = _states(model, 16, rng)
@@ -108,6 +111,7 @@ def test_control_flow_rules_and_fallbacks_equal_vmap(rng):
         np.testing.assert_allclose(got[key], want[key], rtol=1e-14, atol=1e-14)
 
 
+@pytest.mark.slow
 def test_tables_read_at_batched_indices_clamp_like_xla(rng):
     """``dynamic_slice`` clamps its start into the table, ``gather`` in clip mode too."""
     table = jnp.asarray(rng.normal(0, 1, (7, 5)))
@@ -180,6 +184,7 @@ def test_stored_values_and_unbatched_outputs(rng):
     np.testing.assert_array_equal(c, d)
 
 
+@pytest.mark.slow
 def test_gradients_through_lane_vmap_equal_vmap(rng):
     model = asim.build_model("spheroid")
     X, U = _states(model, 6, rng), _inputs(model, 6, rng)
@@ -193,6 +198,7 @@ def test_gradients_through_lane_vmap_equal_vmap(rng):
     _close(g_lanes, g_vmap, rtol=1e-10)
 
 
+@pytest.mark.slow
 def test_a_row_of_a_table_is_read_as_one_window(rng):
     """A lookup of a whole row (a Dryden field's 12 coefficients) is one XLA gather of a
     contiguous window per lane, not one gather per element (``lookup`` notes); a sparse
@@ -218,6 +224,7 @@ def test_bad_arguments_are_reported():
         lane_vmap(lambda a, b: a + b, in_axes=(0, 1))(jnp.ones(3), jnp.ones(3))
 
 
+@pytest.mark.slow
 def test_cases_found_in_review_equal_vmap():
     """A widening ``dot_general``, int64 indices beyond int32, an empty reduction and a
     division by a power of two whose reciprocal overflows: each as ``vmap``."""

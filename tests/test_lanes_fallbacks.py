@@ -30,6 +30,7 @@ def test_strict_refuses_a_primitive_without_a_lane_rule():
     np.testing.assert_array_equal(jax.jit(f)(jnp.ones((4, 3))), np.ones((4, 3)))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["seed000-mission1", "seed000-mission2"])
 def test_fleet_scenarios_with_contacts_and_controllers_need_no_fallback(name):
     """Per-vehicle dynamics, waypoint controllers, sphere pairs and walls: all on lanes."""
@@ -40,6 +41,7 @@ def test_fleet_scenarios_with_contacts_and_controllers_need_no_fallback(name):
     assert fleet.status.ok and np.isfinite(np.asarray(fleet.states)).all()
 
 
+@pytest.mark.slow
 def test_vector_env_step_in_turbulence_needs_no_fallback():
     jax.clear_caches()
     env = AirshipVectorEnv(4, Task(), batching="lanes")
@@ -49,6 +51,7 @@ def test_vector_env_step_in_turbulence_needs_no_fallback():
     assert np.isfinite(obs).all() and np.isfinite(reward).all()
 
 
+@pytest.mark.slow
 def test_fleet_batching_choices_agree_to_rounding():
     """lanes and vmap do the same arithmetic but for the order of summation in reductions:
     the states after 100 RK4 steps agree to 1e-12 relative (rounding, amplified by steps)."""

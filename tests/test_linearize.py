@@ -114,6 +114,7 @@ def _assert_jacobian_close(M, M_fd):
     np.testing.assert_array_less(np.abs(M - M_fd), FD_RTOL * np.abs(M_fd) + floor + 1e-300)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("vehicle", ["uett", "spheroid"])
 @pytest.mark.parametrize("form", ["euler", "quaternion", "full"])
 def test_jacobians_equal_central_differences(vehicle, form):
@@ -132,6 +133,7 @@ def test_jacobians_equal_central_differences(vehicle, form):
     assert lin.input_names == model.input_names
 
 
+@pytest.mark.slow
 def test_output_jacobians_equal_central_differences():
     model, x, u = _uett_state()
     outputs = OUTPUTS
@@ -160,6 +162,7 @@ def test_output_jacobians_equal_central_differences():
     np.testing.assert_allclose(lin.y0[1], np.arctan2(v_r[2], v_r[0]), rtol=1e-13)
 
 
+@pytest.mark.slow
 def test_forms_agree_at_an_equilibrium():
     """At an equilibrium the forms are similar matrices: the same eigenvalues (1e-9 rad/s,
     the conditioning of the defective zero eigenvalues being sqrt(eps) ~ 1e-8 relative); the
@@ -180,6 +183,7 @@ def test_forms_agree_at_an_equilibrium():
     assert (np.abs(lams["full"]) <= 1e-6).sum() == (np.abs(lams["euler"]) <= 1e-6).sum() + 1
 
 
+@pytest.mark.slow
 def test_rotation_vector_maps_are_inverse_and_smooth():
     """exp and log of SO(3) round-trip (1e-15: rounding), match the closed form (the series
     branch to 1e-16 at 1e-4 rad) and have the identity as Jacobian at zero (exactly)."""
@@ -229,6 +233,7 @@ def _linear_vs_nonlinear(model, x, u, env, perturbation):
     return worst
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "perturbation",
     [{"theta": 0.01}, {"phi": 0.005, "v": 0.005}],
@@ -247,6 +252,7 @@ def test_linear_matches_nonlinear_at_hover(perturbation):
     assert max(worst.values()) < 0.01, worst
 
 
+@pytest.mark.slow
 def test_linear_matches_nonlinear_in_steady_flight():
     """UETT in hand-built steady flight at 8.3 m/s (tests/steady_states.py): 0.002 rad pitch
     and 0.002 m/s sway agree within 1 % per class over 20 s. The error is second order
@@ -341,6 +347,7 @@ def test_operating_point_object_and_spec():
     np.testing.assert_array_equal(a.u0, u)
 
 
+@pytest.mark.slow
 def test_bad_input_is_reported():
     model, x, u = _uett_state()
     with pytest.raises(ValueError, match="form must be one of"):
@@ -365,6 +372,7 @@ def test_bad_input_is_reported():
         LinearModel(np.zeros((2, 2)), np.zeros((2, 1)), state_names=["a"])
 
 
+@pytest.mark.slow
 def test_actuator_states_follow_the_rigid_body_ones():
     """Lagged inputs (tests/test_actuators.py): the extra states keep their names after the
     12 Euler-form states, ``a_dot = (c - a) / tau`` gives ``-1/tau`` and ``1/tau`` exactly
@@ -390,6 +398,7 @@ def test_actuator_states_follow_the_rigid_body_ones():
     assert lin.lateral(extra=False).state_names == ("v", "p", "r", "phi", "psi")
 
 
+@pytest.mark.slow
 def test_a_trim_result_is_linearized_in_the_air_it_was_trimmed_in():
     """docs/architecture.md: ``op = trim(..., env=env)``, then ``linearize(model, op)``: the wind of
     the trim, not calm air (which would leave a residual acceleration and false modes)."""

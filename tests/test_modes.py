@@ -121,6 +121,7 @@ def test_hover_pendulum_frequencies(spheroid_model, form):
         assert abs(mode.eigenvalue.real) < 1e-12
 
 
+@pytest.mark.slow
 def test_hover_zero_modes(spheroid_model):
     """At rest every translation and the heading are free: 8 zero modes, the Jordan chains
     u -> north, v -> east, w -> down, r -> psi, named after their integrators."""
@@ -139,6 +140,7 @@ def test_hover_zero_modes(spheroid_model):
     )
 
 
+@pytest.mark.slow
 def test_hover_altitude_oscillation_in_standard_air(spheroid_model):
     """In US 1976 air the buoyancy falls with altitude: heave and altitude oscillate at
     omega^2 = -g V drho/dh / (m + A33) (heave is decoupled from the other axes at rest).

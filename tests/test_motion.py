@@ -98,6 +98,7 @@ def test_small_oscillation_at_the_pendulum_frequency(axis, spheroid_model):
     assert abs(omega / omega_plain - 1) > 2 * abs(omega / omega_analytic - 1)
 
 
+@pytest.mark.slow
 def test_changing_the_body_origin_gives_the_same_motion(rng):
     # Same physical vehicle about its centre of volume, its CG and its nose: the nose and a
     # point on the tail follow the same NED path to 1e-9 m (adaptive, tight tolerance).

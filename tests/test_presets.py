@@ -280,6 +280,7 @@ def test_uett_paper_roll_inertia_is_impossible_and_the_preset_uses_the_nearest_v
     assert bound <= inertia[0, 0] <= bound + 0.01
 
 
+@pytest.mark.slow
 def test_uett_has_four_independent_control_surfaces():
     # Seed 002 inputs: top and bottom rudder, left and right elevator, each on its own.
     model = asim.build_model("uett")
@@ -325,6 +326,7 @@ def test_mc500_origin_is_the_nose_and_the_mass_matrix_is_the_papers_m_d():
     np.testing.assert_allclose(M_d[3:, 3:], inertia_n, rtol=1e-12)  # I_N (eq 12)
 
 
+@pytest.mark.slow
 def test_mc500_rotors_follow_equation_26():
     # U = sum f_i, L = l (f2 - f4), M = l (f1 - f3), N = l k (f1 - f2 + f3 - f4) with l k =
     # k_q / k_f, f_i = k_f w_i^2, about the layout centre (on the CG vertical). Hand values.

@@ -54,6 +54,7 @@ def test_inputs_follow_the_file(model):
     )
 
 
+@pytest.mark.slow
 def test_vectored_pair_matches_the_gomes_formulas(model):
     # docs/papers 002.1 with d_x measured aft of the centre of volume, port at y = -d_y:
     # X = (Ts+Tp) cos mu, Z = -(Ts+Tp) sin mu, L = (Tp-Ts) sin mu d_y,

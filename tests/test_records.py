@@ -77,6 +77,7 @@ def _zup_csv(traj, path, frame):
     )
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("frame", ["enu", "nwu"])
 def test_zup_millimetre_degree_record_imports_back_to_the_trajectory(tumbling, tmp_path, frame):
     """Frames, units and Euler angles converted exactly (1e-9: CSV round-trip of floats)."""

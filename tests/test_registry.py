@@ -1,5 +1,7 @@
 """Every aerodynamic model name of the vehicle file has exactly one builder, and back."""
 
+import pytest
+
 from airshipsim.build.aerodynamics import AERODYNAMIC_BUILDERS
 from airshipsim.vehicle.spec import AERODYNAMIC_MODELS
 
@@ -8,6 +10,7 @@ def test_every_aerodynamic_model_name_has_a_table_class_and_a_builder():
     assert set(AERODYNAMIC_BUILDERS) == set(AERODYNAMIC_MODELS)
 
 
+@pytest.mark.slow
 def test_each_preset_builds_through_the_registry():
     """The presets build through three of the builders (``constant_drag``, ``coefficients``,
     ``derivatives`` and ``table`` are built in tests/test_aero_simple.py and test_nesc.py)."""

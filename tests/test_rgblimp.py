@@ -165,6 +165,7 @@ def test_euler_angles_are_radians_and_zyx():
 # --- the preset against the authors' equations --------------------------------------------------
 
 
+@pytest.mark.slow
 def test_preset_mass_matrix_and_statics_are_the_authors():
     """models/RGBlimp_dynamics.py: H = [[(m+mb) 1, -S(l)], [S(l), I - mb S(rb)^2]], l = m r +
     mb rb, about the centre of buoyancy; net weight (m + mb - B) g = 0.06713 N (README G);
@@ -240,6 +241,7 @@ def accelerations(number, spec):
     return np.asarray(x_dot[:, 7:13]), f.raw[sim].to_numpy()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("number", [121, SPIRAL])
 def test_authors_code_variant_reproduces_their_accelerations(number):
     """With damping_axes = "velocity" (the code's R_bv (M + K omega)) the preset's body
@@ -259,6 +261,7 @@ def test_authors_code_variant_reproduces_their_accelerations(number):
 # --- the replay ----------------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_replay_meets_the_published_accuracy():
     """README "How to use it": the authors' model re-implemented gives a position RMSE over the
     first 5 s of about 0.06 m (file 121) and 0.20 m (file 17), mean speed within 0.02 m/s and
@@ -276,6 +279,7 @@ def test_replay_meets_the_published_accuracy():
     assert fine.rmse_position == pytest.approx(m.rmse_position, abs=1e-5)
 
 
+@pytest.mark.slow
 def test_replay_of_the_authors_code_variant():
     """The code's R_bv (M + K omega) damping (damping_axes = "velocity"): RMSE 0.063 m (121)
     and 0.180 m (17), but the spiral's mean speed is 0.690 m/s against 0.755 m/s measured
@@ -290,6 +294,7 @@ def test_replay_of_the_authors_code_variant():
     assert 0.05 < m17.mean_speed_data - m17.mean_speed_sim < 0.08
 
 
+@pytest.mark.slow
 def test_replay_trajectory_is_at_the_sample_times_and_holds_the_inputs():
     f = flight(123)
     traj = replay(f, horizon=12.0)

@@ -20,6 +20,7 @@ def write(tmp_path, text):
     return path
 
 
+@pytest.mark.slow
 def test_state_schedule_and_environment(tmp_path):
     path = write(
         tmp_path,
@@ -53,6 +54,7 @@ thrust_left = [0.0, 0.01]
     assert traj["east"][-1] > 2.5 and traj["north"][-1] == pytest.approx(1.0, abs=1e-3)
 
 
+@pytest.mark.slow
 def test_holds_reach_their_reference(tmp_path):
     """A velocity hold on the micro_sphere's thruster pair brings u to 0.3 m/s (PI: no
     steady error; 1 % after 60 s, the loop's time constant is about 5 s)."""

@@ -4,10 +4,12 @@ section): without aerodynamics its longitudinal hover modes are conservative."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from airshipsim.papers.cases.seed001 import preset_longitudinal_modes
 
 
+@pytest.mark.slow
 def test_preset_hover_pendulum_is_undamped():
     """No aerodynamic force acts (the paper's coefficients are not printed) and nothing else
     dissipates at rest: the linearization of a conservative system has eigenvalues in +-

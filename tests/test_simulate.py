@@ -32,6 +32,7 @@ def pushed():
     )
 
 
+@pytest.mark.slow
 def test_input_schedule_is_zero_order_hold(pushed):
     schedule = asim.InputSchedule([0.0, 1.0, 2.5], [[0.0, 0.0], [5.0, 0.0], [0.0, 1.0]])
     traj = asim.simulate(pushed, 4.0, 0.01, initial=INIT, inputs=schedule)
@@ -100,6 +101,7 @@ class SurgeHold(asim.Controller):
         return state + 1, jnp.array([thrust, 0.0])
 
 
+@pytest.mark.slow
 def test_controller_runs_at_its_own_rate_and_owns_its_state(pushed):
     ctrl = SurgeHold(dt=0.1, gain=30.0, target=2.0)
     level = asim.InitialState(position_n=[0, 0, 0.0], velocity_b=[1.0, 0, 0])  # neutral at h = 0
@@ -159,6 +161,7 @@ def test_gradient_of_final_position_with_respect_to_mass(spheroid_model):
     assert float(grad) > 0  # heavier -> further down
 
 
+@pytest.mark.slow
 def test_jit_and_vmap_through_integrate(spheroid_model):
     x0 = jnp.stack([INIT.to_state(spheroid_model)] * 3).at[:, 8].set(jnp.array([0.0, 0.1, 0.2]))
     run = eqx.filter_jit(jax.vmap(lambda x: asim.integrate(spheroid_model, x, 100, 0.01)[0][-1]))
@@ -169,6 +172,7 @@ def test_jit_and_vmap_through_integrate(spheroid_model):
         assert int(fail) == -1
 
 
+@pytest.mark.slow
 def test_divergence_stops_with_a_status_naming_time_and_state():
     def runaway(t, x, u):
         return jnp.array([0.0, 0.0, 0.0, 0.0, 0.0, 5000.0 * x[12] ** 3 + 100.0])
@@ -207,6 +211,7 @@ def test_divergence_stops_with_a_status_naming_time_and_state():
         asim.stack_models([cubic_model, asim.build_model("spheroid")])
 
 
+@pytest.mark.slow
 def test_channels_and_atomic_exports(spheroid_model, tmp_path):
     traj = asim.simulate(spheroid_model, 2.0, 0.01, initial=INIT, save_every=10)
     assert len(traj) == 21
@@ -244,6 +249,7 @@ def test_channels_and_atomic_exports(spheroid_model, tmp_path):
         traj.to_csv(tmp_path / "missing" / "run.csv")
 
 
+@pytest.mark.slow
 def test_compiled_model_gives_the_same_run_as_the_traced_one(spheroid_model):
     # compile_model only changes how XLA sees the numbers, not the arithmetic: 1e-12.
     traced = asim.simulate(spheroid_model, 2.0, 0.01, initial=INIT, compile_model=False)

@@ -39,6 +39,7 @@ def _drift(model, result, env, duration, channels=STEADY_CHANNELS):
     return traj, max(float(np.abs(traj[c] - traj[c][0]).max()) for c in channels)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("airspeed", [2.0, 4.0, 6.0, 8.0, 10.0, 12.0])
 def test_uett_trims_level_and_stays_there_for_60_s(uett, airspeed):
     """Issue [E]: level flight at 67 m from 2 to 12 m/s; the simulation holds it to 1e-6."""
@@ -87,6 +88,7 @@ def test_level_trim_in_a_steady_wind_is_the_calm_trim(uett):
     np.testing.assert_allclose(moving.x[7:10] - v_wind_b, calm.x[7:10], atol=1e-10)
 
 
+@pytest.mark.slow
 def test_micro_sphere_thrust_balances_the_drag_law():
     """Seed 000: each thruster gives half of 1/2 rho Vol^(2/3) C_D V^2 (eq. 6-7), to 1e-12."""
     model = asim.build_model("micro_sphere")
@@ -109,6 +111,7 @@ def test_unreachable_airspeed_names_the_limit_and_the_largest_airspeed():
     assert info.value.result.active["thrust_left"] == "upper"
 
 
+@pytest.mark.slow
 def test_heading_only_inputs_cannot_trim_forward_flight(uett):
     with pytest.raises(TrimError, match=r"free variables \(rudder\) cannot balance u_dot"):
         trim(uett, "level", airspeed=8.0, altitude=67.0, env=UETT_ENV, free=["rudder"])
@@ -142,6 +145,7 @@ def test_contradictory_and_unknown_trim_settings(uett):
         )
 
 
+@pytest.mark.slow
 def test_heavy_quad_rotor_hover_has_the_analytic_rotor_speed():
     """mc500 hovers at 1000 m on its rotors, with the ballonets at the regulator's fill.
 
@@ -196,6 +200,7 @@ def test_trim_variable_groups_and_results(uett):
     np.testing.assert_allclose(state.velocity_b, result.x[7:10])
 
 
+@pytest.mark.slow
 def test_trim_takes_a_spec_or_a_preset_name_like_linearize():
     """docs/architecture.md: ``asim.trim(spec_or_model, ...)``; a name or a spec is built first."""
     by_model = asim.trim(asim.build_model("uett"), airspeed=8.3, altitude=67.0)
@@ -204,6 +209,7 @@ def test_trim_takes_a_spec_or_a_preset_name_like_linearize():
         np.testing.assert_array_equal(np.asarray(op.x), np.asarray(by_model.x))
 
 
+@pytest.mark.slow
 def test_a_planar_model_trims_in_its_plane():
     """``ModelOptions(planar=True)`` (seed 000's x, y, psi; u, v, r): no pitch, roll or
     incidence is freed, so the trim is the full model's level one (1 m/s: same thrust, 1e-9

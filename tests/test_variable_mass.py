@@ -47,6 +47,7 @@ def _rocket(tx=0.0, ty=0.0, ex=0.0, ey=0.0):
     return asim.build_model(asim.load_vehicle_text(ROCKET.format(tx=tx, ty=ty, ex=ex, ey=ey)))
 
 
+@pytest.mark.slow
 def test_rocket_equation():
     """Mass leaving at c = 100 m/s backwards through the CG: u(t) = c ln(m0 / m(t))."""
     model = _rocket(ex=-100.0)
@@ -64,6 +65,7 @@ def test_rocket_equation():
     assert np.all(traj["mass_fuel"] >= -0.01)
 
 
+@pytest.mark.slow
 def test_mass_leaving_with_the_body_exerts_no_force():
     """Without a jet the paper's m' terms are cancelled by the momentum flux (seed 003 fix)."""
     model = _rocket(tx=1.0, ty=0.5)
@@ -96,6 +98,7 @@ def _trapezoid(y, t):
     )
 
 
+@pytest.mark.slow
 def test_momentum_balance_of_vehicle_and_shed_mass():
     """Off-centre tank with a sideways jet on a tumbling body, no external force.
 
@@ -149,6 +152,7 @@ damping = 0.7
 """
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("frequency", [0.0, 4.0])
 def test_moving_mass_does_not_move_the_system_cg_in_free_fall(frequency):
     """Internal forces cannot move the CG: it follows p0 + v0 t + g t^2 / 2 (to 1e-9 m).
@@ -182,6 +186,7 @@ def test_moving_mass_does_not_move_the_system_cg_in_free_fall(frequency):
     assert traj["theta"].std() > 1e-3  # the body did react to the mass moving
 
 
+@pytest.mark.slow
 def test_moving_mass_servo_step_response():
     """Critically damped servo: d(t) = c (1 - (1 + w t) exp(-w t)) (to 1e-8 m, RK4 1 ms)."""
     text = MOVER.format(w=3.0).replace("damping = 0.7", "damping = 1.0")
@@ -317,6 +322,7 @@ def test_ballonets_follow_the_ideal_gas_law_and_empty_at_the_pressure_altitude()
     np.testing.assert_allclose(traj["superpressure"][above], sealed, rtol=1e-9)
 
 
+@pytest.mark.slow
 def test_fore_aft_transfer_pitches_the_nose_down():
     """Air blown into the fore ballonet and let out of the aft one moves the CG forward.
 
@@ -344,6 +350,7 @@ def test_fore_aft_transfer_pitches_the_nose_down():
     np.testing.assert_allclose(theta, np.arctan(-traj["cg_x"][-1] / traj["cg_z"][-1]), atol=1e-4)
 
 
+@pytest.mark.slow
 def test_gas_leak_lowers_the_superpressure_as_the_ideal_gas_law_says():
     """No regulator, 1 g/s leak at rest at sea level: p = m_gas(t) R T / V + m_air R T / V."""
     text = BALLOON.format(structure=240.0, tau=1.0).replace(
@@ -379,6 +386,7 @@ position = [0.0, 0.0, 2.0]
 """
 
 
+@pytest.mark.slow
 def test_payload_release_changes_the_heaviness_without_an_impulse():
     """Neutral with the payload; released at 1 s: w' = -m_p g / (m - m_p + A_33), w continuous."""
     volume = 4 / 3 * np.pi * 2.0**3
@@ -418,6 +426,7 @@ sfc = 0.002
 """
 
 
+@pytest.mark.slow
 def test_dry_tank_cuts_the_thrust():
     """sfc 2 g/(N s) at 10 N drains 0.1 kg in 5 s; then no thrust and no more draining."""
     model = asim.build_model(asim.load_vehicle_text(TANKER))

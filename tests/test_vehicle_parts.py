@@ -255,6 +255,7 @@ from hypothesis import given  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
 
+@pytest.mark.slow
 @given(
     fore=st.floats(1.0, 6.0),
     aft=st.floats(1.0, 8.0),

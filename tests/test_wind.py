@@ -405,6 +405,7 @@ def small_field():
     )
 
 
+@pytest.mark.slow
 def test_velocity_jit_grad_and_finite_differences(small_field):
     p = jnp.array([13.3, -4.1, -35.0])
     v = small_field.velocity(1.25, p)
