@@ -93,7 +93,7 @@ def _int32(scalar, x):
     return scalar(lax.convert_element_type_p, [x], np.int32, **params)
 
 
-def clamped_start(scalar, index, size, dim):
+def clamped_start(scalar: Scalar, index: Any, size: int, dim: int) -> Any:
     """``clamp(index, 0, dim - size)`` in the index's own type (as XLA clamps), as int32."""
     kind = _dtype(index)
     low = scalar(lax.max_p, [index, np.asarray(0, kind)], kind)
