@@ -127,7 +127,7 @@ def bench_single(
     run()  # compile
     times = timed(run, repeats)
     med = statistics.median(times)
-    kt = kernel_seconds(asim.simulate, "_advance_jit", run, repeats)
+    kt = kernel_seconds(asim.simulate, "advance_jit", run, repeats)
     return dict(
         steps=n_steps,
         times_s=times,

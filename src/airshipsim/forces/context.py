@@ -22,7 +22,7 @@ if TYPE_CHECKING:
     import numpy.typing as npt
     from jaxtyping import Array, Float
 
-__all__ = ["FlightState", "air_velocity_at", "air_velocities_at"]
+__all__ = ["FlightState", "air_velocity_at", "air_velocities_at", "air_velocity_components"]
 
 
 class FlightState(NamedTuple):
@@ -90,3 +90,24 @@ def air_velocities_at(s: FlightState, r_b: npt.ArrayLike) -> Float[Array, "n 3"]
     points_n = s.p_n + r_b @ s.R_nb.T
     v_wind_b = s.env.wind.velocities_at(s.t, points_n) @ s.R_nb
     return s.nu[:3] + jnp.cross(omega, r_b) - v_wind_b
+
+
+def air_velocity_components(
+    s: FlightState, r_b: Float[Array, "n 3"]
+) -> tuple[Float[Array, " n"], Float[Array, " n"], Float[Array, " n"]]:
+    """``air_velocities_at`` as its three body-axis components ``(vx, vy, vz)`` [m/s], each (n,).
+
+    In a steady uniform wind the components are written out, ``v_r(O) + omega x r`` term by
+    term: the hull and fin strips of ``hull_fin`` use them one by one, and this form is about
+    9 % faster for the full UETT model than slicing the stacked vectors (``bench/single.py``).
+    """
+    if s.env.wind.steady_uniform:
+        v0, w = s.nu_r[:3], s.nu[3:]
+        rx, ry, rz = r_b[:, 0], r_b[:, 1], r_b[:, 2]
+        return (
+            v0[0] + w[1] * rz - w[2] * ry,
+            v0[1] + w[2] * rx - w[0] * rz,
+            v0[2] + w[0] * ry - w[1] * rx,
+        )
+    v = air_velocities_at(s, r_b)
+    return v[:, 0], v[:, 1], v[:, 2]

@@ -42,7 +42,7 @@ import jax
 import jax.numpy as jnp
 
 from airshipsim.constants import SQRT_GUARD
-from airshipsim.forces.context import FlightState, air_velocities_at, air_velocity_at
+from airshipsim.forces.context import FlightState, air_velocity_at, air_velocity_components
 from airshipsim.frames import dot, matvec
 
 if TYPE_CHECKING:
@@ -77,14 +77,6 @@ def _wrenches(
     rx, ry, rz = r[:, 0], r[:, 1], r[:, 2]
     terms = jnp.stack([Fx, Fy, Fz, ry * Fz - rz * Fy, rz * Fx - rx * Fz, rx * Fy - ry * Fx])
     return jnp.sum(terms, axis=1)
-
-
-def _point_velocities(
-    s: FlightState, r: Float[Array, "n 3"]
-) -> tuple[Float[Array, " n"], Float[Array, " n"], Float[Array, " n"]]:
-    """Air-relative velocity components ``(vx, vy, vz)`` at body points ``r`` (n, 3) [m/s]."""
-    v = air_velocities_at(s, r)
-    return v[:, 0], v[:, 1], v[:, 2]
 
 
 class HullAero(eqx.Module):
@@ -158,7 +150,7 @@ class HullAero(eqx.Module):
         return tau + self._crossflow(s, rho)
 
     def _crossflow(self, s: FlightState, rho: jax.Array) -> Float[Array, " 6"]:
-        _, vy, vz = _point_velocities(s, self.strip_r)
+        _, vy, vz = air_velocity_components(s, self.strip_r)
         k = -0.5 * rho * self.strip_weight * jnp.sqrt(vy * vy + vz * vz + SQRT_GUARD)
         return _wrenches((0.0 * vy, k * vy, k * vz), self.strip_r)
 
@@ -188,7 +180,7 @@ class FinAero(eqx.Module):
 
     def __call__(self, s: FlightState) -> Float[Array, " 6"]:
         rho = s.air.density
-        vx, vy, vz = _point_velocities(s, self.r_ac)
+        vx, vy, vz = air_velocity_components(s, self.r_ac)
         ny, nz = self.normal[:, 1], self.normal[:, 2]  # fin normals have no x component
         vn = vy * ny + vz * nz
         # Normal force opposes the normal velocity, forward or backward:
@@ -231,7 +223,7 @@ class SurfaceAero(eqx.Module):
     def __call__(self, s: FlightState) -> Float[Array, " 6"]:
         rho = s.air.density
         delta = self.deflections(s.u)
-        vx, vy, vz = _point_velocities(s, self.r_ac)
+        vx, vy, vz = air_velocity_components(s, self.r_ac)
         ny, nz = self.normal[:, 1], self.normal[:, 2]
         vn = vy * ny + vz * nz
         force = -0.5 * rho * vx * jnp.abs(vx) * self.area * self.flap_slope_eta * delta
@@ -259,7 +251,7 @@ class GondolaAero(eqx.Module):
     def __call__(self, s: FlightState) -> Float[Array, " 6"]:
         rho = s.air.density
         r = self.r_g[None, :]
-        vx, vy, vz = _point_velocities(s, r)
+        vx, vy, vz = air_velocity_components(s, r)
         k = -0.5 * rho * self.cd_cross * jnp.sqrt(vy * vy + vz * vz + SQRT_GUARD)
         F_axial = -0.5 * rho * self.cd_axial * self.area[0] * vx * jnp.abs(vx)
         return _wrenches((F_axial, k * self.area[1] * vy, k * self.area[2] * vz), r)
