@@ -5,8 +5,8 @@ VENV ?= .venv
 BIN := $(VENV)/bin
 DEV := $(VENV)/.installed-dev
 DEMO := $(VENV)/.installed-demo
-# JAX keeps compiled programs here between runs (tests, CLI): the second run compiles less.
-export JAX_COMPILATION_CACHE_DIR ?= $(CURDIR)/.cache/jax
+# JAX keeps compiled programs in ~/.cache/airshipsim/jax (AIRSHIPSIM_CACHE to move it) for the
+# tests, the CLI and the GUI alike: a later run, even from a fresh clone, compiles less.
 
 .PHONY: demo test test-fast lint docs bench clean
 

@@ -1,12 +1,11 @@
 """Shared fixtures. Hypothesis runs with a fixed seed (derandomize) so CI is repeatable.
 
-JAX's persistent compilation cache (``.cache/jax`` in the repository, or
-``JAX_COMPILATION_CACHE_DIR``) lets a test file reuse what another file or worker compiled
-(``_release_compiled_code`` below empties the in-memory cache after each file).
+JAX's persistent compilation cache (the CLI's, ``~/.cache/airshipsim/jax`` or
+``AIRSHIPSIM_CACHE``) lets a test file reuse what another file, worker or an earlier run
+compiled (``_release_compiled_code`` below empties the in-memory cache after each file).
 """
 
 import os
-from pathlib import Path
 
 import jax
 import numpy as np
@@ -14,13 +13,12 @@ import pytest
 from hypothesis import settings
 
 import airshipsim as asim
+from airshipsim.apps.cli.common import enable_compilation_cache
 
-jax.config.update(
-    "jax_compilation_cache_dir",
-    os.environ.get("JAX_COMPILATION_CACHE_DIR", str(Path(__file__).parents[1] / ".cache" / "jax")),
-)
-jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.2)
-jax.config.update("jax_persistent_cache_min_entry_size_bytes", 0)
+# Every compiled program, even the small ones of eager calls, goes to the shared cache; the
+# CLI and GUI subprocesses the tests start read the same setting from the environment.
+os.environ["JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS"] = "0"
+enable_compilation_cache()
 
 settings.register_profile("airshipsim", derandomize=True, max_examples=60, deadline=None)
 settings.load_profile("airshipsim")

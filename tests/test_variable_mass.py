@@ -266,11 +266,11 @@ def _drag(model, cd=0.05):
 
 
 def _air_mass_at_constant_superpressure(h, m_gas, volume, dp=300.0):
-    """Ballonet air [kg] that holds superpressure ``dp`` at altitude ``h`` (US 1976)."""
-    air = asim.isa(h)
-    p, T = float(air.pressure) + dp, float(air.temperature)
+    """Ballonet air [kg] that holds superpressure ``dp`` at the altitudes ``h`` (US 1976)."""
+    air = asim.isa(np.asarray(h))
+    p, T = np.asarray(air.pressure) + dp, np.asarray(air.temperature)
     v_gas = m_gas * R_HE * T / p
-    return max(volume - v_gas, 0.0) * p / (R_AIR * T)
+    return np.maximum(volume - v_gas, 0.0) * p / (R_AIR * T)
 
 
 @pytest.mark.slow
@@ -292,7 +292,7 @@ def test_ballonets_follow_the_ideal_gas_law_and_empty_at_the_pressure_altitude()
     traj = asim.simulate(model, 400.0, 0.05, env=asim.Environment())
     h = traj["altitude"]
     m_air = traj["air_fore"] + traj["air_aft"]
-    expected = np.array([_air_mass_at_constant_superpressure(z, m_gas, volume) for z in h])
+    expected = _air_mass_at_constant_superpressure(h, m_gas, volume)
     rate = np.abs(np.gradient(expected, traj.time))
     full = expected > 0.5
     assert full.sum() > 1000 and (~full).sum() > 100  # it climbed through the pressure height
@@ -314,11 +314,10 @@ def test_ballonets_follow_the_ideal_gas_law_and_empty_at_the_pressure_altitude()
     assert above.sum() > 100
     residual = m_air[above]  # what the valves left (they shut at empty): a few grams
     assert np.abs(residual).max() < 0.01
-    sealed = [
-        (m_gas * R_HE + m * R_AIR) * float(asim.isa(z).temperature) / volume
-        - float(asim.isa(z).pressure)
-        for z, m in zip(h[above], residual, strict=True)
-    ]
+    air_above = asim.isa(h[above])
+    sealed = (m_gas * R_HE + residual * R_AIR) * np.asarray(
+        air_above.temperature
+    ) / volume - np.asarray(air_above.pressure)
     np.testing.assert_allclose(traj["superpressure"][above], sealed, rtol=1e-9)
 
 

@@ -23,17 +23,43 @@ app = typer.Typer(
 )
 
 
-def enable_compilation_cache() -> None:
-    """Persistent JAX compilation cache, so repeated CLI runs skip compilation."""
+CACHE_MAX_BYTES = 2 * 1024**3
+"""Size [B] above which JAX's persistent cache drops its least recently used programs."""
+
+
+_MIN_COMPILE_TIME_VARIABLE = "JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS"
+
+
+def compilation_cache_dir() -> Path:
+    """Folder of the persistent JAX compilation cache: ``AIRSHIPSIM_CACHE``, else
+    ``$XDG_CACHE_HOME/airshipsim/jax`` (``~/.cache/airshipsim/jax``). It lives outside any
+    checkout, so a fresh clone, the CLI, the GUI and the tests all reuse what was compiled."""
+    if "AIRSHIPSIM_CACHE" in os.environ:
+        return Path(os.environ["AIRSHIPSIM_CACHE"])
+    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    return Path(base) / "airshipsim" / "jax"
+
+
+def enable_compilation_cache(min_compile_time_s: float | None = None) -> None:
+    """Persistent JAX compilation cache, so repeated runs skip compilation.
+
+    Programs that took at least ``min_compile_time_s`` [s] to compile are kept (default: the
+    ``JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS`` environment variable, else 0.5 s); the
+    folder is :func:`compilation_cache_dir`, bounded to :data:`CACHE_MAX_BYTES`. A folder
+    that cannot be created leaves the cache off."""
     import jax
 
-    cache = Path(os.environ.get("AIRSHIPSIM_CACHE", Path.home() / ".cache" / "airshipsim" / "jax"))
+    cache = compilation_cache_dir()
     try:
         cache.mkdir(parents=True, exist_ok=True)
     except OSError:
         return
+    if min_compile_time_s is None:
+        min_compile_time_s = float(os.environ.get(_MIN_COMPILE_TIME_VARIABLE, 0.5))
     jax.config.update("jax_compilation_cache_dir", str(cache))
-    jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.5)
+    jax.config.update("jax_persistent_cache_min_compile_time_secs", min_compile_time_s)
+    jax.config.update("jax_persistent_cache_min_entry_size_bytes", 0)
+    jax.config.update("jax_compilation_cache_max_size", CACHE_MAX_BYTES)
 
 
 def fail(message: str, code: int = 2) -> NoReturn:
