@@ -26,6 +26,7 @@ from airshipsim.analysis import (
     modes,
     trim,
 )
+from airshipsim.build.check import check_vehicle
 from airshipsim.build.model import build_model
 from airshipsim.config.run import Scenario, ScenarioError, load_scenario, run_scenario
 from airshipsim.control import (
@@ -141,6 +142,7 @@ __all__ = [
     "VehicleSpec",
     "Wind",
     "build_model",
+    "check_vehicle",
     "coriolis_force",
     "coriolis_matrix",
     "derivatives",

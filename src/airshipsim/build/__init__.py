@@ -2,3 +2,7 @@
 registry from each model name to its spec and builder."""
 
 from __future__ import annotations
+
+from airshipsim.build.check import check_vehicle
+
+__all__ = ["check_vehicle"]

@@ -26,6 +26,24 @@ from airshipsim.vehicle.validation import SpecError
 __all__ = ["build_model"]
 
 
+_TABLE_OF_FORCE = {"thruster_": "thrusters", "rotor_": "rotors", "aero_": "aerodynamics"}
+
+
+def _check_distinct_force_names(names: list[str]) -> None:
+    """Outputs and fits address force models by name: two of one name are refused, naming
+    the table that gave them (two thrusters called the same, two identical aero tables)."""
+    seen: set[str] = set()
+    for name in names:
+        if name in seen:
+            table = next((t for p, t in _TABLE_OF_FORCE.items() if name.startswith(p)), "vehicle")
+            raise SpecError(
+                table,
+                "name",
+                f"two force models are both called {name!r}: give each table its own name",
+            )
+        seen.add(name)
+
+
 def _actuator_lags(spec, input_names):
     table = spec.actuators
     if table is None:
@@ -102,9 +120,7 @@ def build_model(
     )
     vehicle_inputs = vehicle_inputs + mass_inputs
     forces.extend(extra_forces)
-    names = [getattr(f, "name", type(f).__name__) for f in forces]
-    if len(set(names)) != len(names):
-        raise ValueError(f"force models need distinct names, got {names}")
+    _check_distinct_force_names([getattr(f, "name", type(f).__name__) for f in forces])
     M_RB = np.asarray(rigid_body_mass_matrix(mass, cg - origin, inertia_g))
     try:
         np.linalg.cholesky(M_RB + M_A)

@@ -10,7 +10,15 @@ from typing import TYPE_CHECKING, cast
 import numpy as np
 
 from airshipsim.constants import SCALE_FLOOR
-from airshipsim.vehicle.validation import SpecError, as_choice, as_float, as_matrix, as_vector3
+from airshipsim.vehicle.validation import (
+    MAX_STRIPS,
+    SpecError,
+    as_choice,
+    as_count,
+    as_float,
+    as_matrix,
+    as_vector3,
+)
 
 if TYPE_CHECKING:
     from jaxtyping import Float
@@ -81,8 +89,7 @@ class AddedMass:
         if (self.method == "explicit") != (self.matrix is not None):
             raise SpecError(t, "matrix", "is required for method 'explicit' and only for it")
         as_choice(t, "correction", self.correction, ("lamb", "none"))
-        if not isinstance(self.n_slices, int) or self.n_slices < 10:
-            raise SpecError(t, "n_slices", f"must be an integer >= 10, got {self.n_slices!r}")
+        as_count(t, "n_slices", self.n_slices, 10, MAX_STRIPS)
         _set(
             self,
             "reference_altitude",

@@ -10,7 +10,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from airshipsim.vehicle.validation import SpecError, as_choice, as_float, as_vector3
+from airshipsim.vehicle.validation import (
+    MAX_STRIPS,
+    SpecError,
+    as_choice,
+    as_count,
+    as_float,
+    as_vector3,
+)
 
 __all__ = [
     "ConstantDrag",
@@ -135,8 +142,7 @@ class HullFin:
             raise SpecError(t, "fin_stall_deg", f"must be at most 90 deg, got {stall}")
         _set(self, "fin_stall_deg", stall)
         as_choice(t, "potential_moment", self.potential_moment, ("jones_delaurier", "added_mass"))
-        if not isinstance(self.n_strips, int) or self.n_strips < 2:
-            raise SpecError(t, "n_strips", f"must be an integer >= 2, got {self.n_strips!r}")
+        as_count(t, "n_strips", self.n_strips, 2, MAX_STRIPS)
 
 
 @dataclass(frozen=True)
@@ -205,6 +211,8 @@ class SimpleAero:
         if self.parameters is not None and not isinstance(self.parameters, dict):
             raise SpecError("aerodynamics", "parameters", "must be a table of model parameters")
         _set(self, "parameters", dict(self.parameters or {}))
+        for key, value in self.parameters.items():
+            _check_parameter("aerodynamics", f"parameters.{key}", value)
         if self.point is not None:
             from airshipsim.vehicle.validation import as_vector3
 
@@ -215,3 +223,24 @@ class SimpleAero:
                 "controls",
                 f"model '{self.model}' reads no control inputs (coefficients and derivatives do)",
             )
+
+
+_TEXT_PARAMETERS = ("drag_curve", "file")
+_SWITCH_PARAMETERS = ("spin_damping_all_axes",)
+
+
+def _check_parameter(table: str, key: str, value: object) -> None:
+    """A simple model's parameter: a number, or a table of numbers (``coefficients``), except
+    the named text (``file``, ``drag_curve``) and switch (``spin_damping_all_axes``) ones."""
+    name = key.rsplit(".", 1)[-1]
+    if name in _TEXT_PARAMETERS:
+        if not isinstance(value, str):
+            raise SpecError(table, key, f"must be a string, got {value!r}")
+    elif name in _SWITCH_PARAMETERS:
+        if not isinstance(value, bool):
+            raise SpecError(table, key, f"must be true or false, got {value!r}")
+    elif isinstance(value, dict):
+        for inner, item in value.items():
+            _check_parameter(table, f"{key}.{inner}", item)
+    else:
+        as_float(table, key, value)

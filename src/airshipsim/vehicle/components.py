@@ -14,7 +14,14 @@ import numpy as np
 
 from airshipsim.vehicle.fins import FIN_LAYOUTS, Fin, FinSet
 from airshipsim.vehicle.parts import Box, EllipsoidBody
-from airshipsim.vehicle.validation import SpecError, as_choice, as_float, as_vector3
+from airshipsim.vehicle.validation import (
+    MAX_FINS,
+    SpecError,
+    as_choice,
+    as_count,
+    as_float,
+    as_vector3,
+)
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -79,8 +86,7 @@ class Fins:
     def __post_init__(self) -> None:
         t = "fins"
         as_choice(t, "layout", self.layout, FIN_LAYOUTS)
-        if isinstance(self.count, bool) or not isinstance(self.count, int) or self.count < 1:
-            raise SpecError(t, "count", f"must be an integer >= 1, got {self.count!r}")
+        as_count(t, "count", self.count, 1, MAX_FINS)
         _one_mass(t, self)
         for key in ("control_surface_fraction", "added_mass_efficiency"):
             _set(self, key, as_float(t, key, getattr(self, key), minimum=0.0))

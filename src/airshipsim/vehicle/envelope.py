@@ -107,7 +107,14 @@ class Gas:
         _set(self, "purity", as_float("gas", "purity", self.purity, minimum=0.0, strictly=True))
         if self.purity > 1.0:
             raise SpecError("gas", "purity", f"must be <= 1, got {self.purity}")
-        _set(self, "altitude", as_float("gas", "altitude", self.altitude, minimum=-2000.0))
+        from airshipsim.environment.atmosphere import MAX_ALTITUDE, MIN_ALTITUDE
+
+        altitude = as_float("gas", "altitude", self.altitude, minimum=MIN_ALTITUDE)
+        if altitude > MAX_ALTITUDE:
+            raise SpecError(
+                "gas", "altitude", f"must be <= {MAX_ALTITUDE:g} m (US 1976), got {altitude:g}"
+            )
+        _set(self, "altitude", altitude)
         _set(self, "superpressure", as_float("gas", "superpressure", self.superpressure))
         _set(self, "superheat", as_float("gas", "superheat", self.superheat))
 
@@ -118,8 +125,14 @@ class Gas:
         air = isa(self.altitude)
         pressure = float(air.pressure) + self.superpressure
         temperature = float(air.temperature) + self.superheat
-        if pressure <= 0 or temperature <= 0:
-            raise SpecError("gas", "superpressure", "the gas pressure and temperature must be > 0")
+        if pressure <= 0:
+            raise SpecError(
+                "gas", "superpressure", f"gives a gas pressure of {pressure:g} Pa; it must be > 0"
+            )
+        if temperature <= 0:
+            raise SpecError(
+                "gas", "superheat", f"gives a gas temperature of {temperature:g} K; it must be > 0"
+            )
         return gas_density(self.species, pressure, temperature, self.purity)
 
 

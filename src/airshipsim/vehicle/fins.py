@@ -23,7 +23,7 @@ from airshipsim.vehicle.hull_base import finite_field, nonnegative_field, part_m
 from airshipsim.vehicle.hulls import Ellipsoid
 from airshipsim.vehicle.mass import parallel_axis
 from airshipsim.vehicle.parts import rotate_inertia
-from airshipsim.vehicle.validation import SpecError, as_choice, as_float
+from airshipsim.vehicle.validation import MAX_FINS, SpecError, as_choice, as_count, as_float
 
 if TYPE_CHECKING:
     import numpy.typing as npt
@@ -273,12 +273,7 @@ class FinSet:
         if not isinstance(self.fin, Fin):
             raise SpecError("FinSet", "fin", f"must be a Fin, got {type(self.fin).__name__}")
         as_choice("FinSet", "layout", self.layout, FIN_LAYOUTS)
-        if (
-            isinstance(self.count, bool)
-            or not isinstance(self.count, int | np.integer)
-            or self.count < 1
-        ):
-            raise SpecError("FinSet", "count", f"must be an integer >= 1, got {self.count!r}")
+        as_count("FinSet", "count", self.count, 1, MAX_FINS)
 
     @property
     def roll_angles(self) -> tuple[float, ...]:

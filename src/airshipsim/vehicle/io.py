@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import os
 import tomllib
+from collections.abc import Callable
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -33,9 +34,16 @@ from airshipsim.vehicle.spec import (
     Thruster,
     VehicleSpec,
 )
-from airshipsim.vehicle.validation import SpecError, VehicleFileError
+from airshipsim.vehicle.validation import SpecError, VehicleFileError, check_magnitudes
 
-__all__ = ["load_vehicle", "load_vehicle_text", "dump_vehicle", "save_vehicle", "preset_names"]
+__all__ = [
+    "load_vehicle",
+    "load_vehicle_text",
+    "dump_vehicle",
+    "save_vehicle",
+    "preset_names",
+    "confined_path",
+]
 
 _TABLES = {
     "body": Body,
@@ -94,7 +102,7 @@ def load_vehicle(
         text = (resources.files("airshipsim") / "presets" / f"{name_or_path}.toml").read_text()
         return load_vehicle_text(text, source=f"preset '{name_or_path}'")
     try:
-        text = path.read_text(encoding="utf-8")
+        text = path.read_text(encoding="utf-8-sig")
     except OSError as exc:
         looked = "" if base is None or path.is_absolute() else (
             f" (looked in {base} and in the working directory)"
@@ -102,19 +110,63 @@ def load_vehicle(
         raise VehicleFileError(str(path), f"cannot read: {exc.strerror}{looked}") from None
     except UnicodeDecodeError as exc:
         raise VehicleFileError(str(path), f"not UTF-8 text (byte {exc.start})") from None
-    return load_vehicle_text(text, source=str(path))
+    return load_vehicle_text(text, source=str(path), folder=path.parent)
 
 
-def load_vehicle_text(text: str, source: str = "<text>") -> VehicleSpec:
-    """Parse and validate a vehicle description given as TOML text."""
+def load_vehicle_text(
+    text: str, source: str = "<text>", folder: str | os.PathLike[str] | None = None
+) -> VehicleSpec:
+    """Parse and validate a vehicle description given as TOML text.
+
+    ``folder``: where the files the vehicle names (a ``table`` model's ``parameters.file``)
+    are looked up; they must lie in that folder or below it (default: the working
+    directory). A byte-order mark at the start is allowed.
+    """
     try:
-        data = tomllib.loads(text)
+        data = tomllib.loads(text.removeprefix("\ufeff"))
     except tomllib.TOMLDecodeError as exc:
         raise VehicleFileError(source, f"not valid TOML: {exc}") from None
     try:
-        return _spec_from_dict(data)
+        return _spec_from_dict(data, Path.cwd() if folder is None else Path(folder))
     except SpecError as exc:
         raise VehicleFileError(source, exc) from None
+
+
+def confined_path(table: str, key: str, name: object, folder: Path) -> Path:
+    """``folder / name`` resolved, refused unless it lies in ``folder`` or below: a file
+    cannot make the simulator read (and report on) files elsewhere on the machine."""
+    if not isinstance(name, str) or not name:
+        raise SpecError(table, key, f"must be a file name, got {name!r}")
+    root = folder.resolve()
+    resolved = (root / name).resolve()
+    if not resolved.is_relative_to(root):
+        raise SpecError(
+            table, key, f"{name!r} is outside the folder {root} of the file that names it"
+        )
+    return resolved
+
+
+_KINDS: dict[str, tuple[str, Callable[[object], bool]]] = {
+    "float": ("a number", lambda v: isinstance(v, int | float) and not isinstance(v, bool)),
+    "int": ("an integer", lambda v: isinstance(v, int) and not isinstance(v, bool)),
+    "str": ("a string", lambda v: isinstance(v, str)),
+    "bool": ("true or false", lambda v: isinstance(v, bool)),
+    "tuple": ("an array", lambda v: isinstance(v, list)),
+    "dict": ("a table", lambda v: isinstance(v, dict)),
+}
+
+
+def _check_kinds(cls: type, table: str, data: dict) -> None:
+    """Each key of the file has the TOML kind its field declares (a number, a string, an
+    array...): ``"1.6"`` or ``true`` for a number, a table for a name, are refused here."""
+    for f in dataclasses.fields(cls):
+        if f.name not in data or not isinstance(f.type, str):
+            continue
+        kind = f.type.removesuffix(" | None")
+        if kind in _KINDS:
+            text, ok = _KINDS[kind]
+            if not ok(data[f.name]):
+                raise SpecError(table, f.name, f"must be {text}, got {data[f.name]!r}")
 
 
 def _build(cls: type, table: str, data: object) -> Any:
@@ -124,6 +176,9 @@ def _build(cls: type, table: str, data: object) -> Any:
     unknown = sorted(set(data) - names)
     if unknown:
         raise SpecError(table, unknown[0], f"unknown key (allowed: {', '.join(sorted(names))})")
+    _check_kinds(cls, table, data)
+    for key, value in data.items():
+        check_magnitudes(table, key, value)
     required = [
         f.name
         for f in dataclasses.fields(cls)
@@ -135,14 +190,19 @@ def _build(cls: type, table: str, data: object) -> Any:
     return cls(**data)
 
 
-def _spec_from_dict(data):
+def _spec_from_dict(data: dict, folder: Path) -> VehicleSpec:
     allowed = set(VehicleSpec.field_names())
     unknown = sorted(set(data) - allowed)
     if unknown:
         raise SpecError(unknown[0], "", f"unknown table or key (allowed: {sorted(allowed)})")
     if "name" not in data:
         raise SpecError("vehicle", "name", "required key is missing")
-    kwargs = {"name": str(data["name"]), "source": dict(data.get("source", {}))}
+    if not isinstance(data["name"], str) or not data["name"].strip():
+        raise SpecError("vehicle", "name", f"must be a non-empty string, got {data['name']!r}")
+    source = data.get("source", {})
+    if not isinstance(source, dict):
+        raise SpecError("source", "", f"must be a table of notes, got {source!r}")
+    kwargs: dict[str, Any] = {"name": data["name"], "source": source}
     for key, cls in _TABLES.items():
         if key in data:
             kwargs[key] = _build(cls, key, data[key])
@@ -152,7 +212,8 @@ def _spec_from_dict(data):
             raise SpecError(key, "", f"must be an array of tables [[{key}]]")
         items = []
         for i, entry in enumerate(entries):
-            label = entry.get("name", f"#{i + 1}") if isinstance(entry, dict) else f"#{i + 1}"
+            name = entry.get("name") if isinstance(entry, dict) else None
+            label = name if isinstance(name, str) else f"#{i + 1}"
             items.append(_build(cls, f"{key}.{label}", entry))
         kwargs[key] = tuple(items)
     if "aerodynamics" in data:
@@ -162,9 +223,15 @@ def _spec_from_dict(data):
         for i, table in enumerate(tables):
             label = "aerodynamics" if len(tables) == 1 else f"aerodynamics.#{i + 1}"
             model = table.get("model") if isinstance(table, dict) else None
-            if model not in AERODYNAMIC_MODELS:
+            if not isinstance(model, str) or model not in AERODYNAMIC_MODELS:
                 allowed = sorted(AERODYNAMIC_MODELS)
                 raise SpecError(label, "model", f"must be one of {allowed}, got {model!r}")
+            if model == "table" and isinstance(table.get("parameters"), dict):
+                parameters = dict(table["parameters"])
+                parameters["file"] = str(
+                    confined_path(label, "parameters.file", parameters.get("file"), folder)
+                )
+                table = {**table, "parameters": parameters}
             models.append(_build(AERODYNAMIC_MODELS[model], label, table))
         kwargs["aerodynamics"] = tuple(models)
     return VehicleSpec(**kwargs)

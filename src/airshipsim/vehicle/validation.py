@@ -20,6 +20,12 @@ __all__ = [
     "as_vector3",
     "as_matrix",
     "as_choice",
+    "as_count",
+    "MAX_FINS",
+    "MAX_MAGNITUDE",
+    "MIN_MAGNITUDE",
+    "check_magnitudes",
+    "MAX_STRIPS",
     "check_inertia",
 ]
 
@@ -59,8 +65,63 @@ def as_float(
     return x
 
 
+MAX_FINS = 16
+"""Most fins in one ``[fins]`` set (airships fly 3, 4 or 6; the sizes of arrays the hull and
+fin model builds grow with it)."""
+MAX_STRIPS = 2000
+"""Most strips or slices in a strip-theory integral (12 to 400 resolve every preset to
+1e-6; more only costs memory and compile time)."""
+
+
+MAX_MAGNITUDE = 1e12
+"""Largest magnitude of any number in a vehicle file (SI units): a 1e12 kg m^2 inertia is
+three orders above the largest airship's; products of a few such numbers stay far from
+overflow, which ``1e300`` reaches at once."""
+MIN_MAGNITUDE = 1e-30
+"""Smallest non-zero magnitude of a number in a vehicle file: squares and cubes stay normal
+floats, which ``1e-300`` does not (it divides by zero)."""
+
+
+def check_magnitudes(table: str, key: str, value: object) -> None:
+    """Every number in ``value`` (nested arrays and tables too) is 0 or of magnitude in
+    ``[MIN_MAGNITUDE, MAX_MAGNITUDE]``; infinities and NaN are refused with the rest."""
+    if isinstance(value, bool):
+        return
+    if isinstance(value, int | float):
+        x = abs(float(value))
+        if not math.isfinite(x):
+            raise SpecError(table, key, f"must be finite, got {value!r}")
+        if not (x == 0.0 or MIN_MAGNITUDE <= x <= MAX_MAGNITUDE):
+            raise SpecError(
+                table,
+                key,
+                f"{value!r} is outside the range a vehicle's numbers may take "
+                f"(0 or magnitudes {MIN_MAGNITUDE:g} to {MAX_MAGNITUDE:g}, SI units)",
+            )
+    elif isinstance(value, list | tuple):
+        for item in value:
+            check_magnitudes(table, key, item)
+    elif isinstance(value, dict):
+        for inner, item in value.items():
+            check_magnitudes(table, f"{key}.{inner}", item)
+
+
+def as_count(table: str, key: str, value: object, minimum: int, maximum: int) -> int:
+    """An integer in ``[minimum, maximum]`` (booleans are not integers here)."""
+    ok = isinstance(value, int | np.integer) and not isinstance(value, bool | np.bool_)
+    if not ok or not minimum <= int(value) <= maximum:  # type: ignore[call-overload]
+        raise SpecError(
+            table, key, f"must be an integer from {minimum} to {maximum}, got {value!r}"
+        )
+    return int(value)  # type: ignore[call-overload]
+
+
 def as_matrix(table: str, key: str, value: object, shape: tuple[int, ...]) -> tuple[Any, ...]:
-    """A finite float array of exactly ``shape``, returned as nested tuples."""
+    """A finite float array of exactly ``shape``, returned as nested tuples; strings and
+    booleans are not numbers here (``["0.0", "1.6"]`` and ``[true, true]`` are refused)."""
+    odd = _first_non_number(value)
+    if odd is not None:
+        raise SpecError(table, key, f"must be an array of numbers, got {odd!r} in it")
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
@@ -115,6 +176,18 @@ def check_inertia(
             "principal moments violate the triangle inequality I1 + I2 >= I3 "
             f"({principal.tolist()}): no physical body has this inertia",
         )
+
+
+def _first_non_number(value: object) -> object | None:
+    """The first string or boolean in a nested sequence, or None."""
+    if isinstance(value, str | bool | np.bool_):
+        return value
+    if isinstance(value, list | tuple):
+        for item in value:
+            odd = _first_non_number(item)
+            if odd is not None:
+                return odd
+    return None
 
 
 def _shape_text(shape: tuple[int, ...]) -> str:

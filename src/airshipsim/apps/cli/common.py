@@ -23,10 +23,6 @@ app = typer.Typer(
 )
 
 
-CACHE_MAX_BYTES = 2 * 1024**3
-"""Size [B] above which JAX's persistent cache drops its least recently used programs."""
-
-
 _MIN_COMPILE_TIME_VARIABLE = "JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS"
 
 
@@ -45,8 +41,8 @@ def enable_compilation_cache(min_compile_time_s: float | None = None) -> None:
 
     Programs that took at least ``min_compile_time_s`` [s] to compile are kept (default: the
     ``JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS`` environment variable, else 0.5 s); the
-    folder is :func:`compilation_cache_dir`, bounded to :data:`CACHE_MAX_BYTES`. A folder
-    that cannot be created leaves the cache off."""
+    folder is :func:`compilation_cache_dir` (it grows as new programs are compiled; delete
+    it to start afresh). A folder that cannot be created leaves the cache off."""
     import jax
 
     cache = compilation_cache_dir()
@@ -59,7 +55,6 @@ def enable_compilation_cache(min_compile_time_s: float | None = None) -> None:
     jax.config.update("jax_compilation_cache_dir", str(cache))
     jax.config.update("jax_persistent_cache_min_compile_time_secs", min_compile_time_s)
     jax.config.update("jax_persistent_cache_min_entry_size_bytes", 0)
-    jax.config.update("jax_compilation_cache_max_size", CACHE_MAX_BYTES)
 
 
 def fail(message: str, code: int = 2) -> NoReturn:

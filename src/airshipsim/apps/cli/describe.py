@@ -33,15 +33,15 @@ def describe(
 def _describe(vehicle: str, sources: bool) -> None:
     import numpy as np
 
-    from airshipsim.build.model import build_model
+    from airshipsim.build import check_vehicle
     from airshipsim.environment import isa
     from airshipsim.forces import heaviness
-    from airshipsim.vehicle import SpecError, VehicleFileError, load_vehicle
+    from airshipsim.vehicle import VehicleFileError, load_vehicle
 
     try:
         spec = load_vehicle(vehicle)
-        model = build_model(spec)
-    except (VehicleFileError, SpecError) as exc:
+        model = check_vehicle(spec, source=vehicle)
+    except VehicleFileError as exc:
         fail(str(exc))
     rho0 = float(isa(0.0).density)
     np.set_printoptions(precision=5, suppress=True)

@@ -107,10 +107,7 @@ def decode_upload(contents: str, filename: str | None) -> bytes:
 
 def vehicle_text(preset: str | None, upload: str | None, filename: str | None) -> str:
     """Vehicle TOML text of an uploaded file, else of the chosen preset."""
-    from airshipsim.vehicle import (
-        dump_vehicle,
-        load_vehicle,
-    )
+    from airshipsim.vehicle import dump_vehicle, load_vehicle, preset_names
 
     if upload:
         try:
@@ -119,21 +116,35 @@ def vehicle_text(preset: str | None, upload: str | None, filename: str | None) -
             raise FormError(f"vehicle file {filename!r}: not UTF-8 text") from None
     if not preset:
         raise FormError("vehicle: choose a preset or upload a vehicle TOML file")
+    if preset not in preset_names():
+        names = preset_names()
+        raise FormError(f"vehicle: no preset {str(preset)[:80]!r}; the presets are {names}")
     return dump_vehicle(load_vehicle(preset))
 
 
 def load_spec(text: str, source: str = "vehicle file") -> VehicleSpec:
-    """``load_vehicle_text`` with its errors as ``FormError``."""
-    from airshipsim.vehicle import (
-        SpecError,
-        VehicleFileError,
-        load_vehicle_text,
-    )
+    """``load_vehicle_text`` and ``check_vehicle`` with their errors as ``FormError``.
+
+    A vehicle in the page has no folder on the server: one that names a file (a ``table``
+    aerodynamic model) is refused, so that a page cannot make the server read its files."""
+    import tempfile
+
+    from airshipsim.build import check_vehicle
+    from airshipsim.vehicle import VehicleFileError, load_vehicle_text
 
     try:
-        return load_vehicle_text(text, source=source)
-    except (VehicleFileError, SpecError, ValueError) as exc:
+        with tempfile.TemporaryDirectory() as nowhere:
+            spec = load_vehicle_text(text, source=source, folder=nowhere)
+        named = [a for a in spec.aerodynamics if getattr(a, "model", None) == "table"]
+        if named:
+            raise FormError(
+                f"{source}: [aerodynamics] parameters.file: a vehicle in the GUI cannot name "
+                "other files; run a vehicle with a coefficient table from the CLI"
+            )
+        check_vehicle(spec, source=source)
+    except VehicleFileError as exc:
         raise FormError(str(exc)) from None
+    return spec
 
 
 def key_parameters(spec: VehicleSpec) -> list[dict]:
@@ -165,11 +176,8 @@ def edited_spec(text: str, rows: list[dict] | None) -> VehicleSpec:
     vehicle file (masses, inertia, buoyancy) applies to the edit, with its message.
     """
     from airshipsim.analysis.estimation import set_path
-    from airshipsim.build.model import build_model
-    from airshipsim.vehicle import (
-        SpecError,
-        dump_vehicle,
-    )
+    from airshipsim.build import check_vehicle
+    from airshipsim.vehicle import VehicleFileError, dump_vehicle
 
     spec = load_spec(text)
     for row in rows or []:
@@ -181,9 +189,9 @@ def edited_spec(text: str, rows: list[dict] | None) -> VehicleSpec:
         except (ValueError, TypeError) as exc:
             raise FormError(f"{path}: {exc}") from None
     try:
-        build_model(spec)
-    except (SpecError, ValueError) as exc:
-        raise FormError(f"edited vehicle: {exc}") from None
+        check_vehicle(spec, source="edited vehicle")
+    except VehicleFileError as exc:
+        raise FormError(str(exc)) from None
     return load_spec(dump_vehicle(spec), source="edited vehicle")
 
 

@@ -266,7 +266,7 @@ def read_table_csv(
     required = axes + list(COEFFICIENT_COLUMNS)
     for column in required:
         if column not in header:
-            fail(f"missing column {column!r} (header on line {header_line}: {header})")
+            fail(f"missing column {column!r} in the header on line {header_line}")
     position = {c: header.index(c) for c in required}
     rows = numbered[1:]
     if not rows:
