@@ -8,7 +8,7 @@ DEMO := $(VENV)/.installed-demo
 # JAX keeps compiled programs in ~/.cache/airshipsim/jax (AIRSHIPSIM_CACHE to move it) for the
 # tests, the CLI and the GUI alike: a later run, even from a fresh clone, compiles less.
 
-.PHONY: demo test test-fast lint docs bench clean
+.PHONY: demo test test-fast lint docs bench fuzz clean
 
 $(VENV)/bin/python:
 	$(PYTHON) -m venv $(VENV)
@@ -46,6 +46,11 @@ test: $(DEV) lint docs
 test-fast: $(DEV)
 	$(BIN)/ruff check src tests
 	$(BIN)/python -m pytest -m "not slow"
+
+# fuzz: every file of the seeded vehicle-file fuzz set (tests/fuzz_vehicles.py); the tests run
+# its first 300.
+fuzz: $(DEV)
+	cd tests && ../$(BIN)/python fuzz_vehicles.py
 
 bench: $(DEV)
 	$(BIN)/python bench/single.py

@@ -204,7 +204,8 @@ class LoopState(NamedTuple):
     fail_step : index of the failed step, -1 while none failed (for a solver failure the
         step itself; for a divergence the last step of the first block of ``save_every``
         steps that ended beyond the limits)
-    fail_index : 0 for a state beyond its limits, -1 for a solver failure
+    fail_index : 0 for a state beyond its limits, 1 for an altitude outside the
+        atmosphere's range (``Environment.altitude_range``), -1 for a solver failure
     rejected_x : the rejected state of the failed step (zeros while none failed)
     """
 
@@ -302,7 +303,10 @@ def advance(
             one_save, carry, jnp.arange(n_packed, settings.n_saves)
         )
         xs, us = jnp.concatenate([xs, xs_rest]), jnp.concatenate([us, us_rest])
-    return _first_divergence(carry, xs, us, x_start, first_step, limits, settings.save_every)
+    h_min, h_max = env.altitude_range
+    return _first_divergence(
+        carry, xs, us, x_start, first_step, limits, (-h_max, -h_min), settings.save_every
+    )
 
 
 SEQUENTIAL_BUFFER_BYTES = 512
@@ -331,9 +335,11 @@ def _first_divergence(
     x_start: Float[Array, " n_x"],
     first_step: int | jax.Array,
     limits: Float[Array, " n_x"],
+    down_range: tuple[float, float],
     save_every: int,
 ) -> tuple[LoopState, Float[Array, "n_saves n_x"], Float[Array, "n_saves n_u"]]:
-    """Find the first saved state beyond the limits (or NaN) and freeze the run before it.
+    """Find the first saved state beyond the limits (or NaN), or whose position ``down`` [m]
+    is outside ``down_range`` (the atmosphere's altitudes), and freeze the run before it.
 
     Checking the saved states once after the loop instead of every step inside it takes a
     reduction and three selects out of each step (1.6x faster RK4 for the uett preset,
@@ -341,7 +347,9 @@ def _first_divergence(
     states after it keep the last good saved state, as before.
     """
     x, c_state, u_held, fail_step, fail_index, fail_x = carry
-    bad = ~jnp.all(jnp.abs(xs) <= limits, axis=1)  # False for NaN too
+    runaway = ~jnp.all(jnp.abs(xs) <= limits, axis=1)  # False for NaN too
+    outside = (xs[:, 2] < down_range[0]) | (xs[:, 2] > down_range[1])
+    bad = runaway | outside
     k = jnp.argmax(bad)
     diverged = jnp.any(bad) & (fail_step < 0)
     rejected = xs[k]
@@ -349,7 +357,8 @@ def _first_divergence(
     rows = jnp.arange(xs.shape[0])
     xs = jnp.where(diverged & (rows >= k)[:, None], last_good, xs)
     fail_step = jnp.where(diverged, first_step + (k + 1) * save_every - 1, fail_step)
-    fail_index = jnp.where(diverged, 0, fail_index)
+    # a runaway state is the cause even if it also carried the vehicle out of the air
+    fail_index = jnp.where(diverged, jnp.where(runaway[k], 0, 1), fail_index)
     fail_x = jnp.where(diverged, rejected, fail_x)
     x = jnp.where(diverged, last_good, x)
     return LoopState(x, c_state, u_held, fail_step, fail_index, fail_x), xs, us

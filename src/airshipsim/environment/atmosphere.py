@@ -21,7 +21,7 @@ Assumptions
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, TypeVar
+from typing import TYPE_CHECKING, ClassVar, TypeVar
 
 import equinox as eqx
 import jax
@@ -189,6 +189,9 @@ class StandardAtmosphere(eqx.Module):
     """
 
     temperature_offset: float = 0.0
+
+    altitude_range: ClassVar[tuple[float, float]] = (MIN_ALTITUDE, MAX_ALTITUDE)
+    """Geometric altitudes [m] the standard defines; a run that leaves them stops."""
 
     def __call__(self, h: ArrayLike) -> Air:
         """Air at geometric altitude ``h`` [m] (scalar or array)."""

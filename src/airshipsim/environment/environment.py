@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import equinox as eqx
+import numpy as np
 
 from airshipsim.environment.atmosphere import StandardAtmosphere
 from airshipsim.environment.gravity import ConstantGravity
@@ -27,3 +28,10 @@ class Environment(eqx.Module):
     atmosphere: eqx.Module = eqx.field(default_factory=StandardAtmosphere)
     gravity: eqx.Module = eqx.field(default_factory=ConstantGravity)
     wind: Wind = eqx.field(default_factory=SteadyWind)
+
+    @property
+    def altitude_range(self) -> tuple[float, float]:
+        """Geometric altitudes [m] where the atmosphere model is defined: the US 1976's
+        ``[-2000, 86000]``, unbounded for a model that declares no ``altitude_range``."""
+        lo, hi = getattr(self.atmosphere, "altitude_range", (-np.inf, np.inf))
+        return float(lo), float(hi)

@@ -349,12 +349,12 @@ def simulate_fleet(
     us = np.asarray(Us).reshape(-1, n, template.n_inputs)
     us = np.concatenate([us, us[-1:]], axis=0) if len(us) else np.zeros((1, n, template.n_inputs))
     states, us, status = _check(states, us, models or [template] * n, t0, dt, save_every,
-                                divergence_limit)  # fmt: skip
+                                divergence_limit, env)  # fmt: skip
     time = t0 + dt * save_every * np.arange(len(states))
     return FleetTrajectory(time, states, us, model, env, status, batched_model, interaction)
 
 
-def _check(states, us, models, t0, dt, save_every, limit):
+def _check(states, us, models, t0, dt, save_every, limit, env):
     """Truncate at the first saved sample where a vehicle is beyond its limits (or NaN)."""
     scales = np.asarray(models[0].layout.divergence_scales)
     bad = ~np.all(np.abs(states) <= limit * scales, axis=2)  # (T, N), True for NaN
@@ -362,7 +362,7 @@ def _check(states, us, models, t0, dt, save_every, limit):
         return states, us, SimulationStatus(ok=True)
     k, i = (int(a[0]) for a in np.nonzero(bad))
     carry = LoopState(states[max(k - 1, 0), i], None, None, k * save_every - 1, 0, states[k, i])
-    status = run_status(models[i], t0, dt, carry, limit)
+    status = run_status(models[i], t0, dt, carry, limit, env, us[max(k - 1, 0), i])
     status = dataclasses.replace(status, message=f"vehicle {i}: {status.message}")
     warnings.warn(status.message, SimulationDivergedWarning, stacklevel=3)
     return states[:k], us[:k], status

@@ -292,6 +292,7 @@ def simulate_batch(
             # member i's loop state, of NumPy arrays
             LoopState(*(p if p is None else p[i] for p in carry)),  # type: ignore[arg-type]
             divergence_limit,
+            env,
         )
         for i in range(xs.shape[0])
     ]

@@ -23,6 +23,7 @@ import numpy as np
 
 from airshipsim.build.model import build_model
 from airshipsim.core.controller import Controller
+from airshipsim.core.diagnosis import explain_non_finite
 from airshipsim.core.integrators import (
     ADAPTIVE_SOLVERS,
     LoopState,
@@ -39,6 +40,7 @@ if TYPE_CHECKING:
     from typing import TypeVar
 
     import jax
+    import numpy.typing as npt
     from jax.typing import ArrayLike
     from jaxtyping import Array, Float
 
@@ -208,12 +210,20 @@ def run_settings(
 
 
 def run_status(
-    model: Model, t0: float, dt: float, carry: LoopState, limit: float
+    model: Model,
+    t0: float,
+    dt: float,
+    carry: LoopState,
+    limit: float,
+    env: Environment | None = None,
+    u: npt.ArrayLike | None = None,
 ) -> SimulationStatus:
     """Status of a run from the final ``LoopState`` of ``advance``.
 
-    When the rejected state is non-finite, the state that drove the blow-up is the one that
-    was closest to its divergence limit in the last good state.
+    When the rejected state is non-finite, the message names the first non-finite quantity
+    at the last good state (the input ``u`` applied then, the wind, the air, a wrench:
+    ``explain_non_finite``); if all are finite there, the state that was closest to its
+    divergence limit.
     """
     fail_step, fail_index = int(carry.fail_step), int(carry.fail_index)
     fail_x, last_x = np.asarray(carry.rejected_x), np.asarray(carry.x)
@@ -227,8 +237,19 @@ def run_status(
             t_fail,
             None,
         )
-    bounds = limit * np.asarray(model.layout.divergence_scales)
     names = model.layout.names
+    h_min, h_max = (env or Environment()).altitude_range
+    # the last good state outside too: the air there was already NaN (a start at 200 km)
+    h_out = -fail_x[2] if fail_index == 1 else -last_x[2]
+    if fail_index == 1 or not h_min <= h_out <= h_max:
+        return SimulationStatus(
+            False,
+            f"left the atmosphere in the step from t = {t_fail:.6g} s: altitude "
+            f"{h_out:.6g} m is outside the model's range [{h_min:g}, {h_max:g}] m",
+            t_fail,
+            names[2],
+        )
+    bounds = limit * np.asarray(model.layout.divergence_scales)
     excess = np.where(np.isfinite(fail_x), np.abs(fail_x) / bounds, np.inf)
     fail_index = int(np.argmax(excess))
     if np.isfinite(fail_x[fail_index]):
@@ -237,9 +258,15 @@ def run_status(
     else:
         k = int(np.argmax(np.abs(last_x) / bounds))
         name = names[k]
+        u_last = np.zeros(model.n_inputs) if u is None else np.asarray(u, dtype=float)
+        cause = explain_non_finite(t_fail, last_x, u_last, model, env or Environment())
         what = (
-            f"the state became non-finite; '{name}' was nearest its limit "
-            f"({last_x[k]:.6g} of ±{bounds[k]:g})"
+            f"the state became non-finite: {cause}"
+            if cause is not None
+            else (
+                f"the state became non-finite; '{name}' was nearest its limit "
+                f"({last_x[k]:.6g} of ±{bounds[k]:g})"
+            )
         )
     return SimulationStatus(
         False, f"diverged in the step from t = {t_fail:.6g} s: {what}", t_fail, name
@@ -344,7 +371,7 @@ def simulate(
             progress(done / n_saves)
         if int(carry.fail_step) >= 0:
             break
-    diverged = int(carry.fail_step) >= 0 and int(carry.fail_index) == 0
+    diverged = int(carry.fail_step) >= 0 and int(carry.fail_index) >= 0
     if diverged and save_every > 1 and controller is None:
         carry = _refine_divergence(model, loop, carry, env, t0_, dt_, schedule, settings)
     return _trajectory(model, env, x0, carry, xs_parts, us_parts, t0, dt, settings)
@@ -442,7 +469,15 @@ def _trajectory(
     xs = np.concatenate([np.asarray(x0)[None, :], *xs_parts], axis=0)
     us = np.concatenate(us_parts, axis=0)
     us = np.concatenate([us, us[-1:]], axis=0) if len(us) else np.zeros((1, model.n_inputs))
-    status = run_status(model, t0, dt, carry, settings.divergence_limit)
+    status = run_status(
+        model,
+        t0,
+        dt,
+        carry,
+        settings.divergence_limit,
+        env,
+        us[min(int(carry.fail_step) // settings.save_every, len(us) - 1)],
+    )
     if not status.ok:
         keep = int(carry.fail_step) // settings.save_every + 1
         xs, us = xs[:keep], us[:keep]

@@ -63,7 +63,11 @@ class ConstantDrag:
         t = "aerodynamics"
         as_choice(t, "model", self.model, ("constant_drag",))
         _set(self, "reference_area", as_float(t, "reference_area", self.reference_area, minimum=0))
-        _set(self, "drag_coefficient", as_float(t, "drag_coefficient", self.drag_coefficient))
+        _set(
+            self,
+            "drag_coefficient",
+            as_float(t, "drag_coefficient", self.drag_coefficient, minimum=0.0),
+        )
         if self.point is not None:
             _set(self, "point", as_vector3(t, "point", self.point))
 
@@ -231,7 +235,8 @@ _SWITCH_PARAMETERS = ("spin_damping_all_axes",)
 
 def _check_parameter(table: str, key: str, value: object) -> None:
     """A simple model's parameter: a number, or a table of numbers (``coefficients``), except
-    the named text (``file``, ``drag_curve``) and switch (``spin_damping_all_axes``) ones."""
+    the named text (``file``, ``drag_curve``) and switch (``spin_damping_all_axes``) ones.
+    Drag and damping coefficients are >= 0 (a negative one feeds the motion energy)."""
     name = key.rsplit(".", 1)[-1]
     if name in _TEXT_PARAMETERS:
         if not isinstance(value, str):
@@ -243,4 +248,5 @@ def _check_parameter(table: str, key: str, value: object) -> None:
         for inner, item in value.items():
             _check_parameter(table, f"{key}.{inner}", item)
     else:
-        as_float(table, key, value)
+        negative_is_nonsense = name.endswith(("drag_coefficient", "damping_coefficient"))
+        as_float(table, key, value, minimum=0.0 if negative_is_nonsense else None)
