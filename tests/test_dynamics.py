@@ -27,7 +27,11 @@ seeds = st.integers(0, 2**31 - 1)
 @given(nu=nus, seed=seeds)
 def test_coriolis_does_no_work(nu, seed):
     # Skew-symmetry of the Kirchhoff form (Fossen 2021, Thm 3.2): exact up to round-off,
-    # so the tolerance is 1e-12 of the energy scale |M| |nu|^2.
+    # so the tolerance is 1e-12 of the energy scale |M| |nu|^2. Skew-symmetry alone holds
+    # for -C too, so the forces are also checked against closed forms that fix the sign:
+    # the Newton-Euler equations of a rigid body about a point off its CG (Fossen 2021,
+    # eqs. 3.47-3.48) and Kirchhoff's C_A nu = [w x p1, v x p1 + w x p2], p = M_A nu
+    # (Fossen 2021, eq. 6.43).
     rng = np.random.default_rng(seed)
     model = asim.build_model(vehicle(M_A=random_added_mass(rng)))
     for M in (model.M_RB, model.M_A):
@@ -38,6 +42,25 @@ def test_coriolis_does_no_work(nu, seed):
             C, -C.T, atol=1e-12 * float(np.abs(M).max()) * (1 + np.abs(nu).max())
         )
         np.testing.assert_allclose(asim.coriolis_force(M, jnp.asarray(nu)), C @ nu, atol=scale)
+    v, w = nu[:3], nu[3:]
+    m, r_g = float(model.mass), np.asarray(model.r_g)
+    I_o = np.asarray(model.M_RB)[3:, 3:]  # inertia about the origin
+    newton_euler = np.concatenate(
+        [
+            m * (np.cross(w, v) + np.cross(w, np.cross(w, r_g))),
+            np.cross(w, I_o @ w) + m * np.cross(r_g, np.cross(w, v)),
+        ]
+    )
+    scale = 1e-12 * float(np.abs(model.M_RB).max()) * (1.0 + nu @ nu)
+    np.testing.assert_allclose(
+        asim.coriolis_force(model.M_RB, jnp.asarray(nu)), newton_euler, atol=scale
+    )
+    p = np.asarray(model.M_A) @ nu
+    kirchhoff = np.concatenate([np.cross(w, p[:3]), np.cross(v, p[:3]) + np.cross(w, p[3:])])
+    scale = 1e-12 * float(np.abs(model.M_A).max()) * (1.0 + nu @ nu)
+    np.testing.assert_allclose(
+        asim.coriolis_force(model.M_A, jnp.asarray(nu)), kirchhoff, atol=scale
+    )
 
 
 @given(seed=seeds)

@@ -169,6 +169,40 @@ def test_rk4_converges_with_order_four():
     assert np.all((slopes > 3.8) & (slopes < 4.2)), (errors, slopes)
 
 
+def _time_varying_push(amplitude, omega):
+    """A level body with diagonal M, CG at the origin, no gravity, pushed along x by
+    F(t) = A sin(omega t): u(t) = u0 + A (1 - cos omega t) / (m omega) and
+    x(t) = u0 t + A (t - sin(omega t) / omega) / (m omega), m = M_11 (rigid + added)."""
+    spec = vehicle(mass=5.0, cg=(0, 0, 0), inertia=np.eye(3).tolist(), M_A=np.diag([1.0] * 6))
+
+    def push(t, x, u):
+        return jnp.array([amplitude * jnp.sin(omega * t), 0.0, 0.0, 0.0, 0.0, 0.0])
+
+    model = asim.build_model(spec, extra_forces=[asim.ExternalWrench(push)])
+    m = float(np.asarray(model.mass_matrix)[0, 0])
+    return model, m
+
+
+@pytest.mark.parametrize(("method", "order"), [("rk4", 4), ("euler", 1)])
+def test_fixed_step_methods_keep_their_order_with_time_varying_forcing(method, order):
+    """Each stage must see its own time: a forcing that varies in time (as gusts and
+    turbulence do) gives the method's order only if it does. Slopes of log error against
+    log dt over dt = 0.4, 0.2, 0.1 s on a 10-s run (omega = 1 rad/s): order +-0.25 allows
+    the pre-asymptotic range (Butcher 2016); RK4 with its second stage at t instead of
+    t + dt/2 falls to order 1 here."""
+    amplitude, omega, u0, T = 3.0, 1.0, 0.5, 10.0
+    model, m = _time_varying_push(amplitude, omega)
+    x_exact = u0 * T + amplitude * (T - np.sin(omega * T) / omega) / (m * omega)
+    init = asim.InitialState(position_n=[0, 0, -10.0], velocity_b=[u0, 0.0, 0.0])
+    dts = [0.4, 0.2, 0.1]
+    errors = []
+    for dt in dts:
+        traj = asim.simulate(model, T, dt, initial=init, env=NO_GRAVITY, method=method)
+        errors.append(abs(float(traj.states[-1, 0]) - x_exact))
+    slopes = np.diff(np.log(errors)) / np.diff(np.log(dts))
+    assert np.all(np.abs(slopes - order) < 0.25), (errors, slopes)
+
+
 @pytest.mark.slow
 def test_rk4_agrees_with_the_adaptive_method(spheroid_model):
     # Second method: RK4 at dt = 0.01 s against Dormand-Prince at rtol 1e-11 over 60 s.
