@@ -7,85 +7,197 @@ Public API (docs/architecture.md, "Public API")::
     model = asim.build_model(spec)
     traj = asim.simulate(model, duration=60.0, dt=0.01, initial=asim.InitialState(...))
 
-JAX runs in float64: ``jax_enable_x64`` is switched on here, before any array is made.
+JAX runs in float64: ``jax_enable_x64`` is switched on here, before any array is made;
+the public names are imported on first use.
 """
 
-import jax
+import os
+import sys
+from typing import TYPE_CHECKING, Any
 
-jax.config.update("jax_enable_x64", True)
+# JAX runs in float64. Importing airshipsim does not import JAX (the CLI starts in a fraction
+# of a second): JAX reads JAX_ENABLE_X64 when it is imported; if it already is, switch it.
+if "jax" in sys.modules:
+    sys.modules["jax"].config.update("jax_enable_x64", True)
+else:
+    os.environ["JAX_ENABLE_X64"] = "1"
 
-# ruff: noqa: E402  (the imports follow the float64 switch on purpose)
-from airshipsim import analysis, control, frames, scale
-from airshipsim.analysis import (
-    LinearModel,
-    Mode,
-    TrimError,
-    TrimResult,
-    TrimVariable,
-    linearize,
-    modes,
-    trim,
-)
-from airshipsim.build.check import check_vehicle
-from airshipsim.build.model import build_model
-from airshipsim.config.run import Scenario, ScenarioError, load_scenario, run_scenario
-from airshipsim.control import (
-    PID,
-    AltitudeHold,
-    Autopilot,
-    FunctionController,
-    HeadingHold,
-    LQRController,
-    ScheduledLQR,
-    VelocityHold,
-    WaypointPD,
-    lqr_gain,
-)
-from airshipsim.core.controller import Controller
-from airshipsim.core.dynamics import coriolis_force, coriolis_matrix, derivatives, wrenches
-from airshipsim.core.model import Model, ModelOptions
-from airshipsim.environment import (
-    CALM,
-    Air,
-    ConstantDensityAtmosphere,
-    ConstantGravity,
-    DiscreteGust,
-    DrydenTurbulence,
-    Environment,
-    FunctionWind,
-    InverseSquareGravity,
-    LinearShear,
-    LogProfile,
-    PowerLawProfile,
-    StandardAtmosphere,
-    SteadyWind,
-    SumWind,
-    UniformWind,
-    Wind,
-    dryden_parameters,
-    isa,
-)
-from airshipsim.fleet.simulate import fleet_derivatives, simulate_fleet
-from airshipsim.fleet.trajectory import FleetTrajectory
-from airshipsim.forces import ExternalWrench, QuadraticDrag, heaviness
-from airshipsim.forces.contact import ContactParameters, contact_wrenches
-from airshipsim.sim.batch import BatchTrajectory, simulate_batch, stack_models
-from airshipsim.sim.inputs import InitialState, InputSchedule
-from airshipsim.sim.simulate import SimulationDivergedWarning, integrate, simulate
-from airshipsim.sim.trajectory import SimulationStatus, Trajectory
-from airshipsim.vehicle import (
-    SpecError,
-    VehicleFileError,
-    VehicleSpec,
-    added_mass,
-    dump_vehicle,
-    load_vehicle,
-    load_vehicle_text,
-    preset_names,
-    save_vehicle,
-)
-from airshipsim.viz import animation
-from airshipsim.viz import plots as plotting
+if TYPE_CHECKING:
+    from airshipsim import analysis, control, frames, scale
+    from airshipsim.analysis import (
+        LinearModel,
+        Mode,
+        TrimError,
+        TrimResult,
+        TrimVariable,
+        linearize,
+        modes,
+        trim,
+    )
+    from airshipsim.build.check import check_vehicle
+    from airshipsim.build.model import build_model
+    from airshipsim.config.run import Scenario, ScenarioError, load_scenario, run_scenario
+    from airshipsim.control import (
+        PID,
+        AltitudeHold,
+        Autopilot,
+        FunctionController,
+        HeadingHold,
+        LQRController,
+        ScheduledLQR,
+        VelocityHold,
+        WaypointPD,
+        lqr_gain,
+    )
+    from airshipsim.core.controller import Controller
+    from airshipsim.core.dynamics import coriolis_force, coriolis_matrix, derivatives, wrenches
+    from airshipsim.core.model import Model, ModelOptions
+    from airshipsim.environment import (
+        CALM,
+        Air,
+        ConstantDensityAtmosphere,
+        ConstantGravity,
+        DiscreteGust,
+        DrydenTurbulence,
+        Environment,
+        FunctionWind,
+        InverseSquareGravity,
+        LinearShear,
+        LogProfile,
+        PowerLawProfile,
+        StandardAtmosphere,
+        SteadyWind,
+        SumWind,
+        UniformWind,
+        Wind,
+        dryden_parameters,
+        isa,
+    )
+    from airshipsim.fleet.simulate import fleet_derivatives, simulate_fleet
+    from airshipsim.fleet.trajectory import FleetTrajectory
+    from airshipsim.forces import ExternalWrench, QuadraticDrag, heaviness
+    from airshipsim.forces.contact import ContactParameters, contact_wrenches
+    from airshipsim.sim.batch import BatchTrajectory, simulate_batch, stack_models
+    from airshipsim.sim.inputs import InitialState, InputSchedule
+    from airshipsim.sim.simulate import SimulationDivergedWarning, integrate, simulate
+    from airshipsim.sim.trajectory import SimulationStatus, Trajectory
+    from airshipsim.vehicle import (
+        SpecError,
+        VehicleFileError,
+        VehicleSpec,
+        added_mass,
+        dump_vehicle,
+        load_vehicle,
+        load_vehicle_text,
+        preset_names,
+        save_vehicle,
+    )
+    from airshipsim.viz import animation
+    from airshipsim.viz import plots as plotting
+
+# name -> (module, attribute or None for the module itself), imported on first use (PEP 562)
+_LAZY: dict[str, tuple[str, str | None]] = {
+    "analysis": ("airshipsim.analysis", None),
+    "control": ("airshipsim.control", None),
+    "frames": ("airshipsim.frames", None),
+    "scale": ("airshipsim.scale", None),
+    "LinearModel": ("airshipsim.analysis", "LinearModel"),
+    "Mode": ("airshipsim.analysis", "Mode"),
+    "TrimError": ("airshipsim.analysis", "TrimError"),
+    "TrimResult": ("airshipsim.analysis", "TrimResult"),
+    "TrimVariable": ("airshipsim.analysis", "TrimVariable"),
+    "linearize": ("airshipsim.analysis", "linearize"),
+    "modes": ("airshipsim.analysis", "modes"),
+    "trim": ("airshipsim.analysis", "trim"),
+    "check_vehicle": ("airshipsim.build.check", "check_vehicle"),
+    "build_model": ("airshipsim.build.model", "build_model"),
+    "Scenario": ("airshipsim.config.run", "Scenario"),
+    "ScenarioError": ("airshipsim.config.run", "ScenarioError"),
+    "load_scenario": ("airshipsim.config.run", "load_scenario"),
+    "run_scenario": ("airshipsim.config.run", "run_scenario"),
+    "PID": ("airshipsim.control", "PID"),
+    "AltitudeHold": ("airshipsim.control", "AltitudeHold"),
+    "Autopilot": ("airshipsim.control", "Autopilot"),
+    "FunctionController": ("airshipsim.control", "FunctionController"),
+    "HeadingHold": ("airshipsim.control", "HeadingHold"),
+    "LQRController": ("airshipsim.control", "LQRController"),
+    "ScheduledLQR": ("airshipsim.control", "ScheduledLQR"),
+    "VelocityHold": ("airshipsim.control", "VelocityHold"),
+    "WaypointPD": ("airshipsim.control", "WaypointPD"),
+    "lqr_gain": ("airshipsim.control", "lqr_gain"),
+    "Controller": ("airshipsim.core.controller", "Controller"),
+    "coriolis_force": ("airshipsim.core.dynamics", "coriolis_force"),
+    "coriolis_matrix": ("airshipsim.core.dynamics", "coriolis_matrix"),
+    "derivatives": ("airshipsim.core.dynamics", "derivatives"),
+    "wrenches": ("airshipsim.core.dynamics", "wrenches"),
+    "Model": ("airshipsim.core.model", "Model"),
+    "ModelOptions": ("airshipsim.core.model", "ModelOptions"),
+    "CALM": ("airshipsim.environment", "CALM"),
+    "Air": ("airshipsim.environment", "Air"),
+    "ConstantDensityAtmosphere": ("airshipsim.environment", "ConstantDensityAtmosphere"),
+    "ConstantGravity": ("airshipsim.environment", "ConstantGravity"),
+    "DiscreteGust": ("airshipsim.environment", "DiscreteGust"),
+    "DrydenTurbulence": ("airshipsim.environment", "DrydenTurbulence"),
+    "Environment": ("airshipsim.environment", "Environment"),
+    "FunctionWind": ("airshipsim.environment", "FunctionWind"),
+    "InverseSquareGravity": ("airshipsim.environment", "InverseSquareGravity"),
+    "LinearShear": ("airshipsim.environment", "LinearShear"),
+    "LogProfile": ("airshipsim.environment", "LogProfile"),
+    "PowerLawProfile": ("airshipsim.environment", "PowerLawProfile"),
+    "StandardAtmosphere": ("airshipsim.environment", "StandardAtmosphere"),
+    "SteadyWind": ("airshipsim.environment", "SteadyWind"),
+    "SumWind": ("airshipsim.environment", "SumWind"),
+    "UniformWind": ("airshipsim.environment", "UniformWind"),
+    "Wind": ("airshipsim.environment", "Wind"),
+    "dryden_parameters": ("airshipsim.environment", "dryden_parameters"),
+    "isa": ("airshipsim.environment", "isa"),
+    "fleet_derivatives": ("airshipsim.fleet.simulate", "fleet_derivatives"),
+    "simulate_fleet": ("airshipsim.fleet.simulate", "simulate_fleet"),
+    "FleetTrajectory": ("airshipsim.fleet.trajectory", "FleetTrajectory"),
+    "ExternalWrench": ("airshipsim.forces", "ExternalWrench"),
+    "QuadraticDrag": ("airshipsim.forces", "QuadraticDrag"),
+    "heaviness": ("airshipsim.forces", "heaviness"),
+    "ContactParameters": ("airshipsim.forces.contact", "ContactParameters"),
+    "contact_wrenches": ("airshipsim.forces.contact", "contact_wrenches"),
+    "BatchTrajectory": ("airshipsim.sim.batch", "BatchTrajectory"),
+    "simulate_batch": ("airshipsim.sim.batch", "simulate_batch"),
+    "stack_models": ("airshipsim.sim.batch", "stack_models"),
+    "InitialState": ("airshipsim.sim.inputs", "InitialState"),
+    "InputSchedule": ("airshipsim.sim.inputs", "InputSchedule"),
+    "SimulationDivergedWarning": ("airshipsim.sim.simulate", "SimulationDivergedWarning"),
+    "integrate": ("airshipsim.sim.simulate", "integrate"),
+    "simulate": ("airshipsim.sim.simulate", "simulate"),
+    "SimulationStatus": ("airshipsim.sim.trajectory", "SimulationStatus"),
+    "Trajectory": ("airshipsim.sim.trajectory", "Trajectory"),
+    "SpecError": ("airshipsim.vehicle", "SpecError"),
+    "VehicleFileError": ("airshipsim.vehicle", "VehicleFileError"),
+    "VehicleSpec": ("airshipsim.vehicle", "VehicleSpec"),
+    "added_mass": ("airshipsim.vehicle", "added_mass"),
+    "dump_vehicle": ("airshipsim.vehicle", "dump_vehicle"),
+    "load_vehicle": ("airshipsim.vehicle", "load_vehicle"),
+    "load_vehicle_text": ("airshipsim.vehicle", "load_vehicle_text"),
+    "preset_names": ("airshipsim.vehicle", "preset_names"),
+    "save_vehicle": ("airshipsim.vehicle", "save_vehicle"),
+    "animation": ("airshipsim.viz.animation", None),
+    "plotting": ("airshipsim.viz.plots", None),
+}
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _LAZY:
+        raise AttributeError(f"module 'airshipsim' has no attribute {name!r}")
+    import importlib
+
+    module, attribute = _LAZY[name]
+    loaded = importlib.import_module(module)
+    value = loaded if attribute is None else getattr(loaded, attribute)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_LAZY})
+
 
 __version__ = "0.2.0"
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+import jax.numpy as jnp
 import numpy as np
 
 from airshipsim.core.dynamics import derivatives, wrenches
@@ -34,12 +35,12 @@ def explain_non_finite(
     """Name the first non-finite quantity at time ``t`` [s], state ``x`` and input ``u``
     (one line, saying where it came from), or None when all of them are finite (the state
     then ran away inside the step)."""
-    x = np.asarray(x, dtype=float)
-    u = np.asarray(u, dtype=float)
-    for name, value in zip(model.input_names, u, strict=False):
+    x = jnp.asarray(x, dtype=float)
+    u = jnp.asarray(u, dtype=float)
+    for name, value in zip(model.input_names, np.asarray(u), strict=False):
         if not np.isfinite(value):
             return f"the input '{name}' is {value} at t = {t:.6g} s"
-    position_n = x[:3]
+    position_n = np.asarray(x[:3])
     altitude = -float(position_n[2])
     v_wind_n, a_wind_n = env.wind(t, position_n)
     if _bad(v_wind_n) or _bad(a_wind_n):
@@ -47,14 +48,14 @@ def explain_non_finite(
             f"the wind model ({type(env.wind).__name__}) gave a non-finite wind at "
             f"t = {t:.6g} s, position {position_n.round(3).tolist()} m"
         )
-    air = env.atmosphere(altitude)
+    air = env.atmosphere(altitude)  # type: ignore[operator]
     for field in ("density", "pressure", "temperature"):
         if _bad(getattr(air, field)):
             return (
                 f"the atmosphere ({type(env.atmosphere).__name__}) gave a non-finite {field} "
                 f"at altitude {altitude:.6g} m"
             )
-    if _bad(env.gravity(altitude)):
+    if _bad(env.gravity(altitude)):  # type: ignore[operator]
         return f"the gravity model gave a non-finite g at altitude {altitude:.6g} m"
     for name in _MODEL_QUANTITIES:
         if _bad(getattr(model, name)):

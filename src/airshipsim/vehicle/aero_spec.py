@@ -215,7 +215,7 @@ class SimpleAero:
         if self.parameters is not None and not isinstance(self.parameters, dict):
             raise SpecError("aerodynamics", "parameters", "must be a table of model parameters")
         _set(self, "parameters", dict(self.parameters or {}))
-        for key, value in self.parameters.items():
+        for key, value in (self.parameters or {}).items():
             _check_parameter("aerodynamics", f"parameters.{key}", value)
         if self.point is not None:
             from airshipsim.vehicle.validation import as_vector3

@@ -224,8 +224,8 @@ def _spec_from_dict(data: dict, folder: Path) -> VehicleSpec:
             label = "aerodynamics" if len(tables) == 1 else f"aerodynamics.#{i + 1}"
             model = table.get("model") if isinstance(table, dict) else None
             if not isinstance(model, str) or model not in AERODYNAMIC_MODELS:
-                allowed = sorted(AERODYNAMIC_MODELS)
-                raise SpecError(label, "model", f"must be one of {allowed}, got {model!r}")
+                choices = sorted(AERODYNAMIC_MODELS)
+                raise SpecError(label, "model", f"must be one of {choices}, got {model!r}")
             if model == "table" and isinstance(table.get("parameters"), dict):
                 parameters = dict(table["parameters"])
                 parameters["file"] = str(
