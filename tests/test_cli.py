@@ -208,3 +208,21 @@ def test_a_missing_optional_part_names_its_extra():
     assert done.stderr.strip().splitlines() == [
         "airshipsim: error: this needs the optional package 'dash': pip install 'airshipsim[gui]'"
     ]
+
+
+def test_progress_is_plain_lines_when_stderr_is_not_a_terminal(capsys):
+    """Piped output (``make demo > log 2>&1``): one line per new step and per tenth."""
+    from airshipsim.apps.cli.common import progress_reporter
+
+    with progress_reporter("report", 4) as update:
+        for i, key in enumerate(["a", "b", "c", "d"]):
+            update(i, f"report: {key}")
+        update(4, "report: done")
+    lines = capsys.readouterr().err.splitlines()
+    assert lines == [
+        "report: a: 0 %",
+        "report: b: 25 %",
+        "report: c: 50 %",
+        "report: d: 75 %",
+        "report: done: 100 %",
+    ]

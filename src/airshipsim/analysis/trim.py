@@ -37,11 +37,11 @@ from scipy.optimize import least_squares
 from airshipsim.analysis.limits import input_limits
 from airshipsim.analysis.trim_report import failure_message
 from airshipsim.analysis.trim_variables import (
-    ATTITUDE,
     TrimVariable,
     default_trim_variables,
     surface_trim_groups,
     trim_variables,
+    variable_unit,
 )
 from airshipsim.build.model import build_model
 from airshipsim.core.dynamics import derivatives
@@ -141,11 +141,11 @@ class TrimResult:
         """A readable table of the unknowns, the residual and the active bounds."""
         lines = [f"trim {self.kind}: {self.message}"]
         for name, value in self.variables.items():
-            unit = "deg" if name in ATTITUDE else ""
-            shown = math.degrees(value) if unit else value
+            unit = variable_unit(name)
+            shown, unit = (math.degrees(value), "deg") if unit == "rad" else (value, unit)
             bound = f"  [{self.active[name]} bound]" if name in self.active else ""
-            lines.append(f"  {name:>24s} = {shown:.6g} {unit}{bound}")
-        lines.append(f"  residual norm {self.residual_norm:.3g}")
+            lines.append(f"  {name:>24s} = " + f"{shown:.6g} {unit}".rstrip() + bound)
+        lines.append(f"  residual norm {self.residual_norm:.3g} (m/s^2, rad/s^2, m/s combined)")
         return "\n".join(lines)
 
 

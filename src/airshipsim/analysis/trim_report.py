@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from airshipsim.analysis.limits import input_limits
-from airshipsim.analysis.trim_variables import ATTITUDE
+from airshipsim.analysis.trim_variables import variable_unit
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Mapping, Sequence
@@ -29,25 +29,6 @@ if TYPE_CHECKING:
 __all__ = ["failure_message"]
 
 
-def _unit(name: str) -> str:
-    if name.startswith("thrust_"):
-        return "N"
-    if name.startswith("speed_"):
-        return "rad/s"
-    if (
-        name in ATTITUDE
-        or name.startswith(("vector_", "surface_"))
-        or name
-        in (
-            "elevator",
-            "rudder",
-            "aileron",
-        )
-    ):
-        return "rad"
-    return ""
-
-
 def failure_message(
     result: _TrimOutcome,
     model: Model,
@@ -69,7 +50,7 @@ def failure_message(
         if name in limits:
             bound = limits[name][1 if side == "upper" else 0]
             what = "thrust" if name.startswith("thrust_") else name
-            reached.setdefault((what, bound, _unit(name)), []).append(name)
+            reached.setdefault((what, bound, variable_unit(name)), []).append(name)
         elif name not in model.input_names and not any(name == v.name for v in variables):
             parts.append(f"{name} at its {side} bound")
     for (what, bound, unit), members in reached.items():

@@ -16,9 +16,28 @@ if TYPE_CHECKING:
 
     from airshipsim.core.model import Model
 
-__all__ = ["TrimVariable", "default_trim_variables", "surface_trim_groups", "trim_variables"]
+__all__ = [
+    "TrimVariable",
+    "default_trim_variables",
+    "surface_trim_groups",
+    "trim_variables",
+    "variable_unit",
+]
 
 ATTITUDE = ("theta", "phi", "alpha", "beta")
+_SURFACES = ("elevator", "rudder", "aileron")
+
+
+def variable_unit(name: str) -> str:
+    """SI unit of a trim unknown or input: ``rad`` for attitudes, surfaces and swivels, ``N``
+    for thrust, ``rad/s`` for rotor speeds, ``""`` when unknown."""
+    if name == "thrust" or name.startswith("thrust_"):
+        return "N"
+    if name.startswith("speed_"):
+        return "rad/s"
+    if name in ATTITUDE or name in _SURFACES or name.startswith(("vector_", "surface_")):
+        return "rad"
+    return ""
 
 
 @dataclasses.dataclass(frozen=True)

@@ -7,8 +7,9 @@ and key).
 
 from __future__ import annotations
 
+import contextlib
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import NoReturn, TypeVar
 
@@ -114,9 +115,38 @@ def run_with_progress(
         warnings.simplefilter("ignore", SimulationDivergedWarning)
         if not progress:
             return run(None)
+        with progress_reporter(f"simulating {duration:g} s", 1.0) as update:
+            return run(lambda f: update(f, None))
+
+
+@contextlib.contextmanager
+def progress_reporter(
+    description: str, total: float
+) -> Iterator[Callable[[float, str | None], None]]:
+    """Yield ``update(completed, description or None)``: a rich bar on stderr when it is a
+    terminal; otherwise (piped, ``make demo > log 2>&1``) a plain line on stderr at each new
+    description and every tenth of the way, so that a log shows the run is alive."""
+    import sys
+
+    if sys.stderr.isatty():
         from rich.console import Console
         from rich.progress import Progress
 
         with Progress(console=Console(stderr=True), transient=True) as bar:
-            task = bar.add_task(f"simulating {duration:g} s", total=1.0)
-            return run(lambda f: bar.update(task, completed=f))
+            task = bar.add_task(description, total=total)
+
+            def update_bar(completed: float, text: str | None) -> None:
+                bar.update(task, completed=completed, description=text or description)
+
+            yield update_bar
+        return
+    shown = {"tenth": -1, "text": ""}
+
+    def update_line(completed: float, text: str | None) -> None:
+        tenth = int(10 * completed / total) if total else 10
+        label = text or description
+        if tenth != shown["tenth"] or label != shown["text"]:
+            shown.update(tenth=tenth, text=label)
+            print(f"{label}: {100 * completed / total:.0f} %", file=sys.stderr, flush=True)
+
+    yield update_line

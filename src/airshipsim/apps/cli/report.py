@@ -6,7 +6,7 @@ from pathlib import Path
 
 import typer
 
-from airshipsim.apps.cli.common import app, enable_compilation_cache, fail
+from airshipsim.apps.cli.common import app, enable_compilation_cache, fail, progress_reporter
 
 
 @app.command()
@@ -39,15 +39,11 @@ def report(
     except OSError as exc:
         fail(f"--out {out}: cannot create {out.parent}: {exc.strerror}")
     enable_compilation_cache()
-    from rich.console import Console
-    from rich.progress import Progress
-
     keys = list(only) if only else list(SECTIONS)
-    with Progress(console=Console(stderr=True), transient=True) as bar:
-        task = bar.add_task("report", total=len(keys))
+    with progress_reporter("report", len(keys)) as update:
 
         def step(key: str, index: int, total: int) -> None:
-            bar.update(task, completed=index, description=f"report: {key}")
+            update(index, f"report: {key} ({index + 1} of {total} sections)")
 
         done = build_report(out, fast=fast, only=keys, progress=step)
     failed = [d["section"].key for d in done if d["error"]]
