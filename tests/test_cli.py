@@ -226,3 +226,18 @@ def test_progress_is_plain_lines_when_stderr_is_not_a_terminal(capsys):
         "report: d: 75 %",
         "report: done: 100 %",
     ]
+
+
+def test_presets_copy_writes_the_preset_file_and_never_overwrites(tmp_path):
+    from importlib import resources
+
+    runner = CliRunner()
+    out = tmp_path / "mine.toml"
+    result = runner.invoke(app, ["presets", "--copy", "uett", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    original = (resources.files("airshipsim") / "presets" / "uett.toml").read_text()
+    assert out.read_text() == original  # comments and all
+    again = runner.invoke(app, ["presets", "--copy", "uett", "--out", str(out)])
+    assert again.exit_code == 2 and "exists" in again.output
+    missing = runner.invoke(app, ["presets", "--copy", "nope", "--out", str(tmp_path / "x.toml")])
+    assert missing.exit_code == 2 and "no such preset" in missing.output

@@ -185,3 +185,24 @@ def test_vehicle_without_envelope_is_valid_and_has_no_buoyancy():
     model = asim.build_model(asim.load_vehicle_text(GOOD))
     assert float(model.volume) == 0.0
     np.testing.assert_allclose(model.M_A, 0.0)
+
+
+def test_the_documented_example_with_every_table_is_a_real_vehicle():
+    """docs/vehicles.md includes examples/vehicles/every_table.toml: it loads and builds,
+    with every part the listing shows (fins, gondola, thruster, rotor, ballast, strip-theory
+    added mass, four aerodynamic models, surfaces)."""
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "examples" / "vehicles" / "every_table.toml"
+    assert (
+        f'--8<-- "examples/vehicles/{path.name}"'
+        in (path.parents[2] / "docs" / "vehicles.md").read_text()
+    )
+    model = asim.check_vehicle(path)
+    spec = asim.load_vehicle(path)
+    assert spec.fins is not None and spec.gondola is not None and spec.ballast is not None
+    assert len(spec.thrusters) == 1 and len(spec.rotors) == 1 and len(spec.aerodynamics) == 3
+    assert spec.added_mass.method == "strip_theory" and spec.control_surfaces is not None
+    assert {"aero_hull", "aero_sphere", "thruster_port", "rotor_front"} <= {
+        f.name for f in model.forces
+    }

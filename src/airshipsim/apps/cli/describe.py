@@ -2,18 +2,41 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import typer
 
-from airshipsim.apps.cli.common import app, fail
+from airshipsim.apps.cli.common import app, check_output_file, fail
 
 
 @app.command()
-def presets() -> None:
-    """List the bundled vehicles."""
+def presets(
+    copy: str | None = typer.Option(
+        None, "--copy", metavar="NAME", help="Copy preset NAME, comments and all, to edit it."
+    ),
+    out: Path | None = typer.Option(None, "--out", help="Where --copy writes [NAME.toml]."),
+) -> None:
+    """List the bundled vehicles, or copy one (--copy NAME) to start a vehicle file from."""
+    from importlib import resources
+
+    from airshipsim.atomic import write_text_atomic
     from airshipsim.vehicle import preset_names
 
-    for name in preset_names():
-        typer.echo(name)
+    if copy is None:
+        if out is not None:
+            fail("--out: give it with --copy NAME")
+        for name in preset_names():
+            typer.echo(name)
+        return
+    if copy not in preset_names():
+        fail(f"--copy {copy}: no such preset; the presets are {preset_names()}")
+    target = out if out is not None else Path(f"{copy}.toml")
+    if target.exists():
+        fail(f"--out {target}: exists; give another name (nothing is overwritten)")
+    check_output_file(target)
+    text = (resources.files("airshipsim") / "presets" / f"{copy}.toml").read_text()
+    write_text_atomic(target, text)
+    typer.echo(f"wrote {target}: preset {copy}; edit it, then `airshipsim check {target}`")
 
 
 @app.command()
