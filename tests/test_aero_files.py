@@ -62,7 +62,7 @@ model = "table"
 parameters = {{ file = "{csv}", reference_area = 0.6, reference_length = 0.97 }}
 """
     )
-    model = asim.build_model(asim.load_vehicle_text(text))
+    model = asim.build_model(asim.load_vehicle_text(text, folder=tmp_path))
     assert model.input_names == ("elevator", "rudder", "aileron")
     assert [f.name for f in model.forces] == ["aero_sphere", "aero_derivatives", "aero_table"]
     x = asim.InitialState(velocity_b=[1.0, 0.0, 0.1]).to_state(model)

@@ -60,6 +60,8 @@ def as_float(
     if minimum is not None:
         if strictly and not x > minimum:
             raise SpecError(table, key, f"must be > {minimum}, got {x}")
+        if strictly and minimum == 0.0 and x < MIN_MAGNITUDE:
+            raise SpecError(table, key, f"must be at least {MIN_MAGNITUDE:g} (> 0), got {x}")
         if not strictly and not x >= minimum:
             raise SpecError(table, key, f"must be >= {minimum}, got {x}")
     return x
@@ -78,25 +80,26 @@ MAX_MAGNITUDE = 1e12
 three orders above the largest airship's; products of a few such numbers stay far from
 overflow, which ``1e300`` reaches at once."""
 MIN_MAGNITUDE = 1e-30
-"""Smallest non-zero magnitude of a number in a vehicle file: squares and cubes stay normal
-floats, which ``1e-300`` does not (it divides by zero)."""
+"""Smallest value of a quantity that must be > 0 (a size, a mass): squares and cubes stay
+normal floats, which ``1e-300`` does not (it divides by zero). Other numbers (positions,
+directions) may be as small as they like."""
 
 
 def check_magnitudes(table: str, key: str, value: object) -> None:
-    """Every number in ``value`` (nested arrays and tables too) is 0 or of magnitude in
-    ``[MIN_MAGNITUDE, MAX_MAGNITUDE]``; infinities and NaN are refused with the rest."""
+    """Every number in ``value`` (nested arrays and tables too) is finite and at most
+    ``MAX_MAGNITUDE`` in magnitude."""
     if isinstance(value, bool):
         return
     if isinstance(value, int | float):
         x = abs(float(value))
         if not math.isfinite(x):
             raise SpecError(table, key, f"must be finite, got {value!r}")
-        if not (x == 0.0 or MIN_MAGNITUDE <= x <= MAX_MAGNITUDE):
+        if x > MAX_MAGNITUDE:
             raise SpecError(
                 table,
                 key,
-                f"{value!r} is outside the range a vehicle's numbers may take "
-                f"(0 or magnitudes {MIN_MAGNITUDE:g} to {MAX_MAGNITUDE:g}, SI units)",
+                f"{value!r} is beyond the largest magnitude a vehicle's numbers may take "
+                f"({MAX_MAGNITUDE:g}, SI units)",
             )
     elif isinstance(value, list | tuple):
         for item in value:
