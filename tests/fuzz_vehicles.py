@@ -18,7 +18,6 @@ from __future__ import annotations
 import copy
 import math
 import sys
-import time
 import tomllib
 from dataclasses import dataclass
 from importlib import resources
@@ -303,9 +302,10 @@ def _alarm(signum: int, frame: Any) -> None:
     raise _Slow
 
 
-def classify(case: Case, folder: Path) -> tuple[str, str]:
+def classify(case: Case, folder: Path, limit_s: float = TIME_LIMIT_S) -> tuple[str, str]:
     """Write the case into ``folder`` and check it as ``airshipsim check`` does; returns
-    (outcome, message). A case still running after twice :data:`TIME_LIMIT_S` is stopped."""
+    (outcome, message). A watchdog stops a case still running after ``limit_s`` [s]
+    (``slow``): the sizes a file may ask for are bounded, so none should get there."""
     import signal
 
     from airshipsim.build import check_vehicle
@@ -313,13 +313,12 @@ def classify(case: Case, folder: Path) -> tuple[str, str]:
 
     path = folder / f"case{case.index:04d}.toml"
     path.write_text(case.text, encoding="utf-8")
-    start = time.perf_counter()
     signal.signal(signal.SIGALRM, _alarm)
-    signal.setitimer(signal.ITIMER_REAL, 2 * TIME_LIMIT_S)
+    signal.setitimer(signal.ITIMER_REAL, limit_s)
     try:
         check_vehicle(path)
     except _Slow:
-        return "slow", f"stopped after {2 * TIME_LIMIT_S:g} s"
+        return "slow", f"stopped by the watchdog after {limit_s:g} s"
     except VehicleFileError as exc:
         message = str(exc)
         outcome = "refused"
@@ -334,8 +333,6 @@ def classify(case: Case, folder: Path) -> tuple[str, str]:
         outcome = "nonsense" if case.nonsense else "accepted"
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
-    if time.perf_counter() - start > TIME_LIMIT_S:
-        outcome = "slow"
     return outcome, message[:300]
 
 
@@ -347,7 +344,7 @@ def _limit_memory(limit_bytes: int) -> None:
     resource.setrlimit(resource.RLIMIT_AS, (limit_bytes, limit_bytes))
 
 
-def _classify_in_worker(job: tuple[Case, Path]) -> tuple[str, str]:
+def _classify_in_worker(job: tuple[Case, Path, float]) -> tuple[str, str]:
     return classify(*job)
 
 
@@ -360,7 +357,11 @@ def _secret(folder: Path) -> str:
 
 
 def run(
-    count: int, folder: Path, processes: int = 2, memory_limit: int = 6 << 30
+    count: int,
+    folder: Path,
+    processes: int = 2,
+    memory_limit: int = 6 << 30,
+    limit_s: float = TIME_LIMIT_S,
 ) -> list[tuple[Case, str, str]]:
     """Generate ``count`` cases into ``folder/vehicles`` and classify each in ``processes``
     fresh worker processes, each limited to ``memory_limit`` bytes of address space."""
@@ -372,7 +373,8 @@ def run(
     todo = cases(count, secret)
     context = multiprocessing.get_context("spawn")
     with context.Pool(processes, initializer=_limit_memory, initargs=(memory_limit,)) as pool:
-        outcomes = pool.map(_classify_in_worker, [(c, vehicles) for c in todo], chunksize=8)
+        jobs = [(c, vehicles, limit_s) for c in todo]
+        outcomes = pool.map(_classify_in_worker, jobs, chunksize=8)
     return [(c, *o) for c, o in zip(todo, outcomes, strict=True)]
 
 

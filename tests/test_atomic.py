@@ -7,7 +7,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 
 from airshipsim.atomic import remove_stale_temporaries, write_text_atomic
 
@@ -49,7 +48,6 @@ def test_an_old_temporary_without_a_process_id_is_stale(tmp_path):
     young = tmp_path / ".a.csv.z9y8x7.tmp"
     for p in (old, young):
         p.write_text("x")
-    hours_ago = time.time() - 7200
-    os.utime(old, (hours_ago, hours_ago))
+    os.utime(old, (0, 0))  # written in 1970
     assert remove_stale_temporaries(target) == [old]
     assert young.exists()

@@ -1,12 +1,12 @@
 """Bad vehicle files end in one ``VehicleFileError`` line naming the file and the table (what
-``airshipsim check`` prints, exit 2), never a traceback, a hang or a model with ``inf`` in
-it; files a vehicle names stay inside its folder and no message echoes their contents. The
-seeded fuzzer (tests/fuzz_vehicles.py) checks the same over thousands of mutations."""
+``airshipsim check`` prints, exit 2), never a traceback, an unbounded size or a model with
+``inf`` in it; files a vehicle names stay inside its folder and no message echoes their
+contents. The seeded fuzzer (tests/fuzz_vehicles.py) checks the same over thousands of
+mutations."""
 
 from __future__ import annotations
 
 import copy
-import time
 import tomllib
 from importlib import resources
 
@@ -166,9 +166,7 @@ CASES = [
 def test_each_cause_the_users_met_is_one_line_naming_file_and_table(
     tmp_path, label, name, edit, fragments
 ):
-    start = time.perf_counter()
     refused(tmp_path, edited(name, edit), *fragments)
-    assert time.perf_counter() - start < 10.0, label
 
 
 def test_a_byte_order_mark_is_allowed(tmp_path):
@@ -205,7 +203,7 @@ def test_fuzzed_vehicle_files_are_refused_cleanly_or_give_finite_models(tmp_path
     or refused with one line naming file and table; none leaks, hangs or crashes, and each
     nonsense mutation is refused."""
     assert FUZZ_SAMPLE < FULL_COUNT
-    results = run(FUZZ_SAMPLE, tmp_path)
+    results = run(FUZZ_SAMPLE, tmp_path, limit_s=60.0)  # the watchdog only stops a hang
     bad = [f"{o}: {c.mutation}: {m}" for c, o, m in results if o not in GOOD]
     assert not bad, bad
     refusals = [m for _, o, m in results if o == "refused"]

@@ -17,6 +17,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from airshipsim.build.model import build_model
+from airshipsim.core.diagnosis import non_finite_model_quantity
 from airshipsim.core.dynamics import derivatives
 from airshipsim.environment import Environment
 from airshipsim.vehicle.io import load_vehicle
@@ -28,27 +29,15 @@ if TYPE_CHECKING:
 
 __all__ = ["check_vehicle", "check_model_finite"]
 
-_QUANTITIES = (
-    ("mass", "mass [kg]"),
-    ("r_g", "CG [m]"),
-    ("inertia_g", "inertia about the CG [kg m^2]"),
-    ("volume", "volume [m^3]"),
-    ("r_b", "centre of buoyancy [m]"),
-    ("M_RB", "rigid-body mass matrix M_RB"),
-    ("M_A", "added-mass matrix M_A"),
-    ("M_inv", "inverse of M_RB + M_A"),
-    ("initial_extra", "initial extra states"),
-)
 _PROBE_SPEEDS = (0.0, 1.0)  # [m/s] forward, level, at sea level
 
 
 def check_model_finite(model: Model) -> None:
     """Raise ``SpecError`` naming the first non-finite quantity of a built model, or the
     first non-finite state derivative at rest or at 1 m/s forward (see the module note)."""
-    for attribute, label in _QUANTITIES:
-        value = np.asarray(getattr(model, attribute), dtype=float)
-        if not np.all(np.isfinite(value)):
-            raise SpecError("vehicle", "", f"the {label} is not finite: {value.tolist()}")
+    label = non_finite_model_quantity(model)
+    if label is not None:
+        raise SpecError("vehicle", "", f"the {label} is not finite")
     names = model.layout.names
     for speed in _PROBE_SPEEDS:
         x_dot = np.asarray(_probe(model, speed))

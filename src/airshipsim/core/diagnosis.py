@@ -20,9 +20,28 @@ if TYPE_CHECKING:
     from airshipsim.core.model import Model
     from airshipsim.environment.environment import Environment
 
-__all__ = ["explain_non_finite"]
+__all__ = ["explain_non_finite", "non_finite_model_quantity", "MODEL_QUANTITIES"]
 
-_MODEL_QUANTITIES = ("mass", "r_g", "inertia_g", "volume", "r_b", "M_RB", "M_A", "M_inv")
+MODEL_QUANTITIES = (
+    ("mass", "mass [kg]"),
+    ("r_g", "CG [m]"),
+    ("inertia_g", "inertia about the CG [kg m^2]"),
+    ("volume", "volume [m^3]"),
+    ("r_b", "centre of buoyancy [m]"),
+    ("M_RB", "rigid-body mass matrix M_RB"),
+    ("M_A", "added-mass matrix M_A"),
+    ("M_inv", "inverse of M_RB + M_A"),
+    ("initial_extra", "initial extra states"),
+)
+"""The model's fixed quantities the right-hand side starts from: (attribute, label)."""
+
+
+def non_finite_model_quantity(model: Model) -> str | None:
+    """Label of the first non-finite quantity of :data:`MODEL_QUANTITIES`, or None."""
+    for attribute, label in MODEL_QUANTITIES:
+        if _bad(getattr(model, attribute)):
+            return label
+    return None
 
 
 def _bad(value: object) -> bool:
@@ -57,9 +76,9 @@ def explain_non_finite(
             )
     if _bad(env.gravity(altitude)):  # type: ignore[operator]
         return f"the gravity model gave a non-finite g at altitude {altitude:.6g} m"
-    for name in _MODEL_QUANTITIES:
-        if _bad(getattr(model, name)):
-            return f"the model's {name} is not finite (check the vehicle's masses and sizes)"
+    label = non_finite_model_quantity(model)
+    if label is not None:
+        return f"the model's {label} is not finite (check the vehicle's masses and sizes)"
     for name, tau in wrenches(t, x, u, model, env).items():
         if _bad(tau):
             return f"the wrench '{name}' is non-finite at t = {t:.6g} s"

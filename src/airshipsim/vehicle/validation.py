@@ -71,14 +71,14 @@ MAX_FINS = 16
 """Most fins in one ``[fins]`` set (airships fly 3, 4 or 6; the sizes of arrays the hull and
 fin model builds grow with it)."""
 MAX_STRIPS = 2000
-"""Most strips or slices in a strip-theory integral (12 to 400 resolve every preset to
-1e-6; more only costs memory and compile time)."""
+"""Most strips or slices in a strip-theory integral (the presets use 12 to 400; the arrays
+the model builds and compiles grow with the count)."""
 
 
 MAX_MAGNITUDE = 1e12
-"""Largest magnitude of any number in a vehicle file (SI units): a 1e12 kg m^2 inertia is
-three orders above the largest airship's; products of a few such numbers stay far from
-overflow, which ``1e300`` reaches at once."""
+"""Largest magnitude of any number in a vehicle file (SI units): three orders above the
+pitch inertia of a 200 t, 245 m airship (m L^2 / 12 = 1e9 kg m^2); products of a few such
+numbers stay far from overflow, which ``1e300`` reaches at once."""
 MIN_MAGNITUDE = 1e-30
 """Smallest value of a quantity that must be > 0 (a size, a mass): squares and cubes stay
 normal floats, which ``1e-300`` does not (it divides by zero). Other numbers (positions,
