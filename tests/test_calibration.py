@@ -100,6 +100,9 @@ def test_spin_grid_reproduces_the_fine_grid_optimum():
     assert result.cost == pytest.approx(0.59, abs=0.02)
 
 
+DATA = Path(__file__).parents[1] / "src" / "airshipsim" / "data"  # the bundled records
+
+
 def _cli(*args):
     return CliRunner().invoke(app, ["fit", *args], catch_exceptions=False)
 
@@ -128,7 +131,7 @@ def test_cli_config_gives_the_bundled_fit(tmp_path):
     text = src.read_text().replace("../src/", str(src.parents[1] / "src") + "/")
     config = tmp_path / "push.toml"
     config.write_text(text.replace('json = "fit_seed000_push.json"', 'json = "out.json"'))
-    out = _cli(str(config), "--json")
+    out = _cli(str(config), "--json", "--allow", str(DATA))
     assert out.exit_code == 0, out.output
     doc = json.loads((tmp_path / "out.json").read_text())
     name = "aerodynamics[0].parameters.drag_coefficient"
@@ -236,7 +239,7 @@ radius = {0.5 * 0.965447154!r}
 walls = [{{ point = [{WALL_DISTANCE!r}, 0.0, 0.0], normal = [-1.0, 0.0, 0.0] }}]
 """
     )
-    out = _cli(str(config), "--json")
+    out = _cli(str(config), "--json", "--allow", str(DATA))
     assert out.exit_code == 0, out.output
     doc = json.loads(out.output)
     reference, _ = calibrate("seed000-wall", "gradient", as_coded=False)

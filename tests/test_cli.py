@@ -149,7 +149,7 @@ def test_fit_configuration_counts_are_checked(tmp_path, value, says):
     text = text.replace('channels = ["north"]', f'channels = ["north"]\nsubsteps = {value}')
     config = tmp_path / "fit.toml"
     config.write_text(text)
-    result = runner.invoke(app, ["fit", str(config)])
+    result = runner.invoke(app, ["fit", str(config), "--allow", str(root / "src")])
     assert result.exit_code == 2, result.output
     assert f"substeps: must be a whole number >= 1, got {says}" in result.output
 

@@ -37,7 +37,7 @@
     radius = 0.4827                 # sphere about the body origin [m]
     walls = [{ point = [1.27, 0.0, 0.0], normal = [-1.0, 0.0, 0.0] }]
 
-    [outputs]                       # optional, relative to this file
+    [outputs]                       # optional, in this file's folder (or --allow DIR)
     json = "fit.json"
     report = "fit-report"
 
@@ -52,6 +52,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
+
+from airshipsim.paths import FileScope, OutsideScopeError
 
 if TYPE_CHECKING:
     from collections.abc import Iterable
@@ -122,7 +124,7 @@ def _record(file, base, i, table):
     _check_keys(file, where, table, _RECORD)
     if "file" not in table:
         raise ConfigError(file, where, "file", "is required")
-    path = base / table["file"]
+    path = _inside(file, where, "file", base, table["file"])
     if not path.is_file():
         raise ConfigError(file, where, "file", f"no such file {path}")
     try:
@@ -198,8 +200,9 @@ def _contact(file, table):
     return {"contact": params}, forces
 
 
-def load_fit_config(path: str | Path) -> FitConfig:
-    """Parse and check a fit configuration (see the module docstring)."""
+def load_fit_config(path: str | Path, allow: Iterable[str | Path] = ()) -> FitConfig:
+    """Parse and check a fit configuration (see the module docstring). The vehicle and record
+    files it names must lie in its folder or in a folder of ``allow`` (airshipsim.paths)."""
     from airshipsim.environment import ConstantDensityAtmosphere, ConstantGravity, Environment
     from airshipsim.vehicle import load_vehicle
 
@@ -211,11 +214,11 @@ def load_fit_config(path: str | Path) -> FitConfig:
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(file, "", "", f"not valid TOML: {exc}") from None
     _check_keys(file, "", doc, _TOP | _TABLES)
-    base = file.parent
+    base = FileScope.of(file.parent, allow)
     if "vehicle" not in doc:
         raise ConfigError(file, "", "vehicle", "is required (a preset name or a vehicle file)")
     try:
-        spec = load_vehicle(doc["vehicle"], base=base)
+        spec = load_vehicle(doc["vehicle"], base=file.parent, allow=allow)
     except (ValueError, OSError) as exc:
         raise ConfigError(file, "", "vehicle", str(exc)) from None
     method = doc.get("method", "gradient")
@@ -251,13 +254,20 @@ def load_fit_config(path: str | Path) -> FitConfig:
         options["scenario"], options["forces"] = _contact(file, dict(doc["contact"]))
     outputs = dict(doc.get("outputs", {}))
     _check_keys(file, "outputs", outputs, {"json", "report"})
+    written = {key: _inside(file, "outputs", key, base, name) for key, name in outputs.items()}
     return FitConfig(
         file, spec, records, [p for p, _ in pairs], options, method,
         tuple(g for _, g in pairs) if method == "grid" else None,
         _count(file, "starts", doc.get("starts", 1)),
-        base / outputs["json"] if "json" in outputs else None,
-        base / outputs["report"] if "report" in outputs else None,
+        written.get("json"), written.get("report"),
     )  # fmt: skip
+
+
+def _inside(file: Path, table: str, key: str, scope: FileScope, name: object) -> Path:
+    try:
+        return scope.resolve(name)
+    except OutsideScopeError as exc:
+        raise ConfigError(file, table, key, str(exc)) from None
 
 
 def run_fit_config(config: FitConfig) -> tuple[FitResult, GridResult | None]:

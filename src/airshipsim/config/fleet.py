@@ -25,7 +25,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import tomllib
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from importlib import resources
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, cast
@@ -33,6 +33,7 @@ from typing import TYPE_CHECKING, Any, cast
 import numpy as np
 
 from airshipsim.config.tables import ScenarioError
+from airshipsim.paths import FileScope, OutsideScopeError
 from airshipsim.vehicle.validation import SpecError, as_choice, as_float, as_matrix
 
 if TYPE_CHECKING:
@@ -109,8 +110,10 @@ def scenario_names() -> list[str]:
     return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
 
 
-def load_scenario(name_or_path: Path | str) -> Scenario:
-    """A bundled scenario by name (``"seed000-mission1"``) or a TOML file, validated."""
+def load_scenario(name_or_path: Path | str, allow: Iterable[Path | str] = ()) -> Scenario:
+    """A bundled scenario by name (``"seed000-mission1"``) or a TOML file, validated. The
+    vehicle files it names must lie in its folder or a folder of ``allow`` (airshipsim.paths).
+    """
     path = Path(name_or_path)
     if path.suffix != ".toml" and not path.exists():
         if str(name_or_path) not in scenario_names():
@@ -128,7 +131,7 @@ def load_scenario(name_or_path: Path | str) -> Scenario:
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(f"not valid TOML: {exc}", str(path)) from None
     try:
-        return _scenario(data, path)
+        return _scenario(data, path, FileScope.of(path.parent, allow))
     except SpecError as exc:
         raise ScenarioError(str(exc), str(path)) from None
 
@@ -161,7 +164,7 @@ def _int(table: str, key: str, value: object, minimum: int = 1) -> int:
     return value
 
 
-def _scenario(data: Mapping[str, Any], path: Path) -> Scenario:
+def _scenario(data: Mapping[str, Any], path: Path, scope: FileScope) -> Scenario:
     from airshipsim.fleet.contacts import BROAD_PHASES
     from airshipsim.forces.contact import LAWS
     from airshipsim.forces.contact_geometry import box, ceiling, floor, plane, room, segment
@@ -220,7 +223,7 @@ def _scenario(data: Mapping[str, Any], path: Path) -> Scenario:
         except ValueError as exc:
             raise SpecError(where, _WALL_KEYS[kind][0], str(exc)) from None
 
-    groups = [_group(g, k, path) for k, g in enumerate(_table(data, "fleet", array=True))]
+    groups = [_group(g, k, scope) for k, g in enumerate(_table(data, "fleet", array=True))]
     if not groups:
         raise SpecError("fleet", "", "needs at least one [[fleet]] group of airships")
     return Scenario(
@@ -245,13 +248,18 @@ def _scenario(data: Mapping[str, Any], path: Path) -> Scenario:
     )
 
 
-def _group(g: Mapping[str, Any], k: int, path: Path) -> dict[str, Any]:
+def _group(g: Mapping[str, Any], k: int, scope: FileScope) -> dict[str, Any]:
     from airshipsim.vehicle.io import load_vehicle, preset_names
 
     where = f"fleet[{k}]"
     vehicle = str(g.get("vehicle", "micro_sphere"))
-    file = path.parent / vehicle  # a file beside the scenario first, as load_vehicle(base=)
-    if file.is_file():
+    try:  # a file beside the scenario first, as load_vehicle(base=)
+        file = scope.resolve(vehicle)
+    except OutsideScopeError as exc:
+        if vehicle not in preset_names():
+            raise SpecError(where, "vehicle", str(exc)) from None
+        file = None
+    if file is not None and file.is_file():
         vehicle = str(file)
     elif vehicle not in preset_names():
         raise SpecError(where, "vehicle", f"no preset and no file {vehicle!r}")

@@ -35,7 +35,7 @@ Example::
     pid = { kp = 2.0, ki = 0.2 }
 
     [output]
-    path = "run.parquet"        # .parquet or .csv, relative to this file
+    path = "run.parquet"        # .parquet or .csv, in this file's folder (or --allow DIR)
     plot = "run.png"            # time histories
     view = "run_3d.png"         # 3-D path with attitude glyphs
     gif = "run.gif"             # animation
@@ -47,7 +47,7 @@ Every error is a ``ScenarioError`` that names the file, the table and the key.
 from __future__ import annotations
 
 import tomllib
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, cast
@@ -61,6 +61,7 @@ from airshipsim.config.tables import (  # noqa: F401  (ScenarioError is public h
     read_schedule,
     read_table,
 )
+from airshipsim.paths import FileScope, OutsideScopeError
 from airshipsim.sim.simulate import METHODS
 
 if TYPE_CHECKING:
@@ -103,9 +104,12 @@ class Scenario:
     outputs: dict
 
 
-def load_scenario(path: Path | str) -> Scenario:
+def load_scenario(path: Path | str, allow: Iterable[Path | str] = ()) -> Scenario:
     """Read and build a scenario file (raises ``ScenarioError``, ``VehicleFileError``,
-    ``SpecError`` or ``TrimError``, each naming what is wrong)."""
+    ``SpecError`` or ``TrimError``, each naming what is wrong).
+
+    The vehicle file and the ``[output]`` files it names must lie in the scenario's folder
+    or in a folder of ``allow`` (airshipsim.paths)."""
     from airshipsim.build.model import build_model
     from airshipsim.vehicle import load_vehicle
 
@@ -126,7 +130,7 @@ def load_scenario(path: Path | str) -> Scenario:
         raise ScenarioError(f"{where}: unknown keys {sorted(unknown)}")
     if not isinstance(data.get("vehicle"), str):
         raise ScenarioError(f"{where}: 'vehicle' must name a preset or a vehicle file")
-    model = build_model(load_vehicle(data["vehicle"], base=path.parent))
+    model = build_model(load_vehicle(data["vehicle"], base=path.parent, allow=allow))
     duration = read_number(data, "duration", where, positive=True)
     dt = read_number(data, "dt", where, 0.01, positive=True)
     env, steady_env = read_environment(data, where)
@@ -139,7 +143,13 @@ def load_scenario(path: Path | str) -> Scenario:
     bad = set(out) - set(_OUTPUTS)
     if bad:
         raise ScenarioError(f"{where} [output]: unknown keys {sorted(bad)}; use {_OUTPUTS}")
-    outputs = {k: path.parent / str(v) for k, v in out.items()}
+    scope = FileScope.of(path.parent, allow)
+    outputs = {}
+    for key, name in out.items():
+        try:
+            outputs[key] = scope.resolve(name)
+        except OutsideScopeError as exc:
+            raise ScenarioError(f"{where} [output] {key}: {exc}") from None
     method = data.get("method", "rk4")
     if method not in METHODS:
         raise ScenarioError(f"{where}.method: must be one of {METHODS}, got {method!r}")

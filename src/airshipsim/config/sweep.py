@@ -40,6 +40,7 @@ import numpy as np
 
 from airshipsim.build.model import build_model
 from airshipsim.config.tables import ScenarioError, read_controller, read_initial, read_schedule
+from airshipsim.paths import FileScope, OutsideScopeError
 from airshipsim.scale.distributions import DISTRIBUTIONS, Dispersion, Grid, RunPlan
 from airshipsim.scale.metrics import Metric, parse_metric
 from airshipsim.scale.scenario import EnvironmentSetup, Scenario, TrimSetup, TurbulenceSetup
@@ -92,8 +93,13 @@ def bundled_sweeps() -> dict[str, Path]:
     return {Path(p.name).stem: Path(str(p)) for p in folder.iterdir() if p.name.endswith(".toml")}
 
 
-def load_sweep(source: Path | str, runs: int | None = None) -> Sweep:
+def load_sweep(
+    source: Path | str, runs: int | None = None, allow: Iterable[Path | str] = ()
+) -> Sweep:
     """A ``Sweep`` from a sweep file path or a bundled name; ``runs`` overrides ``[sweep] runs``.
+
+    The scenario file and the vehicle file it names must lie in the folder of the file that
+    names them, or in a folder of ``allow`` (airshipsim.paths).
 
     Raises
     ------
@@ -110,12 +116,15 @@ def load_sweep(source: Path | str, runs: int | None = None) -> Sweep:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(f"not valid TOML: {exc}", path) from None
-    return _Reader(path).sweep(data, runs)
+    return _Reader(path, allow=tuple(allow)).sweep(data, runs)
 
 
 class _Reader:
-    def __init__(self, path: Path, scenario_file: Path | None = None) -> None:
+    def __init__(
+        self, path: Path, scenario_file: Path | None = None, allow: tuple[Path | str, ...] = ()
+    ) -> None:
         self.path = path
+        self.allow = allow
         self.scenario_file = scenario_file  # a referenced scenario file: its own table names
 
     def error(self, table: str, key: str, message: str) -> ScenarioError:
@@ -262,7 +271,10 @@ class _Reader:
             return self.table(data, "scenario", required=True)
         if "scenario" in data:
             raise self.error("sweep", "scenario", "give a [scenario] table or a file, not both")
-        path = self.path.parent / file
+        try:
+            path = FileScope.of(self.path.parent, self.allow).resolve(file)
+        except OutsideScopeError as exc:
+            raise self.error("sweep", "scenario", str(exc)) from None
         try:
             scenario = tomllib.loads(path.read_text(encoding="utf-8"))
         except OSError as exc:
@@ -278,7 +290,9 @@ class _Reader:
         try:
             from airshipsim.vehicle import load_vehicle
 
-            spec = load_vehicle(vehicle, base=(self.scenario_file or self.path).parent)
+            spec = load_vehicle(
+                vehicle, base=(self.scenario_file or self.path).parent, allow=self.allow
+            )
         except (ValueError, OSError) as exc:
             raise self.error("scenario", "vehicle", str(exc)) from None
         model = build_model(spec)

@@ -5,13 +5,14 @@ from __future__ import annotations
 import dataclasses
 import os
 import tomllib
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
 import tomli_w
 
+from airshipsim.paths import FileScope, OutsideScopeError
 from airshipsim.vehicle.spec import (
     AERODYNAMIC_MODELS,
     Actuators,
@@ -42,7 +43,6 @@ __all__ = [
     "dump_vehicle",
     "save_vehicle",
     "preset_names",
-    "confined_path",
 ]
 
 _TABLES = {
@@ -76,13 +76,18 @@ def preset_names() -> list[str]:
 
 
 def load_vehicle(
-    name_or_path: str | os.PathLike[str], base: str | os.PathLike[str] | None = None
+    name_or_path: str | os.PathLike[str],
+    base: str | os.PathLike[str] | None = None,
+    allow: Iterable[str | os.PathLike[str]] = (),
 ) -> VehicleSpec:
     """Load a vehicle: a bundled preset name (e.g. ``"spheroid"``) or a path to a TOML file.
 
-    ``base``: a folder in which a file of that name is looked up first (the folder of the
-    scenario, sweep or fit file that names the vehicle); otherwise the name is a preset or a
-    path from the working directory.
+    ``base``: the folder of the scenario, sweep or fit file that names the vehicle. A file of
+    that name there comes before a preset, and a file it names must lie in ``base`` or in a
+    folder of ``allow`` (airshipsim.paths). Without ``base`` (a name the user typed) the
+    path is taken from the working directory.
+    ``allow``: further folders the files named inside may lie in (the vehicle file's own
+    folder always counts).
 
     Raises
     ------
@@ -90,60 +95,59 @@ def load_vehicle(
         The file is missing, is not TOML, or breaks a rule; the message names the file, the
         table and the key.
     """
-    if base is not None and (Path(base) / name_or_path).is_file():
-        name_or_path = Path(base) / name_or_path
     path = Path(name_or_path)
-    if path.suffix != ".toml" and not path.exists():
-        if str(name_or_path) not in preset_names():
-            raise VehicleFileError(
-                str(name_or_path),
-                f"no such file and no bundled preset of that name (presets: {preset_names()})",
-            )
+    if base is not None:
+        scope = FileScope.of(base, allow)
+        try:
+            path = scope.resolve(name_or_path)
+        except OutsideScopeError as exc:
+            if str(name_or_path) not in preset_names():
+                raise VehicleFileError(str(name_or_path), str(exc)) from None
+    if not path.is_file() and str(name_or_path) in preset_names():
         text = (resources.files("airshipsim") / "presets" / f"{name_or_path}.toml").read_text()
         return load_vehicle_text(text, source=f"preset '{name_or_path}'")
+    if path.suffix != ".toml" and not path.exists():
+        raise VehicleFileError(
+            str(name_or_path),
+            f"no such file and no bundled preset of that name (presets: {preset_names()})",
+        )
     try:
         text = path.read_text(encoding="utf-8-sig")
     except OSError as exc:
-        looked = "" if base is None or path.is_absolute() else (
-            f" (looked in {base} and in the working directory)"
-        )  # fmt: skip
-        raise VehicleFileError(str(path), f"cannot read: {exc.strerror}{looked}") from None
+        raise VehicleFileError(str(path), f"cannot read: {exc.strerror}") from None
     except UnicodeDecodeError as exc:
         raise VehicleFileError(str(path), f"not UTF-8 text (byte {exc.start})") from None
-    return load_vehicle_text(text, source=str(path), folder=path.parent)
+    return load_vehicle_text(text, source=str(path), folder=path.parent, allow=allow)
 
 
 def load_vehicle_text(
-    text: str, source: str = "<text>", folder: str | os.PathLike[str] | None = None
+    text: str,
+    source: str = "<text>",
+    folder: str | os.PathLike[str] | None = None,
+    allow: Iterable[str | os.PathLike[str]] = (),
 ) -> VehicleSpec:
-    """Parse and validate a vehicle description given as TOML text.
+    """Parse vehicle TOML text (``source`` labels errors, e.g. a file name).
 
     ``folder``: where the files the vehicle names (a ``table`` model's ``parameters.file``)
-    are looked up; they must lie in that folder or below it (default: the working
-    directory). A byte-order mark at the start is allowed.
+    are looked up; they must lie in that folder or below it, or in a folder of ``allow``
+    (default: the working directory). A byte-order mark at the start is allowed.
     """
     try:
         data = tomllib.loads(text.removeprefix("\ufeff"))
     except tomllib.TOMLDecodeError as exc:
         raise VehicleFileError(source, f"not valid TOML: {exc}") from None
+    scope = FileScope.of(Path.cwd() if folder is None else folder, allow)
     try:
-        return _spec_from_dict(data, Path.cwd() if folder is None else Path(folder))
+        return _spec_from_dict(data, scope)
     except SpecError as exc:
         raise VehicleFileError(source, exc) from None
 
 
-def confined_path(table: str, key: str, name: object, folder: Path) -> Path:
-    """``folder / name`` resolved, refused unless it lies in ``folder`` or below: a file
-    cannot make the simulator read (and report on) files elsewhere on the machine."""
-    if not isinstance(name, str) or not name:
-        raise SpecError(table, key, f"must be a file name, got {name!r}")
-    root = folder.resolve()
-    resolved = (root / name).resolve()
-    if not resolved.is_relative_to(root):
-        raise SpecError(
-            table, key, f"{name!r} is outside the folder {root} of the file that names it"
-        )
-    return resolved
+def _confined(table: str, key: str, name: object, scope: FileScope) -> Path:
+    try:
+        return scope.resolve(name)
+    except OutsideScopeError as exc:
+        raise SpecError(table, key, str(exc)) from None
 
 
 _KINDS: dict[str, tuple[str, Callable[[object], bool]]] = {
@@ -190,7 +194,7 @@ def _build(cls: type, table: str, data: object) -> Any:
     return cls(**data)
 
 
-def _spec_from_dict(data: dict, folder: Path) -> VehicleSpec:
+def _spec_from_dict(data: dict, scope: FileScope) -> VehicleSpec:
     allowed = set(VehicleSpec.field_names())
     unknown = sorted(set(data) - allowed)
     if unknown:
@@ -229,7 +233,7 @@ def _spec_from_dict(data: dict, folder: Path) -> VehicleSpec:
             if model == "table" and isinstance(table.get("parameters"), dict):
                 parameters = dict(table["parameters"])
                 parameters["file"] = str(
-                    confined_path(label, "parameters.file", parameters.get("file"), folder)
+                    _confined(label, "parameters.file", parameters.get("file"), scope)
                 )
                 table = {**table, "parameters": parameters}
             models.append(_build(AERODYNAMIC_MODELS[model], label, table))

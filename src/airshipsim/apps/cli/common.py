@@ -58,6 +58,19 @@ def enable_compilation_cache(min_compile_time_s: float | None = None) -> None:
     jax.config.update("jax_persistent_cache_min_entry_size_bytes", 0)
 
 
+def allow_option() -> list[Path]:
+    """The ``--allow DIR`` option (repeatable): a further folder that the files named inside
+    a vehicle, scenario, sweep, fleet or fit file may lie in (airshipsim.paths)."""
+    default: list[Path] = typer.Option(
+        [],
+        "--allow",
+        metavar="DIR",
+        help="A further folder the files named inside the given file may be in (vehicle, "
+        "tables, records, outputs); by default only that file's own folder. Repeatable.",
+    )
+    return default
+
+
 def fail(message: str, code: int = 2) -> NoReturn:
     """Print ``airshipsim: error: MESSAGE`` on stderr and exit with ``code``."""
     typer.echo(f"airshipsim: error: {message}", err=True)

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import typer
 
-from airshipsim.apps.cli.common import app, check_output_file, fail
+from airshipsim.apps.cli.common import allow_option, app, check_output_file, fail
 
 
 @app.command()
@@ -40,20 +40,24 @@ def presets(
 
 
 @app.command()
-def check(vehicle: str = typer.Argument(..., help="Vehicle TOML file or preset name.")) -> None:
+def check(
+    vehicle: str = typer.Argument(..., help="Vehicle TOML file or preset name."),
+    allow: list[Path] = allow_option(),
+) -> None:
     """Validate VEHICLE and print its mass properties about the body origin."""
-    _describe(vehicle, sources=False)
+    _describe(vehicle, sources=False, allow=allow)
 
 
 @app.command()
 def describe(
     vehicle: str = typer.Argument(..., help="Vehicle TOML file or preset name."),
+    allow: list[Path] = allow_option(),
 ) -> None:
     """Mass, volume, buoyancy, heaviness, CG, inertia, added mass, inputs and sources."""
-    _describe(vehicle, sources=True)
+    _describe(vehicle, sources=True, allow=allow)
 
 
-def _describe(vehicle: str, sources: bool) -> None:
+def _describe(vehicle: str, sources: bool, allow: list[Path]) -> None:
     import numpy as np
 
     from airshipsim.build import check_vehicle
@@ -62,7 +66,7 @@ def _describe(vehicle: str, sources: bool) -> None:
     from airshipsim.vehicle import VehicleFileError, load_vehicle
 
     try:
-        spec = load_vehicle(vehicle)
+        spec = load_vehicle(vehicle, allow=allow)
         model = check_vehicle(spec, source=vehicle)
     except VehicleFileError as exc:
         fail(str(exc))

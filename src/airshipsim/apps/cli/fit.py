@@ -6,7 +6,7 @@ from pathlib import Path
 
 import typer
 
-from airshipsim.apps.cli.common import app, enable_compilation_cache, fail
+from airshipsim.apps.cli.common import allow_option, app, enable_compilation_cache, fail
 
 FIT_CASES = ("seed000-push", "seed000-spin", "seed000-wall")
 
@@ -27,11 +27,13 @@ def fit(
     ),
     json_output: bool = typer.Option(False, "--json", help="Print the result as JSON."),
     report: Path = typer.Option(None, help="Write tables and figures to this folder."),
+    allow: list[Path] = allow_option(),
 ) -> None:
     """Estimate parameters; print estimates, 95 % confidence intervals and the cost.
 
     Examples: airshipsim fit seed000-wall --method grid --json;
-    airshipsim fit examples/fit_seed000_push.toml --report out/push
+    airshipsim fit examples/fit_seed000_push.toml --allow src/airshipsim/data
+    --report out/push
     """
     import json
     import warnings
@@ -56,7 +58,7 @@ def fit(
                     "its tables"
                 )
             try:
-                config = load_fit_config(target)
+                config = load_fit_config(target, allow=allow)
                 if method is not None and method != config.method:
                     fail(f"{target}: --method {method} differs from the file's {config.method!r}")
                 result, grid = run_fit_config(config)

@@ -6,7 +6,13 @@ from pathlib import Path
 
 import typer
 
-from airshipsim.apps.cli.common import app, enable_compilation_cache, fail, make_folder
+from airshipsim.apps.cli.common import (
+    allow_option,
+    app,
+    enable_compilation_cache,
+    fail,
+    make_folder,
+)
 
 
 @app.command()
@@ -17,6 +23,7 @@ def fleet(
     out: Path = typer.Option(Path("fleet"), help="Output folder (created)."),
     duration: float = typer.Option(None, help="Simulated time \\[s]; default the scenario's."),
     plots: bool = typer.Option(False, help="Also write top-down and speed plots and a GIF."),
+    allow: list[Path] = allow_option(),
 ) -> None:
     """Run a fleet scenario; write each airship's trajectory (Parquet) and summary.json.
 
@@ -31,7 +38,7 @@ def fleet(
     from airshipsim.fleet.summary import fleet_summary
 
     try:
-        spec = load_scenario(scenario)
+        spec = load_scenario(scenario, allow=allow)
     except ScenarioError as exc:
         fail(str(exc))
     if duration is not None:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import tomllib
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, cast
@@ -67,8 +67,11 @@ def _write_outputs(traj: Trajectory, outputs: Mapping[str, Path]) -> None:
         typer.echo(f"  {key}: {target}")
 
 
-def simulate_scenario(path: Path, out: Path | None, progress: bool) -> None:
-    """Load, simulate and write a scenario (``out`` overrides its ``[output] path``)."""
+def simulate_scenario(
+    path: Path, out: Path | None, progress: bool, allow: Sequence[Path] = ()
+) -> None:
+    """Load, simulate and write a scenario (``out`` overrides its ``[output] path``; the
+    files it names may lie in its folder or in a folder of ``allow``)."""
     from airshipsim.analysis import TrimError
     from airshipsim.config.run import ScenarioError, load_scenario, run_scenario
     from airshipsim.vehicle import SpecError, VehicleFileError
@@ -76,7 +79,7 @@ def simulate_scenario(path: Path, out: Path | None, progress: bool) -> None:
     enable_compilation_cache()
     try:
         with spinner(f"building {path.name}", progress):
-            scenario = load_scenario(path)
+            scenario = load_scenario(path, allow=allow)
     except TrimError as exc:  # the file is fine, the flight condition has no trim
         fail(f"{path}: [initial] trim: {exc}", code=1)
     except (ScenarioError, VehicleFileError, SpecError) as exc:

@@ -14,6 +14,7 @@ import typer
 
 from airshipsim.apps.cli.common import (
     OUTPUT_SUFFIXES,
+    allow_option,
     app,
     enable_compilation_cache,
     fail,
@@ -49,6 +50,7 @@ def simulate(
     ),
     save_every: int = typer.Option(1, help="Save one sample every N steps."),
     progress: bool = typer.Option(True, help="Show a progress bar."),
+    allow: list[Path] = allow_option(),
 ) -> None:
     """Simulate VEHICLE and write the trajectory (all channels) to OUT.
 
@@ -77,9 +79,9 @@ def simulate(
             fail(
                 f"{', '.join(given)}: {vehicle} is a scenario file, which sets the duration, "
                 "step, method, initial state, wind and sampling itself (edit the file); "
-                "only --out and --progress apply"
+                "only --out, --allow and --progress apply"
             )
-        simulate_scenario(Path(vehicle), out, progress)
+        simulate_scenario(Path(vehicle), out, progress, allow)
         return
     out = out or Path("run.parquet")
     if out.suffix not in OUTPUT_SUFFIXES:
@@ -112,7 +114,7 @@ def simulate(
         fail(f"--out {out}: is a folder; give a file name")
     enable_compilation_cache()
     try:
-        model = build_model(load_vehicle(vehicle))
+        model = build_model(load_vehicle(vehicle, allow=allow))
     except (VehicleFileError, SpecError) as exc:
         fail(str(exc))
     initial = InitialState(  # lists: the fields take any 3 numbers (typed tuple)

@@ -9,7 +9,13 @@ from typing import TYPE_CHECKING, cast
 
 import typer
 
-from airshipsim.apps.cli.common import app, enable_compilation_cache, fail, make_folder
+from airshipsim.apps.cli.common import (
+    allow_option,
+    app,
+    enable_compilation_cache,
+    fail,
+    make_folder,
+)
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -29,6 +35,7 @@ def sweep(
     retries: int = typer.Option(2, help="Further tries of a failed chunk."),
     as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
     progress: bool = typer.Option(True, help="Show a progress bar (on stderr)."),
+    allow: list[Path] = allow_option(),
 ) -> None:
     """Run the sweep SOURCE, write one Parquet file per chunk to OUT and print statistics.
 
@@ -46,7 +53,7 @@ def sweep(
         fail(f"--scheduler {scheduler}: give an address like tcp://host:8786")
     enable_compilation_cache()
     try:
-        definition = load_sweep(source, runs=runs)
+        definition = load_sweep(source, runs=runs, allow=allow)
     except ScenarioError as exc:
         fail(str(exc))
     out = out if out is not None else Path(definition.name)
