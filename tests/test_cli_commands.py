@@ -113,9 +113,9 @@ def test_scenario_file_and_compare_round_trip(tmp_path):
     assert result.returncode == 0, result.stderr
     for name in ("run.csv", "run.png", "view.png", "run.gif", "run.html"):
         assert (tmp_path / name).stat().st_size > 0, name
-    df = pd.read_csv(tmp_path / "run.csv")
-    assert len(df) == 301 and df["altitude"].iloc[0] == pytest.approx(50.0)
-    assert df["theta"].iloc[0] == pytest.approx(np.radians(5.0), rel=1e-12)
+    df = pd.read_csv(tmp_path / "run.csv")  # headers "name [unit]"
+    assert len(df) == 301 and df["altitude [m]"].iloc[0] == pytest.approx(50.0)
+    assert df["theta [rad]"].iloc[0] == pytest.approx(np.radians(5.0), rel=1e-12)
     assert (tmp_path / "run.gif").read_bytes()[:3] == b"GIF"
     same, thin = tmp_path / "same.json", tmp_path / "thin.json"
     result = airshipsim(

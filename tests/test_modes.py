@@ -124,20 +124,37 @@ def test_hover_pendulum_frequencies(spheroid_model, form):
 @pytest.mark.slow
 def test_hover_zero_modes(spheroid_model):
     """At rest every translation and the heading are free: 8 zero modes, the Jordan chains
-    u -> north, v -> east, w -> down, r -> psi, named after their integrators."""
-    zeros = [m for m in modes(_hover(spheroid_model)) if m.zero]
+    u -> north, v -> east, w -> down, r -> psi. Each mode is named after its own state of the
+    chains (issue [P] item 14: eigenvectors named six modes after one state), and the eight
+    vectors span the zero eigenvalues' invariant subspace: A^8 b = 0 (to 1e-9 of |A|^8 |b|,
+    rounding) and rank 8."""
+    lin = _hover(spheroid_model)
+    zeros = [m for m in modes(lin) if m.zero]
     # no decay: an infinite time constant, not -1/lambda of a rounding-level eigenvalue
     assert all(m.time_constant == np.inf for m in zeros)
-    names = sorted(m.name for m in zeros)
-    assert names == sorted(
-        2
-        * [
+    assert sorted(m.name for m in zeros) == sorted(
+        [
             "position integrator (north)",
             "position integrator (east)",
             "position integrator (down)",
             "heading integrator (psi)",
+            "neutral (u)",
+            "neutral (v)",
+            "neutral (w)",
+            "neutral (r)",
         ]
     )
+    B = np.column_stack([m.eigenvector.real for m in zeros])
+    A8 = np.linalg.matrix_power(np.asarray(lin.A), 8)
+    scale = np.linalg.norm(lin.A) ** 8 * np.linalg.norm(B, axis=0)
+    assert np.all(np.linalg.norm(A8 @ B, axis=0) <= 1e-9 * scale)
+    assert np.linalg.matrix_rank(B) == 8
+    index = list(lin.state_names).index
+    for m in zeros:  # each is non-zero on its own state, 0 (to rounding) on the other seven
+        assert abs(m.eigenvector[index(m.dominant)]) > 1e-3
+        for other in zeros:
+            if other is not m:
+                assert abs(m.eigenvector[index(other.dominant)]) < 1e-12
 
 
 @pytest.mark.slow

@@ -242,7 +242,8 @@ def test_channels_and_atomic_exports(spheroid_model, tmp_path):
     assert list(df.columns[:4]) == ["time", "north", "east", "down"]
     csv = traj.to_csv(tmp_path / "run.csv")
     parquet = traj.to_parquet(tmp_path / "run.parquet")
-    pd.testing.assert_frame_equal(pd.read_csv(csv), df, check_dtype=False, rtol=1e-15)
+    with_units = df.set_axis([f"{c} [{traj.units[c]}]" for c in df.columns], axis=1)
+    pd.testing.assert_frame_equal(pd.read_csv(csv), with_units, check_dtype=False, rtol=1e-15)
     pd.testing.assert_frame_equal(pd.read_parquet(parquet), df)
     assert not list(tmp_path.glob(".*.tmp"))  # no temporary files left behind
     with pytest.raises(FileNotFoundError, match="does not exist"):

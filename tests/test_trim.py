@@ -125,7 +125,7 @@ def test_contradictory_and_unknown_trim_settings(uett):
     with pytest.raises(ValueError, match="kind must be one of"):
         trim(uett, "cruise", airspeed=8.0)
     with pytest.raises(ValueError, match="needs an airspeed > 0"):
-        trim(uett, "level")
+        trim(uett, "level", airspeed=0.0)  # (no airspeed at all: the cruise airspeed)
     # conditions a kind does not use are refused: a "level" trim with a flight-path angle
     # used to climb, a climb with a turn rate to fly straight, a hover to drop its airspeed
     for kind, bad in [("level", {"gamma": 0.1}), ("climb", {"gamma": 0.1, "turn_rate": 0.05}),

@@ -30,6 +30,7 @@ if TYPE_CHECKING:
         TrimError,
         TrimResult,
         TrimVariable,
+        cruise_airspeed,
         linearize,
         modes,
         trim,
@@ -109,6 +110,7 @@ _LAZY: dict[str, tuple[str, str | None]] = {
     "linearize": ("airshipsim.analysis", "linearize"),
     "modes": ("airshipsim.analysis", "modes"),
     "trim": ("airshipsim.analysis", "trim"),
+    "cruise_airspeed": ("airshipsim.analysis", "cruise_airspeed"),
     "check_vehicle": ("airshipsim.build.check", "check_vehicle"),
     "build_model": ("airshipsim.build.model", "build_model"),
     "Scenario": ("airshipsim.config.run", "Scenario"),
@@ -204,6 +206,7 @@ __version__ = "0.2.0"
 __all__ = [
     "analysis",
     "trim",
+    "cruise_airspeed",
     "TrimResult",
     "TrimError",
     "TrimVariable",

@@ -27,6 +27,7 @@ from airshipsim.analysis.trim import (
     TrimError,
     TrimResult,
     TrimVariable,
+    cruise_airspeed,
     default_trim_variables,
     trim,
 )
@@ -55,6 +56,7 @@ __all__ = [
     "plot_root_locus",
     "state_form",
     "trim",
+    "cruise_airspeed",
     "TrimResult",
     "TrimVariable",
     "TrimError",

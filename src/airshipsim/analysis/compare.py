@@ -123,23 +123,39 @@ def plot_comparison(
     channels: Sequence[str] = ("north", "east", "down", "u", "v", "w"),
 ) -> Path:
     """Flight against model, one panel per channel (as seed 001's figures 3-5), written
-    atomically to ``path`` (format from the suffix)."""
+    atomically to ``path`` (format from the suffix).
+
+    Each axis is titled with its channel and unit (angles and rates in degrees). A channel
+    that holds only round-off about zero in both flight and model is left out and named in
+    the figure title, and no axis is narrower than its floor (``viz.axes``)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from airshipsim.viz.axes import DISPLAY_UNITS, meaningful_panels, zero_note
     from airshipsim.viz.plots import save_figure
 
     # Comparison declares its trajectory and record as objects
     traj, record = cast("Trajectory", result.trajectory), cast("FlightRecord", result.record)
-    fig, axes = plt.subplots(len(channels), 1, figsize=(7, 1.8 * len(channels)), sharex=True)
-    for ax, c in zip(np.atleast_1d(axes), channels, strict=True):
-        ax.plot(record.time - record.time[0], record[c], "k.", ms=2, label="flight")
-        ax.plot(traj.time, traj[c], "C0-", label="model")
-        ax.set_ylabel(c)
+    units = {c: DISPLAY_UNITS.get(c, ("-", 1.0)) for c in channels}
+    series = {
+        c: ({"flight": f * record[c], "model": f * traj[c]}, unit) for c, (unit, f) in units.items()
+    }
+    limits, zero = meaningful_panels(series)
+    rows = max(len(limits), 1)
+    fig, axes = plt.subplots(rows, 1, figsize=(7, 1.8 * rows + 0.4), sharex=True, squeeze=False)
+    for ax, (c, span) in zip(axes[:, 0], limits.items(), strict=False):
+        shown, unit = series[c]
+        ax.plot(record.time - record.time[0], shown["flight"], "k.", ms=2, label="flight")
+        ax.plot(traj.time, shown["model"], "C0-", label="model")
+        if span is not None:
+            ax.set_ylim(*span)
+        ax.set_ylabel(f"{c} [{unit}]")
         ax.grid(alpha=0.3)
-    np.atleast_1d(axes)[0].legend(loc="best")
-    np.atleast_1d(axes)[-1].set_xlabel("time [s]")
+    axes[0, 0].legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
+    axes[-1, 0].set_xlabel("time [s]")
+    note = zero_note(zero, "flight and model, within the round-off floor")
+    fig.suptitle(f"flight and model{'; ' + note if note else ''}", fontsize="medium")
     fig.tight_layout()
     return save_figure(fig, path, dpi=110)

@@ -70,7 +70,15 @@ if TYPE_CHECKING:
         def state_names(self) -> Sequence[str] | None: ...
 
 
-__all__ = ["Mode", "modes", "modes_table", "ZERO_TOL", "PENDULUM_SHARE", "INTEGRATOR_SHARE"]
+__all__ = [
+    "Mode",
+    "modes",
+    "modes_table",
+    "MODES_TABLE_UNITS",
+    "ZERO_TOL",
+    "PENDULUM_SHARE",
+    "INTEGRATOR_SHARE",
+]
 
 ZERO_TOL = 1e-6  # [1/s] default |lambda| of a zero mode: time constant above 11 days
 PENDULUM_SHARE = 0.1  # rule 4: least pitch/roll weight of a pendulum, relative to the largest
@@ -164,15 +172,55 @@ def _role(name: str) -> str:
     return _ROLES.get(name, name)
 
 
-def _zero_name(state_names, magnitude):
-    """Rule 1."""
-    dominant = state_names[int(np.argmax(magnitude))]
-    label = _INTEGRATOR_LABELS.get(_role(dominant))
+def _zero_name(state):
+    """Rule 1: the name of the zero mode of ``state``."""
+    label = _INTEGRATOR_LABELS.get(_role(state))
     if label == "heading":
-        return f"heading integrator ({dominant})", dominant, None
+        return f"heading integrator ({state})"
     if label is not None:
-        return f"position integrator ({dominant})", dominant, None
-    return f"neutral ({dominant})", dominant, None
+        return f"position integrator ({state})"
+    return f"neutral ({state})"
+
+
+def _zero_modes(A, state_names, zero_tol):
+    """Rule 1: one mode per dimension of the invariant subspace of the zero eigenvalues, each
+    named after its own state.
+
+    Repeated zero eigenvalues have no unique eigenvectors (and a Jordan chain such as
+    ``east_dot = V psi`` has fewer eigenvectors than zeros), so eigenvectors would name
+    several modes after one state. Instead: an orthonormal basis of the subspace (ordered
+    real Schur form), the states that span it best (QR with column pivoting), and the basis
+    vector that is 1 on each such state and 0 on the others.
+    """
+    _, Z, k = scipy.linalg.schur(
+        A, output="real", sort=lambda re, im: re * re + im * im <= zero_tol**2
+    )
+    if k == 0:
+        return []
+    basis = Z[:, :k]
+    pivots = scipy.linalg.qr(basis.T, pivoting=True, mode="r")[1]
+    chosen = sorted(int(i) for i in pivots[:k])
+    vectors = basis @ np.linalg.inv(basis[chosen, :])
+    found = []
+    for j, i in enumerate(chosen):
+        vec = vectors[:, j] / vectors[int(np.argmax(np.abs(vectors[:, j]))), j]
+        found.append(
+            Mode(
+                name=_zero_name(state_names[i]),
+                eigenvalue=0j,
+                oscillatory=False,
+                zero=True,
+                natural_frequency=0.0,
+                damping_ratio=float("nan"),
+                time_constant=float("inf"),
+                period=float("nan"),
+                eigenvector=vec.astype(complex),
+                participation=dict(zip(state_names, np.abs(vec).tolist(), strict=True)),
+                participation_factors=dict.fromkeys(state_names, float("nan")),
+                dominant=state_names[i],
+            )
+        )
+    return found
 
 
 def _name(state_names, magnitude, factors, oscillatory):
@@ -259,24 +307,17 @@ def modes(linear_model: _NamedStateSpace, zero_tol: float = ZERO_TOL) -> list[Mo
     names = tuple(cast("Sequence[str]", linear_model.state_names))  # named: __post_init__
     found, groups = [], []
     for k, lam in enumerate(values):
-        zero = bool(abs(lam) <= zero_tol)
-        oscillatory = (not zero) and lam.imag != 0.0
-        if oscillatory and lam.imag < 0:
-            continue  # one entry per conjugate pair
+        oscillatory = lam.imag != 0.0
+        if abs(lam) <= zero_tol or (oscillatory and lam.imag < 0):
+            continue  # zero modes below; one entry per conjugate pair
         vec = right[:, k] / right[int(np.argmax(np.abs(right[:, k]))), k]
         magnitude = np.abs(vec)
-        if zero:
-            factors = np.full(len(names), np.nan)
-            name, dominant, group = _zero_name(names, magnitude)
-        else:
-            factors = np.abs(left[:, k].conj() * right[:, k]) / abs(left[:, k].conj() @ right[:, k])
-            name, dominant, group = _name(names, magnitude, factors, oscillatory)
+        factors = np.abs(left[:, k].conj() * right[:, k]) / abs(left[:, k].conj() @ right[:, k])
+        name, dominant, group = _name(names, magnitude, factors, oscillatory)
         lam = complex(lam) if oscillatory else complex(lam.real, 0.0)
         wn = abs(lam)
         if oscillatory:
             time_constant = float("nan")
-        elif zero:  # |lambda| below zero_tol: no decay to speak of (not -1/1e-18 s)
-            time_constant = float("inf")
         else:
             time_constant = -1.0 / lam.real if lam.real != 0 else float("inf")
         groups.append(group)
@@ -285,9 +326,9 @@ def modes(linear_model: _NamedStateSpace, zero_tol: float = ZERO_TOL) -> list[Mo
                 name=name,
                 eigenvalue=lam,
                 oscillatory=oscillatory,
-                zero=zero,
+                zero=False,
                 natural_frequency=wn,
-                damping_ratio=-lam.real / wn + 0.0 if not zero else float("nan"),
+                damping_ratio=-lam.real / wn + 0.0,
                 time_constant=time_constant,
                 period=2 * np.pi / lam.imag if oscillatory else float("nan"),
                 eigenvector=vec if oscillatory else vec.real.astype(complex),
@@ -297,41 +338,51 @@ def modes(linear_model: _NamedStateSpace, zero_tol: float = ZERO_TOL) -> list[Mo
             )
         )
     found = _sway_yaw_names(found, groups)
-    found = _distinct_integrators(found, names)
-    return sorted(found, key=lambda m: (m.zero, m.natural_frequency))
+    found = _distinct(sorted(found, key=lambda m: m.natural_frequency))
+    return found + _zero_modes(np.asarray(linear_model.A), names, zero_tol)
 
 
-def _distinct_integrators(found, state_names):
-    """Name repeated zero modes after the integrators not yet named, in state order.
-
-    A repeated zero eigenvalue has no unique eigenvectors, and in forward flight heading and
-    cross-track position form a Jordan chain (``east_dot = V psi``): the eigenvectors then
-    show only the position, twice. Each integrator state is named once instead.
-    """
-    zero = [m for m in found if m.zero]
-    taken = [m.dominant for m in zero]
-    if len(set(taken)) == len(taken):
-        return found
-    integrators = [n for n in state_names if _role(n) in _INTEGRATOR_LABELS]
-    spare = [n for n in integrators if n not in taken]
-    seen, renamed = set(), {}
-    for m in zero:
-        if m.dominant in seen and spare:
-            state = spare.pop(0)
-            kind = "heading" if _INTEGRATOR_LABELS[_role(state)] == "heading" else "position"
-            renamed[id(m)] = dataclasses.replace(
-                m, name=f"{kind} integrator ({state})", dominant=state
-            )
-        seen.add(m.dominant)
-    return [renamed.get(id(m), m) for m in found]
+def _distinct(found):
+    """Rule 7: modes that share a name (two ballonet-air modes, say) are told apart by speed,
+    in order of natural frequency: ``(slow)`` and ``(fast)`` for two, ``(1 of 3)`` ... for
+    more."""
+    counts = {}
+    for m in found:
+        counts[m.name] = counts.get(m.name, 0) + 1
+    seen = dict.fromkeys(counts, 0)
+    named = []
+    for m in found:
+        n = counts[m.name]
+        if n == 1:
+            named.append(m)
+            continue
+        seen[m.name] += 1
+        k = seen[m.name]
+        suffix = ("slow", "fast")[k - 1] if n == 2 else f"{k} of {n}"
+        named.append(dataclasses.replace(m, name=f"{m.name} ({suffix})"))
+    return named
 
 
-def modes_table(mode_list: Sequence[Mode], participation: bool = True) -> pd.DataFrame:
+MODES_TABLE_UNITS = {
+    "real": "1/s",
+    "imag": "rad/s",
+    "damping_ratio": "-",
+    "natural_frequency": "rad/s",
+    "time_constant": "s",
+    "period": "s",
+}
+"""Units of the numeric columns of ``modes_table``."""
+
+
+def modes_table(
+    mode_list: Sequence[Mode], participation: bool = True, units: bool = False
+) -> pd.DataFrame:
     """A pandas DataFrame of modes, one row each.
 
-    Columns: ``name``, ``real``, ``imag`` [1/s], ``damping_ratio`` [-],
+    Columns: ``name``, ``real`` [1/s], ``imag`` [rad/s], ``damping_ratio`` [-],
     ``natural_frequency`` [rad/s], ``time_constant`` [s], ``period`` [s], ``dominant``, and
-    with ``participation`` one column per state (``|v_i|``, largest 1) [-].
+    with ``participation`` one column per state (``|v_i|``, largest 1) [-]. With ``units``
+    the numeric headers carry them (``"period [s]"``: what the CLI prints and writes).
     """
     import pandas as pd
 
@@ -350,4 +401,7 @@ def modes_table(mode_list: Sequence[Mode], participation: bool = True) -> pd.Dat
         if participation:
             row.update(m.participation)
         rows.append(row)
-    return pd.DataFrame(rows)
+    table = pd.DataFrame(rows)
+    if units:
+        table = table.rename(columns={k: f"{k} [{u}]" for k, u in MODES_TABLE_UNITS.items()})
+    return table

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 from airshipsim.viz.plots import save_figure
 
 if TYPE_CHECKING:
@@ -21,7 +23,11 @@ def plot_root_locus(
     title: str | None = None,
     include_zero: bool = False,
 ) -> Figure:
-    """Eigenvalues in the complex plane, one line per named mode, coloured by airspeed.
+    """Eigenvalues in the complex plane, one colour per named mode.
+
+    Over several airspeeds each mode is a line through its roots, the markers filled by
+    airspeed (with a colorbar); at one airspeed the roots are markers of the mode's colour
+    and there is no colorbar. The legend, below the axes, shows each mode's marker.
 
     Parameters
     ----------
@@ -51,52 +57,51 @@ def plot_root_locus(
     if path is not None:
         matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
 
     data = sweep if include_zero else sweep[~sweep["zero"]]
     data = data.assign(rank=data.groupby(["airspeed", "name"])["natural_frequency"].rank("first"))
-    fig, ax = plt.subplots(figsize=(7, 5))
+    sweeping = sweep["airspeed"].nunique() > 1
+    fig, ax = plt.subplots(figsize=(7, 5.5))
     norm = plt.Normalize(float(sweep["airspeed"].min()), float(sweep["airspeed"].max()))
+    handles = []
+    points = None
     for k, ((name, rank), group) in enumerate(data.groupby(["name", "rank"], sort=True)):
         group = group.sort_values("airspeed")
         label = name if rank == 1 else f"{name} ({int(rank)})"
         colour = f"C{k % 10}"
-        for sign in (1.0, -1.0) if (group["imag"] != 0).any() else (1.0,):
-            ax.plot(
-                group["real"],
-                sign * group["imag"],
-                "-",
-                color=colour,
-                alpha=0.6,
-                label=label if sign > 0 else None,
-            )
-        points = ax.scatter(
-            group["real"],
-            group["imag"],
-            c=group["airspeed"],
-            cmap="viridis",
-            norm=norm,
-            s=18,
-            zorder=3,
-        )
         oscillating = group[group["imag"] != 0]
-        ax.scatter(
-            oscillating["real"],
-            -oscillating["imag"],
-            c=oscillating["airspeed"],
-            cmap="viridis",
-            norm=norm,
-            s=18,
-            zorder=3,
-        )
-    if len(data):
-        fig.colorbar(points, ax=ax, label="airspeed [m/s]")
+        real = np.concatenate([group["real"], oscillating["real"]])
+        imag = np.concatenate([group["imag"], -oscillating["imag"]])
+        if sweeping:
+            for sign in (1.0, -1.0) if len(oscillating) else (1.0,):
+                ax.plot(group["real"], sign * group["imag"], "-", color=colour, alpha=0.6)
+            speeds = np.concatenate([group["airspeed"], oscillating["airspeed"]])
+            points = ax.scatter(
+                real, imag, c=speeds, cmap="viridis", norm=norm, s=24, zorder=3, edgecolors=colour
+            )
+            handles.append(
+                Line2D([], [], color=colour, marker="o", mfc="white", mec=colour, label=label)
+            )
+        else:
+            ax.scatter(real, imag, color=colour, s=30, zorder=3)
+            handles.append(Line2D([], [], color=colour, marker="o", linestyle="none", label=label))
+    if sweeping and points is not None:
+        fig.colorbar(points, ax=ax, label="airspeed [m/s] (marker fill)")
     ax.axvline(0.0, color="k", lw=0.8)
     ax.axhline(0.0, color="k", lw=0.8)
     ax.set_xlabel("real part [1/s]")
     ax.set_ylabel("imaginary part [rad/s]")
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", fontsize="small")
-    ax.set_title(title or "Root locus over airspeed")
+    if handles:
+        ax.legend(
+            handles=handles,
+            loc="upper center",
+            bbox_to_anchor=(0.5, -0.13),
+            ncol=3,
+            fontsize="small",
+        )
+    ax.set_title(title or ("Root locus over airspeed" if sweeping else "Modes"))
     fig.tight_layout()
     if path is not None:
         save_figure(fig, path)

@@ -35,7 +35,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from airshipsim.analysis.limits import input_limits
-from airshipsim.analysis.trim_report import failure_message
+from airshipsim.analysis.trim_report import cruise_search, failure_message
 from airshipsim.analysis.trim_variables import (
     TrimVariable,
     default_trim_variables,
@@ -55,6 +55,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "trim",
+    "cruise_airspeed",
     "TrimResult",
     "TrimVariable",
     "TrimError",
@@ -81,6 +82,8 @@ _ATTITUDE_BOUNDS = {
     "alpha": (-math.pi / 2, math.pi / 2),
     "beta": (-math.pi / 2, math.pi / 2),
 }
+_ROUND_OFF = 1e-12  # [rad, N, rad/s]: an unknown this small is printed as 0 (the solver's
+# residual tolerance is 1e-9; digits below 1e-12 are rounding, e.g. the roll of a symmetric trim)
 _RESIDUAL_NAMES = ("u_dot", "v_dot", "w_dot", "p_dot", "q_dot", "r_dot", "flight_path")
 
 
@@ -142,6 +145,7 @@ class TrimResult:
         lines = [f"trim {self.kind}: {self.message}"]
         for name, value in self.variables.items():
             unit = variable_unit(name)
+            value = 0.0 if abs(value) < _ROUND_OFF else value
             shown, unit = (math.degrees(value), "deg") if unit == "rad" else (value, unit)
             bound = f"  [{self.active[name]} bound]" if name in self.active else ""
             lines.append(f"  {name:>24s} = " + f"{shown:.6g} {unit}".rstrip() + bound)
@@ -241,7 +245,7 @@ def trim(
     model: Model | VehicleSpec | str,
     kind: str = "level",
     *,
-    airspeed: float = 0.0,
+    airspeed: float | None = None,
     altitude: float = 0.0,
     heading: float = 0.0,
     gamma: float = 0.0,
@@ -261,7 +265,8 @@ def trim(
     model : Model, VehicleSpec or str
         The vehicle (``build_model`` is applied to a spec or preset name, as ``linearize``).
     kind : ``"level"``, ``"climb"``, ``"turn"`` or ``"hover"`` (module docstring)
-    airspeed : air-relative speed [m/s] (not for hover: must be 0; ``CONDITIONS``)
+    airspeed : air-relative speed [m/s]; default (None) the vehicle's ``cruise_airspeed``
+        in flight and 0 in hover (where any other value is refused; ``CONDITIONS``)
     altitude : geometric altitude of the body origin [m]
     heading : yaw angle psi [rad]
     gamma : air-relative flight-path angle [rad] (climb > 0; climb and turn only)
@@ -293,6 +298,11 @@ def trim(
     """
     if kind not in KINDS:
         raise ValueError(f"trim: kind must be one of {KINDS}, got {kind!r}")
+    env = env or Environment()
+    if not isinstance(model, Model):
+        model = build_model(model)
+    if airspeed is None:
+        airspeed = 0.0 if kind == "hover" else cruise_airspeed(model, env, altitude)
     given = {"airspeed": airspeed, "gamma": gamma, "turn_rate": turn_rate}
     unused = [f"{n} = {v:g}" for n, v in given.items() if n not in CONDITIONS[kind] and v != 0.0]
     if unused:
@@ -302,9 +312,6 @@ def trim(
         )
     if kind != "hover" and not airspeed > 0:
         raise ValueError(f"trim: {kind} flight needs an airspeed > 0, got {airspeed}")
-    env = env or Environment()
-    if not isinstance(model, Model):
-        model = build_model(model)
     fixed = dict(fixed or {})
     free = list(default_trim_variables(model, kind) if free is None else free)
     attitude = ("theta", "phi") + (() if kind == "hover" else ("alpha",))
@@ -377,6 +384,24 @@ def trim(
 
     message = failure_message(result, model, kind, variables, trims_at, airspeed)
     raise TrimError(message, dataclasses.replace(result, message=message))
+
+
+def cruise_airspeed(
+    model: Model | VehicleSpec | str, env: Environment | None = None, altitude: float = 0.0
+) -> float:
+    """The default airspeed of ``trim`` in flight [m/s]: ``CRUISE_FRACTION`` (0.5) of the
+    largest airspeed at which the vehicle trims in level flight at ``altitude`` [m] in
+    ``env``, to 0.1 m/s (``trim_report.cruise_search``). A few dozen trims: pass the result
+    on rather than asking again. Raises ``ValueError`` when no such airspeed exists."""
+    if not isinstance(model, Model):
+        model = build_model(model)
+    built = model
+
+    def trims_at(v: float) -> bool:
+        return trim(built, "level", airspeed=v, altitude=altitude, env=env,
+                    raise_on_failure=False).success  # fmt: skip
+
+    return cruise_search(trims_at, model.name)
 
 
 def _result(problem, sol, params, model, env, names, bounds, kind, t, tol, variables):

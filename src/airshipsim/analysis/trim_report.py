@@ -1,4 +1,5 @@
-"""Why a trim failed: the limits reached, the residual left, the largest trimmable airspeed."""
+"""Why a trim failed (the limits reached, the residual left, the largest trimmable airspeed),
+and the cruise airspeed derived from the largest one."""
 
 from __future__ import annotations
 
@@ -26,7 +27,15 @@ if TYPE_CHECKING:
         def active(self) -> Mapping[str, str]: ...
 
 
-__all__ = ["failure_message"]
+__all__ = ["failure_message", "largest_airspeed", "cruise_search", "CRUISE_FRACTION"]
+
+CRUISE_FRACTION = 0.5
+"""The default (cruise) airspeed as a fraction of the largest level-trim airspeed [-]: far
+from that limit the trim and the linear model have margin on every input."""
+
+_FIRST_TRIED = 1.0  # [m/s]; the cruise search doubles the airspeed from here ...
+_LARGEST_TRIED = 128.0  # [m/s] ... up to here
+_CRUISE_REL_TOL = 0.01  # of the largest airspeed: a default needs no more digits
 
 
 def failure_message(
@@ -68,24 +77,52 @@ def failure_message(
         parts.append(f"the free variables ({free}) cannot balance {shown}")
     message = "; ".join(parts)
     if saturated_power and kind != "hover":
-        v_max = _largest_airspeed(trims_at, airspeed)
+        v_max = largest_airspeed(trims_at, airspeed)
         if v_max is not None:
             message += f"; maximum {kind} airspeed is {v_max:.4g} m/s"
     return message
 
 
-def _largest_airspeed(
-    ok: Callable[[float], bool], airspeed: float, iterations: int = 40
+def largest_airspeed(
+    ok: Callable[[float], bool], airspeed: float, rel_tol: float = 1e-4, iterations: int = 40
 ) -> float | None:
-    """Bisection on the airspeed between a trimmable fraction of it and it [m/s]."""
+    """The largest airspeed [m/s] at which ``ok`` holds, below ``airspeed`` where it fails:
+    bisection (to ``rel_tol`` of ``airspeed``) between a fraction of it that trims and it;
+    None when even 1 % of it does not."""
 
     low = next((f * airspeed for f in (0.5, 0.2, 0.05, 0.01) if ok(f * airspeed)), None)
     if low is None:
         return None
     high = airspeed
     for _ in range(iterations):
-        if high - low < 1e-4 * high:
+        if high - low < rel_tol * high:
             break
         mid = 0.5 * (low + high)
         low, high = (mid, high) if ok(mid) else (low, mid)
     return low
+
+
+def cruise_search(trims_at: Callable[[float], bool], name: str) -> float:
+    """``CRUISE_FRACTION`` of the largest level-trim airspeed [m/s], rounded to 0.1 m/s.
+
+    ``trims_at(v)`` says whether the vehicle ``name`` trims in level flight at ``v`` [m/s].
+    The airspeed doubles from 1 m/s until the trim fails, then is bisected to 1 %. Raises
+    ``ValueError`` when no airspeed from 0.01 m/s trims, or when every airspeed up to 128 m/s
+    does (nothing limits the speed: no drag in the model, say), naming the vehicle.
+    """
+    high = _FIRST_TRIED
+    while high < _LARGEST_TRIED and trims_at(high):
+        high *= 2.0
+    if high >= _LARGEST_TRIED and trims_at(high):
+        raise ValueError(
+            f"{name}: trims in level flight at every airspeed up to {high:g} m/s (nothing "
+            "limits its speed: no drag?), so there is no cruise airspeed to default to; give "
+            "an airspeed"
+        )
+    v_max = largest_airspeed(trims_at, high, rel_tol=_CRUISE_REL_TOL)
+    if v_max is None:
+        raise ValueError(
+            f"{name}: no level trim at any airspeed from {0.01 * high:g} to {high:g} m/s, so "
+            "there is no cruise airspeed to default to; give an airspeed, or trim in hover"
+        )
+    return max(round(CRUISE_FRACTION * v_max, 1), 0.1)

@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from airshipsim.analysis.limits import input_limits
+from airshipsim.sim.units import input_unit
 
 if TYPE_CHECKING:
     from collections.abc import Iterable
@@ -19,25 +20,19 @@ if TYPE_CHECKING:
 __all__ = [
     "TrimVariable",
     "default_trim_variables",
+    "input_groups",
     "surface_trim_groups",
     "trim_variables",
     "variable_unit",
 ]
 
 ATTITUDE = ("theta", "phi", "alpha", "beta")
-_SURFACES = ("elevator", "rudder", "aileron")
 
 
 def variable_unit(name: str) -> str:
     """SI unit of a trim unknown or input: ``rad`` for attitudes, surfaces and swivels, ``N``
-    for thrust, ``rad/s`` for rotor speeds, ``""`` when unknown."""
-    if name == "thrust" or name.startswith("thrust_"):
-        return "N"
-    if name.startswith("speed_"):
-        return "rad/s"
-    if name in ATTITUDE or name in _SURFACES or name.startswith(("vector_", "surface_")):
-        return "rad"
-    return ""
+    for thrust, ``rad/s`` for rotor speeds, ``""`` when unknown (``sim.units.input_unit``)."""
+    return "rad" if name in ATTITUDE else input_unit(name)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -119,6 +114,18 @@ def surface_trim_groups(model: Model) -> list[TrimVariable]:
     return out
 
 
+def input_groups(model: Model) -> dict[str, TrimVariable]:
+    """The named groups of inputs that move together, ``{name: TrimVariable}``: ``thrust``
+    (all thrusters), ``elevator``, ``rudder``, ``aileron`` (individual surfaces, gains from
+    their normals), the vectoring angles. One vocabulary: what ``trim`` solves for and prints
+    is what a scenario's ``[inputs]`` and the GUI may set (each member ``value * gain``)."""
+    groups = {
+        v.name: v for v in default_trim_variables(model, "hover") if isinstance(v, TrimVariable)
+    }
+    groups.update({v.name: v for v in surface_trim_groups(model)})
+    return {name: v for name, v in groups.items() if name not in model.input_names}
+
+
 def trim_variables(
     model: Model, free: Iterable[str | TrimVariable], fixed: Mapping[str, float]
 ) -> tuple[list[TrimVariable], np.ndarray, np.ndarray, list[tuple[float, float]]]:
@@ -131,10 +138,7 @@ def trim_variables(
     names = model.input_names
     extra_names = model.layout.names[13:]
     limits = input_limits(model)
-    groups = {
-        v.name: v for v in default_trim_variables(model, "hover") if isinstance(v, TrimVariable)
-    }
-    groups.update({v.name: v for v in surface_trim_groups(model)})
+    groups = input_groups(model)
     variables = []
     for item in free:
         if isinstance(item, TrimVariable):

@@ -207,25 +207,38 @@ def read_numbers(value: object, where: str) -> np.ndarray:
 def read_schedule(
     data: Mapping[str, Any], model: Model, u0: np.ndarray, where: str
 ) -> InputSchedule | np.ndarray:
+    from airshipsim.analysis.trim_variables import input_groups
     from airshipsim.sim.inputs import InputSchedule
 
     t = read_table(data, "inputs", where)
     w = f"{where} [inputs]"
     if not t:
         return u0
-    unknown = set(t) - {"times", *model.input_names}
+    groups = input_groups(model)
+    unknown = set(t) - {"times", *model.input_names, *groups}
     if unknown:
         raise ScenarioError(
             f"{w}: unknown inputs {sorted(unknown)}; {model.name} has {list(model.input_names)}"
+            f" and the groups {sorted(groups)}"
         )
     times = read_numbers(t.get("times", [0.0]), f"{w}.times")
     values = np.tile(u0, (times.size, 1))
-    for name in model.input_names:
+    named = [g for g in groups if g in t]
+    for g in named:
+        both = sorted(set(groups[g].members) & set(t))
+        if both:
+            raise ScenarioError(f"{w}.{g}: give the group {g} or its inputs {both}, not both")
+    for member in {m for g in named for m in groups[g].members}:
+        values[:, model.input_names.index(member)] = 0.0
+    for name in [*model.input_names, *named]:
         if name in t:
             column = read_numbers(t[name], f"{w}.{name}")
             if column.size not in (1, times.size):
                 raise ScenarioError(f"{w}.{name}: {column.size} values for {times.size} times")
-            values[:, model.input_names.index(name)] = column
+            gains = groups[name].members if name in groups else {name: None}
+            for member, gain in gains.items():
+                k = model.input_names.index(member)
+                values[:, k] = column if gain is None else values[:, k] + gain * column
     try:
         return InputSchedule(times, values)
     except ValueError as exc:

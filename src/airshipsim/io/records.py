@@ -44,13 +44,14 @@ __all__ = [
     "synthetic_record",
     "UNITS",
     "FRAMES",
+    "split_unit",
 ]
 
 UNITS = {
     "m": 1.0, "cm": 0.01, "mm": 0.001, "in": 0.0254, "ft": 0.3048,
     "m/s": 1.0, "cm/s": 0.01, "mm/s": 0.001, "in/s": 0.0254, "ft/s": 0.3048,
     "rad": 1.0, "deg": np.pi / 180.0, "rad/s": 1.0, "deg/s": np.pi / 180.0,
-    "N": 1.0, "lbf": 4.4482216152605, "s": 1.0, "ms": 0.001, "1": 1.0,
+    "N": 1.0, "lbf": 4.4482216152605, "s": 1.0, "ms": 0.001, "1": 1.0, "-": 1.0,
 }  # fmt: skip
 # World axis swaps to NED, and body axis swaps to FRD.
 FRAMES = {
@@ -65,6 +66,15 @@ VELOCITY = ("u", "v", "w")
 RATES = ("p", "q", "r")
 _DEFAULT_UNIT = {**dict.fromkeys(POSITION, "m"), **dict.fromkeys(EULER, "rad")}
 _DEFAULT_UNIT.update({**dict.fromkeys(VELOCITY, "m/s"), **dict.fromkeys(RATES, "rad/s")})
+
+
+def split_unit(header: str) -> tuple[str, str | None]:
+    """``"north [m]"`` -> ``("north", "m")``; a header without ``[unit]`` -> ``(header, None)``
+    (the headers ``Trajectory.to_csv`` writes)."""
+    name, bracket, rest = header.rpartition(" [")
+    if bracket and rest.endswith("]") and name:
+        return name, rest[:-1]
+    return header, None
 
 
 @dataclass(frozen=True)

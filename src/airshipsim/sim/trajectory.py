@@ -15,6 +15,7 @@ system, ``superpressure`` [Pa]. All come from the same ``dynamics`` the integrat
 from __future__ import annotations
 
 import io as _io
+import json
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -27,6 +28,7 @@ from airshipsim.atomic import atomic_path, write_text_atomic
 from airshipsim.constants import SCALE_FLOOR
 from airshipsim.core.dynamics import flight_state, mass_state, wrenches
 from airshipsim.frames import quat_to_euler
+from airshipsim.sim.units import channel_unit
 
 if TYPE_CHECKING:
     from collections.abc import Collection
@@ -216,10 +218,18 @@ class Trajectory(ChannelAccess):
 
         return pd.DataFrame(self._all())
 
+    @property
+    def units(self) -> dict[str, str]:
+        """``{channel: SI unit}`` (``sim.units.channel_unit``; ``"-"`` for none)."""
+        return {name: channel_unit(name) or "-" for name in self._all()}
+
     def to_csv(self, path: str | Path) -> Path:
-        """Write all channels to CSV atomically; returns the path."""
+        """Write all channels to CSV atomically, each header ``name [unit]``; returns the
+        path (``pandas.read_csv(path)`` reads it back, ``Trajectory.units`` maps the names)."""
         buffer = _io.StringIO()
-        self.to_dataframe().to_csv(buffer, index=False, float_format="%.17g")
+        frame = self.to_dataframe()
+        frame.columns = [f"{name} [{unit}]" for name, unit in self.units.items()]
+        frame.to_csv(buffer, index=False, float_format="%.17g")
         return write_text_atomic(path, buffer.getvalue())
 
     def to_parquet(self, path: str | Path) -> Path:
@@ -233,6 +243,7 @@ class Trajectory(ChannelAccess):
             {
                 b"airshipsim.vehicle": self.model.name.encode(),
                 b"airshipsim.status": self.status.message.encode(),
+                b"airshipsim.units": json.dumps(self.units).encode(),
             }
         )
         table = table.replace_schema_metadata(meta)

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from airshipsim.atomic import atomic_path, write_text_atomic
+from airshipsim.viz.axes import round_off_floor
 from airshipsim.viz.plots import save_figure
 
 if TYPE_CHECKING:
@@ -27,6 +28,10 @@ if TYPE_CHECKING:
     from airshipsim.sim.trajectory import Trajectory
 
 __all__ = [
+    "ned_to_display",
+    "attitude_dcms",
+    "frame_samples",
+    "animation_controls",
     "attitude_glyphs",
     "plot_trajectory_3d",
     "animate_gif",
@@ -36,18 +41,20 @@ __all__ = [
 _AXIS_COLOURS = ("tab:red", "tab:green", "tab:blue")  # body x, y, z
 
 
-def _display(v_n: npt.ArrayLike) -> np.ndarray:
-    """NED vectors (..., 3) to display coordinates (north, east, up)."""
+def ned_to_display(v_n: npt.ArrayLike) -> np.ndarray:
+    """NED (or FRD) vectors (..., 3) to display coordinates (north, east, up): ``z`` negated."""
     v = np.asarray(v_n, dtype=float)
     return np.stack([v[..., 0], v[..., 1], -v[..., 2]], axis=-1)
 
 
-def _dcms(traj):  # unannotated: quat_to_dcm is typed for jax.Array, traj.states is NumPy
+def attitude_dcms(q_nb: npt.ArrayLike) -> Float[np.ndarray, "n 3 3"]:
+    """Rotation matrices ``R_nb`` (body to NED, ``frames.quat_to_dcm``) of quaternions (n, 4)."""
     import jax
+    import jax.numpy as jnp
 
     from airshipsim.frames import quat_to_dcm
 
-    return np.asarray(jax.vmap(quat_to_dcm)(traj.states[:, 3:7]))
+    return np.asarray(jax.vmap(quat_to_dcm)(jnp.asarray(q_nb, dtype=float)))
 
 
 def _default_size(traj: Trajectory) -> float:
@@ -68,7 +75,7 @@ def attitude_glyphs(
     """
     if glyph not in ("axes", "hull"):
         raise ValueError(f"glyph must be 'axes' or 'hull', got {glyph!r}")
-    R = _dcms(traj)
+    R = attitude_dcms(traj.states[:, 3:7])
     p = traj.states[:, 0:3]
     out = []
     angle = np.linspace(0.0, 2.0 * np.pi, 37)
@@ -79,23 +86,53 @@ def attitude_glyphs(
         if glyph == "axes":
             for axis, colour in enumerate(_AXIS_COLOURS):
                 tip = p[k] + size * R[k][:, axis]
-                out.append((_display(np.stack([p[k], tip])), colour))
+                out.append((ned_to_display(np.stack([p[k], tip])), colour))
         else:
             for outline in (outline_xy, outline_xz):
-                out.append((_display(p[k] + outline @ R[k].T), "0.3"))
+                out.append((ned_to_display(p[k] + outline @ R[k].T), "0.3"))
     return out
 
 
 def _equal_axes(ax: Any, points: np.ndarray) -> None:
     lo, hi = points.min(axis=0), points.max(axis=0)
-    centre, half = 0.5 * (lo + hi), 0.5 * max(float(np.max(hi - lo)), 1e-9)
+    floor = round_off_floor("m", float(np.max(np.abs(points))))
+    centre, half = 0.5 * (lo + hi), 0.5 * max(float(np.max(hi - lo)), floor)
     ax.set_xlim(centre[0] - half, centre[0] + half)
     ax.set_ylim(centre[1] - half, centre[1] + half)
     ax.set_zlim(centre[2] - half, centre[2] + half)
 
 
-def _frame_samples(n: int, frames: int) -> np.ndarray:
+def frame_samples(n: int, frames: int) -> np.ndarray:
+    """Indices of ``frames`` evenly spaced samples of ``n`` (fewer when ``n < frames``)."""
     return np.unique(np.linspace(0, n - 1, min(frames, n)).astype(int))
+
+
+def animation_controls(time: npt.ArrayLike, samples: npt.ArrayLike) -> dict[str, list[dict]]:
+    """Plotly ``updatemenus`` (a play button) and ``sliders`` (one step per frame, labelled
+    with its time [s]) of an animation whose frames are named by their sample index."""
+    t = np.asarray(time, dtype=float)
+    play = {
+        "type": "buttons",
+        "buttons": [
+            {
+                "label": "play",
+                "method": "animate",
+                "args": [None, {"frame": {"duration": 60, "redraw": True}, "fromcurrent": True}],
+            }
+        ],
+    }
+    slider = {
+        "steps": [
+            {
+                "label": f"{t[k]:.1f}",
+                "method": "animate",
+                "args": [[str(k)], {"mode": "immediate", "frame": {"redraw": True}}],
+            }
+            for k in np.asarray(samples, dtype=int)
+        ],
+        "currentvalue": {"prefix": "t [s] = "},
+    }
+    return {"updatemenus": [play], "sliders": [slider]}
 
 
 def plot_trajectory_3d(
@@ -116,7 +153,8 @@ def plot_trajectory_3d(
     every : samples between glyphs
     glyph : ``"axes"`` (body axes) or ``"hull"`` (hull outline)
     size : glyph length [m]; default 8 % of the largest extent of the path (at least 1 m)
-    title : figure title; default the vehicle name
+    title : figure title; default the vehicle name. A path that spans less than one glyph
+        says so in the title, with its extent [m].
 
     Returns
     -------
@@ -130,7 +168,7 @@ def plot_trajectory_3d(
 
     size = size or _default_size(traj)
     every = every or max(len(traj.time) // 12, 1)
-    points = _display(traj.states[:, 0:3])
+    points = ned_to_display(traj.states[:, 0:3])
     fig = plt.figure(figsize=(7, 6))
     ax = fig.add_subplot(projection="3d")
     ax.plot(*points.T, color="k", lw=1.2, label="path")
@@ -145,7 +183,11 @@ def plot_trajectory_3d(
     ax.set_ylabel("east [m]")
     ax.set_zlabel("altitude [m]")
     ax.legend(loc="upper left", fontsize="small")
-    ax.set_title(title or f"{traj.model.name}: path and attitude")
+    extent = float(np.max(np.ptp(points, axis=0)))
+    small = f"\n(the path spans {extent:.3g} m, less than one {size:g} m glyph)"
+    ax.set_title(
+        (title or f"{traj.model.name}: path and attitude") + (small if extent < size else "")
+    )
     fig.tight_layout()
     if path is not None:
         save_figure(fig, path)
@@ -169,8 +211,8 @@ def animate_gif(
     from matplotlib.animation import FuncAnimation, PillowWriter
 
     size = size or _default_size(traj)
-    points = _display(traj.states[:, 0:3])
-    samples = _frame_samples(len(traj.time), frames)
+    points = ned_to_display(traj.states[:, 0:3])
+    samples = frame_samples(len(traj.time), frames)
     glyphs = attitude_glyphs(traj, 1, size, glyph)
     per_sample = 3 if glyph == "axes" else 2
     fig = plt.figure(figsize=(6, 5))
@@ -218,8 +260,8 @@ def animate_html(
     import plotly.graph_objects as go
 
     size = size or _default_size(traj)
-    points = _display(traj.states[:, 0:3])
-    samples = _frame_samples(len(traj.time), frames)
+    points = ned_to_display(traj.states[:, 0:3])
+    samples = frame_samples(len(traj.time), frames)
     glyphs = attitude_glyphs(traj, 1, size, "axes")
     colours = ("red", "green", "blue")
 
@@ -252,35 +294,13 @@ def animate_html(
         "zaxis": {"title": "altitude [m]", "range": [lo[2], hi[2]]},
         "aspectmode": "cube",
     }
-    play = {
-        "type": "buttons",
-        "buttons": [
-            {
-                "label": "play",
-                "method": "animate",
-                "args": [None, {"frame": {"duration": 60, "redraw": True}, "fromcurrent": True}],
-            }
-        ],
-    }
-    slider = {
-        "steps": [
-            {
-                "label": f"{traj.time[k]:.1f}",
-                "method": "animate",
-                "args": [[str(k)], {"mode": "immediate", "frame": {"redraw": True}}],
-            }
-            for k in samples
-        ],
-        "currentvalue": {"prefix": "t [s] = "},
-    }
     fig = go.Figure(
         data=traces(int(samples[0])),
         frames=[go.Frame(data=traces(int(k)), name=str(k)) for k in samples],
         layout={
             "title": f"{traj.model.name}: path and body axes",
             "scene": scene,
-            "updatemenus": [play],
-            "sliders": [slider],
+            **animation_controls(traj.time, samples),
         },
     )
     return write_text_atomic(path, fig.to_html(include_plotlyjs=include_plotlyjs, full_html=True))

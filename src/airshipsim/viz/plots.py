@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from airshipsim.atomic import atomic_path
+from airshipsim.viz.axes import meaningful_channels
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -37,6 +38,10 @@ def plot_trajectory(
 ) -> Figure:
     """Plot a trajectory as a column of panels sharing the time axis.
 
+    Each panel's legend is beside it (it covers no data). A channel that holds only
+    round-off about zero is left out and named in the legend ("v: 0"), and no axis is
+    narrower than its floor (``viz.axes.meaningful_channels``).
+
     Parameters
     ----------
     traj : Trajectory
@@ -59,16 +64,22 @@ def plot_trajectory(
         matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(len(panels), 1, figsize=(8, 2.2 * len(panels)), sharex=True)
+    fig, axes = plt.subplots(len(panels), 1, figsize=(9.5, 2.2 * len(panels)), sharex=True)
     axes = np.atleast_1d(axes)
     for ax, (name, channels, unit, scale) in zip(axes, panels, strict=True):
-        for channel in channels:
-            values = traj[channel]
-            ax.plot(traj.time, scale(values) if scale else values, label=channel)
+        shown = {c: scale(traj[c]) if scale else traj[c] for c in channels}
+        panel = meaningful_channels(shown, unit)
+        for k, channel in enumerate(channels):
+            if channel in panel.kept:
+                ax.plot(traj.time, shown[channel], color=f"C{k % 10}", label=channel)
+        if panel.zero:
+            ax.plot([], [], linestyle="none", label=panel.note())
+        if panel.limits is not None:
+            ax.set_ylim(*panel.limits)
         ax.set_ylabel(f"{name} [{unit}]")
         ax.grid(True, alpha=0.3)
-        if len(channels) > 1:
-            ax.legend(loc="upper right", fontsize="small", ncol=len(channels))
+        if len(channels) > 1 or panel.zero:
+            ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
     axes[-1].set_xlabel("time [s]")
     fig.suptitle(title or f"{traj.model.name}: {traj.status.message}")
     fig.tight_layout()

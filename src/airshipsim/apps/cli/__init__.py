@@ -20,6 +20,7 @@ from airshipsim.apps.cli import (  # noqa: F401
     report,
     simulate,
     sweep,
+    view,
 )
 from airshipsim.apps.cli.common import app
 

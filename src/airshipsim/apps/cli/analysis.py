@@ -21,6 +21,7 @@ from airshipsim.apps.cli.common import (
     enable_compilation_cache,
     fail,
     figure_suffix_problem,
+    table_text,
 )
 from airshipsim.apps.cli.scenario import spinner
 
@@ -32,7 +33,11 @@ if TYPE_CHECKING:
 _Command = TypeVar("_Command", bound=Callable[..., Any])
 
 KIND = typer.Option("level", help="level, climb, turn or hover.")
-AIRSPEED = typer.Option(0.0, help="Air-relative speed \\[m/s] (not for hover).")
+AIRSPEED = typer.Option(
+    None,
+    help="Air-relative speed \\[m/s] (not for hover); default the vehicle's cruise airspeed, "
+    "half the largest at which it trims in level flight.",
+)
 ALTITUDE = typer.Option(0.0, help="Altitude of the body origin \\[m].")
 GAMMA = typer.Option(0.0, help="Flight-path angle \\[deg] (climb).")
 TURN_RATE = typer.Option(0.0, help="Turn rate \\[deg/s] (turn, > 0 to the right).")
@@ -44,7 +49,7 @@ TRIM_OPTIONS = [
     for name, kind, default in (
         ("vehicle", str, typer.Argument(..., help="Vehicle TOML file or preset name.")),
         ("kind", str, KIND),
-        ("airspeed", float, AIRSPEED),
+        ("airspeed", float | None, AIRSPEED),
         ("altitude", float, ALTITUDE),
         ("gamma_deg", float, GAMMA),
         ("turn_rate_deg", float, TURN_RATE),
@@ -81,23 +86,24 @@ def options_environment(density: float | None, gravity: float | None) -> Environ
 def trimmed(
     vehicle: str,
     kind: str,
-    airspeed: float,
+    airspeed: float | None,
     altitude: float,
     gamma_deg: float,
     turn_rate_deg: float,
     density: float | None,
     gravity: float | None,
     progress: bool,
-) -> tuple[Model, Environment, TrimResult]:
-    """``(model, env, TrimResult)``, or exit with the reason (2: bad input, 1: no trim)."""
-    from airshipsim.analysis import TrimError, trim
+) -> tuple[Model, Environment, TrimResult, float]:
+    """``(model, env, TrimResult, airspeed [m/s])``, or exit with the reason (2: bad input,
+    1: no trim). Without an airspeed, flight is trimmed at the vehicle's cruise airspeed."""
+    from airshipsim.analysis import TrimError, cruise_airspeed, trim
     from airshipsim.analysis.trim import KINDS
     from airshipsim.build.model import build_model
     from airshipsim.vehicle import SpecError, VehicleFileError, load_vehicle
 
     if kind not in KINDS:
         fail(f"--kind {kind}: trim: kind must be one of {', '.join(KINDS)}")
-    for name, value in (("airspeed", airspeed), ("altitude", altitude),
+    for name, value in (("airspeed", airspeed or 0.0), ("altitude", altitude),
                         ("gamma-deg", gamma_deg), ("turn-rate-deg", turn_rate_deg)):  # fmt: skip
         if not math.isfinite(value):
             fail(f"--{name} {value}: must be a finite number")
@@ -109,6 +115,19 @@ def trimmed(
         model = build_model(load_vehicle(vehicle))
     except (VehicleFileError, SpecError) as exc:
         fail(str(exc))
+    if airspeed is None and kind == "hover":
+        airspeed = 0.0
+    if airspeed is None:
+        try:
+            with spinner(f"finding the cruise airspeed of {model.name}", progress):
+                airspeed = cruise_airspeed(model, env, altitude)
+        except ValueError as exc:
+            fail(f"{exc} (--airspeed)", code=1)
+        typer.echo(
+            f"{model.name}: cruise airspeed {airspeed:g} m/s (half the largest level-trim "
+            "airspeed; --airspeed to choose another)",
+            err=True,
+        )
     try:
         with spinner(f"trimming {model.name} ({kind})", progress):
             op = trim(
@@ -124,7 +143,7 @@ def trimmed(
         fail(f"{model.name}: {exc}", code=1)
     except ValueError as exc:
         fail(str(exc))
-    return model, env, op
+    return model, env, op, airspeed
 
 
 def _write_json(path: Path | None, data: dict[str, Any]) -> None:
@@ -152,7 +171,7 @@ def trim(
       airshipsim trim mc500 --kind hover --altitude 1000 --out hover.json
     """
     check_output_file(out)
-    model, _, op = trimmed(progress=progress, **options)
+    model, _, op, _ = trimmed(progress=progress, **options)
     typer.echo(op.summary())
     _write_json(
         out,
@@ -170,14 +189,14 @@ def trim(
 
 def _linear(
     form: str, subsystem: str, progress: bool, **options: Any
-) -> tuple[Model, TrimResult, LinearModel]:
+) -> tuple[Model, TrimResult, LinearModel, float]:
     from airshipsim.analysis import linearize
 
     if subsystem not in ("all", "longitudinal", "lateral"):
         fail(f"--subsystem {subsystem}: choose all, longitudinal or lateral")
     if form not in ("euler", "quaternion", "full"):
         fail(f"--form {form}: choose euler, quaternion or full")
-    model, env, op = trimmed(progress=progress, **options)
+    model, env, op, airspeed = trimmed(progress=progress, **options)
     try:
         with spinner(f"linearizing {model.name}", progress):
             lin = linearize(model, op, env=env, form=form)
@@ -185,7 +204,7 @@ def _linear(
         fail(str(exc))
     if subsystem != "all":
         lin = getattr(lin, subsystem)()
-    return model, op, lin
+    return model, op, lin, airspeed
 
 
 FORM = typer.Option("euler", help="State form: euler, quaternion or full (docs/linear.md).")
@@ -217,9 +236,9 @@ def _print_modes(lin: LinearModel, airspeed: float, out: Path | None, plot: Path
 
     from airshipsim.analysis import modes, modes_table
 
-    table = modes_table(modes(lin), participation=False)
+    table = modes_table(modes(lin), participation=False, units=True)
     with pd.option_context("display.width", 160, "display.max_columns", 20):
-        typer.echo(table.to_string(index=False))
+        typer.echo(table_text(table, index=False))
     if out is not None:
         from airshipsim.atomic import atomic_path
 
@@ -255,8 +274,8 @@ def _linear_command(
         check_output_file(plot, "--plot")
         if plot is not None and figure_suffix_problem(plot):
             fail(f"--plot {plot}: {figure_suffix_problem(plot)}")
-        _, _, lin = _linear(form, subsystem, progress, **options)
-        show(lin, options["airspeed"], out, plot)
+        _, _, lin, airspeed = _linear(form, subsystem, progress, **options)
+        show(lin, airspeed, out, plot)
 
     return command
 

@@ -11,9 +11,12 @@ import contextlib
 import os
 from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import NoReturn, TypeVar
+from typing import TYPE_CHECKING, NoReturn, TypeVar
 
 import typer
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 _T = TypeVar("_T")
 
@@ -113,6 +116,12 @@ def figure_suffix_problem(path: Path | str) -> str | None:
 
 
 OUTPUT_SUFFIXES = (".parquet", ".csv")  # trajectory files the CLI writes
+
+
+def table_text(frame: pd.DataFrame, index: bool = True) -> str:
+    """A table for the terminal: four significant digits, ``-`` where there is no value
+    (NaN: a time constant of an oscillation, a channel that never diverged)."""
+    return frame.to_string(index=index, float_format=lambda v: f"{v:.4g}", na_rep="-")
 
 
 def run_with_progress(

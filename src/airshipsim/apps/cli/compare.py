@@ -9,7 +9,13 @@ from typing import TYPE_CHECKING, cast
 
 import typer
 
-from airshipsim.apps.cli.common import app, enable_compilation_cache, fail, figure_suffix_problem
+from airshipsim.apps.cli.common import (
+    app,
+    enable_compilation_cache,
+    fail,
+    figure_suffix_problem,
+    table_text,
+)
 from airshipsim.apps.cli.scenario import spinner
 
 if TYPE_CHECKING:
@@ -44,7 +50,7 @@ def load_record_csv(path: Path) -> FlightRecord:
     import pandas as pd
 
     from airshipsim.io import records
-    from airshipsim.io.records import ColumnMap, derive_rates, read_record, resample
+    from airshipsim.io.records import ColumnMap, derive_rates, read_record, resample, split_unit
 
     try:
         header = pd.read_csv(path, nrows=0).columns
@@ -52,8 +58,13 @@ def load_record_csv(path: Path) -> FlightRecord:
         fail(f"{path}: no such file")
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
         fail(f"{path}: not a CSV file ({exc})")
-    columns = {c: c for c in header if c in _CHANNELS or c.startswith("input_")}
-    missing = [c for c in ("time", *records.POSITION) if c not in header]
+    named = {split_unit(c)[0]: (c, split_unit(c)[1]) for c in header}
+    columns = {n: c for n, (c, _) in named.items() if n in _CHANNELS or n.startswith("input_")}
+    units = {n: u for n, (_, u) in named.items() if n in columns and u is not None}
+    unknown = sorted(f"{n} [{u}]" for n, u in units.items() if u not in records.UNITS)
+    if unknown:
+        fail(f"{path}: unknown units in {', '.join(unknown)} (known: {', '.join(records.UNITS)})")
+    missing = [c for c in ("time", *records.POSITION) if c not in named]
     if not (set(records.EULER) <= set(columns) or set(records.QUATERNION) <= set(columns)):
         missing.append("phi, theta, psi (or q0, q1, q2, q3)")
     if missing:
@@ -65,7 +76,10 @@ def load_record_csv(path: Path) -> FlightRecord:
         for c in ("q0", "q1", "q2", "q3"):
             columns.pop(c, None)
     try:
-        record = read_record(path, ColumnMap(columns))
+        time, time_unit = named["time"][0], named["time"][1] or "s"
+        columns.pop("time", None)
+        units.pop("time", None)
+        record = read_record(path, ColumnMap(columns, units=units, time=time, time_unit=time_unit))
     except ValueError as exc:
         fail(str(exc) if str(exc).startswith(str(path)) else f"{path}: {exc}")
     t = record.time
@@ -102,6 +116,7 @@ def compare(
     from airshipsim.apps.cli.analysis import options_environment
     from airshipsim.atomic import write_text_atomic
     from airshipsim.build.model import build_model
+    from airshipsim.sim.units import channel_unit
     from airshipsim.vehicle import SpecError, VehicleFileError, load_vehicle
 
     for path in (out, plot):
@@ -137,7 +152,9 @@ def compare(
         },
     }
     write_text_atomic(out, json.dumps(metrics, indent=2) + "\n")
-    typer.echo(result.table.to_string())
+    shown = result.table.rename(columns={"time_to_diverge": "time_to_diverge [s]"})
+    shown.insert(0, "unit", [channel_unit(c) for c in shown.index])
+    typer.echo(table_text(shown))
     typer.echo(f"wrote {out}")
     if plot is not None:
         plot_comparison(result, plot)

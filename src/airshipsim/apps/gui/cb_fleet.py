@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from dash import Input, Output, State
+from dash import Output, State
 
 from airshipsim.apps.gui import figures, forms
-from airshipsim.apps.gui.jobs import job_options, start_job
+from airshipsim.apps.gui.jobs import job_options, request_callback, start_job
 from airshipsim.apps.gui.messages import guarded, ok
 
 if TYPE_CHECKING:
@@ -16,9 +16,14 @@ if TYPE_CHECKING:
 
     from airshipsim.apps.gui.jobs import SetProgress
 
-__all__ = ["register", "run_mission"]
+__all__ = ["register", "run_mission", "fleet_duration"]
 
 MAX_DURATION = 200.0  # [s] longest mission the GUI runs (the paper's run is 100 s)
+
+
+def fleet_duration(duration: str | float | None) -> float:
+    """The fleet form's duration [s], checked (also at the click, before the job)."""
+    return forms.number(duration, "fleet duration [s]", low=0.0, low_open=True, high=MAX_DURATION)
 
 
 def run_mission(
@@ -28,9 +33,7 @@ def run_mission(
     from airshipsim.papers.cases import seed000
 
     start_job(set_progress, 0, 2)
-    duration = forms.number(
-        duration, "fleet duration [s]", low=0.0, low_open=True, high=MAX_DURATION
-    )
+    duration = fleet_duration(duration)
     fleet, contacts = seed000.mission1(duration=duration)
     set_progress(("1", "2"))
     summary = seed000.mission_summary(fleet, contacts)
@@ -55,10 +58,11 @@ def register(app: Dash) -> None:
 
     @app.callback(
         output=[Output("fleet-figure", "figure"), Output("fleet-message", "children")],
-        inputs=dict(clicks=Input("fleet-button", "n_clicks")),
         state=dict(duration=State("fleet-duration", "value")),
         **job_options("fleet"),
     )
-    @guarded(2, 1)
-    def run_fleet(set_progress, clicks, duration):
+    @guarded(2, 1, job=True)
+    def run_fleet(set_progress, request, duration):
         return run_mission(set_progress, duration)
+
+    request_callback(app, "fleet", fleet_duration, dict(duration=State("fleet-duration", "value")))

@@ -15,6 +15,7 @@ from airshipsim.apps.gui.jobs import (
     field_states,
     job_options,
     model_and_setup,
+    request_callback,
     setup_states,
     start_job,
 )
@@ -27,7 +28,13 @@ if TYPE_CHECKING:
     from airshipsim.apps.gui.jobs import SetProgress
     from airshipsim.io.records import FlightRecord
 
-__all__ = ["register", "read_upload", "compare_record"]
+__all__ = ["register", "read_upload", "check_upload", "compare_record"]
+
+_RECORD_STATES = dict(
+    contents=State("record-upload", "contents"),
+    filename=State("record-upload", "filename"),
+    record=field_states("record", ("columns", "units", "frame", "time", "rate", "markers")),
+)
 
 _RATES = ("u", "v", "w", "p", "q", "r")
 
@@ -36,14 +43,11 @@ def read_upload(contents: str | None, filename: str | None, record: dict[str, An
     """The uploaded file as a uniformly sampled ``FlightRecord`` with velocities and rates."""
     from airshipsim.io import c3d, records
 
-    if not contents:
-        raise forms.FormError("flight record: upload a CSV or C3D file first")
-    suffix = Path(filename or "").suffix.lower()
-    if suffix not in (".csv", ".c3d"):
-        raise forms.FormError(f"flight record {filename!r}: the file must end in .csv or .c3d")
+    check_upload(contents, filename, record)
+    suffix = Path(cast(str, filename)).suffix.lower()
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / Path(cast(str, filename)).name  # it has a suffix: a name
-        path.write_bytes(forms.decode_upload(contents, filename))
+        path.write_bytes(forms.decode_upload(cast(str, contents), filename))
         if suffix == ".csv":
             cmap = forms.parse_column_map(
                 record["columns"],
@@ -63,13 +67,26 @@ def read_upload(contents: str | None, filename: str | None, record: dict[str, An
     return rec
 
 
+def check_upload(contents: str | None, filename: str | None, record: dict[str, Any]) -> None:
+    """What ``compare_record`` checks without a model, at the click: the file's presence and
+    suffix, and the column map."""
+    if not contents:
+        raise forms.FormError("flight record: upload a CSV or C3D file first")
+    if Path(filename or "").suffix.lower() == ".csv":
+        forms.parse_column_map(
+            record["columns"], record["units"], record["frame"], record["time"], record["rate"]
+        )
+    elif Path(filename or "").suffix.lower() != ".c3d":
+        raise forms.FormError(f"flight record {filename!r}: the file must end in .csv or .c3d")
+
+
 def compare_record(
     set_progress: SetProgress,
     vehicle_text: str | None,
     params: list[dict[str, Any]] | None,
     env: dict[str, Any],
     init: dict[str, Any],
-    upload: str | None,
+    contents: str | None,
     filename: str | None,
     record: dict[str, Any],
 ) -> tuple[list[dict[str, Any]], go.Figure, html.Div]:
@@ -77,7 +94,7 @@ def compare_record(
     from airshipsim.analysis.compare import compare
 
     start_job(set_progress, 0, 2)
-    rec = read_upload(upload, filename, record)
+    rec = read_upload(contents, filename, record)
     duration = float(rec.time[-1] - rec.time[0])
     model, environment, _ = model_and_setup(vehicle_text, params, env, init, duration)
     set_progress(("1", "2"))
@@ -116,15 +133,11 @@ def register(app: Dash) -> None:
             Output("compare-figure", "figure"),
             Output("compare-message", "children"),
         ],
-        inputs=dict(clicks=Input("compare-button", "n_clicks")),
-        state=dict(
-            **setup_states(),
-            upload=State("record-upload", "contents"),
-            filename=State("record-upload", "filename"),
-            record=field_states("record", ("columns", "units", "frame", "time", "rate", "markers")),
-        ),
+        state=dict(**setup_states(), **_RECORD_STATES),
         **job_options("compare"),
     )
-    @guarded(3, 2)
-    def run_compare(set_progress, clicks, **forms_):
+    @guarded(3, 2, job=True)
+    def run_compare(set_progress, request, **forms_):
         return compare_record(set_progress, **forms_)
+
+    request_callback(app, "compare", check_upload, _RECORD_STATES)

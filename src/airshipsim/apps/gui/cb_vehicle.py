@@ -10,11 +10,12 @@ from airshipsim.apps.gui import forms
 from airshipsim.apps.gui.messages import error, guarded, ok
 
 if TYPE_CHECKING:
+    import plotly.graph_objects as go
     from dash import Dash
 
     from airshipsim.vehicle import VehicleSpec
 
-__all__ = ["register", "describe"]
+__all__ = ["register", "describe", "view"]
 
 
 def describe(spec: VehicleSpec) -> str:
@@ -28,6 +29,13 @@ def describe(spec: VehicleSpec) -> str:
     return "; ".join(parts)
 
 
+def view(spec: VehicleSpec) -> go.Figure:
+    """The vehicle in 3-D (``viz.vehicle_view.vehicle_figure``), 520 px high."""
+    from airshipsim.viz.vehicle_view import vehicle_figure
+
+    return vehicle_figure(spec).update_layout(height=520)
+
+
 def register(app: Dash) -> None:
     """Attach the vehicle callbacks to ``app``."""
 
@@ -38,12 +46,13 @@ def register(app: Dash) -> None:
         Output("input-table", "data"),
         Output("vehicle-upload", "contents"),
         Output("vehicle-message", "children"),
+        Output("vehicle-3d", "figure"),
         Input("vehicle-preset", "value"),
         Input("vehicle-upload", "contents"),
         Input("vehicle-reset", "n_clicks"),
         State("vehicle-upload", "filename"),
     )
-    @guarded(6, 5)
+    @guarded(7, 5)
     def choose_vehicle(preset, upload, _reset, filename):
         if ctx.triggered_id in ("vehicle-reset", "vehicle-preset"):
             upload = None
@@ -54,20 +63,23 @@ def register(app: Dash) -> None:
         names = build_model(spec).input_names
         columns = [{"name": c, "id": c} for c in ("time", *names)]
         rows = [{"time": 0.0, **dict.fromkeys(names, 0.0)}] if names else []
-        return text, forms.key_parameters(spec), columns, rows, upload, ok(describe(spec))
+        params = forms.key_parameters(spec)
+        return text, params, columns, rows, upload, ok(describe(spec)), view(spec)
 
     @app.callback(
         Output("vehicle-message", "children", allow_duplicate=True),
+        Output("vehicle-3d", "figure", allow_duplicate=True),
         Input("vehicle-params", "data_timestamp"),
         State("vehicle-text", "data"),
         State("vehicle-params", "data"),
         prevent_initial_call=True,
     )
-    @guarded(1, 0)
+    @guarded(2, 0)
     def validate_edit(_stamp, text, rows):
         if not text:
-            return [error("vehicle: choose a preset or upload a vehicle file first")]
-        return [ok(describe(forms.edited_spec(text, rows)))]
+            return [error("vehicle: choose a preset or upload a vehicle file first"), no_update]
+        spec = forms.edited_spec(text, rows)
+        return [ok(describe(spec)), view(spec)]
 
     @app.callback(
         Output("input-table", "data", allow_duplicate=True),

@@ -48,7 +48,12 @@ _PART_FIELDS = {"masses": ("mass",), "thrusters": ("max_thrust",)}
 
 
 class FormError(ValueError):
-    """A form field holds a value the GUI cannot use; the message names the field."""
+    """A form field holds a value the GUI cannot use; the message names the field, and
+    ``row`` the table row at fault (from 0), if any."""
+
+    def __init__(self, message: str, row: int | None = None) -> None:
+        super().__init__(message)
+        self.row = row
 
 
 @overload
@@ -279,17 +284,22 @@ def parse_schedule(rows: list[dict] | None, input_names: Sequence[str]) -> Input
 
     if not input_names:
         return None
-    rows = [r for r in rows or [] if any(str(v).strip() for v in r.values() if v is not None)]
-    if not rows:
+    filled = [
+        (i, r)
+        for i, r in enumerate(rows or [])
+        if any(str(v).strip() for v in r.values() if v is not None)
+    ]
+    if not filled:
         return None
-    times = [
-        number(r.get("time"), f"input table row {i + 1}: time [s]", low=0.0)
-        for i, r in enumerate(rows)
-    ]
-    values = [
-        [number(r.get(n, 0.0) or 0.0, f"input table row {i + 1}: {n}") for n in input_names]
-        for i, r in enumerate(rows)
-    ]
+    times, values = [], []
+    for i, r in filled:
+        try:
+            times.append(number(r.get("time"), f"input table row {i + 1}: time [s]", low=0.0))
+            values.append(
+                [number(r.get(n, 0.0) or 0.0, f"input table row {i + 1}: {n}") for n in input_names]
+            )
+        except FormError as exc:
+            raise FormError(str(exc), row=i) from None
     try:
         return InputSchedule(times, values)
     except ValueError as exc:

@@ -17,6 +17,8 @@ from dash import Input, Output, State
 if TYPE_CHECKING:
     from typing import TypeAlias
 
+    from dash import Dash
+
     from airshipsim.core.model import Model
     from airshipsim.environment import Environment
     from airshipsim.sim.inputs import InitialState
@@ -24,14 +26,25 @@ if TYPE_CHECKING:
     #: ``set_progress`` of a Dash background callback: ``(done, total)`` as text.
     SetProgress: TypeAlias = Callable[[tuple[str, str]], None]
 
-__all__ = ["job_options", "start_job", "field_states", "setup_states", "model_and_setup", "POLL_MS"]
+__all__ = [
+    "job_options",
+    "start_job",
+    "field_states",
+    "setup_states",
+    "setup_from_forms",
+    "model_and_setup",
+    "request_callback",
+    "POLL_MS",
+]
 
 POLL_MS = 400  # [ms] how often the page asks a job for its progress and result
 
 
 def job_options(prefix: str) -> dict[str, Any]:
-    """``app.callback`` keywords of a background job driven by the ``prefix`` controls."""
+    """``app.callback`` keywords of a background job driven by the ``prefix`` controls: it
+    starts when ``<prefix>-request`` changes (``request_callback``), not at the click."""
     return dict(
+        inputs=dict(request=Input(f"{prefix}-request", "data")),
         background=True,
         running=[
             (Output(f"{prefix}-button", "disabled"), True, False),
@@ -70,6 +83,22 @@ def setup_states() -> dict[str, Any]:
     )
 
 
+def setup_from_forms(
+    env_form: dict[str, Any], init_form: dict[str, Any], duration: float
+) -> tuple[Environment, InitialState]:
+    """``(environment, initial state)`` from the environment and start forms (no model)."""
+    from airshipsim.apps.gui import forms
+
+    initial = forms.parse_initial(init_form)
+    env = forms.parse_environment(
+        env_form,
+        altitude=-float(initial.position_n[2]),
+        duration=duration,
+        heading_deg=math.degrees(initial.euler[2]),
+    )
+    return env, initial
+
+
 def model_and_setup(
     vehicle_text: str | None,
     params: list[dict[str, Any]] | None,
@@ -84,11 +113,45 @@ def model_and_setup(
     if not vehicle_text:
         raise forms.FormError("vehicle: choose a preset or upload a vehicle file first")
     spec = forms.edited_spec(vehicle_text, params)
-    initial = forms.parse_initial(init_form)
-    env = forms.parse_environment(
-        env_form,
-        altitude=-float(initial.position_n[2]),
-        duration=duration,
-        heading_deg=math.degrees(initial.euler[2]),
-    )
+    env, initial = setup_from_forms(env_form, init_form, duration)
     return build_model(spec), env, initial
+
+
+def request_callback(
+    app: Dash,
+    prefix: str,
+    check: Callable[..., object],
+    state: dict[str, Any],
+    table: str | None = None,
+) -> None:
+    """At a click on ``<prefix>-button``, run ``check(**state values)`` in the page's own
+    process (milliseconds, no job): a bad field gives its message at once and the job does not
+    start; otherwise ``<prefix>-request`` changes and starts it. With ``table``, the row a
+    ``FormError`` names is marked in that table (and the mark cleared on success)."""
+    from dash import no_update
+
+    from airshipsim.apps.gui.layout import table_style
+    from airshipsim.apps.gui.messages import error
+
+    outputs = [
+        Output(f"{prefix}-request", "data"),
+        Output(f"{prefix}-message", "children", allow_duplicate=True),
+    ]
+    if table is not None:
+        outputs.append(Output(table, "style_data_conditional"))
+
+    @app.callback(
+        output=outputs,
+        inputs=dict(clicks=Input(f"{prefix}-button", "n_clicks")),
+        state=state,
+        prevent_initial_call=True,
+    )
+    def request(clicks: int, **values: Any) -> list[Any]:
+        try:
+            check(**values)
+        except ValueError as exc:
+            answer = [no_update, error(str(exc))]
+            row = getattr(exc, "row", None)
+        else:
+            answer, row = [clicks, ""], None
+        return answer + ([table_style(row)] if table is not None else [])

@@ -23,6 +23,7 @@ __all__ = [
     "AUTOPILOT_FIELDS",
     "RGBLIMP_COLUMNS",
     "make_layout",
+    "table_style",
 ]
 
 # id suffix -> (label, default); ids are "env-<key>", "init-<key>", "ap-<key>".
@@ -105,10 +106,11 @@ def _message(ident: str) -> html.Div:
     return html.Div(id=ident, className="message", role="status")
 
 
-def _progress(prefix: str) -> html.Div:
+def _progress(prefix: str, label: str) -> html.Div:
     return html.Div(
         [
-            html.Button("Run", id=f"{prefix}-button", className="run"),
+            html.Button(label, id=f"{prefix}-button", className="run"),
+            dcc.Store(id=f"{prefix}-request"),
             html.Button("Cancel", id=f"{prefix}-cancel", disabled=True),
             html.Progress(id=f"{prefix}-progress", value="0", max="100"),
             html.Span(id=f"{prefix}-status", className="status"),
@@ -117,12 +119,28 @@ def _progress(prefix: str) -> html.Div:
     )
 
 
+_CELL_STATES = [
+    {"if": {"state": state}, "backgroundColor": "#e8f0fe", "border": "1px solid #1a73e8"}
+    for state in ("active", "selected")
+]
+
+
+def table_style(bad_row: int | None = None) -> list[dict[str, Any]]:
+    """``style_data_conditional`` of a table: the cell being edited in blue (not Dash's pink,
+    which reads as an error), and the row a message names, if any, in red."""
+    if bad_row is None:
+        return list(_CELL_STATES)
+    mark = {"if": {"row_index": bad_row}, "backgroundColor": "#fde2e1", "color": "#a50e0e"}
+    return [mark, *_CELL_STATES]
+
+
 def _table(ident: str, columns: Iterable[str] = (), editable: bool = False, **kw: Any) -> Component:
     return dash_table.DataTable(  # type: ignore[attr-defined]  # untyped dash_table
         id=ident,
         columns=[{"name": c, "id": c} for c in columns],
         data=[],
         editable=editable,
+        style_data_conditional=table_style(),
         style_table={"overflowX": "auto"},
         style_cell={"fontFamily": "monospace", "fontSize": 13, "padding": "2px 6px"},
         **kw,
@@ -157,6 +175,8 @@ def vehicle_tab(presets: Sequence[str]) -> dcc.Tab:
             _message("vehicle-message"),
             html.H4("key parameters (edit the value column)"),
             _table("vehicle-params", ("parameter", "value"), editable=True),
+            html.H4("the vehicle in 3-D (body axes [m]; drag to turn)"),
+            dcc.Graph(id="vehicle-3d", figure=empty_figure("choose a vehicle")),
             dcc.Store(id="vehicle-text"),
         ],
     )
@@ -213,11 +233,12 @@ def run_tab() -> dcc.Tab:
                 ],
                 className="grid",
             ),
-            _progress("run"),
+            _progress("run", "Run"),
             _message("run-message"),
             html.Div(id="run-summary", className="summary"),
             dcc.Graph(id="run-histories", figure=empty_figure("press Run")),
             dcc.Graph(id="run-3d", figure=empty_figure()),
+            dcc.Graph(id="run-replay", figure=empty_figure()),
         ],
     )
 
@@ -241,14 +262,14 @@ def trim_tab() -> dcc.Tab:
                         ],
                         className="field",
                     ),
-                    _field("trim", "airspeed", "airspeed [m/s] (not hover)", "2"),
+                    _field("trim", "airspeed", "airspeed [m/s] (not hover; empty: cruise)", ""),
                     _field("trim", "altitude", "altitude [m]", "100"),
                     _field("trim", "gamma_deg", "flight-path angle [deg] (climb, turn)", "0"),
                     _field("trim", "turn_rate_deg", "turn rate [deg/s] (turn)", "0"),
                 ],
                 className="grid",
             ),
-            _progress("trim"),
+            _progress("trim", "Trim and find the modes"),
             _message("trim-message"),
             html.Pre(id="trim-summary"),
             html.H4("modes of the linear model (Euler-angle form)"),
@@ -322,7 +343,7 @@ def record_tab() -> dcc.Tab:
                 ],
                 className="grid",
             ),
-            _progress("compare"),
+            _progress("compare", "Compare"),
             _message("compare-message"),
             _table(
                 "compare-table",
@@ -344,9 +365,9 @@ def fleet_tab() -> dcc.Tab:
                 "c = 5.90 N s/m."
             ),
             html.Div([_field("fleet", "duration", "duration [s]", "20")], className="grid"),
-            _progress("fleet"),
+            _progress("fleet", "Fly the mission"),
             _message("fleet-message"),
-            dcc.Graph(id="fleet-figure", figure=empty_figure("press Run")),
+            dcc.Graph(id="fleet-figure", figure=empty_figure("press Fly the mission")),
         ],
     )
 

@@ -32,8 +32,13 @@ def error(text: str) -> html.Div:
     return html.Div(text, className="error")
 
 
-def guarded(n_outputs: int, message: int) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
-    """Decorator: exceptions of the callback become ``error(...)`` in output ``message``."""
+def guarded(
+    n_outputs: int, message: int, job: bool = False
+) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
+    """Decorator: exceptions of the callback become ``error(...)`` in output ``message``.
+
+    ``job``: a background job, whose first argument is ``set_progress``; a failed job empties
+    its progress bar (the last progress is sent with the result), not left part full."""
 
     def decorate(fn: Callable[..., Any]) -> Callable[..., Any]:
         @functools.wraps(fn)
@@ -47,6 +52,8 @@ def guarded(n_outputs: int, message: int) -> Callable[[Callable[..., Any]], Call
             except Exception as exc:  # a bug: logged in full, one line in the page
                 LOG.exception("unexpected error in %s", fn.__name__)
                 text = f"internal error ({type(exc).__name__}: {exc}); see the server log"
+            if job:
+                args[0](("0", "1"))
             out: list[Any] = [no_update] * n_outputs
             out[message] = error(text)
             return out

@@ -1,8 +1,9 @@
 """``airshipsim report``: rerun every registered case study of the seed papers and write one
 self-contained HTML file with the paper's numbers beside ours (docs/report.md).
 
-Sections live in ``seed000`` ... ``seed003`` and register themselves in ``SECTIONS``
-(``registry.section``); ``build_report`` runs them in order and renders ``html.render``.
+Sections live in ``seed000`` ... ``seed003`` and ``vehicles`` and register themselves in
+``SECTIONS`` (``registry.section``); ``build_report`` runs them in order and renders
+``html.render``.
 """
 
 from __future__ import annotations
@@ -13,7 +14,14 @@ from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
-from airshipsim.papers.report import seed000, seed000_more, seed001, seed002, seed003  # noqa: F401  (register the sections)
+from airshipsim.papers.report import (  # noqa: F401  (register the sections)
+    seed000,
+    seed000_more,
+    seed001,
+    seed002,
+    seed003,
+    vehicles,
+)
 from airshipsim.papers.report.registry import SECTIONS, Row, Section, SectionResult, section
 
 __all__ = ["SECTIONS", "Row", "Section", "SectionResult", "section", "build_report"]

@@ -10,13 +10,15 @@ import numpy as np
 from airshipsim.papers.report.registry import Row, SectionResult, png, section, subplots
 
 if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
     from airshipsim.analysis.estimation import FitResult
     from airshipsim.fleet.trajectory import FleetTrajectory
     from airshipsim.io.records import FlightRecord
     from airshipsim.sim.trajectory import Trajectory
 
 
-def _fitted(
+def fitted_flight(
     record_of: Callable[[], FlightRecord], fit: Callable[[], FitResult]
 ) -> tuple[FlightRecord, FitResult, Trajectory]:
     """``(record, FitResult, trajectory)``: the fit of ``micro_sphere`` to a video record and
@@ -41,18 +43,27 @@ def _fitted(
     return record, result, traj
 
 
-def _overlay(
+def overlay_figure(
     record: FlightRecord, traj: Trajectory, channel: str, scale: float, label: str, title: str
-) -> bytes:
+) -> Figure:
+    """The video record (dots) and the fitted model (line) of ``channel`` times ``scale``.
+
+    A heading is unwrapped in degrees with period 360 deg in both, so that a spin reads as
+    the turns it makes (the record's to 720 deg, and the model's with it)."""
+
+    def shown(values: np.ndarray) -> np.ndarray:
+        v = scale * np.asarray(values)
+        return np.unwrap(v, period=360.0) if channel == "psi" else v
+
     fig, ax = subplots(figsize=(6.5, 3.4))
-    ax.plot(record.time, scale * record[channel], "ko", ms=4, label="video (paper's data)")
-    ax.plot(traj.time, scale * traj[channel], "C0-", label="airshipsim, fitted")
+    ax.plot(record.time, shown(record[channel]), "ko", ms=4, label="video (paper's data)")
+    ax.plot(traj.time, shown(traj[channel]), "C0-", label="airshipsim, fitted")
     ax.set_xlabel("time [s]")
     ax.set_ylabel(label)
     ax.set_title(title)
     ax.grid(alpha=0.3)
     ax.legend()
-    return png(fig)
+    return fig
 
 
 @section(
@@ -64,7 +75,7 @@ def _overlay(
 def push_test(fast: bool = False, shared: dict[str, Any] | None = None) -> SectionResult:
     from airshipsim.papers.cases.seed000_calibration import fit_push, push_record
 
-    record, result, traj = _fitted(push_record, fit_push)
+    record, result, traj = fitted_flight(push_record, fit_push)
     (lo, hi) = result.interval[0]
     rows = [
         Row(
@@ -83,7 +94,9 @@ def push_test(fast: bool = False, shared: dict[str, Any] | None = None) -> Secti
             note="the paper's '2.5 m/s' is 2.5 ft/s (000.4 item 2)",
         ),
     ]
-    figure = _overlay(record, traj, "north", 1.0, "x [m]", "Push test: position along the markers")
+    figure = png(
+        overlay_figure(record, traj, "north", 1.0, "x [m]", "Push test: position along the markers")
+    )
     return SectionResult(rows, [("x(t): video markers and the fitted model", figure)])
 
 
@@ -96,7 +109,7 @@ def push_test(fast: bool = False, shared: dict[str, Any] | None = None) -> Secti
 def spin_test(fast: bool = False, shared: dict[str, Any] | None = None) -> SectionResult:
     from airshipsim.papers.cases.seed000_calibration import fit_spin, spin_record
 
-    record, result, traj = _fitted(spin_record, fit_spin)
+    record, result, traj = fitted_flight(spin_record, fit_spin)
     (t_lo, t_hi), (c_lo, c_hi) = result.interval
     rows = [
         Row(
@@ -118,8 +131,10 @@ def spin_test(fast: bool = False, shared: dict[str, Any] | None = None) -> Secti
             ),
         ),
     ]
-    figure = _overlay(
-        record, traj, "psi", 180.0 / np.pi, "heading [deg]", "Spin test: quarter turns"
+    figure = png(
+        overlay_figure(
+            record, traj, "psi", 180.0 / np.pi, "heading [deg]", "Spin test: quarter turns"
+        )
     )
     return SectionResult(rows, [("psi(t): video quarter turns and the fitted model", figure)])
 

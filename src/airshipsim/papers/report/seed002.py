@@ -16,8 +16,11 @@ from airshipsim.papers.report.registry import (
     subplots,
 )
 from airshipsim.papers.report.seed001 import eigen_figure
+from airshipsim.viz.axes import meaningful_panels, zero_note
 
 if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
     from airshipsim.analysis import TrimResult
     from airshipsim.core.model import Model
     from airshipsim.environment import Environment
@@ -113,19 +116,39 @@ _FACTS = {
 }
 
 
-def _response_figure(traj: Trajectory, linear: dict[str, np.ndarray], title: str) -> bytes:
-    fig, axes = subplots(4, 1, figsize=(6.5, 7.0), sharex=True)
-    for ax, c, unit in zip(
-        axes, ("theta", "phi", "psi", "r"), ("deg", "deg", "deg", "deg/s"), strict=True
-    ):
-        ax.plot(traj.time, np.degrees(traj[c]), "C0-", label="nonlinear")
-        ax.plot(traj.time, np.degrees(traj[c][0] + linear[c]), "C1--", label="linearized")
+_LATERAL = ("phi", "psi", "r")
+
+
+def response_figure(traj: Trajectory, linear: dict[str, np.ndarray], title: str) -> Figure:
+    """theta, phi, psi [deg] and r [deg/s] of the nonlinear run and its linearization.
+
+    A channel that holds only round-off about zero in both (phi, psi and r of a symmetric
+    run) is left out and named in the title; no axis is narrower than its floor
+    (``viz.axes.meaningful_panels``)."""
+    panels = {
+        c: (
+            {"nonlinear": np.degrees(traj[c]), "linearized": np.degrees(traj[c][0] + linear[c])},
+            unit,
+        )
+        for c, unit in zip(("theta", *_LATERAL), ("deg", "deg", "deg", "deg/s"), strict=True)
+    }
+    limits, zero = meaningful_panels(panels)
+    rows = len(limits)
+    fig, axes = subplots(rows, 1, figsize=(6.5, 1.75 * rows + 1.0), sharex=True, squeeze=False)
+    for ax, (c, span) in zip(axes[:, 0], limits.items(), strict=True):
+        (series, unit) = panels[c]
+        ax.plot(traj.time, series["nonlinear"], "C0-", label="nonlinear")
+        ax.plot(traj.time, series["linearized"], "C1--", label="linearized")
+        if span is not None:
+            ax.set_ylim(*span)
         ax.set_ylabel(f"{c} [{unit}]")
         ax.grid(alpha=0.3)
-    axes[0].legend(fontsize="small")
-    axes[0].set_title(title)
-    axes[-1].set_xlabel("time [s]")
-    return png(fig)
+    axes[0, 0].legend(fontsize="small")
+    why = "symmetric flight" if set(zero) <= set(_LATERAL) else "within the round-off floor"
+    note = zero_note(zero, why)
+    axes[0, 0].set_title(f"{title}\n{note}" if note else title)
+    axes[-1, 0].set_xlabel("time [s]")
+    return fig
 
 
 @section(
@@ -156,7 +179,7 @@ def uett_responses(fast: bool = False, shared: dict[str, Any] | None = None) -> 
         unit = "N per thruster" if spec.group == "thrust" else "deg"
         notes.append(f"{name}: {spec.group} +{amount:g} {unit} from {spec.start:g} s, {length}.")
         linearized = linear_response(name, point, traj.time)
-        figures.append((name, _response_figure(traj, linearized, f"UETT: {name}")))
+        figures.append((name, png(response_figure(traj, linearized, f"UETT: {name}"))))
     notes.append(
         "The paper's input amplitudes and durations were lost (002.3): these are assumed, and "
         "the paper's facts are qualitative."

@@ -102,6 +102,13 @@ def manoeuvre(fast: bool = False, shared: dict[str, Any] | None = None) -> Secti
     )
     history = png(plot_trajectory(traj, panels=panels, title="MC500: rotor yaw manoeuvre"))
     view = png(plot_trajectory_3d(traj, glyph="hull", size=16.0, title="MC500: path and hull"))
+    extent = float(np.max(np.ptp(traj.states[:, 0:3], axis=0)))
+    close = plot_trajectory_3d(
+        traj,
+        glyph="axes",
+        size=0.2 * extent,
+        title=f"MC500: the path close up ({extent:.3g} m across)",
+    )
     notes = [
         "Front and back rotors +2 rad/s, left and right −2 rad/s from 1 s: the reaction "
         "torque N = (k_q/k_f)(f1 − f2 + f3 − f4) turns the airship. The preset's rotors do not "
@@ -110,4 +117,5 @@ def manoeuvre(fast: bool = False, shared: dict[str, Any] | None = None) -> Secti
     ]
     if fast:
         notes.append("Fast report: 30 s simulated instead of 60 s.")
-    return SectionResult(rows, [("Time histories", history), ("3-D path", view)], notes)
+    figures = [("Time histories", history), ("3-D path", view), ("3-D path, close up", png(close))]
+    return SectionResult(rows, figures, notes)
