@@ -45,6 +45,7 @@ nav:
   - Getting started:
       - Vehicle files: vehicles.md
       - Presets: presets.md
+      - JSBSim aircraft: jsbsim.md
       - Command line: cli.md
       - Browser GUI: gui.md
   - Theory:

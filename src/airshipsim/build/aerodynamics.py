@@ -17,11 +17,15 @@ import numpy as np
 from airshipsim.build.hull_fin import hull_fin_modules
 from airshipsim.forces.aerodynamics.coefficients import CoefficientAero
 from airshipsim.forces.aerodynamics.derivatives import DerivativeAero
+from airshipsim.forces.aerodynamics.jsbsim_aero import PROPERTIES, JSBSimAero
 from airshipsim.forces.aerodynamics.polynomial import PolynomialAero
 from airshipsim.forces.aerodynamics.sphere import SphereAero, sphere_drag_curve
 from airshipsim.forces.aerodynamics.tables import TableAero
 from airshipsim.forces.drag import QuadraticDrag
 from airshipsim.vehicle.aero_spec import SIMPLE_MODELS
+from airshipsim.vehicle.jsbsim_aero_xml import parse_aerodynamics
+from airshipsim.vehicle.jsbsim_xml import JSBSimFileError
+from airshipsim.vehicle.mass import rigid_body_properties
 from airshipsim.vehicle.validation import SpecError
 
 if TYPE_CHECKING:
@@ -133,6 +137,37 @@ def _simple(context: _Context, table: Any, names: tuple[str, ...]) -> _Built:
     return [module], names
 
 
+def _jsbsim(context: _Context, table: Any, names: tuple[str, ...]) -> _Built:
+    """A JSBSim ``<aerodynamics>`` file; its control properties become inputs (appended)."""
+    controls = dict(table.controls or {})
+    try:
+        definition = parse_aerodynamics(table.file)
+        constants = {**definition.declared, **(table.constants or {})}
+        constants = {k: v for k, v in constants.items() if k not in controls}
+        definition.check_properties(set(PROPERTIES) | set(controls) | set(constants))
+    except JSBSimFileError as exc:
+        raise SpecError("aerodynamics", "file", str(exc)) from None
+    names = names + tuple(dict.fromkeys(n for n in controls.values() if n not in names))
+    cg = np.asarray(table.cg) if table.cg is not None else rigid_body_properties(context.spec)[1]
+    try:
+        module = JSBSimAero(
+            definition.steps(),
+            definition.force_frame,
+            definition.moment_frame,
+            table.reference_area,
+            table.span,
+            table.chord,
+            r_aerorp=np.asarray(table.aerorp) - context.origin,
+            r_cg=cg - context.origin,
+            controls={prop: names.index(name) for prop, name in controls.items()},
+            constants=constants,
+            name=f"aero_{table.name}" if table.name else "aero_jsbsim",
+        )
+    except ValueError as exc:
+        raise SpecError("aerodynamics", "file", f"{table.file}: {exc}") from None
+    return [module], names
+
+
 #: The builder of each ``[[aerodynamics]] model = ...`` name: ``(context, table, input names
 #: so far) -> (force modules, input names after them)``. The same names as
 #: ``vehicle.spec.AERODYNAMIC_MODELS``, which maps each to the dataclass of its table.
@@ -140,6 +175,7 @@ AERODYNAMIC_BUILDERS: dict[str, Callable[[_Context, Any, tuple[str, ...]], _Buil
     "constant_drag": _constant_drag,
     "polynomial": _polynomial,
     "hull_fin": _hull_fin,
+    "jsbsim": _jsbsim,
     **dict.fromkeys(SIMPLE_MODELS, _simple),
 }
 

@@ -26,6 +26,7 @@ __all__ = [
     "SimpleAero",
     "SURFACE_MODES",
     "SIMPLE_MODELS",
+    "JSBSimAerodynamics",
 ]
 
 SURFACE_MODES = ("mixed", "individual")
@@ -176,6 +177,61 @@ class ControlSurfaces:
         if limit > 90.0:
             raise SpecError("control_surfaces", "max_deflection_deg", f"must be <= 90, got {limit}")
         _set(self, "max_deflection_deg", limit)
+
+
+@dataclass(frozen=True)
+class JSBSimAerodynamics:
+    """``[[aerodynamics]] model = "jsbsim"``: a JSBSim ``<aerodynamics>`` section, evaluated
+    by ``forces/aerodynamics/jsbsim_aero.py`` (docs/jsbsim.md, "Aerodynamics").
+
+    Attributes
+    ----------
+    file : an XML file holding ``<aerodynamics>`` (or an ``<fdm_config>`` with one), in the
+        vehicle file's folder
+    reference_area : S [m^2], JSBSim's ``metrics/Sw-sqft``
+    span : b [m], ``metrics/bw-ft``
+    chord : c [m], ``metrics/cbarw-ft``
+    aerorp : (3,) the aerodynamic reference point, datum frame [m]
+    cg : (3,) where the air data are taken and ``apply_at_cg`` forces act, datum frame [m];
+        default the vehicle's CG (JSBSim's choice)
+    controls : ``{property: input name}``: the property read from that input, the input in
+        SI units (a ``...-deg`` property from an input in rad, ``...-psf`` from Pa)
+    constants : ``{property: value}`` in the property's JSBSim unit; they replace the values
+        the file declares (``<property value=...>``)
+    name : label of the contribution in the outputs (``aero_<name>``; default ``aero_jsbsim``)
+    """
+
+    file: str
+    reference_area: float
+    span: float
+    chord: float
+    aerorp: tuple
+    model: str = "jsbsim"
+    cg: tuple | None = None
+    controls: dict | None = None
+    constants: dict | None = None
+    name: str | None = None
+
+    def __post_init__(self) -> None:
+        t = "aerodynamics"
+        as_choice(t, "model", self.model, ("jsbsim",))
+        if not isinstance(self.file, str) or not self.file:
+            raise SpecError(t, "file", f"must be a file name, got {self.file!r}")
+        for key in ("reference_area", "span", "chord"):
+            _set(self, key, as_float(t, key, getattr(self, key), minimum=0.0, strictly=True))
+        _set(self, "aerorp", as_vector3(t, "aerorp", self.aerorp))
+        if self.cg is not None:
+            _set(self, "cg", as_vector3(t, "cg", self.cg))
+        for key, value in (self.controls or {}).items():
+            if not isinstance(value, str) or not value.strip():
+                raise SpecError(t, f"controls.{key}", f"must be an input name, got {value!r}")
+        constants = {}
+        for key, value in (self.constants or {}).items():
+            constants[key] = as_float(t, f"constants.{key}", value)
+        if self.constants is not None:
+            _set(self, "constants", constants)
+        if self.name is not None and (not isinstance(self.name, str) or not self.name):
+            raise SpecError(t, "name", f"must be a non-empty string, got {self.name!r}")
 
 
 SIMPLE_MODELS = ("sphere", "coefficients", "derivatives", "table")

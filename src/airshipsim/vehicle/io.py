@@ -236,6 +236,8 @@ def _spec_from_dict(data: dict, scope: FileScope) -> VehicleSpec:
                     _confined(label, "parameters.file", parameters.get("file"), scope)
                 )
                 table = {**table, "parameters": parameters}
+            if model == "jsbsim" and "file" in table:
+                table = {**table, "file": str(_confined(label, "file", table["file"], scope))}
             models.append(_build(AERODYNAMIC_MODELS[model], label, table))
         kwargs["aerodynamics"] = tuple(models)
     return VehicleSpec(**kwargs)

@@ -19,6 +19,7 @@ from airshipsim.vehicle.aero_spec import (
     ConstantDrag,
     ControlSurfaces,
     HullFin,
+    JSBSimAerodynamics,
     SimpleAero,
 )
 from airshipsim.vehicle.components import Actuators, Ballast, Fins, Gondola, Rotor, Thruster
@@ -165,6 +166,7 @@ AERODYNAMIC_MODELS = {
     "constant_drag": ConstantDrag,
     "hull_fin": HullFin,
     "polynomial": PolynomialAerodynamics,
+    "jsbsim": JSBSimAerodynamics,
 }
 AERODYNAMIC_MODELS.update(dict.fromkeys(SIMPLE_MODELS, SimpleAero))
 

@@ -17,6 +17,7 @@ from airshipsim.apps.cli import (  # noqa: F401
     fit,
     fleet,
     gui,
+    jsbsim_import,
     report,
     simulate,
     sweep,
@@ -35,7 +36,7 @@ EXTRAS = {
     "dask": "dask",
     "distributed": "dask",
     "gymnasium": "gym",
-    "jsbsim": "bench",
+    "jsbsim": "jsbsim",
 }
 
 

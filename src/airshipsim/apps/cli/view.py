@@ -30,6 +30,9 @@ def _read_run(path: Path) -> pd.DataFrame:
     except (OSError, ValueError, pd.errors.ParserError, UnicodeDecodeError) as exc:
         first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         fail(f"--trajectory {path}: not a run written by `airshipsim simulate` ({first})")
+    from airshipsim.io.records import split_unit
+
+    table = table.rename(columns=lambda c: split_unit(str(c))[0])  # CSV headers "name [unit]"
     missing = [c for c in _POSE_CHANNELS if c not in table.columns]
     if missing:
         fail(f"--trajectory {path}: no channel {', '.join(missing)} (simulate --out writes them)")

@@ -10,6 +10,7 @@ from airshipsim.forces.aerodynamics.coefficients import CoefficientAero
 from airshipsim.forces.aerodynamics.common import air_data
 from airshipsim.forces.aerodynamics.derivatives import DerivativeAero
 from airshipsim.forces.aerodynamics.hull_fin import FinAero, GondolaAero, HullAero, SurfaceAero
+from airshipsim.forces.aerodynamics.jsbsim_aero import JSBSimAero
 from airshipsim.forces.aerodynamics.polynomial import PolynomialAero
 from airshipsim.forces.aerodynamics.sphere import (
     SphereAero,
@@ -25,6 +26,7 @@ __all__ = [
     "FinAero",
     "GondolaAero",
     "HullAero",
+    "JSBSimAero",
     "PolynomialAero",
     "SphereAero",
     "SurfaceAero",

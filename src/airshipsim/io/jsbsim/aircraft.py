@@ -1,0 +1,355 @@
+"""``load_aircraft``: a JSBSim lighter-than-air aircraft as an airshipsim ``VehicleSpec``.
+
+What is read (docs/jsbsim.md has the full mapping): ``<metrics>``, ``<mass_balance>``,
+``<propulsion>`` (engines as thrusters with a thrust input, tanks as fuel masses),
+``<buoyant_forces>`` (one ellipsoidal gas cell and its ballonets), the constant properties of
+``<system>`` files (``<property value=...>``) and the ``airship_added_mass`` system as an
+added-mass matrix. Anything else (an element, a system, a gas cell's heat functions) is
+refused with one line naming the file, the element and its line, unless the caller lists it
+in ``skip``: then it is left out and the vehicle's ``[source]`` table says so. Nothing is
+dropped silently.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from airshipsim.io.jsbsim.parts import (
+    added_mass_matrix,
+    gas_cell_tables,
+    mass_tables,
+    metrics,
+    thrusters_and_tanks,
+)
+from airshipsim.vehicle.jsbsim_xml import JSBSimFileError, XMLNode, read_xml
+
+if TYPE_CHECKING:
+    from airshipsim.vehicle.spec import VehicleSpec
+
+__all__ = [
+    "aircraft_file",
+    "default_root",
+    "load_aircraft",
+    "import_tables",
+    "control_input",
+    "HANDLED",
+]
+
+HANDLED = ("fileheader", "metrics", "mass_balance", "propulsion", "buoyant_forces", "system",
+           "aerodynamics")  # fmt: skip
+"""Top-level elements of ``<fdm_config>`` the importer reads (``system``: constants and the
+added mass only)."""
+_ADDED_MASS_SYSTEM = "airship_added_mass"
+_ADDED_MASS_FORCES = ("added-mass-bx", "added-mass-by", "added-mass-bz", "added-mass-pitch",
+                      "added-mass-roll", "added-mass-yaw")  # fmt: skip
+
+
+def default_root() -> Path:
+    """JSBSim's own data folder (``aircraft/``, ``engine/``, ``systems/``) of the installed
+    ``jsbsim`` package."""
+    try:
+        import jsbsim
+    except ImportError:
+        raise JSBSimFileError(
+            "jsbsim", None, "root", "the jsbsim package is not installed: give root="
+        ) from None
+    return Path(jsbsim.get_default_root_dir())
+
+
+def aircraft_file(name_or_path: str | os.PathLike[str], root: str | os.PathLike[str] | None = None
+                  ) -> Path:  # fmt: skip
+    """The aircraft XML file: a path to a ``.xml`` file, or the name of an aircraft in
+    ``root/aircraft/NAME/NAME.xml`` (default root: JSBSim's own)."""
+    path = Path(name_or_path)
+    if path.suffix == ".xml" or path.is_file():
+        return path
+    base = Path(root) if root is not None else default_root()
+    found = base / "aircraft" / str(name_or_path) / f"{name_or_path}.xml"
+    if not found.is_file():
+        raise JSBSimFileError(found, None, "fdm_config", "no such aircraft file")
+    return found
+
+
+class _Reader:
+    """Resolves the files an aircraft includes (beside it, in its ``Systems``/``Engines``
+    folders, then in JSBSim's ``systems``/``engine`` folders)."""
+
+    def __init__(self, aircraft: Path, root: Path | None) -> None:
+        self.folder = aircraft.parent
+        self.root = root
+
+    def include(self, name: str, kind: str, where: XMLNode) -> XMLNode:
+        if not name:
+            raise where.error("needs a file= attribute")
+        own = {"engine": "Engines", "systems": "Systems"}.get(kind, "")
+        folders = [self.folder, self.folder / own]
+        if self.root is not None:
+            folders.append(self.root / kind)
+        for folder in folders:
+            for candidate in (folder / name, folder / f"{name}.xml"):
+                if candidate.is_file():
+                    return read_xml(candidate)
+        looked = ", ".join(str(f) for f in folders)
+        raise where.error(f"cannot find the included file {name!r} (looked in {looked})")
+
+
+class _Refusals:
+    """What the importer cannot map: left out when ``skip`` names it, else refused, all at
+    once (one line: the first element's file and line, and every name to skip)."""
+
+    def __init__(self, skip: Iterable[str]) -> None:
+        self.skip = set(skip)
+        self.skipped: list[str] = []
+        self.refused: list[tuple[XMLNode, str]] = []
+        self.run_time: list[str] = []  # mass properties that a left-out system sets in flight
+        self.needed: list[tuple[XMLNode, str]] = []  # properties nothing imported computes
+
+    def __call__(self, node: XMLNode, what: str) -> None:
+        if node.tag in self.skip or what in self.skip:
+            self.skipped.append(f"{what} ({node.file.name}:{node.line})")
+        else:
+            self.refused.append((node, what))
+
+    def outputs(self, body: XMLNode, label: str) -> None:
+        """Note the mass properties that a left-out element sets in flight."""
+        for output in (n for n in body.walk() if n.tag == "output"):
+            if output.text.startswith(("inertia/", "propulsion/tank", "buoyant_forces/")):
+                self.run_time.append(f"{output.text} (set by {label})")
+
+    def check(self) -> None:
+        parts, first = [], None
+        if self.refused:
+            first = self.refused[0][0]
+            names = list(dict.fromkeys(what for _, what in self.refused))
+            parts.append(
+                f"not imported: {', '.join(names)}; to leave them out pass skip={names} "
+                f"(CLI: {' '.join('--skip ' + n for n in names)})"
+            )
+        if self.needed:
+            first = first or self.needed[0][0]
+            names = [name for _, name in self.needed]
+            parts.append(
+                f"the aerodynamics read {', '.join(names)}, which nothing imported computes; "
+                f"give their values in JSBSim's units: given={{{names[0]!r}: ...}} "
+                f"(CLI: {' '.join('--given ' + n + '=VALUE' for n in names)})"
+            )
+        if first is not None:
+            raise first.error("; ".join(parts))
+
+
+def _constants(system: XMLNode) -> dict[str, float]:
+    out = {}
+    for prop in system.find_all("property"):
+        if "value" in prop.attrib:
+            try:
+                out[prop.text] = float(prop.attrib["value"])
+            except ValueError:
+                raise prop.error(f"value {prop.attrib['value']!r} is not a number") from None
+    return out
+
+
+def _system(
+    node: XMLNode, reader: _Reader, refuse: _Refusals
+) -> tuple[str, XMLNode, dict[str, float]]:
+    """``(name, element, constants)`` of a ``<system>``. Its constant properties are always
+    read; its channels (flight control, logic) are refused unless it is the added mass or
+    skipped."""
+    name = node.attrib.get("file") or node.attrib.get("name", "")
+    body = reader.include(node.attrib["file"], "systems", node) if "file" in node.attrib else node
+    constants = _constants(body)
+    dynamic = [c for c in body.children if c.tag not in ("property", "documentation",
+                                                          "description")]  # fmt: skip
+    if name == _ADDED_MASS_SYSTEM or not dynamic:
+        return name, body, constants
+    refuse(node, f"system:{name}")
+    refuse.outputs(body, f"system {name!r}")
+    return name, body, constants
+
+
+def import_tables(
+    name_or_path: str | os.PathLike[str],
+    root: str | os.PathLike[str] | None = None,
+    skip: Iterable[str] = (),
+    given: Mapping[str, float] | None = None,
+) -> dict[str, Any]:
+    """The vehicle file's tables (a dict ready for ``load_vehicle_text`` / TOML) of a JSBSim
+    aircraft; ``skip`` names the elements (``ground_reactions``, ``system:<name>``,
+    ``heat`` ...) that may be left out; ``given`` the values (in the property's JSBSim unit)
+    of properties the aerodynamics read that nothing imported computes (a gas cell's
+    pressure, say): the importer never guesses them. Raises ``JSBSimFileError``."""
+    given = dict(given or {})
+    path = aircraft_file(name_or_path, root)
+    base = Path(root) if root is not None else None
+    if base is None:
+        try:
+            base = default_root()
+        except JSBSimFileError:
+            base = None
+    tree = read_xml(path)
+    if tree.tag != "fdm_config":
+        raise tree.error("not a JSBSim aircraft (the root element must be <fdm_config>)")
+    reader = _Reader(path, base)
+    refuse = _Refusals(skip)
+    constants: dict[str, float] = {}
+    added_mass = aerodynamics = None
+    tables: dict[str, Any] = {"name": tree.attrib.get("name", path.stem), "body": {}}
+    for child in tree.children:
+        if child.tag == "metrics":
+            tables["_metrics"] = metrics(child)
+        elif child.tag == "mass_balance":
+            tables["masses"] = mass_tables(child)
+        elif child.tag == "propulsion":
+            thrusters, tanks = thrusters_and_tanks(child, reader.include)
+            tables["thrusters"], tables["tanks"] = thrusters, tanks
+        elif child.tag == "buoyant_forces":
+            for heat in (n for n in child.walk() if n.tag == "heat"):
+                refuse(heat, "heat")
+            tables.update(gas_cell_tables(child))
+        elif child.tag == "system":
+            name, body, values = _system(child, reader, refuse)
+            constants.update(values)
+            if name == _ADDED_MASS_SYSTEM:
+                added_mass = body
+        elif child.tag == "aerodynamics":
+            aerodynamics = child
+        elif child.tag == "external_reactions":
+            _external(child, _names_added_mass(tree), refuse)
+        elif child.tag != "fileheader":
+            refuse(child, child.tag)
+            refuse.outputs(child, f"<{child.tag}>")
+    found = tables.pop("_metrics", None)
+    if found is None:
+        raise tree.error("needs a <metrics> element")
+    if added_mass is not None:
+        aerorp = found.locations.get("AERORP")
+        if aerorp is None:
+            raise tree.error("the added mass acts at the AERORP, which <metrics> lacks")
+        tables["added_mass"] = {"method": "explicit", "point": list(aerorp),
+                                "matrix": added_mass_matrix(constants, added_mass)}  # fmt: skip
+    if aerodynamics is not None and "aerodynamics" not in refuse.skip:
+        tables["aerodynamics"] = [
+            _aerodynamics(aerodynamics, reader, found, constants, given, refuse)
+        ]
+    elif aerodynamics is not None:
+        refuse(aerodynamics, "aerodynamics")
+    if given:
+        raise tree.error(f"given values of properties nothing reads: {sorted(given)}")
+    refuse.check()
+    tables["body"] = {"origin": "cg"}
+    tables["source"] = _notes(path, found, refuse.skipped, refuse.run_time)
+    return tables
+
+
+def control_input(name: str) -> str:
+    """The input of a flight-control property: ``fcs/elevator-pos-deg`` -> ``elevator``."""
+    base = name.removeprefix("fcs/")
+    for suffix in ("-pos-deg", "-pos-rad", "-pos-norm", "-cmd-norm", "-deg", "-rad", "-norm"):
+        base = base.removesuffix(suffix)
+    return base.replace("-", "_").replace("/", "_")
+
+
+def _aerodynamics(
+    node: XMLNode,
+    reader: _Reader,
+    found: Any,
+    constants: Mapping[str, float],
+    given: dict[str, float],
+    refuse: _Refusals,
+) -> dict[str, Any]:
+    """The ``[[aerodynamics]] model = "jsbsim"`` table of an ``<aerodynamics>`` element:
+    its file, the metrics, ``fcs/`` positions as inputs (the flight-control system that
+    sets them is not imported: the input is the surface position), the systems' constants
+    and the ``given`` values; any other unknown property is refused."""
+    from airshipsim.forces.aerodynamics.jsbsim_aero import PROPERTIES
+    from airshipsim.vehicle.jsbsim_aero_xml import parse_aerodynamics
+
+    path = reader.include(node.attrib["file"], "", node).file if "file" in node.attrib else None
+    definition = parse_aerodynamics(path if path is not None else node)
+    aerorp = found.locations.get("AERORP")
+    if aerorp is None:
+        raise node.error("the aerodynamics act at the AERORP, which <metrics> lacks")
+    unknown = definition.unknown_properties(PROPERTIES)
+    controls = {p: control_input(p) for p in unknown if p.startswith("fcs/")}
+    values = {p: constants[p] for p in unknown if p in constants}
+    values.update({p: given.pop(p) for p in list(unknown) if p in given})
+    for name, element in unknown.items():
+        if name not in controls and name not in values:
+            refuse.needed.append((element, name))
+    table: dict[str, Any] = {
+        "model": "jsbsim",
+        "file": str(definition.file),
+        "reference_area": found.wing_area,
+        "span": found.span,
+        "chord": found.chord,
+        "aerorp": list(aerorp),
+    }
+    if controls:
+        table["controls"] = controls
+    if values:
+        table["constants"] = values
+    return table
+
+
+def _names_added_mass(tree: XMLNode) -> bool:
+    return any(
+        n.tag == "system" and n.attrib.get("file") == _ADDED_MASS_SYSTEM for n in tree.children
+    )
+
+
+def _external(node: XMLNode, has_added_mass: bool, refuse: _Refusals) -> None:
+    """External forces: those of the added-mass system are its output (imported as ``M_A``);
+    any other is refused unless skipped."""
+    for force in node.children:
+        name = force.attrib.get("name", "").split("[")[0]
+        if force.tag in ("force", "moment") and has_added_mass and name in _ADDED_MASS_FORCES:
+            continue
+        if force.tag in ("force", "moment"):
+            refuse(force, f"external_reactions:{name}")
+
+
+def _notes(path: Path, found: Any, skipped: list[str], run_time: list[str]) -> dict[str, str]:
+    notes = {
+        "jsbsim": f"imported from {path.name} by airshipsim.io.jsbsim (docs/jsbsim.md)",
+        "frames": "datum = JSBSim's structural origin, FRD: (x, y, z) = (-x_s, y_s, -z_s)",
+        "metrics": f"reference area {found.wing_area:.6g} m^2, span {found.span:.6g} m, chord "
+        f"{found.chord:.6g} m; locations {', '.join(found.locations)}",
+        "thrusters": "engines as thrust inputs; max_thrust is the ideal static thrust of the "
+        "engine's rated power through the propeller disk (not JSBSim's engine model)",
+    }
+    if skipped:
+        notes["not_imported"] = "; ".join(skipped)
+    if run_time:
+        notes["set_in_flight_by_left_out_systems"] = (
+            "; ".join(run_time) + ": the file keeps the values of the aircraft file"
+        )
+    return notes
+
+
+def load_aircraft(
+    name_or_path: str | os.PathLike[str],
+    root: str | os.PathLike[str] | None = None,
+    skip: Iterable[str] = (),
+    given: Mapping[str, float] | None = None,
+) -> VehicleSpec:
+    """A JSBSim aircraft (``"ZLT-NT"``, ``"Submarine_Scout"``, ``"weather-balloon"`` or a
+    path to an ``<fdm_config>`` file) as a checked ``VehicleSpec`` (``import_tables``, then
+    the vehicle-file loader's checks)."""
+    import tomli_w
+
+    from airshipsim.vehicle.io import load_vehicle_text
+
+    tables = import_tables(name_or_path, root, skip, given)
+    text = tomli_w.dumps(_without_none(tables))
+    path = aircraft_file(name_or_path, root)
+    return load_vehicle_text(text, source=str(path), folder=path.parent)
+
+
+def _without_none(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {k: _without_none(v) for k, v in value.items() if v is not None}
+    if isinstance(value, list):
+        return [_without_none(v) for v in value]
+    return value
