@@ -74,6 +74,7 @@ def take(page):
     _tab(page, "Vehicle")
     _preset(page, "tri_turbofan")
     _tab(page, "Trim & modes")
+    _set(page, "trim-airspeed", "2")  # the tri_turbofan has no drag, so no cruise airspeed
     page.click("#trim-button")
     page.wait_for_selector("#trim-message .ok")
     _shoot(page, "trim")

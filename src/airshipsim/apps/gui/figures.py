@@ -294,7 +294,7 @@ def modes_rows(mode_list: Iterable[Mode]) -> list[dict]:
         {
             "mode": m.name,
             "real [1/s]": shown(m.eigenvalue.real),
-            "imag [1/s]": shown(m.eigenvalue.imag),
+            "imag [rad/s]": shown(m.eigenvalue.imag),
             "damping [-]": shown(m.damping_ratio),
             "omega_n [rad/s]": shown(m.natural_frequency),
             "period [s]": shown(m.period),

@@ -278,7 +278,7 @@ def trim_tab() -> dcc.Tab:
                 (
                     "mode",
                     "real [1/s]",
-                    "imag [1/s]",
+                    "imag [rad/s]",
                     "damping [-]",
                     "omega_n [rad/s]",
                     "period [s]",
