@@ -118,7 +118,7 @@ def main() -> None:
     for label, dt_jsb, theirs, dt_ours, ours in rows:
         ratio = ours * dt_ours / (theirs * dt_jsb) if label == "own step" else ours / theirs
         print(f"{label:10s} {dt_jsb:14.5f} {theirs:10.0f} {theirs * dt_jsb:12.1f} "
-              f"{dt_ours:12.5f} {ours:10.0f} {ours * dt_ours:12.1f} {ratio:7.1f}")  # fmt: skip
+              f"{dt_ours:12.5f} {ours:10.0f} {ours * dt_ours:12.1f} {ratio:7.2f}")  # fmt: skip
     print("ratio: steps/s ours / JSBSim's at the same step; real-time factors at own steps")
     print(f"RK4 at 0.05 s against 0.01 s: largest position difference {gap:.2e} m")
 

@@ -153,3 +153,26 @@ def test_a_fit_names_its_records_and_outputs_inside_its_folder(folders):
         result = runner.invoke(app, ["fit", str(config)])
         assert result.exit_code == 2, result.output
         assert f"{key}: " in result.output and "outside the folder" in result.output
+
+
+def test_odd_names_and_preset_names_do_not_escape(folders):
+    """A NUL byte is refused like any other bad name; a preset's name that, as a file, would
+    leave the folder (a link) is the preset, never a file in the working directory."""
+    home, other = folders
+    with pytest.raises(OutsideScopeError, match="not a usable file name"):
+        FileScope.of(home).resolve("a\0b")
+    os.symlink(other / "ship.toml", home / "spheroid")
+    assert load_vehicle("spheroid", base=home).name == "spheroid"
+
+
+def test_a_jsbsim_aerodynamics_file_includes_only_files_beside_it(tmp_path):
+    """``<aerodynamics file=...>`` in a vehicle's JSBSim file is confined like the file."""
+    from airshipsim.vehicle.jsbsim_aero_xml import parse_aerodynamics
+    from airshipsim.vehicle.jsbsim_xml import JSBSimFileError
+
+    (tmp_path / "secret.xml").write_text("<aerodynamics/>")
+    home = tmp_path / "home"
+    home.mkdir()
+    (home / "aero.xml").write_text('<aerodynamics file="../secret"/>')
+    with pytest.raises(JSBSimFileError, match="outside the folder"):
+        parse_aerodynamics(home / "aero.xml")

@@ -53,7 +53,7 @@ def skips(name):
 # What the aerodynamics read that nothing imported computes (JSBSim's gas-cell state, a
 # parachute's area), given as JSBSim holds them at its initial condition.
 GIVEN = {
-    "ZLT-NT": ("buoyant_forces/gas-cell/pressure-psf",),
+    "ZLT-NT": ("buoyant_forces/gas-cell/pressure-psf", "aero/constants/added-mass/tweak-factor"),
     "Submarine_Scout": (),
     "weather-balloon": ("buoyant_forces/gas-cell/volume-ft3", "metrics/Schute-sqft"),
 }
@@ -213,17 +213,20 @@ def test_total_inertia_about_the_cg(name):
     total = sum(m for m, _, _ in parts)
     cg = sum(m * r for m, r, _ in parts) / total
     J = sum(own + _point_inertia(m, r - cg) for m, r, own in parts)
-    keys = {(0, 0): "ixx", (1, 1): "iyy", (2, 2): "izz",
-            (0, 1): "ixy", (0, 2): "ixz", (1, 2): "iyz"}  # fmt: skip
-    for (i, j), key in keys.items():
-        jsb = fdm[f"inertia/{key}-slugs_ft2"] * SLUG * FT**2
+    # JSBSim reports the diagonal and ixz as the tensor's entries, ixy and iyz negated
+    keys = {(0, 0): ("ixx", 1), (1, 1): ("iyy", 1), (2, 2): ("izz", 1),
+            (0, 1): ("ixy", -1), (0, 2): ("ixz", 1), (1, 2): ("iyz", -1)}  # fmt: skip
+    for (i, j), (key, sign) in keys.items():
+        jsb = sign * fdm[f"inertia/{key}-slugs_ft2"] * SLUG * FT**2
         assert J[i, j] == pytest.approx(jsb, rel=INERTIA, abs=INERTIA * abs(J[0, 0])), key
 
 
 def test_products_of_inertia_keep_jsbsim_s_sign(tmp_path):
-    """An aircraft file with products of inertia (the bundled ones have none): by default
-    (``negated_crossproduct_inertia`` true) the file gives the tensor's entries, which JSBSim
-    reports as ``inertia/ixz-slugs_ft2``; with ``false`` it gives ``+∫xz dm``, negated."""
+    """An aircraft file with products of inertia (the bundled ones have none). They are the
+    structural frame's (x aft, z up): turned into FRD the xy and yz products change sign, the
+    xz one does not. By default (``negated_crossproduct_inertia`` true) they are given as
+    ``-∫xy dm``; with ``false`` as ``+∫xy dm``. JSBSim reports ``ixz`` as the tensor's entry
+    and ``ixy``, ``iyz`` negated (checked on the flown copy, each setting)."""
     folder = tmp_path / "aircraft" / "tilted"
     folder.mkdir(parents=True)
     text = (ROOT / "aircraft" / "weather-balloon" / "weather-balloon.xml").read_text()
@@ -235,14 +238,15 @@ def test_products_of_inertia_keep_jsbsim_s_sign(tmp_path):
     tables = import_tables(folder / "tilted.xml", root=tmp_path, **options("weather-balloon"))
     inertia = np.array(tables["masses"][0]["inertia"])
     assert inertia[0, 2] == pytest.approx(0.3 * SLUG_SI * FT**2, rel=1e-12)
-    assert inertia[0, 1] == pytest.approx(0.2 * SLUG_SI * FT**2, rel=1e-12)
+    assert inertia[0, 1] == pytest.approx(-0.2 * SLUG_SI * FT**2, rel=1e-12)
     fdm = flown_from(tmp_path, "tilted", frames=3)
     assert fdm["inertia/ixz-slugs_ft2"] == pytest.approx(0.3, rel=1e-12)
-    assert fdm["inertia/ixy-slugs_ft2"] == pytest.approx(0.2, rel=1e-12)
+    assert fdm["inertia/ixy-slugs_ft2"] == pytest.approx(0.2, rel=1e-12)  # = -J[0, 1]
     flipped = text.replace("<mass_balance>", '<mass_balance negated_crossproduct_inertia="false">')
     (folder / "tilted.xml").write_text(flipped)
     tables = import_tables(folder / "tilted.xml", root=tmp_path, **options("weather-balloon"))
     assert tables["masses"][0]["inertia"][0][2] == pytest.approx(-0.3 * SLUG_SI * FT**2)
+    assert tables["masses"][0]["inertia"][0][1] == pytest.approx(0.2 * SLUG_SI * FT**2)
     assert flown_from(tmp_path, "tilted", frames=3)["inertia/ixz-slugs_ft2"] == pytest.approx(-0.3)
 
 
@@ -297,17 +301,20 @@ def test_the_cli_writes_a_vehicle_file_that_check_reads(tmp_path):
     assert runner.invoke(app, args).exit_code == 2  # never overwrites
 
 
-def test_the_added_mass_is_jsbsim_s_per_unit_density():
+@pytest.mark.parametrize("name", ["ZLT-NT", "Submarine_Scout"])
+def test_the_added_mass_is_jsbsim_s_per_unit_density(name):
     """``airship_added_mass.xml`` as ``M_A``: JSBSim's added-mass force over the previous
     frame's acceleration (what it multiplies) and over its air density is ``k V`` [ft^3]
     (``0.05 k_rot V (L^2 + D^2)`` [ft^5] in pitch); the imported matrix is that times the
     sea-level density at which it is held (1e-9 relative: the same constants through JSBSim's
-    frame and through the importer)."""
-    spec = load_aircraft("ZLT-NT", **options("ZLT-NT"))
+    frame and through the importer). The Submarine_Scout's tweak factor (0.75) scales both.
+    The translational entries and the pitch command are JSBSim's; the ZLT-NT's old force
+    pairs apply that command with the opposite sign (docs/jsbsim.md), which is noted."""
+    spec = load_aircraft(name, **options(name))
     M_A = np.asarray(spec.added_mass.matrix)
     fdm = jsbsim.FGFDMExec(str(ROOT))
     fdm.set_debug_level(0)
-    fdm.load_model("ZLT-NT")
+    fdm.load_model(name)
     fdm["ic/u-fps"], fdm["ic/h-sl-ft"] = 30.0, 1000.0  # decelerating: accelerations non-zero
     fdm.run_ic()
     while fdm.get_sim_time() < 4.0:  # past the 2-s ramp of the added mass
@@ -315,8 +322,8 @@ def test_the_added_mass_is_jsbsim_s_per_unit_density():
     previous = [fdm[f"accelerations/{a}"] for a in ("udot-ft_sec2", "wdot-ft_sec2",
                                                      "qdot-rad_sec2")]  # fmt: skip
     fdm.run()
-    rho = fdm["atmosphere/rho-slugs_ft3"]
-    assert fdm["aero/added-mass/active"] == 1.0
+    rho = fdm["atmosphere/rho-slugs_ft3"]  # the force includes the active factor: the tweak
+    assert fdm["aero/added-mass/active"] == fdm["aero/constants/added-mass/tweak-factor"]
     per_density = [
         -fdm["aero/added-mass/force-bx-lbs"] / previous[0] / rho * FT**3,
         -fdm["aero/added-mass/force-bz-lbs"] / previous[1] / rho * FT**3,
@@ -326,3 +333,5 @@ def test_the_added_mass_is_jsbsim_s_per_unit_density():
     for (i, j), value in zip([(0, 0), (2, 2), (4, 4)], per_density, strict=True):
         assert M_A[i, j] == pytest.approx(sea_level * value, rel=1e-9), (i, j)
     assert M_A[1, 1] == M_A[2, 2] and M_A[5, 5] == M_A[4, 4] and M_A[3, 3] == 0.0
+    if name == "ZLT-NT":
+        assert "opposite of the system's command" in spec.source["added_mass"]

@@ -51,7 +51,10 @@ class FileScope:
         """
         if not isinstance(name, str | os.PathLike) or not str(name):
             raise OutsideScopeError(f"must be a file name, got {name!r}")
-        resolved = (self.folder / name).resolve()
+        try:
+            resolved = (self.folder / name).resolve()
+        except (ValueError, OSError) as exc:  # a NUL byte, a name too long
+            raise OutsideScopeError(f"{str(name)!r} is not a usable file name ({exc})") from None
         if any(resolved.is_relative_to(root) for root in (self.folder, *self.allowed)):
             return resolved
         allowed = "".join(f", or {a}" for a in self.allowed)

@@ -96,14 +96,16 @@ def load_vehicle(
         table and the key.
     """
     path = Path(name_or_path)
+    preset = str(name_or_path) in preset_names()
+    outside = False  # a preset's name that, as a file name, would leave the folder
     if base is not None:
-        scope = FileScope.of(base, allow)
         try:
-            path = scope.resolve(name_or_path)
+            path = FileScope.of(base, allow).resolve(name_or_path)
         except OutsideScopeError as exc:
-            if str(name_or_path) not in preset_names():
+            if not preset:
                 raise VehicleFileError(str(name_or_path), str(exc)) from None
-    if not path.is_file() and str(name_or_path) in preset_names():
+            outside = True
+    if preset and (outside or not path.is_file()):
         text = (resources.files("airshipsim") / "presets" / f"{name_or_path}.toml").read_text()
         return load_vehicle_text(text, source=f"preset '{name_or_path}'")
     if path.suffix != ".toml" and not path.exists():

@@ -37,6 +37,7 @@ from airshipsim.forces.aerodynamics.function_tree import (
     arity,
 )
 from airshipsim.forces.aerodynamics.jsbsim_aero import AXES
+from airshipsim.paths import FileScope, OutsideScopeError
 from airshipsim.vehicle.jsbsim_xml import JSBSimFileError, XMLNode, read_xml
 
 __all__ = ["AeroFunction", "AeroDefinition", "parse_function", "parse_aerodynamics"]
@@ -332,12 +333,18 @@ def _frames(axes: list[XMLNode]) -> tuple[str, str]:
 
 
 def _include(node: XMLNode) -> XMLNode:
-    """The element itself, or the file its ``file=`` attribute names (beside this file,
-    ``.xml`` appended as JSBSim does)."""
+    """The element itself, or the file its ``file=`` attribute names (``.xml`` appended as
+    JSBSim does), which must lie in this file's folder or below (``paths.FileScope``: a
+    vehicle's aerodynamics cannot read files elsewhere)."""
     name = node.attrib.get("file")
     if name is None:
         return node
-    path = node.file.parent / (name if name.endswith(".xml") else f"{name}.xml")
+    try:
+        path = FileScope.of(node.file.parent).resolve(
+            name if name.endswith(".xml") else f"{name}.xml"
+        )
+    except OutsideScopeError as exc:
+        raise node.error(str(exc)) from None
     if not path.is_file():
         raise node.error(f"the included file {path} does not exist")
     root = read_xml(path)

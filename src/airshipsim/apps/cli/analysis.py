@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 import typer
 
 from airshipsim.apps.cli.common import (
+    allow_option,
     app,
     check_output_file,
     enable_compilation_cache,
@@ -55,6 +56,7 @@ TRIM_OPTIONS = [
         ("turn_rate_deg", float, TURN_RATE),
         ("density", float, DENSITY),
         ("gravity", float, GRAVITY),
+        ("allow", list[Path], allow_option()),
     )
 ]
 
@@ -93,6 +95,7 @@ def trimmed(
     density: float | None,
     gravity: float | None,
     progress: bool,
+    allow: list[Path] | None = None,
 ) -> tuple[Model, Environment, TrimResult, float]:
     """``(model, env, TrimResult, airspeed [m/s])``, or exit with the reason (2: bad input,
     1: no trim). Without an airspeed, flight is trimmed at the vehicle's cruise airspeed."""
@@ -112,7 +115,7 @@ def trimmed(
     enable_compilation_cache()
     env = options_environment(density, gravity)
     try:
-        model = build_model(load_vehicle(vehicle))
+        model = build_model(load_vehicle(vehicle, allow=allow or ()))
     except (VehicleFileError, SpecError) as exc:
         fail(str(exc))
     if airspeed is None and kind == "hover":

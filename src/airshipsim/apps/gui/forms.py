@@ -140,7 +140,7 @@ def load_spec(text: str, source: str = "vehicle file") -> VehicleSpec:
     try:
         with tempfile.TemporaryDirectory() as nowhere:
             spec = load_vehicle_text(text, source=source, folder=nowhere)
-        named = [a for a in spec.aerodynamics if getattr(a, "model", None) == "table"]
+        named = [a for a in spec.aerodynamics if getattr(a, "model", None) in ("table", "jsbsim")]
         if named:
             raise FormError(
                 f"{source}: [aerodynamics] parameters.file: a vehicle in the GUI cannot name "

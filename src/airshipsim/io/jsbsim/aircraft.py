@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from airshipsim.io.jsbsim.parts import (
+    ADDED_MASS_CONSTANTS,
     added_mass_matrix,
     gas_cell_tables,
     mass_tables,
@@ -106,6 +107,7 @@ class _Refusals:
         self.refused: list[tuple[XMLNode, str]] = []
         self.run_time: list[str] = []  # mass properties that a left-out system sets in flight
         self.needed: list[tuple[XMLNode, str]] = []  # properties nothing imported computes
+        self.notes: dict[str, str] = {}  # for the vehicle file's [source]
 
     def __call__(self, node: XMLNode, what: str) -> None:
         if node.tag in self.skip or what in self.skip:
@@ -132,7 +134,8 @@ class _Refusals:
             first = first or self.needed[0][0]
             names = [name for _, name in self.needed]
             parts.append(
-                f"the aerodynamics read {', '.join(names)}, which nothing imported computes; "
+                f"{', '.join(names)} are read (by the aerodynamics or the added mass) but "
+                "nothing imported computes them; "
                 f"give their values in JSBSim's units: given={{{names[0]!r}: ...}} "
                 f"(CLI: {' '.join('--given ' + n + '=VALUE' for n in names)})"
             )
@@ -205,8 +208,7 @@ def import_tables(
             thrusters, tanks = thrusters_and_tanks(child, reader.include)
             tables["thrusters"], tables["tanks"] = thrusters, tanks
         elif child.tag == "buoyant_forces":
-            for heat in (n for n in child.walk() if n.tag == "heat"):
-                refuse(heat, "heat")
+            _unmapped_cell_parts(child, refuse)
             tables.update(gas_cell_tables(child))
         elif child.tag == "system":
             name, body, values = _system(child, reader, refuse)
@@ -227,8 +229,15 @@ def import_tables(
         aerorp = found.locations.get("AERORP")
         if aerorp is None:
             raise tree.error("the added mass acts at the AERORP, which <metrics> lacks")
-        tables["added_mass"] = {"method": "explicit", "point": list(aerorp),
-                                "matrix": added_mass_matrix(constants, added_mass)}  # fmt: skip
+        standard = base is not None and added_mass.file.parent == base / "systems"
+        if not standard:
+            refuse(added_mass, f"system:{_ADDED_MASS_SYSTEM} ({added_mass.file}, not JSBSim's own)")
+        read = {**constants, **{k: given.pop(k) for k in ADDED_MASS_CONSTANTS if k in given}}
+        missing = [k for k in ADDED_MASS_CONSTANTS if k not in read]
+        refuse.needed.extend((added_mass, k) for k in missing)
+        if not missing:
+            tables["added_mass"] = {"method": "explicit", "point": list(aerorp),
+                                    "matrix": added_mass_matrix(read, added_mass)}  # fmt: skip
     if aerodynamics is not None and "aerodynamics" not in refuse.skip:
         tables["aerodynamics"] = [
             _aerodynamics(aerodynamics, reader, found, constants, given, refuse)
@@ -239,8 +248,34 @@ def import_tables(
         raise tree.error(f"given values of properties nothing reads: {sorted(given)}")
     refuse.check()
     tables["body"] = {"origin": "cg"}
-    tables["source"] = _notes(path, found, refuse.skipped, refuse.run_time)
+    tables["source"] = {**_notes(path, found, refuse.skipped, refuse.run_time), **refuse.notes}
     return tables
+
+
+_CELL_PARTS = {"location", "x_radius", "y_radius", "z_radius", "max_overpressure", "ballonet",
+               "documentation", "description", "limitation"}  # fmt: skip
+_BALLONET_PARTS = {"location", "x_radius", "y_radius", "z_radius", "fullness", "documentation",
+                   "description"}  # fmt: skip
+
+
+def _unmapped_cell_parts(node: XMLNode, refuse: _Refusals) -> None:
+    """What ``gas_cell_tables`` does not map: the heat functions, the cell's fullness (the
+    simulator's envelope is full: a slack cell needs issue [L]), valves, blowers, widths."""
+    for cell in node.find_all("gas_cell"):
+        _unmapped(cell, _CELL_PARTS, "gas_cell", refuse)
+        for bag in cell.find_all("ballonet"):
+            _unmapped(bag, _BALLONET_PARTS, "ballonet", refuse)
+    for part in node.children:
+        if part.tag not in ("gas_cell", "property", "documentation", "description", "limitation"):
+            refuse(part, f"buoyant_forces:{part.tag}")
+
+
+def _unmapped(node: XMLNode, mapped: set[str], label: str, refuse: _Refusals) -> None:
+    for part in node.children:
+        if part.tag == "heat":
+            refuse(part, "heat")
+        elif part.tag not in mapped:
+            refuse(part, f"{label}:{part.tag}")
 
 
 def control_input(name: str) -> str:
@@ -301,10 +336,18 @@ def _names_added_mass(tree: XMLNode) -> bool:
 
 def _external(node: XMLNode, has_added_mass: bool, refuse: _Refusals) -> None:
     """External forces: those of the added-mass system are its output (imported as ``M_A``);
-    any other is refused unless skipped."""
+    any other is refused unless skipped. The old form of its pitch and yaw moments, force
+    pairs 1 ft above and below (beside) the AERORP, turns the system's moment the wrong way
+    in JSBSim (docs/jsbsim.md): that is noted, and ``M_A`` keeps Munk's sign."""
     for force in node.children:
         name = force.attrib.get("name", "").split("[")[0]
         if force.tag in ("force", "moment") and has_added_mass and name in _ADDED_MASS_FORCES:
+            if force.tag == "force" and name in ("added-mass-pitch", "added-mass-yaw"):
+                refuse.notes["added_mass"] = (
+                    "the aircraft applies the pitch and yaw added mass through force pairs "
+                    "(the old form); in JSBSim their moment is the opposite of the system's "
+                    "command (docs/jsbsim.md); M_A has Munk's sign, the command's"
+                )
             continue
         if force.tag in ("force", "moment"):
             refuse(force, f"external_reactions:{name}")

@@ -24,6 +24,7 @@ __all__ = [
     "thrusters_and_tanks",
     "gas_cell_tables",
     "added_mass_matrix",
+    "ADDED_MASS_CONSTANTS",
     "static_thrust",
     "SEA_LEVEL_DENSITY",
 ]
@@ -66,10 +67,10 @@ def metrics(node: XMLNode) -> Metrics:
 
 
 def _inertia(node: XMLNode) -> tuple[tuple[float, ...], ...]:
-    """``<ixx>`` ... ``<iyz>`` [slug ft^2] as the FRD tensor about the CG. JSBSim's
-    ``negated_crossproduct_inertia`` attribute of ``<mass_balance>`` (default ``true``) says
-    the products are given negated, ``-∫xy dm``: the tensor's own entries; with ``false`` they
-    are ``+∫xy dm`` and enter the tensor negated (FGMassBalance::Load)."""
+    """``<ixx>`` ... ``<iyz>`` [slug ft^2] as the FRD tensor about the CG. The products are
+    those of the structural frame; JSBSim's ``negated_crossproduct_inertia`` attribute of
+    ``<mass_balance>`` (default ``true``) says they are given negated, ``-∫xy dm``; with
+    ``false`` they are ``+∫xy dm`` (FGMassBalance::Load)."""
     value = {}
     for key in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz"):
         child = node.find(key)
@@ -77,8 +78,10 @@ def _inertia(node: XMLNode) -> tuple[tuple[float, ...], ...]:
     flag = node.attrib.get("negated_crossproduct_inertia", "true").strip().lower()
     if flag not in ("true", "false"):
         raise node.error(f"negated_crossproduct_inertia must be true or false, got {flag!r}")
-    sign = 1.0 if flag == "true" else -1.0
-    xy, xz, yz = (sign * value[k] for k in ("ixy", "ixz", "iyz"))
+    s = 1.0 if flag == "true" else -1.0
+    # the products are the structural frame's: turning it into FRD (x and z reversed) flips
+    # the xy and yz products, not xz (FGMassBalance::Load: bixx, -bixy, bixz, ..., -biyz)
+    xy, xz, yz = -s * value["ixy"], s * value["ixz"], -s * value["iyz"]
     return ((value["ixx"], xy, xz), (xy, value["iyy"], yz), (xz, yz, value["izz"]))
 
 
@@ -102,8 +105,9 @@ def mass_tables(node: XMLNode) -> list[dict]:
             raise child.error("not imported (a <mass_balance> element this importer lacks)")
     points = node.find_all("pointmass")
     for k, point in enumerate(points):
-        if point.find("form") is not None:
-            raise point.require("form").error("point-mass shapes are not imported")
+        for child in point.children:
+            if child.tag not in ("weight", "location", "documentation", "description"):
+                raise child.error("not imported (a point mass's shape or own inertia)")
         mass = number(point.require("weight"), "mass", "LBS")
         if mass > 0.0:  # a weightless point mass (one a system fills in flight) is no mass
             rows.append(
@@ -125,11 +129,12 @@ def pointmass_name(points: tuple[XMLNode, ...], index: int) -> str:
 
 
 def _direction(orient: XMLNode | None) -> tuple[float, float, float]:
-    """Thrust direction in body axes for an ``<orient>`` (roll, pitch, yaw; default deg):
-    the body x axis turned by yaw then pitch (FGThruster / FGForce ``SetAnglesToBody``)."""
+    """Thrust direction in body axes for an ``<orient>`` (roll, pitch, yaw; radians unless a
+    unit is given, as JSBSim reads it): the body x axis turned by yaw then pitch (FGThruster /
+    FGForce ``SetAnglesToBody``)."""
     if orient is None:
         return (1.0, 0.0, 0.0)
-    _, pitch, yaw = triplet(orient, "angle", "DEG", ("roll", "pitch", "yaw"))
+    _, pitch, yaw = triplet(orient, "angle", "RAD", ("roll", "pitch", "yaw"))
     return (
         math.cos(pitch) * math.cos(yaw),
         math.cos(pitch) * math.sin(yaw),
@@ -168,6 +173,9 @@ def thrusters_and_tanks(
     thrusters, tanks = [], []
     for k, engine in enumerate(node.find_all("engine")):
         thruster = engine.require("thruster")
+        for child in thruster.children:
+            if child.tag not in ("location", "orient", "documentation"):
+                raise child.error("not imported (a thruster's <location> and <orient> are)")
         engine_file = include(engine.attrib.get("file", ""), "engine", engine)
         prop_file = include(thruster.attrib.get("file", ""), "engine", thruster)
         diameter_node = next((n for n in prop_file.walk() if n.tag == "diameter"), None)
@@ -246,33 +254,40 @@ def _radius(cell: XMLNode, axis: str) -> float:
     return number(radius, "length", "FT")
 
 
+ADDED_MASS_CONSTANTS = tuple(
+    f"aero/constants/{key}"
+    for key in ("volume-ft3", "length-diameter-ft2", "added-mass/k-axial",
+                "added-mass/k-rotational", "added-mass/tweak-factor")
+)  # fmt: skip
+"""The properties ``airship_added_mass.xml`` reads besides the transverse factor."""
+
+
 def added_mass_matrix(constants: Mapping[str, float], where: XMLNode) -> list[list[float]]:
     """``airship_added_mass.xml`` as ``M_A`` about the ``AERORP`` [kg, kg m^2]: forces
     ``-k rho V a`` along each body axis and moments ``-0.05 k_rot rho V (L^2 + D^2) q_dot``
-    about y and z (Munk 1924 via Atkinson & Urso 2006, as that file codes them), at sea-level
-    density. JSBSim applies them with the previous step's accelerations after a 2-s ramp; the
-    simulator solves them with the rigid body (docs/jsbsim.md)."""
-    needed = ("volume-ft3", "length-diameter-ft2", "added-mass/k-axial", "added-mass/k-rotational")
+    about y and z (Munk 1924 via Atkinson & Urso 2006, as that file codes them), times the
+    ``tweak-factor``, at sea-level density. JSBSim applies them with the previous step's
+    accelerations after a 2-s ramp; the simulator solves them with the rigid body
+    (docs/jsbsim.md)."""
     values = {}
-    for key in needed:
-        name = f"aero/constants/{key}"
+    for name in ADDED_MASS_CONSTANTS:
         if name not in constants:
-            raise where.error(f"airship_added_mass needs the property {name}")
-        values[key] = constants[name]
-    transverse = constants.get(
-        "aero/constants/added-mass/k-transverse",
-        constants.get("aero/constants/added-mass/k-traverse"),
-    )
-    if transverse is None:
-        raise where.error("airship_added_mass needs aero/constants/added-mass/k-transverse")
+            raise where.error(
+                f"airship_added_mass reads {name}, which no constant gives (a channel may "
+                "compute it): give its value"
+            )
+        values[name.removeprefix("aero/constants/")] = constants[name]
+    transverse = constants.get("aero/constants/added-mass/k-transverse", 0.0)
+    if transverse == 0.0:  # the system's switch: the old misspelling when this one is 0
+        transverse = constants.get("aero/constants/added-mass/k-traverse", 0.0)
     ft3, ft2 = 0.3048**3, 0.3048**2
-    rho_volume = SEA_LEVEL_DENSITY * values["volume-ft3"] * ft3
+    # the "active" factor after the system's 2-s ramp is the tweak factor
+    rho_volume = SEA_LEVEL_DENSITY * values["volume-ft3"] * ft3 * values["added-mass/tweak-factor"]
     rotational = (
         0.05
         * abs(values["added-mass/k-rotational"])
         * rho_volume
-        * values["length-diameter-ft2"]
-        * ft2
+        * (values["length-diameter-ft2"] * ft2)
     )
     diagonal = [
         abs(values["added-mass/k-axial"]) * rho_volume,
