@@ -152,7 +152,7 @@ def _point_inertia(mass, r):
 GAS_INERTIA_OPEN = pytest.mark.xfail(
     strict=True,
     reason="open: the inertia of the two airships with ballonets differs from JSBSim's by "
-    "2e-5 (ZLT-NT) and 7e-4 (Submarine_Scout) relative, on the diagonal, in the gas terms; "
+    "2.2e-5 (ZLT-NT) and 6.1e-5 (Submarine_Scout) relative at most, on the diagonal; "
     "their mass and CG agree to 2e-9 (docs/jsbsim.md)",
 )
 
@@ -202,11 +202,16 @@ def test_total_mass_and_cg(name):
 
 
 @pytest.mark.parametrize(
-    "name",
-    [pytest.param("ZLT-NT", marks=GAS_INERTIA_OPEN),
-     pytest.param("Submarine_Scout", marks=GAS_INERTIA_OPEN), "weather-balloon"],
+    ("name", "entries"),
+    [(name, "products") for name in AIRCRAFT]
+    + [pytest.param("ZLT-NT", "diagonal", marks=GAS_INERTIA_OPEN),
+       pytest.param("Submarine_Scout", "diagonal", marks=GAS_INERTIA_OPEN),
+       ("weather-balloon", "diagonal")],
 )  # fmt: skip
-def test_total_inertia_about_the_cg(name):
+def test_total_inertia_about_the_cg(name, entries):
+    """The tensor about the CG: its products (ZLT-NT's ixz is -2.1e5 kg m^2, the point masses'
+    parallel-axis terms) for all three, its diagonal for the balloon; the diagonal of the two
+    airships with ballonets is the open finding."""
     tables = import_tables(name, **options(name))
     fdm = flown(name)
     parts = _parts(name, tables, fdm)
@@ -214,11 +219,15 @@ def test_total_inertia_about_the_cg(name):
     cg = sum(m * r for m, r, _ in parts) / total
     J = sum(own + _point_inertia(m, r - cg) for m, r, own in parts)
     # JSBSim reports the diagonal and ixz as the tensor's entries, ixy and iyz negated
-    keys = {(0, 0): ("ixx", 1), (1, 1): ("iyy", 1), (2, 2): ("izz", 1),
-            (0, 1): ("ixy", -1), (0, 2): ("ixz", 1), (1, 2): ("iyz", -1)}  # fmt: skip
+    keys = {
+        "diagonal": {(0, 0): ("ixx", 1), (1, 1): ("iyy", 1), (2, 2): ("izz", 1)},
+        "products": {(0, 1): ("ixy", -1), (0, 2): ("ixz", 1), (1, 2): ("iyz", -1)},
+    }[entries]
     for (i, j), (key, sign) in keys.items():
         jsb = sign * fdm[f"inertia/{key}-slugs_ft2"] * SLUG * FT**2
         assert J[i, j] == pytest.approx(jsb, rel=INERTIA, abs=INERTIA * abs(J[0, 0])), key
+    if entries == "products" and name == "ZLT-NT":  # a non-trivial product is compared
+        assert abs(J[0, 2]) > 1e5
 
 
 def test_products_of_inertia_keep_jsbsim_s_sign(tmp_path):
@@ -232,7 +241,8 @@ def test_products_of_inertia_keep_jsbsim_s_sign(tmp_path):
     text = (ROOT / "aircraft" / "weather-balloon" / "weather-balloon.xml").read_text()
     text = text.replace('<izz unit="SLUG*FT2">     1.0 </izz>',
                         '<izz unit="SLUG*FT2">     1.0 </izz>\n   <ixz unit="SLUG*FT2"> 0.3 </ixz>'
-                        '\n   <ixy unit="SLUG*FT2"> 0.2 </ixy>')  # fmt: skip
+                        '\n   <ixy unit="SLUG*FT2"> 0.2 </ixy>'
+                        '\n   <iyz unit="SLUG*FT2"> 0.1 </iyz>')  # fmt: skip
     (folder / "tilted.xml").write_text(text)
     shutil.copytree(ROOT / "aircraft" / "weather-balloon", folder / "src", dirs_exist_ok=True)
     tables = import_tables(folder / "tilted.xml", root=tmp_path, **options("weather-balloon"))
@@ -242,6 +252,18 @@ def test_products_of_inertia_keep_jsbsim_s_sign(tmp_path):
     fdm = flown_from(tmp_path, "tilted", frames=3)
     assert fdm["inertia/ixz-slugs_ft2"] == pytest.approx(0.3, rel=1e-12)
     assert fdm["inertia/ixy-slugs_ft2"] == pytest.approx(0.2, rel=1e-12)  # = -J[0, 1]
+    # which tensor JSBSim flies, from its own dynamics: spun up, its angular accelerations are
+    # those of J w_dot = M - w x J w with J[0, 1] = -ixy, J[0, 2] = +ixz, J[1, 2] = -iyz as
+    # reported (residual 1.4e-5 rad/s^2 measured; the other sign choices miss by 2e-2)
+    fdm["ic/p-rad_sec"], fdm["ic/q-rad_sec"], fdm["ic/r-rad_sec"] = 0.5, 0.3, -0.2
+    fdm.run_ic()
+    w = np.array([fdm[f"velocities/{a}-rad_sec"] for a in "pqr"])
+    w_dot = np.array([fdm[f"accelerations/{a}dot-rad_sec2"] for a in "pqr"])
+    M = np.array([fdm[f"moments/{a}-total-lbsft"] for a in "lmn"])
+    i = {k: fdm[f"inertia/{k}-slugs_ft2"] for k in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz")}
+    J = np.array([[i["ixx"], -i["ixy"], i["ixz"]], [-i["ixy"], i["iyy"], -i["iyz"]],
+                  [i["ixz"], -i["iyz"], i["izz"]]])  # fmt: skip
+    np.testing.assert_allclose(np.linalg.solve(J, M - np.cross(w, J @ w)), w_dot, atol=1e-4)
     flipped = text.replace("<mass_balance>", '<mass_balance negated_crossproduct_inertia="false">')
     (folder / "tilted.xml").write_text(flipped)
     tables = import_tables(folder / "tilted.xml", root=tmp_path, **options("weather-balloon"))

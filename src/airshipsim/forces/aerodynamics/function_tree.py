@@ -34,6 +34,7 @@ piecewise derivative (zero where constant).
 
 from __future__ import annotations
 
+import abc
 import math
 from collections.abc import Callable, Iterator, Mapping
 
@@ -60,8 +61,9 @@ _TRUE_TOLERANCE = 1e-9  # JSBSim's GetBinary: |x| < 1e-9 is false (FGFunction.cp
 class Node(eqx.Module):
     """One element of a JSBSim function: ``node(properties)`` is its value."""
 
+    @abc.abstractmethod
     def __call__(self, properties: Mapping[str, jax.Array]) -> jax.Array:
-        raise NotImplementedError
+        """The node's value for the property values ``properties`` (each subclass)."""
 
     def children(self) -> tuple[Node, ...]:
         """The nodes this one reads (none for a leaf)."""
