@@ -16,7 +16,7 @@ scripts run at 1/480 s and its added mass needs a small step (it lags one frame)
 at 0.05 s, where RK4 agrees with 0.01 s (printed: the largest position difference).
 
 The two vehicles are not the same model (docs/jsbsim.md, "Not imported yet": JSBSim's engines,
-flight-control system and gas thermodynamics are not imported), so this compares the cost of
+ground reactions and gas thermodynamics are not imported), so this compares the cost of
 a step of comparable content, not trajectories.
 
 How to run::
@@ -41,21 +41,21 @@ from jsbsim_ref import _build_fdm, _quiet  # noqa: E402  (beside this file)
 import airshipsim as asim  # noqa: E402
 from airshipsim.io.jsbsim import JSBSimFileError, import_tables, load_aircraft  # noqa: E402
 
-GIVEN = "buoyant_forces/gas-cell/pressure-psf"
+GIVEN = ("buoyant_forces/gas-cell/pressure-psf", "aero/constants/added-mass/tweak-factor")
 THRUST = 2000.0  # [N] on each side engine
 
 
 def imported_model():
-    """ZLT-NT imported with what the importer cannot map left out, the gas-cell pressure
-    given as JSBSim holds it after its weigh-off."""
+    """ZLT-NT imported with what the importer cannot map left out, the gas-cell pressure and
+    the added mass's tweak factor given as JSBSim holds them after its weigh-off."""
     try:
         import_tables("ZLT-NT")
     except JSBSimFileError as exc:
         skip = eval(str(exc).split("pass skip=")[1].split(" (CLI")[0])
     with _quiet():
         fdm = _build_fdm(1 / 120)
-        pressure = fdm[GIVEN]
-    spec = load_aircraft("ZLT-NT", skip=skip, given={GIVEN: pressure})
+        given = {name: fdm[name] for name in GIVEN}
+    spec = load_aircraft("ZLT-NT", skip=skip, given=given)
     return asim.build_model(spec)
 
 

@@ -30,12 +30,13 @@ def input_limits(model: Model) -> dict[str, tuple[float, float]]:
     vectoring angles [rad], rotor speeds ``[0, max_speed]`` [rad/s], control surfaces
     ``+-max_deflection`` [rad] (mixed elevator, rudder and aileron commands each within the
     surface limit), blowers, valves and payload releases ``[0, 1]``; every other input is
-    unbounded.
+    unbounded. With a flight control, the limits are those of the positions passed through
+    as inputs; its commands are unbounded (its components clip them).
     """
     from airshipsim.forces.aerodynamics.hull_fin import SurfaceAero
     from airshipsim.forces.propulsion import Rotor, Thruster
 
-    names = model.input_names
+    names = model.position_names
     limits = {name: (-math.inf, math.inf) for name in names}
     for f in model.forces:
         if isinstance(f, Thruster):
@@ -52,4 +53,4 @@ def input_limits(model: Model) -> dict[str, tuple[float, float]]:
     for name in names:
         if name.startswith(("blower_", "valve_", "release_")):
             limits[name] = (0.0, 1.0)
-    return limits
+    return {name: limits.get(name, (-math.inf, math.inf)) for name in model.input_names}

@@ -186,7 +186,7 @@ class _Problem(eqx.Module):
             omega = R_nb[2, :] * rate  # R_nb^T [0, 0, rate]
         if model.actuators is not None:
             index = model.actuators.input_index  # a first-order lag rests at its command
-            extra = extra.at[: len(index)].set(u[jnp.asarray(index)])
+            extra = extra.at[: len(index)].set(model.positions(u)[jnp.asarray(index)])
         x = jnp.concatenate([p_n, q_nb, v_b, omega, extra])
         return x, u
 

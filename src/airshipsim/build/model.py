@@ -13,6 +13,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from airshipsim.build.aerodynamics import aerodynamic_modules
+from airshipsim.build.flight_control import flight_control_parts
 from airshipsim.build.propulsion import propulsion_modules
 from airshipsim.build.variable_mass import variable_mass_module
 from airshipsim.core.model import Lags, Model, ModelOptions, rigid_body_mass_matrix
@@ -44,21 +45,40 @@ def _check_distinct_force_names(names: list[str]) -> None:
         seen.add(name)
 
 
-def _actuator_lags(spec, input_names):
+def _lag_table(spec, fcs):
+    """``{position: (tau, rate)}`` of ``[actuators]`` and of the flight control's actuators."""
     table = spec.actuators
-    if table is None:
+    lags = {}
+    if table is not None:
+        lags = {
+            n: (tau, table.rate_limits.get(n, np.inf)) for n, tau in table.time_constants.items()
+        }
+    if fcs is not None:
+        for name, lag in fcs.lags().items():
+            if name in lags:
+                raise SpecError(
+                    "actuators",
+                    f"time_constants.{name}",
+                    "the flight control's actuator already lags this position",
+                )
+            lags[name] = lag
+    return lags
+
+
+def _actuator_lags(lag_table, input_names):
+    if not lag_table:
         return None, ()
-    for name in table.time_constants:
+    for name in lag_table:
         if name not in input_names:
             raise SpecError(
                 "actuators",
                 f"time_constants.{name}",
                 f"no such input; the inputs are {list(input_names)}",
             )
-    names = [n for n in input_names if n in table.time_constants]
+    names = [n for n in input_names if n in lag_table]
     lags = Lags(
-        tau=jnp.asarray([table.time_constants[n] for n in names]),
-        rate=jnp.asarray([table.rate_limits.get(n, np.inf) for n in names]),
+        tau=jnp.asarray([lag_table[n][0] for n in names]),
+        rate=jnp.asarray([lag_table[n][1] for n in names]),
         input_index=tuple(input_names.index(n) for n in names),
     )
     return lags, (("actuators", len(names), tuple(f"actuator_{n}" for n in names)),)
@@ -114,7 +134,9 @@ def build_model(
     forces = forces + thrusters
     vehicle_inputs = tuple(vehicle_inputs) + thrust_inputs
     n_rigid = RIGID_BODY_LAYOUT.size
-    n_lagged = len(spec.actuators.time_constants) if spec.actuators is not None else 0
+    fcs = flight_control_parts(spec)
+    lag_table = _lag_table(spec, fcs)
+    n_lagged = len(lag_table)
     variable_mass, mass_inputs, mass_states, mass_x0 = variable_mass_module(
         spec, origin, r_b, forces, len(vehicle_inputs), n_rigid + n_lagged
     )
@@ -127,7 +149,10 @@ def build_model(
     except np.linalg.LinAlgError:
         raise SpecError("added_mass", "matrix", "M_RB + M_A is not positive definite") from None
     all_inputs = tuple(vehicle_inputs) + tuple(input_names)
-    lags, lag_blocks = _actuator_lags(spec, all_inputs)
+    lags, lag_blocks = _actuator_lags(lag_table, all_inputs)
+    flight_control = None
+    if fcs is not None:
+        flight_control, all_inputs = fcs.module(all_inputs)
     mass_blocks = (("mass", len(mass_states), mass_states),) if mass_states else ()
     layout = StateLayout((*RIGID_BODY_LAYOUT.blocks, *lag_blocks, *mass_blocks))
     initial_extra = np.concatenate([np.zeros(n_lagged), np.asarray(mass_x0, dtype=float)])
@@ -147,6 +172,7 @@ def build_model(
         input_names=all_inputs,
         layout=layout,
         actuators=lags,
+        flight_control=flight_control,
         variable_mass=variable_mass,
         initial_extra=jnp.asarray(initial_extra),
     )

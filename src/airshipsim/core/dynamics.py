@@ -130,6 +130,7 @@ def flight_state(
         Acceleration of the air, body axes [m/s^2].
     """
     lay = model.layout
+    u = model.positions(u)
     if model.actuators is not None:
         u = model.actuators.effective_inputs(u, x[lay.slice("actuators")])
     if model.variable_mass is not None:
@@ -343,7 +344,7 @@ def derivatives(
     R_nb = quat_to_dcm(q_nb)
     parts = [matvec(R_nb, nu[:3]), quat_rate(q_nb, nu[3:]), nu_dot]
     if model.actuators is not None:
-        parts.append(model.actuators.rates(u, x[lay.slice("actuators")]))
+        parts.append(model.actuators.rates(model.positions(u), x[lay.slice("actuators")]))
     if ms is not None:
         parts.append(ms.x_dot)
     return jnp.concatenate(parts)

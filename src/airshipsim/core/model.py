@@ -17,6 +17,7 @@ import equinox as eqx
 import jax
 import jax.numpy as jnp
 
+from airshipsim.core.flight_control import FlightControl
 from airshipsim.core.variable_mass import VariableMass
 from airshipsim.frames import array_module, transport_mass_matrix
 from airshipsim.state import RIGID_BODY_LAYOUT, StateLayout
@@ -145,7 +146,10 @@ class Model(eqx.Module):
     input_names : tuple of str
         Names of the input vector components.
     actuators : Lags or None
-        First-order lags of some inputs, whose positions are extra states.
+        First-order lags of some positions, which are then extra states.
+    flight_control : FlightControl or None
+        Commands (the inputs) to positions (what the force models read); ``None``: the
+        inputs are the positions.
     variable_mass : VariableMass or None
         Tanks, payloads, ballonets and moving masses; ``mass``, ``r_g``, ``inertia_g`` and
         ``M_RB`` are then those at the initial values of the ``mass`` state block.
@@ -169,6 +173,7 @@ class Model(eqx.Module):
     layout: StateLayout = eqx.field(static=True, default=RIGID_BODY_LAYOUT)
     input_names: tuple = eqx.field(static=True, default=())
     actuators: Lags | None = None
+    flight_control: FlightControl | None = None
     variable_mass: VariableMass | None = None
     initial_extra: jax.Array = eqx.field(default_factory=lambda: jnp.zeros(0))
 
@@ -186,6 +191,19 @@ class Model(eqx.Module):
     def n_inputs(self) -> int:
         """Length of the input vector."""
         return len(self.input_names)
+
+    @property
+    def position_names(self) -> tuple[str, ...]:
+        """Names of what the force models read: the flight control's positions, else the
+        inputs."""
+        if self.flight_control is None:
+            return self.input_names
+        return self.flight_control.position_names
+
+    def positions(self, u: Float[Array, " n_u"]) -> Float[Array, " n_pos"]:
+        """The positions commanded by the inputs ``u`` (``u`` itself without a flight
+        control), before the actuator lags."""
+        return u if self.flight_control is None else self.flight_control(u)
 
     def with_options(self, **changes: Any) -> Model:
         """A copy with changed ``ModelOptions`` fields, e.g. ``model.with_options(planar=True)``."""

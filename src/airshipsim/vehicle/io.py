@@ -23,6 +23,7 @@ from airshipsim.vehicle.spec import (
     ControlSurfaces,
     Envelope,
     Fins,
+    FlightControlSpec,
     Gas,
     Gondola,
     MassElement,
@@ -54,6 +55,7 @@ _TABLES = {
     "ballast": Ballast,
     "control_surfaces": ControlSurfaces,
     "actuators": Actuators,
+    "flight_control": FlightControlSpec,
     "mass_properties": MassProperties,
     "added_mass": AddedMass,
     "pressure": PressureSystem,
@@ -196,6 +198,19 @@ def _build(cls: type, table: str, data: object) -> Any:
     return cls(**data)
 
 
+def _confined_channels(channels: object, scope: FileScope) -> object:
+    """``[flight_control] channels`` with each file resolved within the scope."""
+    if not isinstance(channels, list):
+        return channels
+    out = []
+    for k, entry in enumerate(channels):
+        if isinstance(entry, dict) and isinstance(entry.get("file"), str):
+            key = f"channels.#{k + 1}.file"
+            entry = {**entry, "file": str(_confined("flight_control", key, entry["file"], scope))}
+        out.append(entry)
+    return out
+
+
 def _spec_from_dict(data: dict, scope: FileScope) -> VehicleSpec:
     allowed = set(VehicleSpec.field_names())
     unknown = sorted(set(data) - allowed)
@@ -211,7 +226,10 @@ def _spec_from_dict(data: dict, scope: FileScope) -> VehicleSpec:
     kwargs: dict[str, Any] = {"name": data["name"], "source": source}
     for key, cls in _TABLES.items():
         if key in data:
-            kwargs[key] = _build(cls, key, data[key])
+            table = data[key]
+            if key == "flight_control" and isinstance(table, dict):
+                table = {**table, "channels": _confined_channels(table.get("channels"), scope)}
+            kwargs[key] = _build(cls, key, table)
     for key, cls in _ARRAYS.items():
         entries = data.get(key, [])
         if not isinstance(entries, list):

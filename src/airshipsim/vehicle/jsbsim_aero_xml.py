@@ -40,9 +40,18 @@ from airshipsim.forces.aerodynamics.jsbsim_aero import AXES
 from airshipsim.paths import FileScope, OutsideScopeError
 from airshipsim.vehicle.jsbsim_xml import JSBSimFileError, XMLNode, read_xml
 
-__all__ = ["AeroFunction", "AeroDefinition", "parse_function", "parse_aerodynamics"]
+__all__ = [
+    "AeroFunction",
+    "AeroDefinition",
+    "NOTES",
+    "parse_function",
+    "parse_aerodynamics",
+    "parse_number",
+    "parse_table",
+]
 
-_NOTES = frozenset({"description", "documentation", "limitation", "note"})
+#: Elements that only document (skipped wherever they appear).
+NOTES = frozenset({"description", "documentation", "limitation", "note"})
 _FRAMES = {"": "body", "BODY": "body", "STABILITY": "stability", "WIND": "wind"}
 
 
@@ -121,7 +130,8 @@ def _reads(element: XMLNode) -> list[XMLNode]:
     return [e for e in element.walk() if e.tag in ("property", "p", "independentVar")]
 
 
-def _number(node: XMLNode, text: str, what: str) -> float:
+def parse_number(node: XMLNode, text: str, what: str) -> float:
+    """``text`` (read from ``node``) as a finite number; ``what`` names it in the error."""
     try:
         value = float(text)
     except ValueError:
@@ -148,13 +158,13 @@ def _parse(node: XMLNode) -> Node:
     if tag in ("property", "p"):
         return Property(_property_name(node))
     if tag in ("value", "v"):
-        return Value(_number(node, node.text, "a <value>"))
+        return Value(parse_number(node, node.text, "a <value>"))
     if tag == "pi":
         return Value(math.pi)
     if tag in ("table", "t"):
-        return _table(node)
+        return parse_table(node)
     if tag in OPERATIONS:
-        args = tuple(_parse(c) for c in node.children if c.tag not in _NOTES)
+        args = tuple(_parse(c) for c in node.children if c.tag not in NOTES)
         least, most, _ = OPERATIONS[tag]
         if len(args) < least or (most is not None and len(args) > most):
             raise node.error(f"takes {arity(least, most)} arguments, got {len(args)}")
@@ -167,7 +177,7 @@ def parse_function(node: XMLNode) -> Node:
     """The function tree of a ``<function>`` element (its one operation or value)."""
     if node.tag != "function":
         raise node.error("expected a <function> element")
-    body = [c for c in node.children if c.tag not in _NOTES]
+    body = [c for c in node.children if c.tag not in NOTES]
     if len(body) != 1:
         raise node.error(f"a function holds exactly one element, got {len(body)}")
     return _parse(body[0])
@@ -207,7 +217,7 @@ def _grid_2d(node: XMLNode) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     if len(lines) < 3:
         raise node.error("a 2-D table needs a line of column breakpoints and two rows or more")
     line0, header = lines[0]
-    columns = [_number(node, w, f"line {line0}") for w in header]
+    columns = [parse_number(node, w, f"line {line0}") for w in header]
     if len(columns) < 2:
         raise JSBSimFileError(node.file, line0, node.tag, "a 2-D table needs two columns or more")
     _increasing(node, line0, columns, "column")
@@ -220,14 +230,15 @@ def _grid_2d(node: XMLNode) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
                 node.tag,
                 f"a row holds its breakpoint and {len(columns)} values, got {len(words)} numbers",
             )
-        numbers = [_number(node, w, f"line {line}") for w in words]
+        numbers = [parse_number(node, w, f"line {line}") for w in words]
         rows.append(numbers[0])
         data.append(numbers[1:])
         _increasing(node, line, rows[-2:], "row")
     return np.array(rows), np.array(columns), np.array(data)
 
 
-def _table(node: XMLNode) -> Node:
+def parse_table(node: XMLNode) -> Node:
+    """A ``<table>`` (1, 2 or 3 dimensions, FGTable's layout) as a ``Table`` or ``Table3``."""
     for attribute in node.attrib:
         if attribute != "name":
             raise node.error(f"attribute {attribute!r} of a table is not supported")
@@ -240,7 +251,7 @@ def _table(node: XMLNode) -> Node:
             raise var.error(f"a second {lookup} lookup")
         keys[lookup] = _property_name(var)
     for child in node.children:
-        if child.tag not in ("independentVar", "tableData", *_NOTES):
+        if child.tag not in ("independentVar", "tableData", *NOTES):
             raise child.error("unsupported element in a <table>")
     blocks = node.find_all("tableData")
     need = {1: ("row",), 2: ("row", "column"), 3: ("row", "column", "table")}.get(len(keys))
@@ -262,8 +273,8 @@ def _table(node: XMLNode) -> Node:
                     "tableData",
                     f"a 1-D table row holds a breakpoint and a value, got {len(words)} numbers",
                 )
-            rows.append(_number(blocks[0], words[0], f"line {line}"))
-            data.append(_number(blocks[0], words[1], f"line {line}"))
+            rows.append(parse_number(blocks[0], words[0], f"line {line}"))
+            data.append(parse_number(blocks[0], words[1], f"line {line}"))
             _increasing(blocks[0], line, rows[-2:], "row")
         if not rows:
             raise blocks[0].error("an empty table")
@@ -281,7 +292,7 @@ def _table(node: XMLNode) -> Node:
         if len(keys) == 3:
             if "breakPoint" not in block.attrib:
                 raise block.error("each <tableData> of a 3-D table needs a breakPoint attribute")
-            breakpoints.append(_number(block, block.attrib["breakPoint"], "breakPoint"))
+            breakpoints.append(parse_number(block, block.attrib["breakPoint"], "breakPoint"))
             _increasing(block, block.line, breakpoints[-2:], "table")
     if len(keys) == 2:
         return subtables[0]
@@ -379,7 +390,7 @@ def parse_aerodynamics(source: XMLNode | str | os.PathLike[str]) -> AeroDefiniti
         elif child.tag == "property":
             name = _property_name(XMLNode(child.tag, {}, child.text, (), child.file, child.line))
             text = child.attrib.get("value", "0")
-            declared[name] = _number(child, text, "the value attribute")
+            declared[name] = parse_number(child, text, "the value attribute")
         elif child.tag == "axis":
             name = child.attrib.get("name", "")
             if name not in AXES:
@@ -391,14 +402,14 @@ def parse_aerodynamics(source: XMLNode | str | os.PathLike[str]) -> AeroDefiniti
                     "(JSBSim keeps only the last)"
                 )
             axes[AXES[name]] = child
-        elif child.tag not in _NOTES:
+        elif child.tag not in NOTES:
             raise child.error("unsupported element in <aerodynamics> (function, property, axis)")
     force, moment = _frames(list(axes.values()))
     ordered = list(pre)
     for index in sorted(axes):
         element = axes[index]
         for child in element.children:
-            if child.tag not in ("function", *_NOTES):
+            if child.tag not in ("function", *NOTES):
                 raise child.error("unsupported element in an <axis> (function)")
         functions = [_function(c, index) for c in element.find_all("function")]
         ordered += [f for f in functions if not f.at_cg] + [f for f in functions if f.at_cg]

@@ -17,8 +17,9 @@ import xml.sax.handler
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from xml.sax.saxutils import escape, quoteattr
 
-__all__ = ["JSBSimFileError", "XMLNode", "read_xml", "UNITS", "number", "triplet"]
+__all__ = ["JSBSimFileError", "XMLNode", "read_xml", "to_xml", "UNITS", "number", "triplet"]
 
 _LB = 0.45359237  # [kg] per pound (mass), exact
 _LBF = _LB * 9.80665  # [N] per pound-force, exact
@@ -160,6 +161,17 @@ def read_xml(path: str | os.PathLike[str]) -> XMLNode:
     if builder.root is None:
         raise JSBSimFileError(path, None, "xml", "no root element")
     return builder.root
+
+
+def to_xml(node: XMLNode, indent: str = "") -> str:
+    """The element as XML text (attributes in order, text escaped, children indented); what
+    ``read_xml`` reads back as the same tree."""
+    attrs = "".join(f" {k}={quoteattr(v)}" for k, v in node.attrib.items())
+    if not node.children:
+        return f"{indent}<{node.tag}{attrs}>{escape(node.text)}</{node.tag}>\n"
+    inner = "".join(to_xml(c, indent + " ") for c in node.children)
+    text = f"{indent} {escape(node.text)}\n" if node.text else ""
+    return f"{indent}<{node.tag}{attrs}>\n{text}{inner}{indent}</{node.tag}>\n"
 
 
 def number(node: XMLNode, kind: str, default: str) -> float:

@@ -24,6 +24,7 @@ from airshipsim.vehicle.aero_spec import (
 )
 from airshipsim.vehicle.components import Actuators, Ballast, Fins, Gondola, Rotor, Thruster
 from airshipsim.vehicle.envelope import GASES, SHAPES, Envelope, Gas
+from airshipsim.vehicle.flight_control_spec import FlightControlSpec
 from airshipsim.vehicle.validation import (
     SpecError,
     as_choice,
@@ -58,6 +59,7 @@ __all__ = [
     "Thruster",
     "Rotor",
     "Actuators",
+    "FlightControlSpec",
     "Ballast",
     "HullFin",
     "ControlSurfaces",
@@ -207,6 +209,8 @@ class VehicleSpec:
         Movable fin surfaces and their inputs (with ``hull_fin``).
     actuators : Actuators or None
         First-order lags and rate limits of inputs (extra states).
+    flight_control : FlightControlSpec or None
+        JSBSim flight-control channels from the inputs (commands) to positions.
     tanks : tuple of Tank
         Fuel or water drained in flight (states).
     payloads : tuple of Payload
@@ -236,6 +240,7 @@ class VehicleSpec:
     aerodynamics: tuple = ()
     control_surfaces: ControlSurfaces | None = None
     actuators: Actuators | None = None
+    flight_control: FlightControlSpec | None = None
     tanks: tuple = ()
     payloads: tuple = ()
     ballonets: tuple = ()

@@ -42,6 +42,7 @@ def jsbsim(
 
     from airshipsim.atomic import write_bytes_atomic
     from airshipsim.io.jsbsim import JSBSimFileError, load_aircraft
+    from airshipsim.io.jsbsim.flight_control import channels_xml
     from airshipsim.vehicle import VehicleFileError, save_vehicle
 
     if out.suffix != ".toml":
@@ -75,8 +76,24 @@ def jsbsim(
             table = dataclasses.replace(table, file=copy.name)
         aerodynamics.append(table)
     spec = dataclasses.replace(spec, aerodynamics=tuple(aerodynamics))
+    channels_text = None
+    if spec.flight_control is not None:
+        fcs_copy = out.with_name(f"{out.stem}.fcs.xml")
+        if fcs_copy.exists():
+            fail(
+                f"--out {out}: {fcs_copy} exists; choose another name (an import never overwrites)"
+            )
+        channels = spec.flight_control.channels
+        channels_text = channels_xml(channels, spec.name)
+        renamed = [{"file": fcs_copy.name, "name": c["name"]} for c in channels]
+        spec = dataclasses.replace(
+            spec, flight_control=dataclasses.replace(spec.flight_control, channels=renamed)
+        )
     for source, copy in copies:
         write_bytes_atomic(copy, source.read_bytes())
         typer.echo(f"wrote {copy} (the aerodynamics, as JSBSim's file has them)")
+    if channels_text is not None:
+        write_bytes_atomic(fcs_copy, channels_text.encode())
+        typer.echo(f"wrote {fcs_copy} (the flight-control channels the vehicle uses)")
     save_vehicle(spec, out)
     typer.echo(f"wrote {out} ({spec.name}); check it with: airshipsim describe {out}")

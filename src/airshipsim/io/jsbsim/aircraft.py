@@ -17,6 +17,11 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from airshipsim.io.jsbsim.flight_control import (
+    ChannelSource,
+    import_flight_control,
+    wanted_positions,
+)
 from airshipsim.io.jsbsim.parts import (
     ADDED_MASS_CONSTANTS,
     added_mass_matrix,
@@ -25,6 +30,7 @@ from airshipsim.io.jsbsim.parts import (
     metrics,
     thrusters_and_tanks,
 )
+from airshipsim.io.jsbsim.refusals import Refusals
 from airshipsim.vehicle.jsbsim_xml import JSBSimFileError, XMLNode, read_xml
 
 if TYPE_CHECKING:
@@ -40,9 +46,9 @@ __all__ = [
 ]
 
 HANDLED = ("fileheader", "metrics", "mass_balance", "propulsion", "buoyant_forces", "system",
-           "aerodynamics")  # fmt: skip
-"""Top-level elements of ``<fdm_config>`` the importer reads (``system``: constants and the
-added mass only)."""
+           "autopilot", "flight_control", "aerodynamics")  # fmt: skip
+"""Top-level elements of ``<fdm_config>`` the importer reads (``system``: constants, the
+added mass and the channels that set what the vehicle reads)."""
 _ADDED_MASS_SYSTEM = "airship_added_mass"
 _ADDED_MASS_FORCES = ("added-mass-bx", "added-mass-by", "added-mass-bz", "added-mass-pitch",
                       "added-mass-roll", "added-mass-yaw")  # fmt: skip
@@ -97,52 +103,6 @@ class _Reader:
         raise where.error(f"cannot find the included file {name!r} (looked in {looked})")
 
 
-class _Refusals:
-    """What the importer cannot map: left out when ``skip`` names it, else refused, all at
-    once (one line: the first element's file and line, and every name to skip)."""
-
-    def __init__(self, skip: Iterable[str]) -> None:
-        self.skip = set(skip)
-        self.skipped: list[str] = []
-        self.refused: list[tuple[XMLNode, str]] = []
-        self.run_time: list[str] = []  # mass properties that a left-out system sets in flight
-        self.needed: list[tuple[XMLNode, str]] = []  # properties nothing imported computes
-        self.notes: dict[str, str] = {}  # for the vehicle file's [source]
-
-    def __call__(self, node: XMLNode, what: str) -> None:
-        if node.tag in self.skip or what in self.skip:
-            self.skipped.append(f"{what} ({node.file.name}:{node.line})")
-        else:
-            self.refused.append((node, what))
-
-    def outputs(self, body: XMLNode, label: str) -> None:
-        """Note the mass properties that a left-out element sets in flight."""
-        for output in (n for n in body.walk() if n.tag == "output"):
-            if output.text.startswith(("inertia/", "propulsion/tank", "buoyant_forces/")):
-                self.run_time.append(f"{output.text} (set by {label})")
-
-    def check(self) -> None:
-        parts, first = [], None
-        if self.refused:
-            first = self.refused[0][0]
-            names = list(dict.fromkeys(what for _, what in self.refused))
-            parts.append(
-                f"not imported: {', '.join(names)}; to leave them out pass skip={names} "
-                f"(CLI: {' '.join('--skip ' + n for n in names)})"
-            )
-        if self.needed:
-            first = first or self.needed[0][0]
-            names = [name for _, name in self.needed]
-            parts.append(
-                f"{', '.join(names)} are read (by the aerodynamics or the added mass) but "
-                "nothing imported computes them; "
-                f"give their values in JSBSim's units: given={{{names[0]!r}: ...}} "
-                f"(CLI: {' '.join('--given ' + n + '=VALUE' for n in names)})"
-            )
-        if first is not None:
-            raise first.error("; ".join(parts))
-
-
 def _constants(system: XMLNode) -> dict[str, float]:
     out = {}
     for prop in system.find_all("property"):
@@ -155,21 +115,21 @@ def _constants(system: XMLNode) -> dict[str, float]:
 
 
 def _system(
-    node: XMLNode, reader: _Reader, refuse: _Refusals
-) -> tuple[str, XMLNode, dict[str, float]]:
-    """``(name, element, constants)`` of a ``<system>``. Its constant properties are always
-    read; its channels (flight control, logic) are refused unless it is the added mass or
-    skipped."""
+    node: XMLNode, reader: _Reader
+) -> tuple[str, XMLNode, dict[str, float], ChannelSource | None]:
+    """``(name, element, constants, channels)`` of a ``<system>``, ``<autopilot>`` or
+    ``<flight_control>``. Its constant properties are always read; its channels are a
+    ``ChannelSource`` (``flight_control.py`` imports those that set what the vehicle reads)
+    unless it is the added mass."""
     name = node.attrib.get("file") or node.attrib.get("name", "")
     body = reader.include(node.attrib["file"], "systems", node) if "file" in node.attrib else node
     constants = _constants(body)
     dynamic = [c for c in body.children if c.tag not in ("property", "documentation",
                                                           "description")]  # fmt: skip
     if name == _ADDED_MASS_SYSTEM or not dynamic:
-        return name, body, constants
-    refuse(node, f"system:{name}")
-    refuse.outputs(body, f"system {name!r}")
-    return name, body, constants
+        return name, body, constants, None
+    label = f"system:{name}" if node.tag == "system" else node.tag
+    return name, body, constants, ChannelSource(node, body, label)
 
 
 def import_tables(
@@ -195,8 +155,9 @@ def import_tables(
     if tree.tag != "fdm_config":
         raise tree.error("not a JSBSim aircraft (the root element must be <fdm_config>)")
     reader = _Reader(path, base)
-    refuse = _Refusals(skip)
+    refuse = Refusals(skip)
     constants: dict[str, float] = {}
+    sources: list[ChannelSource] = []
     added_mass = aerodynamics = None
     tables: dict[str, Any] = {"name": tree.attrib.get("name", path.stem), "body": {}}
     for child in tree.children:
@@ -210,11 +171,13 @@ def import_tables(
         elif child.tag == "buoyant_forces":
             _unmapped_cell_parts(child, refuse)
             tables.update(gas_cell_tables(child))
-        elif child.tag == "system":
-            name, body, values = _system(child, reader, refuse)
+        elif child.tag in ("system", "autopilot", "flight_control"):
+            name, body, values, source = _system(child, reader)
             constants.update(values)
             if name == _ADDED_MASS_SYSTEM:
                 added_mass = body
+            if source is not None:
+                sources.append(source)
         elif child.tag == "aerodynamics":
             aerodynamics = child
         elif child.tag == "external_reactions":
@@ -244,6 +207,12 @@ def import_tables(
         ]
     elif aerodynamics is not None:
         refuse(aerodynamics, "aerodynamics")
+    controls = tables["aerodynamics"][0].get("controls", {}) if "aerodynamics" in tables else {}
+    wanted = wanted_positions(controls, len(tables.get("thrusters", [])))
+    flight_control = import_flight_control(sources, wanted, refuse)
+    if flight_control is not None:
+        tables["flight_control"] = flight_control
+        _swivel(tables.get("thrusters", []), flight_control["positions"], tree)
     if given:
         raise tree.error(f"given values of properties nothing reads: {sorted(given)}")
     refuse.check()
@@ -258,7 +227,7 @@ _BALLONET_PARTS = {"location", "x_radius", "y_radius", "z_radius", "fullness", "
                    "description"}  # fmt: skip
 
 
-def _unmapped_cell_parts(node: XMLNode, refuse: _Refusals) -> None:
+def _unmapped_cell_parts(node: XMLNode, refuse: Refusals) -> None:
     """What ``gas_cell_tables`` does not map: the heat functions, the cell's fullness (the
     simulator's envelope is full: a slack cell needs issue [L]), valves, blowers, widths."""
     for cell in node.find_all("gas_cell"):
@@ -270,7 +239,7 @@ def _unmapped_cell_parts(node: XMLNode, refuse: _Refusals) -> None:
             refuse(part, f"buoyant_forces:{part.tag}")
 
 
-def _unmapped(node: XMLNode, mapped: set[str], label: str, refuse: _Refusals) -> None:
+def _unmapped(node: XMLNode, mapped: set[str], label: str, refuse: Refusals) -> None:
     for part in node.children:
         if part.tag == "heat":
             refuse(part, "heat")
@@ -292,7 +261,7 @@ def _aerodynamics(
     found: Any,
     constants: Mapping[str, float],
     given: dict[str, float],
-    refuse: _Refusals,
+    refuse: Refusals,
 ) -> dict[str, Any]:
     """The ``[[aerodynamics]] model = "jsbsim"`` table of an ``<aerodynamics>`` element:
     its file, the metrics, ``fcs/`` positions as inputs (the flight-control system that
@@ -328,13 +297,29 @@ def _aerodynamics(
     return table
 
 
+def _swivel(thrusters: list[dict], positions: Mapping[str, str], tree: XMLNode) -> None:
+    """Vector the thrusters whose pitch angle a channel sets: about the body y axis, positive
+    tilting the thrust up (JSBSim's thruster pitch), through the whole circle (the channel
+    clips the angle)."""
+    for k, thruster in enumerate(thrusters):
+        if f"vector_engine{k}" not in positions:
+            continue
+        if thruster["direction"] != [1.0, 0.0, 0.0]:
+            raise tree.error(
+                f"engine {k}: a channel sets its pitch angle, which is imported only for a "
+                f"thruster oriented forward (this one points {thruster['direction']})"
+            )
+        thruster["vector_axis"] = [0.0, 1.0, 0.0]
+        thruster["vector_limits_deg"] = [-180.0, 180.0]
+
+
 def _names_added_mass(tree: XMLNode) -> bool:
     return any(
         n.tag == "system" and n.attrib.get("file") == _ADDED_MASS_SYSTEM for n in tree.children
     )
 
 
-def _external(node: XMLNode, has_added_mass: bool, refuse: _Refusals) -> None:
+def _external(node: XMLNode, has_added_mass: bool, refuse: Refusals) -> None:
     """External forces: those of the added-mass system are its output (imported as ``M_A``);
     any other is refused unless skipped. The old form of its pitch and yaw moments, force
     pairs 1 ft above and below (beside) the AERORP, turns the system's moment the wrong way
