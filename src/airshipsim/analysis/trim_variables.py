@@ -7,6 +7,8 @@ import math
 from collections.abc import Mapping
 from typing import TYPE_CHECKING
 
+import jax
+import jax.numpy as jnp
 import numpy as np
 
 from airshipsim.analysis.limits import input_limits
@@ -20,6 +22,7 @@ if TYPE_CHECKING:
 __all__ = [
     "TrimVariable",
     "default_trim_variables",
+    "flight_control_groups",
     "input_groups",
     "surface_trim_groups",
     "trim_variables",
@@ -74,11 +77,15 @@ def default_trim_variables(model: Model, kind: str = "level") -> list[TrimVariab
     thrust = [n for n in names if n.startswith("thrust_")]
     if thrust:
         out.append(TrimVariable("thrust", dict.fromkeys(thrust, 1.0)))
+    commanded = flight_control_groups(model)
     for surface in ("elevator", "rudder"):
         if surface in names:
             out.append(TrimVariable(surface, {surface: 1.0}))
+        elif surface in commanded:
+            out.append(commanded[surface])
     out.extend(v for v in surface_trim_groups(model) if v.name != "aileron")
-    if thrust and "rudder" not in names and not any(n.startswith("surface_") for n in names):
+    rudder = "rudder" in names or "rudder" in commanded
+    if thrust and not rudder and not any(n.startswith("surface_") for n in names):
         out[0] = None  # no rudder: each thruster on its own, the pair also trims the yaw
         out.extend(TrimVariable(n, {n: 1.0}) for n in thrust)
     rotors = [n for n in names if n.startswith("speed_")]
@@ -91,11 +98,45 @@ def default_trim_variables(model: Model, kind: str = "level") -> list[TrimVariab
     return [v for v in out if v is not None]
 
 
+def flight_control_groups(model: Model) -> dict[str, TrimVariable]:
+    """``{surface: TrimVariable}`` for the ``elevator`` and ``rudder`` of a vehicle whose
+    flight control sets them (positions so named, or the surfaces of those groups): the
+    command that moves them (one whose name holds ``trim`` when several do, as a pilot trims
+    with the trim command), named after itself."""
+    fcs = model.flight_control
+    if fcs is None:
+        return {}
+    set_by_fcs = {n for n, (kind, _) in zip(fcs.position_names, fcs.positions, strict=True)
+                  if kind == "property"}  # fmt: skip
+    targets: dict[str, list[str]] = {s: [s] for s in ("elevator", "rudder") if s in set_by_fcs}
+    for group in _surface_groups(model):
+        if group.name in ("elevator", "rudder") and set(group.members) <= set_by_fcs:
+            targets[group.name] = list(group.members)
+    u0 = jnp.zeros(model.n_inputs)
+    jacobian = np.asarray(jax.jacfwd(model.positions)(u0))
+    out: dict[str, TrimVariable] = {}
+    for surface, members in targets.items():
+        rows = jacobian[[fcs.position_names.index(m) for m in members]]
+        moving = [model.input_names[k] for k, prop in enumerate(fcs.commands)
+                  if prop is not None and np.any(rows[:, k] != 0.0)]  # fmt: skip
+        if moving:
+            chosen = next((n for n in moving if "trim" in n), moving[0])
+            out[surface] = TrimVariable(chosen, {chosen: 1.0})
+    return out
+
+
 def surface_trim_groups(model: Model) -> list[TrimVariable]:
-    """``elevator``, ``rudder``, ``aileron`` groups of individually commanded surfaces."""
+    """``elevator``, ``rudder``, ``aileron`` groups of individually commanded surfaces (those
+    that are inputs: not set by a flight control)."""
+    inputs = set(model.input_names)
+    return [g for g in _surface_groups(model) if set(g.members) <= inputs]
+
+
+def _surface_groups(model: Model) -> list[TrimVariable]:
+    """The surface groups over the force models' positions."""
     from airshipsim.forces.aerodynamics.hull_fin import SurfaceAero
 
-    names = model.input_names
+    names = model.position_names  # the force models' indices are positions
     out = []
     for f in model.forces:
         if not isinstance(f, SurfaceAero) or not names[f.input_slice[0]].startswith("surface_"):

@@ -46,15 +46,19 @@ class FlightControlParts:
                 out[position] = (tau, c.rate_limit)
         return out
 
-    def module(self, positions: tuple[str, ...]) -> tuple[FlightControl, tuple[str, ...]]:
-        """The ``FlightControl`` for the force models' ``positions`` and the model's input
-        names (the commands, then the positions passed through)."""
-        table = self.table
-        for name in table.positions:
+    def check_positions(self, positions: tuple[str, ...]) -> None:
+        """Every position it sets is one the force models read."""
+        for name in self.table.positions:
             if name not in positions:
                 raise SpecError(
                     _T, f"positions.{name}", f"no force model reads it; they read {list(positions)}"
                 )
+
+    def module(self, positions: tuple[str, ...]) -> tuple[FlightControl, tuple[str, ...]]:
+        """The ``FlightControl`` for the force models' ``positions`` and the model's input
+        names (the commands, then the positions passed through)."""
+        table = self.table
+        self.check_positions(positions)
         passed = [p for p in positions if p not in table.positions]
         inputs = (*table.commands.values(), *passed)
         clash = sorted(set(table.commands.values()) & set(passed))

@@ -149,6 +149,8 @@ def build_model(
     except np.linalg.LinAlgError:
         raise SpecError("added_mass", "matrix", "M_RB + M_A is not positive definite") from None
     all_inputs = tuple(vehicle_inputs) + tuple(input_names)
+    if fcs is not None:
+        fcs.check_positions(all_inputs)
     lags, lag_blocks = _actuator_lags(lag_table, all_inputs)
     flight_control = None
     if fcs is not None:

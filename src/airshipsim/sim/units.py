@@ -21,7 +21,10 @@ _MOMENT_AXES = ("L", "M", "N")
 
 def input_unit(name: str) -> str:
     """SI unit of an input or input group by its name: ``N`` for thrust, ``rad/s`` for rotor
-    speeds, ``rad`` for surfaces and vectoring angles, ``""`` when the name says nothing."""
+    speeds, ``rad`` for surfaces and vectoring angles, ``-`` for a flight control's normalized
+    command (``*_cmd``), ``""`` when the name says nothing."""
+    if name.endswith("_cmd"):
+        return "-"
     if name == "thrust" or name.startswith("thrust_"):
         return "N"
     if name.startswith("speed_"):

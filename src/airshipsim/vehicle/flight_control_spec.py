@@ -14,13 +14,13 @@ from airshipsim.vehicle.validation import SpecError, as_float
 __all__ = ["FlightControlSpec"]
 
 
-def _names(table: str, key: str, value: object, what: str) -> dict[str, str]:
+def _names(table: str, key: str, value: object, what: str, distinct: bool) -> dict[str, str]:
     if not isinstance(value, dict) or not value:
         raise SpecError(table, key, f"must be a table {{{what}}}")
     for k, v in value.items():
         if not isinstance(v, str) or not v.strip():
             raise SpecError(table, f"{key}.{k}", f"must be a non-empty name, got {v!r}")
-    if len(set(value.values())) != len(value):
+    if distinct and len(set(value.values())) != len(value):
         raise SpecError(table, key, "two entries have the same value")
     return dict(value)
 
@@ -39,7 +39,8 @@ class FlightControlSpec:
         vehicle [the property's unit, e.g. normalized -1..1].
     positions : dict
         ``{position name: property}``: the force models' inputs the channels set [SI: rad
-        for a ``-rad`` property]. The force models' other inputs stay inputs.
+        for a ``-rad`` property]; several may read one property (an elevator moving two
+        surfaces). The force models' other inputs stay inputs.
     time_constant : float
         Time constant [s] of the lag given to an ``<actuator>`` without ``<lag>`` and to a
         ``<kinematic>``, which JSBSim moves at their rate limit (default 0.05 s).
@@ -64,10 +65,10 @@ class FlightControlSpec:
             channels.append(dict(entry))
         object.__setattr__(self, "channels", channels)
         object.__setattr__(
-            self, "commands", _names(t, "commands", self.commands, "property = input name")
+            self, "commands", _names(t, "commands", self.commands, "property = input name", True)
         )
         object.__setattr__(
-            self, "positions", _names(t, "positions", self.positions, "position = property")
+            self, "positions", _names(t, "positions", self.positions, "position = property", False)
         )
         tau = as_float(t, "time_constant", self.time_constant, minimum=0.0, strictly=True)
         object.__setattr__(self, "time_constant", tau)
