@@ -13,6 +13,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from airshipsim.build.aerodynamics import aerodynamic_modules
+from airshipsim.build.external_forces import external_force_modules
 from airshipsim.build.flight_control import flight_control_parts
 from airshipsim.build.propulsion import propulsion_modules
 from airshipsim.build.variable_mass import variable_mass_module
@@ -133,6 +134,9 @@ def build_model(
     thrusters, thrust_inputs = propulsion_modules(spec, origin, len(vehicle_inputs))
     forces = forces + thrusters
     vehicle_inputs = tuple(vehicle_inputs) + thrust_inputs
+    externals, external_inputs = external_force_modules(spec, origin, len(vehicle_inputs))
+    forces = forces + externals
+    vehicle_inputs = vehicle_inputs + external_inputs
     n_rigid = RIGID_BODY_LAYOUT.size
     fcs = flight_control_parts(spec)
     lag_table = _lag_table(spec, fcs)

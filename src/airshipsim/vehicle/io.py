@@ -22,6 +22,7 @@ from airshipsim.vehicle.spec import (
     Body,
     ControlSurfaces,
     Envelope,
+    ExternalForce,
     Fins,
     FlightControlSpec,
     Gas,
@@ -68,6 +69,7 @@ _ARRAYS = {
     "payloads": Payload,
     "ballonets": Ballonet,
     "moving_masses": MovingMass,
+    "external_forces": ExternalForce,
 }
 
 

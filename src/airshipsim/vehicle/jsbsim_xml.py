@@ -11,15 +11,26 @@ Reference: JSBSim Reference Manual, "Configuration file format"; FGXMLElement.cp
 
 from __future__ import annotations
 
+import io
 import os
 import xml.sax
 import xml.sax.handler
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import BinaryIO
 from xml.sax.saxutils import escape, quoteattr
 
-__all__ = ["JSBSimFileError", "XMLNode", "read_xml", "to_xml", "UNITS", "number", "triplet"]
+__all__ = [
+    "JSBSimFileError",
+    "XMLNode",
+    "read_xml",
+    "read_xml_text",
+    "to_xml",
+    "UNITS",
+    "number",
+    "triplet",
+]
 
 _LB = 0.45359237  # [kg] per pound (mass), exact
 _LBF = _LB * 9.80665  # [N] per pound-force, exact
@@ -144,16 +155,27 @@ def read_xml(path: str | os.PathLike[str]) -> XMLNode:
     ``JSBSimFileError`` with the file and line (entities are not resolved: no network, no
     other files)."""
     path = Path(path)
+    try:
+        with open(path, "rb") as stream:
+            return _parse(stream, path)
+    except OSError as exc:
+        raise JSBSimFileError(path, None, "file", f"cannot read: {exc.strerror}") from None
+
+
+def read_xml_text(text: str, where: str | os.PathLike[str]) -> XMLNode:
+    """The root element of XML ``text``; errors name ``where`` (the file and table it came
+    from) and the line within the text."""
+    return _parse(io.BytesIO(text.encode()), Path(where))
+
+
+def _parse(stream: BinaryIO, path: Path) -> XMLNode:
     builder = _Builder(path)
     parser = xml.sax.make_parser()
     parser.setFeature(xml.sax.handler.feature_external_ges, False)
     parser.setFeature(xml.sax.handler.feature_external_pes, False)
     parser.setContentHandler(builder)
     try:
-        with open(path, "rb") as stream:
-            parser.parse(stream)
-    except OSError as exc:
-        raise JSBSimFileError(path, None, "file", f"cannot read: {exc.strerror}") from None
+        parser.parse(stream)
     except xml.sax.SAXParseException as exc:
         raise JSBSimFileError(
             path, exc.getLineNumber(), "xml", f"not well-formed XML: {exc.getMessage()}"

@@ -24,6 +24,7 @@ from airshipsim.vehicle.aero_spec import (
 )
 from airshipsim.vehicle.components import Actuators, Ballast, Fins, Gondola, Rotor, Thruster
 from airshipsim.vehicle.envelope import GASES, SHAPES, Envelope, Gas
+from airshipsim.vehicle.external_force_spec import ExternalForce
 from airshipsim.vehicle.flight_control_spec import FlightControlSpec
 from airshipsim.vehicle.validation import (
     SpecError,
@@ -60,6 +61,7 @@ __all__ = [
     "Rotor",
     "Actuators",
     "FlightControlSpec",
+    "ExternalForce",
     "Ballast",
     "HullFin",
     "ControlSurfaces",
@@ -211,6 +213,9 @@ class VehicleSpec:
         First-order lags and rate limits of inputs (extra states).
     flight_control : FlightControlSpec or None
         JSBSim flight-control channels from the inputs (commands) to positions.
+    external_forces : tuple of ExternalForce
+        Forces at a point along a direction (mooring lines, a parachute), a function or an
+        input each.
     tanks : tuple of Tank
         Fuel or water drained in flight (states).
     payloads : tuple of Payload
@@ -241,6 +246,7 @@ class VehicleSpec:
     control_surfaces: ControlSurfaces | None = None
     actuators: Actuators | None = None
     flight_control: FlightControlSpec | None = None
+    external_forces: tuple = ()
     tanks: tuple = ()
     payloads: tuple = ()
     ballonets: tuple = ()

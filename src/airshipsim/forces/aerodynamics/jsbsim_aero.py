@@ -64,6 +64,8 @@ __all__ = [
     "MOMENT_FRAMES",
     "AXES",
     "input_factor",
+    "jsbsim_properties",
+    "body_components",
 ]
 
 FT = 0.3048  # [m] per foot, exact
@@ -246,59 +248,9 @@ class JSBSimAero(eqx.Module):
     def properties(self, s: FlightState) -> dict[str, jax.Array]:
         """The JSBSim properties the functions may read (``PROPERTIES``, controls and
         constants), in JSBSim's units, at the flight state ``s``."""
-        v_r = air_velocity_at(s, self.r_cg) / FT
-        u, v, w = v_r[0], v_r[1], v_r[2]
-        uw2 = u * u + w * w
-        vt2 = uw2 + v * v
-        vt = _sqrt_or_zero(vt2)
-        moving = vt > 0.001
-        beta = _atan2_if(moving, v, _sqrt_or_zero(uw2))
-        alpha = _atan2_if(moving & (uw2 >= 1e-6), w, u)
-        air = s.air
-        rho = air.density / (SLUG / FT**3)
-        qbar = 0.5 * rho * vt2
-        area, span, chord = self.reference_area / FT**2, self.span / FT, self.chord / FT
-        twovel = 2.0 * vt
-        flying = twovel != 0.0
-        altitude = -(s.p_n[2] + matvec(s.R_nb, self.r_cg)[2])
-        p = {
-            "aero/alpha-rad": alpha,
-            "aero/alpha-deg": alpha * _DEG,
-            "aero/beta-rad": beta,
-            "aero/beta-deg": beta * _DEG,
-            "aero/mag-beta-rad": jnp.abs(beta),
-            "aero/mag-beta-deg": jnp.abs(beta) * _DEG,
-            "aero/qbar-psf": qbar,
-            "aero/qbarUW-psf": 0.5 * rho * uw2,
-            "aero/qbarUV-psf": 0.5 * rho * (u * u + v * v),
-            "aero/qbar-area": area * qbar,
-            "aero/bi2vel": _over(flying, span, twovel),
-            "aero/ci2vel": _over(flying, chord, twovel),
-            "aero/Re": vt * chord / (air.viscosity / air.density / FT**2),
-            "velocities/u-aero-fps": u,
-            "velocities/v-aero-fps": v,
-            "velocities/w-aero-fps": w,
-            "velocities/vt-fps": vt,
-            "velocities/mach": vt / (air.speed_of_sound / FT),
-            "velocities/p-aero-rad_sec": s.nu_r[3],
-            "velocities/q-aero-rad_sec": s.nu_r[4],
-            "velocities/r-aero-rad_sec": s.nu_r[5],
-            "atmosphere/rho-slugs_ft3": rho,
-            "atmosphere/P-psf": air.pressure / PSF,
-            "atmosphere/T-R": air.temperature * 1.8,
-            "atmosphere/a-fps": air.speed_of_sound / FT,
-            "position/h-sl-ft": altitude / FT,
-            "position/h-sl-meters": altitude,
-            "metrics/Sw-sqft": jnp.broadcast_to(area, qbar.shape),
-            "metrics/bw-ft": jnp.broadcast_to(span, qbar.shape),
-            "metrics/cbarw-ft": jnp.broadcast_to(chord, qbar.shape),
-        }
-        u_in = jnp.asarray(s.u)
-        for prop, index, factor in self.controls:
-            p[prop] = u_in[index] * factor
-        for k, prop in enumerate(self.constant_names):
-            p[prop] = self.constant_values[k]
-        return p
+        metrics = (self.reference_area, self.span, self.chord)
+        constants = dict(zip(self.constant_names, self.constant_values, strict=True))
+        return jsbsim_properties(s, self.r_cg, metrics, self.controls, constants)
 
     def native(self, s: FlightState) -> tuple[jax.Array, jax.Array, jax.Array, dict]:
         """The axis sums as JSBSim has them: forces (3,) [lbs] and forces at the CG (3,)
@@ -324,14 +276,79 @@ class JSBSimAero(eqx.Module):
         # DRAG and LIFT (and AXIAL, NORMAL) are positive aft and up: -x and -z of their axes.
         sign = jnp.array([1.0, 1.0, 1.0] if self.force_frame == "body" else [-1.0, 1.0, -1.0])
         rotation = self.force_frame if self.force_frame in ("wind", "stability") else "body"
-        F = _rotate(rotation, sign * forces, alpha, beta) * LBF
-        F_cg = _rotate(rotation, sign * forces_cg, alpha, beta) * LBF
-        M = _rotate(self.moment_frame, moments, alpha, beta) * (LBF * FT)
+        F = body_components(rotation, sign * forces, alpha, beta) * LBF
+        F_cg = body_components(rotation, sign * forces_cg, alpha, beta) * LBF
+        M = body_components(self.moment_frame, moments, alpha, beta) * (LBF * FT)
         tau = transport_wrench(jnp.concatenate([F, M]), self.r_aerorp)
         return tau + transport_wrench(jnp.concatenate([F_cg, jnp.zeros(3)]), self.r_cg)
 
 
-def _rotate(frame: str, f: jax.Array, alpha: jax.Array, beta: jax.Array) -> jax.Array:
+def jsbsim_properties(
+    s: FlightState,
+    r_cg: jax.Array,
+    metrics: tuple[jax.Array, jax.Array, jax.Array],
+    controls: Sequence[tuple[str, int, float]] = (),
+    constants: Mapping[str, jax.Array] | None = None,
+) -> dict[str, jax.Array]:
+    """``PROPERTIES`` at the flight state ``s`` in JSBSim's units (air data of the point
+    ``r_cg`` [m], body axes from the origin; ``metrics``: reference area [m^2], span and
+    chord [m]), the ``controls`` ``(property, input index, factor)`` from the inputs and the
+    ``constants`` [JSBSim units]."""
+    v_r = air_velocity_at(s, r_cg) / FT
+    u, v, w = v_r[0], v_r[1], v_r[2]
+    uw2 = u * u + w * w
+    vt2 = uw2 + v * v
+    vt = _sqrt_or_zero(vt2)
+    moving = vt > 0.001
+    beta = _atan2_if(moving, v, _sqrt_or_zero(uw2))
+    alpha = _atan2_if(moving & (uw2 >= 1e-6), w, u)
+    air = s.air
+    rho = air.density / (SLUG / FT**3)
+    qbar = 0.5 * rho * vt2
+    area, span, chord = metrics[0] / FT**2, metrics[1] / FT, metrics[2] / FT
+    twovel = 2.0 * vt
+    flying = twovel != 0.0
+    altitude = -(s.p_n[2] + matvec(s.R_nb, r_cg)[2])
+    p = {
+        "aero/alpha-rad": alpha,
+        "aero/alpha-deg": alpha * _DEG,
+        "aero/beta-rad": beta,
+        "aero/beta-deg": beta * _DEG,
+        "aero/mag-beta-rad": jnp.abs(beta),
+        "aero/mag-beta-deg": jnp.abs(beta) * _DEG,
+        "aero/qbar-psf": qbar,
+        "aero/qbarUW-psf": 0.5 * rho * uw2,
+        "aero/qbarUV-psf": 0.5 * rho * (u * u + v * v),
+        "aero/qbar-area": area * qbar,
+        "aero/bi2vel": _over(flying, span, twovel),
+        "aero/ci2vel": _over(flying, chord, twovel),
+        "aero/Re": vt * chord / (air.viscosity / air.density / FT**2),
+        "velocities/u-aero-fps": u,
+        "velocities/v-aero-fps": v,
+        "velocities/w-aero-fps": w,
+        "velocities/vt-fps": vt,
+        "velocities/mach": vt / (air.speed_of_sound / FT),
+        "velocities/p-aero-rad_sec": s.nu_r[3],
+        "velocities/q-aero-rad_sec": s.nu_r[4],
+        "velocities/r-aero-rad_sec": s.nu_r[5],
+        "atmosphere/rho-slugs_ft3": rho,
+        "atmosphere/P-psf": air.pressure / PSF,
+        "atmosphere/T-R": air.temperature * 1.8,
+        "atmosphere/a-fps": air.speed_of_sound / FT,
+        "position/h-sl-ft": altitude / FT,
+        "position/h-sl-meters": altitude,
+        "metrics/Sw-sqft": jnp.broadcast_to(area, qbar.shape),
+        "metrics/bw-ft": jnp.broadcast_to(span, qbar.shape),
+        "metrics/cbarw-ft": jnp.broadcast_to(chord, qbar.shape),
+    }
+    u_in = jnp.asarray(s.u)
+    for prop, index, factor in controls:
+        p[prop] = u_in[index] * factor
+    p.update(constants or {})
+    return p
+
+
+def body_components(frame: str, f: jax.Array, alpha: jax.Array, beta: jax.Array) -> jax.Array:
     """Components in ``frame`` (``"body"``, ``"wind"``, ``"stability"``) to body axes:
     FGAuxiliary's ``Tw2b`` and FGAerodynamics::BuildStabilityTransformMatrices' ``Ts2b``."""
     if frame == "body":

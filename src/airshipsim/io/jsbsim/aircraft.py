@@ -17,6 +17,8 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+
 from airshipsim.io.jsbsim.flight_control import (
     ChannelSource,
     import_flight_control,
@@ -25,13 +27,14 @@ from airshipsim.io.jsbsim.flight_control import (
 from airshipsim.io.jsbsim.parts import (
     ADDED_MASS_CONSTANTS,
     added_mass_matrix,
+    datum_position,
     gas_cell_tables,
     mass_tables,
     metrics,
     thrusters_and_tanks,
 )
 from airshipsim.io.jsbsim.refusals import Refusals
-from airshipsim.vehicle.jsbsim_xml import JSBSimFileError, XMLNode, read_xml
+from airshipsim.vehicle.jsbsim_xml import JSBSimFileError, XMLNode, read_xml, to_xml, triplet
 
 if TYPE_CHECKING:
     from airshipsim.vehicle.spec import VehicleSpec
@@ -157,6 +160,7 @@ def import_tables(
     reader = _Reader(path, base)
     refuse = Refusals(skip)
     constants: dict[str, float] = {}
+    used: set[str] = set()
     sources: list[ChannelSource] = []
     added_mass = aerodynamics = None
     tables: dict[str, Any] = {"name": tree.attrib.get("name", path.stem), "body": {}}
@@ -181,7 +185,8 @@ def import_tables(
         elif child.tag == "aerodynamics":
             aerodynamics = child
         elif child.tag == "external_reactions":
-            _external(child, _names_added_mass(tree), refuse)
+            externals, used = _external(child, _names_added_mass(tree), refuse, given)
+            tables["external_forces"] = externals
         elif child.tag != "fileheader":
             refuse(child, child.tag)
             refuse.outputs(child, f"<{child.tag}>")
@@ -213,6 +218,8 @@ def import_tables(
     if flight_control is not None:
         tables["flight_control"] = flight_control
         _swivel(tables.get("thrusters", []), flight_control["positions"], tree)
+    for name in used:
+        given.pop(name, None)
     if given:
         raise tree.error(f"given values of properties nothing reads: {sorted(given)}")
     refuse.check()
@@ -319,11 +326,21 @@ def _names_added_mass(tree: XMLNode) -> bool:
     )
 
 
-def _external(node: XMLNode, has_added_mass: bool, refuse: Refusals) -> None:
-    """External forces: those of the added-mass system are its output (imported as ``M_A``);
-    any other is refused unless skipped. The old form of its pitch and yaw moments, force
-    pairs 1 ft above and below (beside) the AERORP, turns the system's moment the wrong way
-    in JSBSim (docs/jsbsim.md): that is noted, and ``M_A`` keeps Munk's sign."""
+def _external(
+    node: XMLNode, has_added_mass: bool, refuse: Refusals, given: Mapping[str, float]
+) -> tuple[list[dict[str, Any]], set[str]]:
+    """``[[external_forces]]`` of ``<external_reactions>``: each ``<force>`` at its location
+    along its direction, its ``<function>`` (as XML text) or, without one, an input [N] for
+    the magnitude a system or the user sets. Those of the added-mass system are its output
+    (imported as ``M_A``). The old form of its pitch and yaw moments, force pairs 1 ft above
+    and below (beside) the AERORP, turns the system's moment the wrong way in JSBSim
+    (docs/jsbsim.md): that is noted, and ``M_A`` keeps Munk's sign. A ``<moment>`` is
+    refused unless skipped. Also returns the ``given`` names the functions read."""
+    from airshipsim.forces.aerodynamics.function_tree import property_names
+    from airshipsim.forces.aerodynamics.jsbsim_aero import PROPERTIES
+    from airshipsim.vehicle.jsbsim_aero_xml import parse_function
+
+    forces, used = [], set()
     for force in node.children:
         name = force.attrib.get("name", "").split("[")[0]
         if force.tag in ("force", "moment") and has_added_mass and name in _ADDED_MASS_FORCES:
@@ -334,8 +351,34 @@ def _external(node: XMLNode, has_added_mass: bool, refuse: Refusals) -> None:
                     "command (docs/jsbsim.md); M_A has Munk's sign, the command's"
                 )
             continue
-        if force.tag in ("force", "moment"):
+        if force.tag == "moment":
             refuse(force, f"external_reactions:{name}")
+            continue
+        if force.tag != "force":
+            continue
+        frame = force.attrib.get("frame", "BODY").upper()
+        if frame not in ("BODY", "LOCAL", "WIND"):
+            raise force.error(f"frame {frame!r}: BODY, LOCAL or WIND")
+        direction = np.asarray(triplet(force.require("direction"), "length", "IN"))
+        if not np.any(direction):
+            raise force.error("the direction is the zero vector")
+        table: dict[str, Any] = {
+            "name": name.replace("-", "_"),
+            "position": list(datum_position(force.require("location"))),
+            "direction": [float(d) for d in direction / np.linalg.norm(direction)],
+            "frame": frame.lower(),
+        }
+        function = force.find("function")
+        if function is not None:
+            reads = property_names(parse_function(function)) - set(PROPERTIES)
+            values = {p: given[p] for p in sorted(reads) if p in given}
+            used |= set(values)
+            refuse.needed.extend((force, p) for p in sorted(reads) if p not in values)
+            table["magnitude"] = to_xml(function)
+            if values:
+                table["constants"] = values
+        forces.append(table)
+    return forces, used
 
 
 def _notes(path: Path, found: Any, skipped: list[str], run_time: list[str]) -> dict[str, str]:

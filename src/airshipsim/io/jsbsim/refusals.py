@@ -34,7 +34,8 @@ class Refusals:
     def outputs(self, body: XMLNode, label: str) -> None:
         """Note the mass properties that a left-out element sets in flight."""
         for output in (n for n in body.walk() if n.tag == "output"):
-            if output.text.startswith(("inertia/", "propulsion/tank", "buoyant_forces/")):
+            prefixes = ("inertia/", "propulsion/tank", "buoyant_forces/", "external_reactions/")
+            if output.text.startswith(prefixes):
                 self.run_time.append(f"{output.text} (set by {label})")
 
     def check(self) -> None:
@@ -50,10 +51,10 @@ class Refusals:
             parts.extend(f"{n}: {self.why[n]}" for n in names if n in self.why)
         if self.needed:
             first = first or self.needed[0][0]
-            names = [name for _, name in self.needed]
+            names = list(dict.fromkeys(name for _, name in self.needed))
             parts.append(
-                f"{', '.join(names)} are read (by the aerodynamics or the added mass) but "
-                "nothing imported computes them; "
+                f"{', '.join(names)} are read (by the aerodynamics, the added mass or an "
+                "external force) but nothing imported computes them; "
                 f"give their values in JSBSim's units: given={{{names[0]!r}: ...}} "
                 f"(CLI: {' '.join('--given ' + n + '=VALUE' for n in names)})"
             )
