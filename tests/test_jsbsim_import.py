@@ -308,7 +308,7 @@ def test_the_cli_writes_a_vehicle_file_that_check_reads(tmp_path):
     out = tmp_path / "zlt.toml"
     args = ["import", "jsbsim", "ZLT-NT", "--out", str(out)]
     result = runner.invoke(app, args)
-    assert result.exit_code == 2 and "--skip ground_reactions" in result.output
+    assert result.exit_code == 2 and "--skip heat" in result.output
     assert not out.exists()
     given = options("ZLT-NT")["given"]
     for skip in skips("ZLT-NT"):

@@ -1,4 +1,5 @@
-"""``[[external_forces]]`` to ``forces.jsbsim_force.JSBSimForce`` modules and their inputs."""
+"""``[[external_forces]]`` to ``forces.jsbsim_force.JSBSimForce`` modules and their inputs;
+``[[ground_contacts]]`` to one ``forces.ground.GroundContacts``."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from airshipsim.forces.aerodynamics.function_tree import property_names
+from airshipsim.forces.ground import GroundContacts
 from airshipsim.forces.jsbsim_force import JSBSimForce
 from airshipsim.vehicle.jsbsim_aero_xml import parse_function
 from airshipsim.vehicle.jsbsim_xml import JSBSimFileError, read_xml_text
@@ -16,7 +18,7 @@ from airshipsim.vehicle.validation import SpecError
 if TYPE_CHECKING:
     from airshipsim.vehicle.spec import VehicleSpec
 
-__all__ = ["external_force_modules"]
+__all__ = ["external_force_modules", "ground_module"]
 
 _METRICS = ("metrics/Sw-sqft", "metrics/bw-ft", "metrics/cbarw-ft")
 
@@ -70,3 +72,24 @@ def external_force_modules(
             raise SpecError(t, "magnitude", str(exc)) from None
         modules.append(module)
     return modules, tuple(names)
+
+
+def ground_module(spec: VehicleSpec, origin: np.ndarray) -> list[GroundContacts]:
+    """The vehicle's ground contacts as one force model (none without contacts); ``origin``:
+    datum position of the body origin [m]."""
+    contacts = spec.ground_contacts
+    if not contacts:
+        return []
+    ground = spec.ground
+    roll = [c.friction if c.rolling_friction is None else c.rolling_friction for c in contacts]
+    return [
+        GroundContacts(
+            r=np.array([c.position for c in contacts]) - origin,
+            k=[c.spring for c in contacts],
+            c=[c.damping for c in contacts],
+            mu_roll=roll,
+            mu_side=[c.friction for c in contacts],
+            ground_altitude=0.0 if ground is None else ground.altitude,
+            v_eps=1e-3 if ground is None else ground.slip_speed,
+        )
+    ]

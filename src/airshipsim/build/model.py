@@ -13,7 +13,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from airshipsim.build.aerodynamics import aerodynamic_modules
-from airshipsim.build.external_forces import external_force_modules
+from airshipsim.build.external_forces import external_force_modules, ground_module
 from airshipsim.build.flight_control import flight_control_parts
 from airshipsim.build.propulsion import propulsion_modules
 from airshipsim.build.variable_mass import variable_mass_module
@@ -135,7 +135,7 @@ def build_model(
     forces = forces + thrusters
     vehicle_inputs = tuple(vehicle_inputs) + thrust_inputs
     externals, external_inputs = external_force_modules(spec, origin, len(vehicle_inputs))
-    forces = forces + externals
+    forces = forces + externals + ground_module(spec, origin)
     vehicle_inputs = vehicle_inputs + external_inputs
     n_rigid = RIGID_BODY_LAYOUT.size
     fcs = flight_control_parts(spec)

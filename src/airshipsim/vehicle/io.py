@@ -27,6 +27,8 @@ from airshipsim.vehicle.spec import (
     FlightControlSpec,
     Gas,
     Gondola,
+    Ground,
+    GroundContact,
     MassElement,
     MassProperties,
     MovingMass,
@@ -57,6 +59,7 @@ _TABLES = {
     "control_surfaces": ControlSurfaces,
     "actuators": Actuators,
     "flight_control": FlightControlSpec,
+    "ground": Ground,
     "mass_properties": MassProperties,
     "added_mass": AddedMass,
     "pressure": PressureSystem,
@@ -70,6 +73,7 @@ _ARRAYS = {
     "ballonets": Ballonet,
     "moving_masses": MovingMass,
     "external_forces": ExternalForce,
+    "ground_contacts": GroundContact,
 }
 
 

@@ -26,6 +26,7 @@ from airshipsim.vehicle.components import Actuators, Ballast, Fins, Gondola, Rot
 from airshipsim.vehicle.envelope import GASES, SHAPES, Envelope, Gas
 from airshipsim.vehicle.external_force_spec import ExternalForce
 from airshipsim.vehicle.flight_control_spec import FlightControlSpec
+from airshipsim.vehicle.ground_spec import Ground, GroundContact
 from airshipsim.vehicle.validation import (
     SpecError,
     as_choice,
@@ -62,6 +63,8 @@ __all__ = [
     "Actuators",
     "FlightControlSpec",
     "ExternalForce",
+    "Ground",
+    "GroundContact",
     "Ballast",
     "HullFin",
     "ControlSurfaces",
@@ -216,6 +219,10 @@ class VehicleSpec:
     external_forces : tuple of ExternalForce
         Forces at a point along a direction (mooring lines, a parachute), a function or an
         input each.
+    ground_contacts : tuple of GroundContact
+        Landing-gear wheels and structure points that touch the ground.
+    ground : Ground or None
+        The flat ground they touch (default at altitude 0).
     tanks : tuple of Tank
         Fuel or water drained in flight (states).
     payloads : tuple of Payload
@@ -247,6 +254,8 @@ class VehicleSpec:
     actuators: Actuators | None = None
     flight_control: FlightControlSpec | None = None
     external_forces: tuple = ()
+    ground_contacts: tuple = ()
+    ground: Ground | None = None
     tanks: tuple = ()
     payloads: tuple = ()
     ballonets: tuple = ()

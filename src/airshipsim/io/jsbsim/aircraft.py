@@ -24,6 +24,7 @@ from airshipsim.io.jsbsim.flight_control import (
     import_flight_control,
     wanted_positions,
 )
+from airshipsim.io.jsbsim.ground import ground_contact_tables
 from airshipsim.io.jsbsim.parts import (
     ADDED_MASS_CONSTANTS,
     added_mass_matrix,
@@ -49,7 +50,8 @@ __all__ = [
 ]
 
 HANDLED = ("fileheader", "metrics", "mass_balance", "propulsion", "buoyant_forces", "system",
-           "autopilot", "flight_control", "aerodynamics")  # fmt: skip
+           "autopilot", "flight_control", "aerodynamics", "ground_reactions",
+           "external_reactions")  # fmt: skip
 """Top-level elements of ``<fdm_config>`` the importer reads (``system``: constants, the
 added mass and the channels that set what the vehicle reads)."""
 _ADDED_MASS_SYSTEM = "airship_added_mass"
@@ -184,6 +186,8 @@ def import_tables(
                 sources.append(source)
         elif child.tag == "aerodynamics":
             aerodynamics = child
+        elif child.tag == "ground_reactions":
+            tables["ground_contacts"] = ground_contact_tables(child, refuse)
         elif child.tag == "external_reactions":
             externals, used = _external(child, _names_added_mass(tree), refuse, given)
             tables["external_forces"] = externals
