@@ -140,11 +140,12 @@ def _simple(context: _Context, table: Any, names: tuple[str, ...]) -> _Built:
 def _jsbsim(context: _Context, table: Any, names: tuple[str, ...]) -> _Built:
     """A JSBSim ``<aerodynamics>`` file; its control properties become inputs (appended)."""
     controls = dict(table.controls or {})
+    offsets = dict(table.pressure_offsets or {})
     try:
         definition = parse_aerodynamics(table.file)
         constants = {**definition.declared, **(table.constants or {})}
-        constants = {k: v for k, v in constants.items() if k not in controls}
-        definition.check_properties(set(PROPERTIES) | set(controls) | set(constants))
+        constants = {k: v for k, v in constants.items() if k not in controls and k not in offsets}
+        definition.check_properties(set(PROPERTIES) | set(controls) | set(constants) | set(offsets))
     except JSBSimFileError as exc:
         raise SpecError("aerodynamics", "file", str(exc)) from None
     names = names + tuple(dict.fromkeys(n for n in controls.values() if n not in names))
@@ -162,6 +163,7 @@ def _jsbsim(context: _Context, table: Any, names: tuple[str, ...]) -> _Built:
             controls={prop: names.index(name) for prop, name in controls.items()},
             constants=constants,
             name=f"aero_{table.name}" if table.name else "aero_jsbsim",
+            pressure_offsets=offsets,
         )
     except ValueError as exc:
         raise SpecError("aerodynamics", "file", f"{table.file}: {exc}") from None

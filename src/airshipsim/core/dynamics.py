@@ -33,7 +33,10 @@ forces (contacts) computed from all vehicles' states into every RK4 stage (``fle
 
 Assumptions: flat, non-rotating earth (NED is inertial); rigid body; the air is an ideal fluid
 for the added-mass terms; air data, gravity and wind are uniform over the vehicle and sampled at
-the centre of volume (the CG for a vehicle without envelope).
+the centre of volume (the CG for a vehicle without envelope; at the CG with
+``ModelOptions(environment_at="cg")``). JSBSim's treatment of the added mass (no Coriolis
+terms, local density, a start-up ramp) is reproduced by named options (``ModelOptions``,
+``added_mass_scale``).
 """
 
 # ruff: noqa: F722 (jaxtyping shape strings are not forward references)
@@ -69,6 +72,7 @@ __all__ = [
     "coriolis_force",
     "planar_accelerations",
     "solve_3x3",
+    "added_mass_scale",
     "require_planar",
     "PLANAR_DOF",
 ]
@@ -141,8 +145,9 @@ def flight_state(
     R_nb = quat_to_dcm(q_nb)
     # The environment is sampled at the centre of volume: a material point, so the motion
     # does not depend on the choice of body origin (tested), and the point where the air
-    # data of an airship are referenced.
-    p_b_n = p_n + matvec(R_nb, model.r_b)
+    # data of an airship are referenced; or at the CG (ModelOptions.environment_at).
+    at_cg = model.options.environment_at == "cg"
+    p_b_n = p_n + matvec(R_nb, model.r_g if at_cg else model.r_b)
     altitude = -p_b_n[2]
     # Environment declares atmosphere and gravity as eqx.Module (callable modules).
     air = env.atmosphere(altitude)  # type: ignore[operator]
@@ -198,6 +203,19 @@ def solve_3x3(A: Float[Array, "3 3"], b: Float[Array, " 3"]) -> Float[Array, " 3
     return jnp.stack(dots) / det
 
 
+def added_mass_scale(t: ArrayLike, density: ArrayLike, model: Model) -> jax.Array:
+    """The factor on ``M_A`` at time ``t`` [s] and air density ``density`` [kg/m^3]: 1, or the
+    ``ModelOptions`` density ratio and start-up ramp (JSBSim's treatment)."""
+    options = model.options
+    scale = jnp.ones(())
+    if options.added_mass_reference_density is not None:
+        scale = scale * density / options.added_mass_reference_density
+    if options.added_mass_ramp is not None:
+        t0, t1 = options.added_mass_ramp
+        scale = scale * jnp.clip((jnp.asarray(t) - t0) / (t1 - t0), 0.0, 1.0)
+    return scale
+
+
 def require_planar(x: npt.ArrayLike, where: str = "initial state") -> None:
     """Raise ``ValueError`` unless ``x`` is a planar state: level (roll = pitch = 0, i.e.
     ``q1 = q2 = 0``) with ``w = p = q = 0`` (to 1e-12)."""
@@ -220,8 +238,9 @@ def _evaluate(
     model: Model,
     env: Environment,
     tau_extra: ArrayLike | None = None,
-) -> tuple[dict[str, Float[Array, " 6"]], MassState | None]:
-    """Every wrench of the momentum equation and, with varying mass, the ``MassState``."""
+) -> tuple[dict[str, Float[Array, " 6"]], MassState | None, Float[Array, "6 6"]]:
+    """Every wrench of the momentum equation, with varying mass the ``MassState``, and the
+    added-mass matrix in effect (``added_mass_scale``)."""
     s, nu_c_dot, a_wind_b = flight_state(t, x, u, model, env)
     vm = model.variable_mass
     if vm is None:
@@ -230,6 +249,7 @@ def _evaluate(
     else:
         ms = vm.evaluate(x, s.u, model, s.air, s.nu, s.nu[:3] - s.nu_r[:3])
         mass, r_g, M_RB = ms.mass, ms.r_g, ms.M_RB
+    M_A = model.M_A * added_mass_scale(t, s.air.density, model)
     tau = {
         "gravity": gravity_wrench(mass, r_g, s.g, s.R_nb),
         "buoyancy": buoyancy_wrench(s.air.density, model.volume, model.r_b, s.g, s.R_nb),
@@ -237,21 +257,22 @@ def _evaluate(
     if model.options.fluid_acceleration:
         tau["fluid_acceleration"] = fluid_acceleration_wrench(
             s.air.density, model.volume, model.r_b, a_wind_b
-        ) + matvec(model.M_A, nu_c_dot)
+        ) + matvec(M_A, nu_c_dot)
     for force in model.forces:
         tau[force.name] = force(s)
     tau["coriolis_rigid_body"] = -coriolis_force(M_RB, s.nu)
-    coriolis_A = -coriolis_force(model.M_A, s.nu_r)
-    if not model.options.munk_moment:
-        v_r = s.nu_r[:3]
-        munk = jnp.cross(matvec(model.M_A[:3, :3], v_r), v_r)  # (M_A11 v_r) x v_r
-        coriolis_A = coriolis_A - jnp.concatenate([jnp.zeros(3), munk])
-    tau["coriolis_added_mass"] = coriolis_A
+    if model.options.added_mass_coriolis:
+        coriolis_A = -coriolis_force(M_A, s.nu_r)
+        if not model.options.munk_moment:
+            v_r = s.nu_r[:3]
+            munk = jnp.cross(matvec(M_A[:3, :3], v_r), v_r)  # (M_A11 v_r) x v_r
+            coriolis_A = coriolis_A - jnp.concatenate([jnp.zeros(3), munk])
+        tau["coriolis_added_mass"] = coriolis_A
     if ms is not None:
         tau.update(ms.tau)
     if tau_extra is not None:
         tau["interaction"] = jnp.asarray(tau_extra, dtype=float).reshape(6)
-    return tau, ms
+    return tau, ms, M_A
 
 
 def wrenches(
@@ -329,18 +350,19 @@ def derivatives(
     ``model.options.planar`` the accelerations are those of the planar restriction
     (``planar_accelerations``, module docstring).
     """
-    tau, ms = _evaluate(t, x, u, model, env, tau_extra)
+    tau, ms, M_A = _evaluate(t, x, u, model, env, tau_extra)
     total = jax.tree_util.tree_reduce(jnp.add, list(tau.values()))
     lay = model.layout
     q_nb = x[lay.slice("q_nb")]
     nu = x[lay.slice("nu")]
+    varying = ms is not None or model.options.scales_added_mass
+    M = (model.M_RB if ms is None else ms.M_RB) + M_A  # solved when it changes
     if model.options.planar:
-        M = model.mass_matrix if ms is None else ms.M_RB + model.M_A
         nu_dot = planar_accelerations(M, total)
-    elif ms is None:
+    elif not varying:
         nu_dot = matvec(model.M_inv, total)
-    else:  # the mass matrix changes: solved at every call
-        nu_dot = jnp.linalg.solve(ms.M_RB + model.M_A, total)
+    else:
+        nu_dot = jnp.linalg.solve(M, total)
     R_nb = quat_to_dcm(q_nb)
     parts = [matvec(R_nb, nu[:3]), quat_rate(q_nb, nu[3:]), nu_dot]
     if model.actuators is not None:

@@ -47,11 +47,49 @@ class ModelOptions(eqx.Module):
         u, v, r``): the same wrenches, ``w = p = q = 0`` and a level attitude, the vertical
         force balance and the roll/pitch moments taken by the constraint
         (``dynamics.planar_accelerations``). Off by default.
+    added_mass_coriolis : bool
+        Keep the added mass's Coriolis-centripetal wrench ``-C_A(nu_r) nu_r`` (Munk moment
+        included). JSBSim's ``airship_added_mass`` system applies only ``-M_A nu_dot``: off
+        reproduces it (docs/jsbsim.md, "Side by side").
+    added_mass_reference_density : float or None
+        With a density [kg/m^3], ``M_A`` (built at that density) is scaled by the local air
+        density over it at every evaluation, as JSBSim's added mass reads
+        ``atmosphere/rho-slugs_ft3``; None (default) keeps ``M_A`` constant.
+    added_mass_ramp : (t0, t1) or None
+        ``M_A`` scaled by ``clip((t - t0) / (t1 - t0), 0, 1)`` [s]: JSBSim's start-up ramp of
+        its added mass (``aero/added-mass/active``: none for 2 s, full at 2 s + its tweak
+        factor); None (default) applies it from the start.
+    environment_at : str
+        Where the atmosphere, gravity and wind are sampled: ``"centre_of_volume"`` (default:
+        a material point, the air an airship displaces; the CG without an envelope) or
+        ``"cg"`` (JSBSim's choice: its atmosphere is that of the CG).
     """
 
     munk_moment: bool = eqx.field(static=True, default=True)
     fluid_acceleration: bool = eqx.field(static=True, default=True)
     planar: bool = eqx.field(static=True, default=False)
+    added_mass_coriolis: bool = eqx.field(static=True, default=True)
+    added_mass_reference_density: float | None = eqx.field(static=True, default=None)
+    added_mass_ramp: tuple[float, float] | None = eqx.field(static=True, default=None)
+    environment_at: str = eqx.field(static=True, default="centre_of_volume")
+
+    def __check_init__(self) -> None:
+        if self.environment_at not in ("centre_of_volume", "cg"):
+            raise ValueError(
+                "ModelOptions.environment_at: 'centre_of_volume' or 'cg', "
+                f"got {self.environment_at!r}"
+            )
+        rho = self.added_mass_reference_density
+        if rho is not None and not rho > 0.0:
+            raise ValueError(f"ModelOptions.added_mass_reference_density: must be > 0, got {rho}")
+        ramp = self.added_mass_ramp
+        if ramp is not None and not (len(ramp) == 2 and ramp[1] > ramp[0]):
+            raise ValueError(f"ModelOptions.added_mass_ramp: needs t0 < t1 [s], got {ramp}")
+
+    @property
+    def scales_added_mass(self) -> bool:
+        """Whether ``M_A`` changes during a run (a reference density or a ramp)."""
+        return self.added_mass_reference_density is not None or self.added_mass_ramp is not None
 
 
 @overload

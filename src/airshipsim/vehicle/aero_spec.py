@@ -198,6 +198,9 @@ class JSBSimAerodynamics:
         SI units (a ``...-deg`` property from an input in rad, ``...-psf`` from Pa)
     constants : ``{property: value}`` in the property's JSBSim unit; they replace the values
         the file declares (``<property value=...>``)
+    pressure_offsets : ``{property: offset [lbf/ft^2]}``: pressures that follow the ambient,
+        ``atmosphere/P-psf + offset`` (a slack gas cell's ``buoyant_forces/gas-cell/pressure-psf``:
+        0)
     name : label of the contribution in the outputs (``aero_<name>``; default ``aero_jsbsim``)
     """
 
@@ -211,10 +214,16 @@ class JSBSimAerodynamics:
     controls: dict | None = None
     constants: dict | None = None
     name: str | None = None
+    pressure_offsets: dict | None = None
 
     def __post_init__(self) -> None:
         t = "aerodynamics"
         as_choice(t, "model", self.model, ("jsbsim",))
+        if self.pressure_offsets is not None:
+            offsets = {
+                k: as_float(t, f"pressure_offsets.{k}", v) for k, v in self.pressure_offsets.items()
+            }
+            _set(self, "pressure_offsets", offsets)
         if not isinstance(self.file, str) or not self.file:
             raise SpecError(t, "file", f"must be a file name, got {self.file!r}")
         for key in ("reference_area", "span", "chord"):

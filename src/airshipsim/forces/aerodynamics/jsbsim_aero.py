@@ -169,6 +169,8 @@ class JSBSimAero(eqx.Module):
         and ``at_cg`` forces act
     controls : ``{property: input index}``; the input in SI units (``input_factor``)
     constants : ``{property: value}`` in the property's JSBSim unit
+    pressure_offsets : ``{property: offset}``: pressures held at the ambient one plus an
+        offset [lbf/ft^2], ``atmosphere/P-psf + offset`` (a slack gas cell's pressure: 0)
     name : label of the contribution in the outputs
 
     Raises
@@ -192,6 +194,8 @@ class JSBSimAero(eqx.Module):
     moment_frame: str = eqx.field(static=True)
     controls: tuple[tuple[str, int, float], ...] = eqx.field(static=True)
     constant_names: tuple[str, ...] = eqx.field(static=True)
+    offset_values: jax.Array
+    offset_names: tuple[str, ...] = eqx.field(static=True)
     name: str = eqx.field(static=True)
 
     def __init__(
@@ -207,6 +211,7 @@ class JSBSimAero(eqx.Module):
         controls: Mapping[str, int] | None = None,
         constants: Mapping[str, float] | None = None,
         name: str = "aero_jsbsim",
+        pressure_offsets: Mapping[str, float] | None = None,
     ):
         if force_frame not in FORCE_FRAMES or moment_frame not in MOMENT_FRAMES:
             raise ValueError(
@@ -218,7 +223,10 @@ class JSBSimAero(eqx.Module):
         self.controls = tuple((p, int(i), input_factor(p)) for p, i in controls.items())
         self.constant_names = tuple(constants)
         self.constant_values = jnp.asarray([float(v) for v in constants.values()], dtype=float)
-        known = set(PROPERTIES) | set(controls) | set(constants)
+        offsets = dict(pressure_offsets or {})
+        self.offset_names = tuple(offsets)
+        self.offset_values = jnp.asarray([float(v) for v in offsets.values()], dtype=float)
+        known = set(PROPERTIES) | set(controls) | set(constants) | set(offsets)
         for n, (fname, node, axis, _) in enumerate(steps):
             missing = sorted(property_names(node) - known)
             if missing:
@@ -250,7 +258,10 @@ class JSBSimAero(eqx.Module):
         constants), in JSBSim's units, at the flight state ``s``."""
         metrics = (self.reference_area, self.span, self.chord)
         constants = dict(zip(self.constant_names, self.constant_values, strict=True))
-        return jsbsim_properties(s, self.r_cg, metrics, self.controls, constants)
+        p = jsbsim_properties(s, self.r_cg, metrics, self.controls, constants)
+        for name, offset in zip(self.offset_names, self.offset_values, strict=True):
+            p[name] = p["atmosphere/P-psf"] + offset
+        return p
 
     def native(self, s: FlightState) -> tuple[jax.Array, jax.Array, jax.Array, dict]:
         """The axis sums as JSBSim has them: forces (3,) [lbs] and forces at the CG (3,)

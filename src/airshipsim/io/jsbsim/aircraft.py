@@ -290,8 +290,15 @@ def _aerodynamics(
     controls = {p: control_input(p) for p in unknown if p.startswith("fcs/")}
     values = {p: constants[p] for p in unknown if p in constants}
     values.update({p: given.pop(p) for p in list(unknown) if p in given})
+    offsets = {p: 0.0 for p in unknown if _is_cell_pressure(p) and p not in values}
+    if offsets:
+        refuse.notes["gas_cell_pressure"] = (
+            f"{', '.join(offsets)} (read by the aerodynamics) is the ambient pressure plus "
+            "pressure_offsets, 0: a slack cell, as JSBSim's at its initial condition; give "
+            "it with --given to hold it constant instead"
+        )
     for name, element in unknown.items():
-        if name not in controls and name not in values:
+        if name not in controls and name not in values and name not in offsets:
             refuse.needed.append((element, name))
     table: dict[str, Any] = {
         "model": "jsbsim",
@@ -305,6 +312,8 @@ def _aerodynamics(
         table["controls"] = controls
     if values:
         table["constants"] = values
+    if offsets:
+        table["pressure_offsets"] = offsets
     return table
 
 
@@ -322,6 +331,17 @@ def _swivel(thrusters: list[dict], positions: Mapping[str, str], tree: XMLNode) 
             )
         thruster["vector_axis"] = [0.0, 1.0, 0.0]
         thruster["vector_limits_deg"] = [-180.0, 180.0]
+
+
+def _is_cell_pressure(name: str) -> bool:
+    """A gas cell's pressure property (``buoyant_forces/gas-cell[k]/pressure-psf``)."""
+    head, _, tail = name.partition("/pressure-psf")
+    return (
+        not tail
+        and name.endswith("/pressure-psf")
+        and head.startswith("buoyant_forces/gas-cell")
+        and "ballonet" not in head
+    )
 
 
 def _names_added_mass(tree: XMLNode) -> bool:

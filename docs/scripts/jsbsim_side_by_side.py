@@ -1,0 +1,205 @@
+"""JSBSim's ZLT-NT and the imported one, side by side for 60 s (docs/jsbsim.md, "Side by side").
+
+Both coast from 300 m at 5 m/s with the engines off (JSBSim's reset00, weighed off as in
+``bench/jsbsim_ref.py``), and the pitch trim command steps to 0.5 at 10 s. airshipsim's
+vehicle takes from JSBSim what JSBSim sets at run time: the ballast its static-trim channel
+sets, the fuel, the gas and ballonet contents, the local gravity. Printed:
+
+1. the terms at JSBSim's states (every 10 s): airshipsim's wrenches there against JSBSim's
+   ``forces/*`` and ``moments/*``;
+2. the largest differences of altitude, surge and heave speed and pitch over the 60 s, for
+   airshipsim as is, with JSBSim's gas-cell buoyancy given as an input force (JSBSim's
+   slack cell and its gas heating, which the simulator does not model yet), and with the
+   options that reproduce JSBSim's treatment as well (``ModelOptions``: the environment at
+   the CG, the added mass without Coriolis terms, at the local density, ramped in over JSBSim's
+   2-3 s).
+
+How to run::
+
+    python docs/scripts/jsbsim_side_by_side.py      # about a minute on 2 cores
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+
+import jax.numpy as jnp
+import jsbsim
+import numpy as np
+import tomli_w
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "bench"))
+from jsbsim_ref import _quiet  # noqa: E402  (the bench's JSBSim helpers)
+
+import airshipsim as asim  # noqa: E402
+from airshipsim.core.dynamics import wrenches  # noqa: E402
+from airshipsim.environment import isa  # noqa: E402
+from airshipsim.environment.gravity import ConstantGravity  # noqa: E402
+from airshipsim.frames import euler_to_quat  # noqa: E402
+from airshipsim.io.jsbsim import JSBSimFileError, import_tables  # noqa: E402
+from airshipsim.sim.inputs import InputSchedule  # noqa: E402
+from airshipsim.vehicle.io import load_vehicle_text  # noqa: E402
+
+FT, LB = 0.3048, 0.45359237
+LBF = LB * 9.80665
+SLUG = LB * 32.174049  # JSBSim's slug, to read its outputs
+MOLAR = {"helium": 0.00027409 * SLUG, "air": 0.0019186 * SLUG}  # [kg/mol] FGGasCell
+DT = 1 / 120
+STATE = ["position/h-sl-ft", "velocities/u-fps", "velocities/v-fps", "velocities/w-fps",
+         "velocities/p-rad_sec", "velocities/q-rad_sec", "velocities/r-rad_sec",
+         "attitude/phi-rad", "attitude/theta-rad", "attitude/psi-rad",
+         "buoyant_forces/gas-cell/buoyancy-lbs", "simulation/sim-time-sec",
+         "buoyant_forces/gas-cell/temp-R", "atmosphere/T-R"]  # fmt: skip
+TERMS = {
+    "aero X [N]": ("forces/fbx-aero-lbs", "aero_jsbsim", 0, LBF),
+    "aero Z [N]": ("forces/fbz-aero-lbs", "aero_jsbsim", 2, LBF),
+    "aero M [N m]": ("moments/m-aero-lbsft", "aero_jsbsim", 4, LBF * FT),
+}
+STEP_TIME, STEP = 10.0, 0.5  # [s], the pitch trim command
+
+
+def fly_jsbsim():
+    """JSBSim's 60 s: the records every 0.1 s and what airshipsim must take from it."""
+    with _quiet():
+        fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir(), None)
+        fdm.set_debug_level(0)
+        fdm.load_model("ZLT-NT")
+        fdm.load_ic("reset00", True)
+        fdm["ic/h-agl-ft"], fdm["ic/u-fps"] = 300 / FT, 5 / FT
+        fdm.set_dt(DT)
+        fdm.run_ic()
+        fdm.run()
+        fdm["inertia/pointmass-weight-lbs[0]"] += (
+            fdm["buoyant_forces/gas-cell[0]/buoyancy-lbs"] - fdm["inertia/weight-lbs"]
+        )
+        fdm.run()
+        fdm.run()
+        taken = {k: fdm[k] for k in (
+            "inertia/pointmass-weight-lbs[0]", "inertia/pointmass-weight-lbs[1]",
+            "inertia/pointmass-weight-lbs[2]", "buoyant_forces/gas-cell/contents-mol",
+            "buoyant_forces/gas-cell/ballonet[0]/contents-mol",
+            "buoyant_forces/gas-cell/ballonet[1]/contents-mol",
+            "aero/constants/added-mass/tweak-factor", "accelerations/gravity-ft_sec2",
+            *(f"propulsion/tank[{k}]/contents-lbs" for k in range(3)))}  # fmt: skip
+        keys = STATE + [v[0] for v in TERMS.values()]
+        rows, n = [[fdm[k] for k in keys]], 0
+        while n < round(60 / DT):
+            if n == round(STEP_TIME / DT):
+                fdm["fcs/pitch-trim-cmd-norm"] = STEP
+            fdm.run()
+            n += 1
+            if n % 12 == 0:
+                rows.append([fdm[k] for k in keys])
+    record = np.array(rows)
+    return {k: record[:, i] for i, k in enumerate(keys)}, taken
+
+
+def imported(taken):
+    """The imported ZLT-NT with JSBSim's run-time masses and a force input for its gas."""
+    try:
+        import_tables("ZLT-NT")
+    except JSBSimFileError as exc:
+        skip = eval(str(exc).split("pass skip=")[1].split(" (CLI")[0])
+    tweak = "aero/constants/added-mass/tweak-factor"
+    tables = import_tables("ZLT-NT", skip=skip, given={tweak: taken[tweak]})
+    masses = {m["name"]: m for m in tables["masses"]}
+    for k, name in enumerate(("Ballast_Center", "Ballast_Forward", "Ballast_Aft")):
+        masses[name]["mass"] = taken[f"inertia/pointmass-weight-lbs[{k}]"] * LB
+    for k, tank in enumerate(tables["tanks"]):
+        tank["mass"] = taken[f"propulsion/tank[{k}]/contents-lbs"] * LB
+    for k, bag in enumerate(tables["ballonets"]):  # the air, at the fill condition
+        air = taken[f"buoyant_forces/gas-cell/ballonet[{k}]/contents-mol"] * MOLAR["air"]
+        bag["fill_volume"] = air / float(isa(0.0).density)
+    tables.pop("gas", None)
+    tables["envelope"]["gas_mass"] = taken["buoyant_forces/gas-cell/contents-mol"] * MOLAR["helium"]
+    centre = np.array(tables["envelope"]["nose"]) - [tables["envelope"]["semi_axes"][0], 0, 0]
+    tables["external_forces"] = [*tables.get("external_forces", []),
+                                 {"name": "jsbsim_gas", "position": list(centre),
+                                  "direction": [0.0, 0.0, -1.0], "frame": "local"}]  # fmt: skip
+    text = tomli_w.dumps(_without_none(tables))
+    folder = os.path.join(jsbsim.get_default_root_dir(), "aircraft", "ZLT-NT")
+    return asim.build_model(load_vehicle_text(text, folder=folder))
+
+
+def _without_none(value):
+    if isinstance(value, dict):
+        return {k: _without_none(v) for k, v in value.items() if v is not None}
+    if isinstance(value, list):
+        return [_without_none(v) for v in value]
+    return value
+
+
+def main() -> None:
+    jsb, taken = fly_jsbsim()
+    t = jsb["simulation/sim-time-sec"] - jsb["simulation/sim-time-sec"][0]
+    g = taken["accelerations/gravity-ft_sec2"] * FT
+    env = asim.Environment(gravity=ConstantGravity(g))
+    model = imported(taken)
+    names = model.input_names
+    h = jsb["position/h-sl-ft"] * FT
+    gas = jsb["buoyant_forces/gas-cell/buoyancy-lbs"] * LBF
+    slack = gas - np.array([float(isa(x).density) for x in h]) * float(model.volume) * g
+    u = np.zeros((len(t), model.n_inputs))
+    u[t >= STEP_TIME, names.index("pitch_trim_cmd")] = STEP
+
+    print(f"JSBSim {jsbsim.__version__}, ZLT-NT, 60 s coast, pitch trim {STEP} from {STEP_TIME} s")
+    print(
+        f"JSBSim's gas cell against the full envelope: {slack[0]:.0f} N at 0 s, "
+        f"{slack[-1]:.0f} N at 60 s (its slack and its gas warming)"
+    )
+    temp, air = jsb["buoyant_forces/gas-cell/temp-R"], jsb["atmosphere/T-R"]
+    print(f"JSBSim's gas: {temp[0]:.2f} degR at 0 s, {temp[-1]:.2f} degR at 60 s", end="")
+    print(f"; the air {air[0]:.2f} degR")
+    print("\n1. Terms at JSBSim's states (environment at the CG, as JSBSim's)")
+    at_cg = model.with_options(environment_at="cg")
+    x0 = np.asarray(asim.InitialState().to_state(model))
+    print(f"{'t [s]':>6s} " + " ".join(f"{k + ' J':>15s} {k + ' A':>15s}" for k in TERMS))
+    for time in (1.0, 5.0, 20.0, 40.0, 60.0):
+        k = int(np.argmin(np.abs(t - time)))
+        x = x0.copy()
+        x[2] = -h[k]
+        x[3:7] = np.asarray(
+            euler_to_quat(*(jsb[f"attitude/{a}-rad"][k] for a in ("phi", "theta", "psi")))
+        )
+        x[7:10] = [jsb[f"velocities/{a}-fps"][k] * FT for a in "uvw"]
+        x[10:13] = [jsb[f"velocities/{a}-rad_sec"][k] for a in "pqr"]
+        w = wrenches(0.0, jnp.asarray(x), jnp.asarray(u[k]), at_cg, env)
+        cells = []
+        for prop, term, axis, factor in TERMS.values():
+            cells.append(f"{jsb[prop][k] * factor:15.2f} {float(w[term][axis]):15.2f}")
+        print(f"{time:6.1f} " + " ".join(cells))
+
+    print("\n2. Largest differences over 60 s (JSBSim - airshipsim)")
+    t0 = jsb["simulation/sim-time-sec"][0]
+    tweak = taken["aero/constants/added-mass/tweak-factor"]
+    jsbsim_like = {"environment_at": "cg", "added_mass_coriolis": False,
+                   "added_mass_reference_density": 1.225,
+                   "added_mass_ramp": (2.0 - t0, 2.0 + tweak - t0)}  # fmt: skip
+    cases = {"as imported": ({}, False), "JSBSim's gas given": ({}, True),
+             "JSBSim's gas and options": (jsbsim_like, True)}  # fmt: skip
+    start = asim.InitialState(
+        position_n=(0.0, 0.0, -h[0]),
+        velocity_b=(jsb["velocities/u-fps"][0] * FT, 0.0, jsb["velocities/w-fps"][0] * FT),
+        euler=(jsb["attitude/phi-rad"][0], jsb["attitude/theta-rad"][0], 0.0),
+    )
+    header = ("altitude [m]", "u [m/s]", "w [m/s]", "theta [deg]", "end altitude J, A [m]")
+    print(f"{'case':28s} " + " ".join(f"{c:>13s}" for c in header))
+    for label, (options, given) in cases.items():
+        inputs = u.copy()
+        if given:
+            inputs[:, names.index("force_jsbsim_gas")] = slack
+        run = asim.simulate(model.with_options(**options), 60.0, 0.01, initial=start,
+                            inputs=InputSchedule(t, inputs), env=env)  # fmt: skip
+        ours = {c: np.interp(t, np.asarray(run.time), np.asarray(run[c]))
+                for c in ("altitude", "u", "w", "theta")}  # fmt: skip
+        diff = [np.max(np.abs(ours["altitude"] - h)),
+                np.max(np.abs(ours["u"] - jsb["velocities/u-fps"] * FT)),
+                np.max(np.abs(ours["w"] - jsb["velocities/w-fps"] * FT)),
+                np.degrees(np.max(np.abs(ours["theta"] - jsb["attitude/theta-rad"])))]  # fmt: skip
+        cells = [f"{d:13.3f}" for d in diff] + [f"{h[-1]:6.1f}, {ours['altitude'][-1]:5.1f}"]
+        print(f"{label:28s} " + " ".join(cells))
+
+
+if __name__ == "__main__":
+    main()
