@@ -3,16 +3,19 @@
 Both coast from 300 m at 5 m/s with the engines off (JSBSim's reset00, weighed off as in
 ``bench/jsbsim_ref.py``), and the pitch trim command steps to 0.5 at 10 s. airshipsim's
 vehicle takes from JSBSim what JSBSim sets at run time: the ballast its static-trim channel
-sets, the fuel, the gas and ballonet contents, the local gravity. Printed:
+sets, the fuel, the gas and ballonet contents. Printed:
 
-1. the terms at JSBSim's states (every 10 s): airshipsim's wrenches there against JSBSim's
-   ``forces/*`` and ``moments/*``;
-2. the largest differences of altitude, surge and heave speed and pitch over the 60 s, for
-   airshipsim as is, with JSBSim's gas-cell buoyancy given as an input force (JSBSim's
-   slack cell and its gas heating, which the simulator does not model yet), and with the
-   options that reproduce JSBSim's treatment as well (``ModelOptions``: the environment at
-   the CG, the added mass without Coriolis terms, at the local density, ramped in over JSBSim's
-   2-3 s).
+1. the terms at JSBSim's states: airshipsim's aerodynamic wrench there against JSBSim's;
+2. the largest differences of altitude, surge and heave speed and pitch over the 60 s, step
+   by step: airshipsim as imported (gravity 9.80665 m/s^2); with the effective gravity of
+   JSBSim's rotating WGS-84 Earth there (its gravitation less the centrifugal acceleration,
+   the flat-Earth equivalent); with JSBSim's gas-cell buoyancy given as an input force (its
+   slack cell and warming gas, not modelled yet); with the options that reproduce JSBSim's
+   added mass and air data (``ModelOptions``: the environment at the CG, no added-mass
+   Coriolis terms, the local density, JSBSim's 2-3 s ramp); and with the pitch and yaw added
+   mass reversed, as the ZLT-NT's old force pairs apply them in JSBSim (docs/jsbsim.md).
+
+``compare()`` returns the differences (``tests/test_jsbsim_side_by_side.py``).
 
 How to run::
 
@@ -52,6 +55,7 @@ STATE = ["position/h-sl-ft", "velocities/u-fps", "velocities/v-fps", "velocities
          "buoyant_forces/gas-cell/buoyancy-lbs", "simulation/sim-time-sec",
          "buoyant_forces/gas-cell/temp-R", "atmosphere/T-R"]  # fmt: skip
 TERMS = {
+    "weight X [N]": ("forces/fbx-weight-lbs", "gravity", 0, LBF),
     "aero X [N]": ("forces/fbx-aero-lbs", "aero_jsbsim", 0, LBF),
     "aero Z [N]": ("forces/fbz-aero-lbs", "aero_jsbsim", 2, LBF),
     "aero M [N m]": ("moments/m-aero-lbsft", "aero_jsbsim", 4, LBF * FT),
@@ -81,6 +85,7 @@ def fly_jsbsim():
             "buoyant_forces/gas-cell/ballonet[0]/contents-mol",
             "buoyant_forces/gas-cell/ballonet[1]/contents-mol",
             "aero/constants/added-mass/tweak-factor", "accelerations/gravity-ft_sec2",
+            "position/radius-to-vehicle-ft", "position/lat-gc-rad",
             *(f"propulsion/tank[{k}]/contents-lbs" for k in range(3)))}  # fmt: skip
         keys = STATE + [v[0] for v in TERMS.values()]
         rows, n = [[fdm[k] for k in keys]], 0
@@ -95,8 +100,10 @@ def fly_jsbsim():
     return {k: record[:, i] for i, k in enumerate(keys)}, taken
 
 
-def imported(taken):
-    """The imported ZLT-NT with JSBSim's run-time masses and a force input for its gas."""
+def imported(taken, reversed_rotation=False):
+    """The imported ZLT-NT with JSBSim's run-time masses and a force input for its gas;
+    ``reversed_rotation``: its pitch and yaw added mass (pure moments about the AERORP, the
+    same about any point) of the opposite sign, ``M_A - 2 diag(0, 0, 0, 0, J_q, J_r)``."""
     try:
         import_tables("ZLT-NT")
     except JSBSimFileError as exc:
@@ -119,7 +126,12 @@ def imported(taken):
                                   "direction": [0.0, 0.0, -1.0], "frame": "local"}]  # fmt: skip
     text = tomli_w.dumps(_without_none(tables))
     folder = os.path.join(jsbsim.get_default_root_dir(), "aircraft", "ZLT-NT")
-    return asim.build_model(load_vehicle_text(text, folder=folder))
+    model = asim.build_model(load_vehicle_text(text, folder=folder))
+    if not reversed_rotation:
+        return model
+    rotation = np.zeros((6, 6))
+    rotation[4, 4], rotation[5, 5] = (tables["added_mass"]["matrix"][i][i] for i in (4, 5))
+    return model.replace(M_A=model.M_A - 2.0 * jnp.asarray(rotation))
 
 
 def _without_none(value):
@@ -130,11 +142,24 @@ def _without_none(value):
     return value
 
 
-def main() -> None:
+OMEGA_EARTH = 7.292115e-5  # [rad/s] WGS-84
+
+
+def effective_gravity(taken) -> float:
+    """JSBSim's gravitation there less the vertical centrifugal acceleration of the Earth's
+    rotation, ``omega^2 r cos^2(latitude)`` [m/s^2]: the flat-Earth equivalent (its horizontal
+    part cancels the gravitation's, along the geodetic vertical)."""
+    r = taken["position/radius-to-vehicle-ft"] * FT
+    centrifugal = OMEGA_EARTH**2 * r * np.cos(taken["position/lat-gc-rad"]) ** 2
+    return taken["accelerations/gravity-ft_sec2"] * FT - centrifugal
+
+
+def compare(verbose: bool = False) -> dict[str, list[float]]:
+    """``{case: [max |altitude| m, |u| m/s, |w| m/s, |theta| deg]}`` of JSBSim minus airshipsim
+    over the 60 s (module docstring); prints the terms and the table when ``verbose``."""
     jsb, taken = fly_jsbsim()
     t = jsb["simulation/sim-time-sec"] - jsb["simulation/sim-time-sec"][0]
-    g = taken["accelerations/gravity-ft_sec2"] * FT
-    env = asim.Environment(gravity=ConstantGravity(g))
+    g = effective_gravity(taken)
     model = imported(taken)
     names = model.input_names
     h = jsb["position/h-sl-ft"] * FT
@@ -142,64 +167,78 @@ def main() -> None:
     slack = gas - np.array([float(isa(x).density) for x in h]) * float(model.volume) * g
     u = np.zeros((len(t), model.n_inputs))
     u[t >= STEP_TIME, names.index("pitch_trim_cmd")] = STEP
-
-    print(f"JSBSim {jsbsim.__version__}, ZLT-NT, 60 s coast, pitch trim {STEP} from {STEP_TIME} s")
-    print(
-        f"JSBSim's gas cell against the full envelope: {slack[0]:.0f} N at 0 s, "
-        f"{slack[-1]:.0f} N at 60 s (its slack and its gas warming)"
-    )
-    temp, air = jsb["buoyant_forces/gas-cell/temp-R"], jsb["atmosphere/T-R"]
-    print(f"JSBSim's gas: {temp[0]:.2f} degR at 0 s, {temp[-1]:.2f} degR at 60 s", end="")
-    print(f"; the air {air[0]:.2f} degR")
-    print("\n1. Terms at JSBSim's states (environment at the CG, as JSBSim's)")
-    at_cg = model.with_options(environment_at="cg")
-    x0 = np.asarray(asim.InitialState().to_state(model))
-    print(f"{'t [s]':>6s} " + " ".join(f"{k + ' J':>15s} {k + ' A':>15s}" for k in TERMS))
-    for time in (1.0, 5.0, 20.0, 40.0, 60.0):
-        k = int(np.argmin(np.abs(t - time)))
-        x = x0.copy()
-        x[2] = -h[k]
-        x[3:7] = np.asarray(
-            euler_to_quat(*(jsb[f"attitude/{a}-rad"][k] for a in ("phi", "theta", "psi")))
-        )
-        x[7:10] = [jsb[f"velocities/{a}-fps"][k] * FT for a in "uvw"]
-        x[10:13] = [jsb[f"velocities/{a}-rad_sec"][k] for a in "pqr"]
-        w = wrenches(0.0, jnp.asarray(x), jnp.asarray(u[k]), at_cg, env)
-        cells = []
-        for prop, term, axis, factor in TERMS.values():
-            cells.append(f"{jsb[prop][k] * factor:15.2f} {float(w[term][axis]):15.2f}")
-        print(f"{time:6.1f} " + " ".join(cells))
-
-    print("\n2. Largest differences over 60 s (JSBSim - airshipsim)")
+    if verbose:
+        print(f"JSBSim {jsbsim.__version__}, ZLT-NT, 60 s coast, pitch trim {STEP} from "
+              f"{STEP_TIME} s; effective gravity {g:.5f} m/s^2 (gravitation "
+              f"{taken['accelerations/gravity-ft_sec2'] * FT:.5f})")  # fmt: skip
+        print(f"JSBSim's gas cell against the full envelope: {slack[0]:.0f} N at 0 s, "
+              f"{slack[-1]:.0f} N at 60 s (its slack and its gas warming)")  # fmt: skip
+        temp, air = jsb["buoyant_forces/gas-cell/temp-R"], jsb["atmosphere/T-R"]
+        print(f"JSBSim's gas: {temp[0]:.2f} degR at 0 s, {temp[-1]:.2f} degR at 60 s", end="")
+        print(f"; the air {air[0]:.2f} degR")
+        _print_terms(jsb, t, u, model.with_options(environment_at="cg"), g)
     t0 = jsb["simulation/sim-time-sec"][0]
     tweak = taken["aero/constants/added-mass/tweak-factor"]
     jsbsim_like = {"environment_at": "cg", "added_mass_coriolis": False,
                    "added_mass_reference_density": 1.225,
-                   "added_mass_ramp": (2.0 - t0, 2.0 + tweak - t0)}  # fmt: skip
-    cases = {"as imported": ({}, False), "JSBSim's gas given": ({}, True),
-             "JSBSim's gas and options": (jsbsim_like, True)}  # fmt: skip
+                   "added_mass_ramp": (float(2.0 - t0), float(2.0 + tweak - t0))}  # fmt: skip
+    reversed_model = imported(taken, reversed_rotation=True)
+    cases = {
+        "as imported": (model, {}, False, 9.80665),
+        "effective gravity": (model, {}, False, g),
+        "and JSBSim's gas given": (model, {}, True, g),
+        "and the options": (model, jsbsim_like, True, g),
+        "and pitch, yaw added mass reversed": (reversed_model, jsbsim_like, True, g),
+    }
     start = asim.InitialState(
         position_n=(0.0, 0.0, -h[0]),
         velocity_b=(jsb["velocities/u-fps"][0] * FT, 0.0, jsb["velocities/w-fps"][0] * FT),
         euler=(jsb["attitude/phi-rad"][0], jsb["attitude/theta-rad"][0], 0.0),
     )
-    header = ("altitude [m]", "u [m/s]", "w [m/s]", "theta [deg]", "end altitude J, A [m]")
-    print(f"{'case':28s} " + " ".join(f"{c:>13s}" for c in header))
-    for label, (options, given) in cases.items():
+    out = {}
+    for label, (vehicle, options, given, gravity) in cases.items():
         inputs = u.copy()
         if given:
             inputs[:, names.index("force_jsbsim_gas")] = slack
-        run = asim.simulate(model.with_options(**options), 60.0, 0.01, initial=start,
+        env = asim.Environment(gravity=ConstantGravity(gravity))
+        run = asim.simulate(vehicle.with_options(**options), 60.0, 0.01, initial=start,
                             inputs=InputSchedule(t, inputs), env=env)  # fmt: skip
         ours = {c: np.interp(t, np.asarray(run.time), np.asarray(run[c]))
                 for c in ("altitude", "u", "w", "theta")}  # fmt: skip
-        diff = [np.max(np.abs(ours["altitude"] - h)),
-                np.max(np.abs(ours["u"] - jsb["velocities/u-fps"] * FT)),
-                np.max(np.abs(ours["w"] - jsb["velocities/w-fps"] * FT)),
-                np.degrees(np.max(np.abs(ours["theta"] - jsb["attitude/theta-rad"])))]  # fmt: skip
-        cells = [f"{d:13.3f}" for d in diff] + [f"{h[-1]:6.1f}, {ours['altitude'][-1]:5.1f}"]
-        print(f"{label:28s} " + " ".join(cells))
+        out[label] = [float(np.max(np.abs(ours["altitude"] - h))),
+                      float(np.max(np.abs(ours["u"] - jsb["velocities/u-fps"] * FT))),
+                      float(np.max(np.abs(ours["w"] - jsb["velocities/w-fps"] * FT))),
+                      float(np.degrees(np.max(np.abs(ours["theta"] - jsb["attitude/theta-rad"])))),
+                      float(h[-1]), float(ours["altitude"][-1])]  # fmt: skip
+    if verbose:
+        print("\n2. Largest differences over 60 s (JSBSim - airshipsim)")
+        header = ("altitude [m]", "u [m/s]", "w [m/s]", "theta [deg]", "end altitude J, A [m]")
+        print(f"{'case':36s} " + " ".join(f"{c:>13s}" for c in header))
+        for label, row in out.items():
+            cells = [f"{d:13.3f}" for d in row[:4]] + [f"{row[4]:6.1f}, {row[5]:5.1f}"]
+            print(f"{label:36s} " + " ".join(cells))
+    return out
+
+
+def _print_terms(jsb, t, u, model, g) -> None:
+    print("\n1. Terms at JSBSim's states (environment at the CG, as JSBSim's)")
+    env = asim.Environment(gravity=ConstantGravity(g))
+    x0 = np.asarray(asim.InitialState().to_state(model))
+    print(f"{'t [s]':>6s} " + " ".join(f"{k + ' J':>15s} {k + ' A':>15s}" for k in TERMS))
+    for time in (1.0, 5.0, 20.0, 40.0, 60.0):
+        k = int(np.argmin(np.abs(t - time)))
+        x = x0.copy()
+        x[2] = -jsb["position/h-sl-ft"][k] * FT
+        euler = (jsb[f"attitude/{a}-rad"][k] for a in ("phi", "theta", "psi"))
+        x[3:7] = np.asarray(euler_to_quat(*euler))
+        x[7:10] = [jsb[f"velocities/{a}-fps"][k] * FT for a in "uvw"]
+        x[10:13] = [jsb[f"velocities/{a}-rad_sec"][k] for a in "pqr"]
+        w = wrenches(0.0, jnp.asarray(x), jnp.asarray(u[k]), model, env)
+        cells = []
+        for prop, term, axis, factor in TERMS.values():
+            cells.append(f"{jsb[prop][k] * factor:15.2f} {float(w[term][axis]):15.2f}")
+        print(f"{time:6.1f} " + " ".join(cells))
 
 
 if __name__ == "__main__":
-    main()
+    compare(verbose=True)
