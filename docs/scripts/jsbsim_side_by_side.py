@@ -1,9 +1,11 @@
 """JSBSim's ZLT-NT and the imported one, side by side for 60 s (docs/jsbsim.md, "Side by side").
 
-Both coast from 300 m at 5 m/s with the engines off (JSBSim's reset00, weighed off as in
-``bench/jsbsim_ref.py``), and the pitch trim command steps to 0.5 at 10 s. airshipsim's
-vehicle takes from JSBSim what JSBSim sets at run time: the ballast its static-trim channel
-sets, the fuel, the gas and ballonet contents. Printed:
+Both fly from 300 m at 5 m/s (JSBSim's reset00, weighed off as in ``bench/jsbsim_ref.py``)
+with the engines off and the thrust forced instead: a copy of the ZLT-NT with two external
+forces at its side engines, along the body x axis, whose magnitude follows ``THRUST`` in
+both tools (identical thrust by construction); the pitch trim command steps to 0.5 at 10 s.
+airshipsim's vehicle takes from JSBSim what JSBSim sets at run time: the ballast its
+static-trim channel sets, the fuel, the gas and ballonet contents. Printed:
 
 1. the terms at JSBSim's states: airshipsim's aerodynamic wrench there against JSBSim's;
 2. the largest differences of altitude, surge and heave speed and pitch over the 60 s, step
@@ -61,12 +63,45 @@ TERMS = {
     "aero M [N m]": ("moments/m-aero-lbsft", "aero_jsbsim", 4, LBF * FT),
 }
 STEP_TIME, STEP = 10.0, 0.5  # [s], the pitch trim command
+THRUST = ((0.0, 0.0), (5.0, 2000.0), (25.0, 800.0), (45.0, 0.0))  # [s], [N] on each side
+FORCED = """  <force name="forced-thrust-{side}" frame="BODY">
+   <location unit="M"><x> 25.5 </x><y> {y} </y><z> -3.5 </z></location>
+   <direction><x> -1.0 </x><y> 0.0 </y><z> 0.0 </z></direction>
+  </force>
+"""  # at the side engines; the structural x axis points aft, so forward is -1
 
 
-def fly_jsbsim():
+def thrust_at(time: np.ndarray) -> np.ndarray:
+    """The forced thrust on each side [N] at ``time`` [s] (held between the rows)."""
+    starts = np.array([row[0] for row in THRUST])
+    values = np.array([row[1] for row in THRUST])
+    return values[np.searchsorted(starts, time, side="right") - 1]
+
+
+def aircraft_root(folder: str) -> str:
+    """A JSBSim data folder holding a copy of the ZLT-NT with the two forced-thrust forces
+    (its engine and system folders linked to JSBSim's own)."""
+    import shutil
+
+    base = jsbsim.get_default_root_dir()
+    target = os.path.join(folder, "aircraft", "ZLT-NT")
+    shutil.copytree(os.path.join(base, "aircraft", "ZLT-NT"), target)
+    for name in ("engine", "systems"):
+        os.symlink(os.path.join(base, name), os.path.join(folder, name))
+    path = os.path.join(target, "ZLT-NT.xml")
+    with open(path) as stream:
+        text = stream.read()
+    forces = FORCED.format(side="left", y=-8.6) + FORCED.format(side="right", y=8.6)
+    text = text.replace(" <external_reactions>\n", " <external_reactions>\n" + forces, 1)
+    with open(path, "w") as stream:
+        stream.write(text)
+    return folder
+
+
+def fly_jsbsim(root: str):
     """JSBSim's 60 s: the records every 0.1 s and what airshipsim must take from it."""
     with _quiet():
-        fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir(), None)
+        fdm = jsbsim.FGFDMExec(root, None)
         fdm.set_debug_level(0)
         fdm.load_model("ZLT-NT")
         fdm.load_ic("reset00", True)
@@ -92,6 +127,9 @@ def fly_jsbsim():
         while n < round(60 / DT):
             if n == round(STEP_TIME / DT):
                 fdm["fcs/pitch-trim-cmd-norm"] = STEP
+            for side in ("left", "right"):
+                force = thrust_at(np.array(n * DT)) / LBF
+                fdm[f"external_reactions/forced-thrust-{side}/magnitude"] = float(force)
             fdm.run()
             n += 1
             if n % 12 == 0:
@@ -100,16 +138,16 @@ def fly_jsbsim():
     return {k: record[:, i] for i, k in enumerate(keys)}, taken
 
 
-def imported(taken, reversed_rotation=False):
+def imported(taken, root, reversed_rotation=False):
     """The imported ZLT-NT with JSBSim's run-time masses and a force input for its gas;
     ``reversed_rotation``: its pitch and yaw added mass (pure moments about the AERORP, the
     same about any point) of the opposite sign, ``M_A - 2 diag(0, 0, 0, 0, J_q, J_r)``."""
     try:
-        import_tables("ZLT-NT")
+        import_tables("ZLT-NT", root=root)
     except JSBSimFileError as exc:
         skip = eval(str(exc).split("pass skip=")[1].split(" (CLI")[0])
     tweak = "aero/constants/added-mass/tweak-factor"
-    tables = import_tables("ZLT-NT", skip=skip, given={tweak: taken[tweak]})
+    tables = import_tables("ZLT-NT", root=root, skip=skip, given={tweak: taken[tweak]})
     masses = {m["name"]: m for m in tables["masses"]}
     for k, name in enumerate(("Ballast_Center", "Ballast_Forward", "Ballast_Aft")):
         masses[name]["mass"] = taken[f"inertia/pointmass-weight-lbs[{k}]"] * LB
@@ -125,7 +163,7 @@ def imported(taken, reversed_rotation=False):
                                  {"name": "jsbsim_gas", "position": list(centre),
                                   "direction": [0.0, 0.0, -1.0], "frame": "local"}]  # fmt: skip
     text = tomli_w.dumps(_without_none(tables))
-    folder = os.path.join(jsbsim.get_default_root_dir(), "aircraft", "ZLT-NT")
+    folder = os.path.join(root, "aircraft", "ZLT-NT")
     model = asim.build_model(load_vehicle_text(text, folder=folder))
     if not reversed_rotation:
         return model
@@ -157,18 +195,25 @@ def effective_gravity(taken) -> float:
 def compare(verbose: bool = False) -> dict[str, list[float]]:
     """``{case: [max |altitude| m, |u| m/s, |w| m/s, |theta| deg]}`` of JSBSim minus airshipsim
     over the 60 s (module docstring); prints the terms and the table when ``verbose``."""
-    jsb, taken = fly_jsbsim()
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as folder:
+        root = aircraft_root(folder)
+        jsb, taken = fly_jsbsim(root)
+        model = imported(taken, root)
+        reversed_model = imported(taken, root, reversed_rotation=True)
     t = jsb["simulation/sim-time-sec"] - jsb["simulation/sim-time-sec"][0]
     g = effective_gravity(taken)
-    model = imported(taken)
     names = model.input_names
     h = jsb["position/h-sl-ft"] * FT
     gas = jsb["buoyant_forces/gas-cell/buoyancy-lbs"] * LBF
     slack = gas - np.array([float(isa(x).density) for x in h]) * float(model.volume) * g
     u = np.zeros((len(t), model.n_inputs))
     u[t >= STEP_TIME, names.index("pitch_trim_cmd")] = STEP
+    for side in ("left", "right"):  # JSBSim applies the magnitude set before each frame
+        u[:, names.index(f"force_forced_thrust_{side}")] = thrust_at(t)
     if verbose:
-        print(f"JSBSim {jsbsim.__version__}, ZLT-NT, 60 s coast, pitch trim {STEP} from "
+        print(f"JSBSim {jsbsim.__version__}, ZLT-NT, 60 s, thrust {THRUST}, pitch trim {STEP} from "
               f"{STEP_TIME} s; effective gravity {g:.5f} m/s^2 (gravitation "
               f"{taken['accelerations/gravity-ft_sec2'] * FT:.5f})")  # fmt: skip
         print(f"JSBSim's gas cell against the full envelope: {slack[0]:.0f} N at 0 s, "
@@ -182,7 +227,6 @@ def compare(verbose: bool = False) -> dict[str, list[float]]:
     jsbsim_like = {"environment_at": "cg", "added_mass_coriolis": False,
                    "added_mass_reference_density": 1.225,
                    "added_mass_ramp": (float(2.0 - t0), float(2.0 + tweak - t0))}  # fmt: skip
-    reversed_model = imported(taken, reversed_rotation=True)
     cases = {
         "as imported": (model, {}, False, 9.80665),
         "effective gravity": (model, {}, False, g),
