@@ -206,12 +206,14 @@ def test_total_mass_and_cg(name):
     [(name, "products") for name in AIRCRAFT]
     + [pytest.param("ZLT-NT", "diagonal", marks=GAS_INERTIA_OPEN),
        pytest.param("Submarine_Scout", "diagonal", marks=GAS_INERTIA_OPEN),
-       ("weather-balloon", "diagonal")],
+       ("weather-balloon", "diagonal"), ("ZLT-NT", "diagonal gap"),
+       ("Submarine_Scout", "diagonal gap")],
 )  # fmt: skip
 def test_total_inertia_about_the_cg(name, entries):
     """The tensor about the CG: its products (ZLT-NT's ixz is -2.1e5 kg m^2, the point masses'
     parallel-axis terms) for all three, its diagonal for the balloon; the diagonal of the two
-    airships with ballonets is the open finding."""
+    airships with ballonets is the open finding (expected to fail at 2e-8), held within
+    1e-4 so that it cannot grow unnoticed (measured 2.2e-5 and 6.1e-5)."""
     tables = import_tables(name, **options(name))
     fdm = flown(name)
     parts = _parts(name, tables, fdm)
@@ -222,10 +224,11 @@ def test_total_inertia_about_the_cg(name, entries):
     keys = {
         "diagonal": {(0, 0): ("ixx", 1), (1, 1): ("iyy", 1), (2, 2): ("izz", 1)},
         "products": {(0, 1): ("ixy", -1), (0, 2): ("ixz", 1), (1, 2): ("iyz", -1)},
-    }[entries]
+    }[entries.removesuffix(" gap")]
+    rel = 1e-4 if entries.endswith("gap") else INERTIA
     for (i, j), (key, sign) in keys.items():
         jsb = sign * fdm[f"inertia/{key}-slugs_ft2"] * SLUG * FT**2
-        assert J[i, j] == pytest.approx(jsb, rel=INERTIA, abs=INERTIA * abs(J[0, 0])), key
+        assert J[i, j] == pytest.approx(jsb, rel=rel, abs=rel * abs(J[0, 0])), key
     if entries == "products" and name == "ZLT-NT":  # a non-trivial product is compared
         assert abs(J[0, 2]) > 1e5
 

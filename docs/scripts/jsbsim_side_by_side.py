@@ -221,6 +221,7 @@ def compare(verbose: bool = False) -> dict[str, list[float]]:
         temp, air = jsb["buoyant_forces/gas-cell/temp-R"], jsb["atmosphere/T-R"]
         print(f"JSBSim's gas: {temp[0]:.2f} degR at 0 s, {temp[-1]:.2f} degR at 60 s", end="")
         print(f"; the air {air[0]:.2f} degR")
+        _print_air_data_point(jsb, model)
         _print_terms(jsb, t, u, model.with_options(environment_at="cg"), g)
     t0 = jsb["simulation/sim-time-sec"][0]
     tweak = taken["aero/constants/added-mass/tweak-factor"]
@@ -262,6 +263,21 @@ def compare(verbose: bool = False) -> dict[str, list[float]]:
             cells = [f"{d:13.3f}" for d in row[:4]] + [f"{row[4]:6.1f}, {row[5]:5.1f}"]
             print(f"{label:36s} " + " ".join(cells))
     return out
+
+
+def _print_air_data_point(jsb, model) -> None:
+    """How far the centre of volume is above the CG, the pressure difference that makes, and
+    the ZLT-NT's envelope drag factor (its file's table) at that overpressure and at none."""
+    height = float(model.r_g[2] - model.r_b[2])  # FRD: z down
+    h = jsb["position/h-sl-ft"][0] * FT
+    dp = (float(isa(h).pressure) - float(isa(h + height).pressure)) / (LBF / FT**2)
+    aero = next(f for f in model.forces if f.name == "aero_jsbsim")
+    table = aero.steps[aero.step_names.index("aero/envelope/drag-force-factor")]
+    factor = [float(table({"aero/envelope/pressure-psf": jnp.asarray(p)})) for p in (0.0, dp)]
+    print(
+        f"centre of volume {height:.2f} m above the CG: {dp:.3f} lbf/ft^2 less pressure; "
+        f"envelope drag factor {factor[0]:.2f} at no overpressure, {factor[1]:.2f} at that"
+    )
 
 
 def _print_terms(jsb, t, u, model, g) -> None:
