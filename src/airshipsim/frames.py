@@ -38,6 +38,8 @@ __all__ = [
     "array_module",
     "dot",
     "matvec",
+    "matmul",
+    "rotate_rows",
     "skew",
     "quat_multiply",
     "quat_conjugate",
@@ -82,6 +84,21 @@ def matvec(A: Float[Array, "m n"], x: Float[Array, " n"]) -> Float[Array, " m"]:
     x : array_like, shape (n,)
     """
     return cast(jax.Array, sum(A[:, j] * x[j] for j in range(A.shape[1])))
+
+
+def matmul(A: Float[Array, "m k"], B: Float[Array, "k n"]) -> Float[Array, "m n"]:
+    """``A @ B`` for small matrices, written as a sum of outer products of columns and rows.
+
+    Equal to ``A @ B``; elementwise, so XLA fuses it with its neighbours instead of issuing
+    a ``dot`` kernel per product, as in ``matvec``.
+    """
+    return cast(jax.Array, sum(A[:, j : j + 1] * B[j : j + 1, :] for j in range(A.shape[1])))
+
+
+def rotate_rows(R: Float[Array, "3 3"], rows: Float[Array, "S 3"]) -> Float[Array, "S 3"]:
+    """``R @ r`` of every row ``r`` of ``rows`` (``rows @ R.T``), written as a sum of scaled
+    columns of ``R`` (elementwise, as in ``matvec``)."""
+    return cast(jax.Array, sum(rows[:, j : j + 1] * R[:, j][None, :] for j in range(3)))
 
 
 def array_module(*arrays: object) -> ModuleType:

@@ -71,7 +71,7 @@ from airshipsim.core.thermal import contents_heat_flows
 from airshipsim.environment.earth import RoundEarth
 from airshipsim.forces.aerostatics import buoyancy_wrench, fluid_acceleration_wrench, gravity_wrench
 from airshipsim.forces.context import FlightState
-from airshipsim.frames import dot, force_wrench, matvec, quat_rate, quat_to_dcm
+from airshipsim.frames import dot, force_wrench, matmul, matvec, quat_rate, quat_to_dcm
 from airshipsim.state import RIGID_BODY_LAYOUT
 
 if TYPE_CHECKING:
@@ -93,6 +93,8 @@ __all__ = [
     "flight_state",
     "planar_accelerations",
     "solve_3x3",
+    "solve_mass_matrix",
+    "inverse_3x3",
     "added_mass_scale",
     "require_planar",
     "PLANAR_DOF",
@@ -206,6 +208,37 @@ def solve_3x3(A: Float[Array, "3 3"], b: Float[Array, " 3"]) -> Float[Array, " 3
     det = dot(c0, c12)
     dots = [dot(b, c12), dot(c0, jnp.cross(b, c2)), dot(c0, jnp.cross(c1, b))]
     return jnp.stack(dots) / det
+
+
+def inverse_3x3(A: Float[Array, "3 3"]) -> Float[Array, "3 3"]:
+    """``A^-1`` of a non-singular 3x3 matrix: its adjugate over its determinant.
+
+    The rows of the adjugate are the cross products of ``A``'s columns, ``c1 x c2``,
+    ``c2 x c0``, ``c0 x c1``; elementwise arithmetic, as in ``solve_3x3``.
+    """
+    c0, c1, c2 = A[:, 0], A[:, 1], A[:, 2]
+    adjugate = jnp.stack([jnp.cross(c1, c2), jnp.cross(c2, c0), jnp.cross(c0, c1)])
+    return adjugate / dot(c0, adjugate[0])
+
+
+def solve_mass_matrix(M: Float[Array, "6 6"], tau: Float[Array, " 6"]) -> Float[Array, " 6"]:
+    """``nu_dot = M^-1 tau`` of a 6x6 mass matrix by its 3x3 blocks (the Schur complement).
+
+    With ``M = [[A, B], [C, D]]`` (translation first) and ``S = D - C A^-1 B``::
+
+        nu_dot[3:] = S^-1 (tau[3:] - C A^-1 tau[:3]),  nu_dot[:3] = A^-1 (tau[:3] - B nu_dot[3:])
+
+    which needs ``A`` (the mass with the translational added mass) and ``S`` non-singular:
+    true of every mass matrix, whose kinetic energy ``nu^T M nu / 2`` is positive. Elementwise
+    arithmetic only: a LAPACK LU factorization per evaluation (``jnp.linalg.solve``) cost
+    about 2 us of a CPU evaluation's 9.3 us on JSBSim's ZLT-NT (bench/jsbsim_rhs_parts.py).
+    """
+    A, B, C, D = M[:3, :3], M[:3, 3:], M[3:, :3], M[3:, 3:]
+    A_inv = inverse_3x3(A)
+    A_inv_B = matmul(A_inv, B)
+    A_inv_tau = matvec(A_inv, tau[:3])
+    a_rot = solve_3x3(D - matmul(C, A_inv_B), tau[3:] - matvec(C, A_inv_tau))
+    return jnp.concatenate([A_inv_tau - matvec(A_inv_B, a_rot), a_rot])
 
 
 def added_mass_scale(t: ArrayLike, density: ArrayLike, model: Model) -> jax.Array:
@@ -394,7 +427,7 @@ def derivatives(
     elif not varying:
         nu_dot = matvec(model.M_inv, total)
     else:
-        nu_dot = jnp.linalg.solve(M, total)
+        nu_dot = solve_mass_matrix(M, total)
     if not isinstance(env.earth, RoundEarth):
         R_nb = quat_to_dcm(q_nb)
         parts = [matvec(R_nb, nu[:3]), quat_rate(q_nb, nu[3:]), nu_dot]

@@ -1,7 +1,15 @@
-"""Integrators over ``derivatives``: fixed-step RK4, forward Euler and adaptive Runge-Kutta.
+"""Integrators over ``derivatives``: fixed-step RK4, Adams-Bashforth 2, forward Euler and
+adaptive Runge-Kutta.
 
 Forward Euler (``method="euler"``, first order) is a named simplification kept only to
 reproduce codes that use it (seed 000's ``Drag.m``, ``Rotation.m``, ``Contact.m`` step 0.01 s).
+
+Adams-Bashforth 2 (``method="ab2"``, second order, one evaluation of ``derivatives`` a step
+where RK4 takes four): ``x_{n+1} = x_n + dt (3/2 f_n - 1/2 f_{n-1})`` (Hairer, Norsett &
+Wanner, *Solving ODEs I*, III.1), the first step of a run forward Euler (``f_{-1} = f_0``),
+as JSBSim's integrators start. Its stability interval on the negative real axis is
+``-1 < lambda dt < 0``, half of forward Euler's: a step for small steps only (JSBSim's
+airships fly at 1/120-1/960 s), with the error of a second-order method.
 
 Both advance the state over one simulation step ``dt`` with the input held constant (zero-
 order hold) and renormalize the quaternion afterwards. The whole run is one ``lax.scan``
@@ -44,6 +52,7 @@ __all__ = [
     "rk4",
     "rk4_step",
     "euler_step",
+    "ab2_step",
     "adaptive_step",
     "normalize_quaternion",
     "initial_carry",
@@ -110,6 +119,26 @@ def euler_step(
     return x + dt * derivatives(t, x, u, model, env), jnp.asarray(True)
 
 
+def ab2_step(
+    t: float | jax.Array,
+    x: Float[Array, " n_x"],
+    x_dot_prev: Float[Array, " n_x"],
+    u: Float[Array, " n_u"],
+    dt: float | jax.Array,
+    model: Model,
+    env: Environment,
+) -> tuple[Float[Array, " n_x"], Float[Array, " n_x"]]:
+    """One Adams-Bashforth 2 step of ``derivatives`` [state at t + dt, and ``f(t, x)``].
+
+    ``x_dot_prev`` is the previous step's derivative, NaN before the first step (which is
+    then a forward Euler step).
+    """
+    x_dot = derivatives(t, x, u, model, env)
+    started = jnp.all(jnp.isfinite(x_dot_prev))
+    x_dot_prev = jnp.where(started, x_dot_prev, x_dot)
+    return x + dt * (1.5 * x_dot - 0.5 * x_dot_prev), x_dot
+
+
 def adaptive_step(
     t: float | jax.Array,
     x: Float[Array, " n_x"],
@@ -152,7 +181,7 @@ class RunSettings:
     ----------
     n_saves : number of saved samples after the initial state
     save_every : steps between saved samples
-    method : ``"rk4"``, ``"euler"`` or a key of ``ADAPTIVE_SOLVERS``
+    method : ``"rk4"``, ``"ab2"``, ``"euler"`` or a key of ``ADAPTIVE_SOLVERS``
     rtol, atol : tolerances of the adaptive methods
     max_steps : step limit of the adaptive solver per interval
     divergence_limit : limit on state magnitudes, times ``layout.divergence_scales``
@@ -169,8 +198,8 @@ class RunSettings:
     control_every: int = 1
 
     def __post_init__(self) -> None:
-        if self.method not in FIXED_STEP and self.method not in ADAPTIVE_SOLVERS:
-            allowed = [*FIXED_STEP, *ADAPTIVE_SOLVERS]
+        if self.method not in FIXED_STEP and self.method not in (*ADAPTIVE_SOLVERS, "ab2"):
+            allowed = [*FIXED_STEP, "ab2", *ADAPTIVE_SOLVERS]
             raise ValueError(f"method must be one of {allowed}, got {self.method!r}")
 
     def step_function(
@@ -179,7 +208,10 @@ class RunSettings:
         [float | jax.Array, jax.Array, jax.Array, float | jax.Array, Model, Environment],
         tuple[jax.Array, jax.Array],
     ]:
-        """``(t, x, u, dt, model, env) -> (x_next, ok)`` of the method."""
+        """``(t, x, u, dt, model, env) -> (x_next, ok)`` of a one-step method (not ``"ab2"``,
+        whose step also takes the previous derivative: ``ab2_step``)."""
+        if self.method == "ab2":
+            raise ValueError("ab2 is a multistep method: its step is ab2_step")
         if self.method in FIXED_STEP:
             return FIXED_STEP[self.method]
         return partial(
@@ -208,6 +240,8 @@ class LoopState(NamedTuple):
     fail_index : 0 for a state beyond its limits, 1 for an altitude outside the
         atmosphere's range (``Environment.altitude_range``), -1 for a solver failure
     rejected_x : the rejected state of the failed step (zeros while none failed)
+    x_dot_prev : the derivative at the start of the last step (``method="ab2"``), NaN before
+        the first step
     """
 
     x: jax.Array
@@ -216,6 +250,7 @@ class LoopState(NamedTuple):
     fail_step: jax.Array
     fail_index: jax.Array
     rejected_x: jax.Array
+    x_dot_prev: jax.Array
 
 
 def initial_carry(
@@ -225,7 +260,13 @@ def initial_carry(
     c_state = None if controller is None else controller.init(x0)
     minus_one = jnp.asarray(-1)
     return LoopState(
-        x0, c_state, jnp.zeros(model.n_inputs), minus_one, minus_one, jnp.zeros_like(x0)
+        x0,
+        c_state,
+        jnp.zeros(model.n_inputs),
+        minus_one,
+        minus_one,
+        jnp.zeros_like(x0),
+        jnp.full_like(x0, jnp.nan),
     )
 
 
@@ -262,12 +303,13 @@ def advance(
         (None without a controller or when it records nothing)
     """
     n_u = model.n_inputs
-    step_fn = settings.step_function()
+    multistep = settings.method == "ab2"
+    step_fn = None if multistep else settings.step_function()
     limits = settings.divergence_limit * jnp.asarray(model.layout.divergence_scales)
     adaptive = settings.method not in FIXED_STEP
 
     def one_step(carry: LoopState, i: jax.Array) -> tuple[LoopState, tuple[jax.Array, Any]]:
-        x, c_state, u_held, fail_step, fail_index, fail_x = carry
+        x, c_state, u_held, fail_step, fail_index, fail_x, x_dot_prev = carry
         t = t0 + i * dt
         if controller is None:
             u = jnp.zeros(n_u) if schedule is None else schedule(t)
@@ -278,7 +320,11 @@ def advance(
                 lambda: (c_state, u_held),
             )
         u = jnp.asarray(u, dtype=float).reshape(n_u)
-        x_new, ok = step_fn(t, x, u, dt, model, env)
+        if step_fn is None:
+            x_new, x_dot_prev = ab2_step(t, x, x_dot_prev, u, dt, model, env)
+            ok = jnp.asarray(True)
+        else:
+            x_new, ok = step_fn(t, x, u, dt, model, env)
         x_new = normalize_quaternion(x_new, model)
         if adaptive:  # a failed solve is flagged here; divergence is found after the loop
             failed_now = (fail_step < 0) & ~ok
@@ -287,7 +333,8 @@ def advance(
             fail_step = jnp.where(failed_now, i, fail_step)
             x_new = jnp.where(fail_step >= 0, x, x_new)
         record = None if controller is None else controller.record(c_state)
-        return LoopState(x_new, c_state, u, fail_step, fail_index, fail_x), (u, record)
+        carry = LoopState(x_new, c_state, u, fail_step, fail_index, fail_x, x_dot_prev)
+        return carry, (u, record)
 
     def one_save(carry, j):
         steps = first_step + j * settings.save_every + jnp.arange(settings.save_every)
@@ -350,7 +397,7 @@ def _first_divergence(
     bench/single.py). A divergence is located to its block of ``save_every`` steps; the
     states after it keep the last good saved state, as before.
     """
-    x, c_state, u_held, fail_step, fail_index, fail_x = carry
+    x, c_state, u_held, fail_step, fail_index, fail_x, x_dot_prev = carry
     runaway = ~jnp.all(jnp.abs(xs) <= limits, axis=1)  # False for NaN too
     h_min, h_max = env.altitude_range
     if isinstance(env.earth, FlatEarth):
@@ -370,4 +417,5 @@ def _first_divergence(
     fail_index = jnp.where(diverged, jnp.where(runaway[k], 0, 1), fail_index)
     fail_x = jnp.where(diverged, rejected, fail_x)
     x = jnp.where(diverged, last_good, x)
-    return LoopState(x, c_state, u_held, fail_step, fail_index, fail_x), xs, us
+    carry = LoopState(x, c_state, u_held, fail_step, fail_index, fail_x, x_dot_prev)
+    return carry, xs, us

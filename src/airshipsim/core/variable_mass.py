@@ -38,6 +38,7 @@ from typing import TYPE_CHECKING, NamedTuple
 import equinox as eqx
 import jax
 import jax.numpy as jnp
+import numpy as np
 
 from airshipsim.core.pressure import PressureSystem
 from airshipsim.environment.atmosphere import G0
@@ -92,6 +93,12 @@ class MassState(NamedTuple):
     volume: jax.Array  # displaced volume [m^3]: the envelope's, or a slack one's gas volume
 
 
+def weighted_sum(w: Float[Array, " k"], U: Float[Array, "k 6 6"]) -> Float[Array, "6 6"]:
+    """``sum_k w_k U_k``, written out elementwise (XLA fuses it; an ``einsum`` is a ``dot``
+    kernel of its own on CPU)."""
+    return sum((w[k] * U[k] for k in range(U.shape[0])), jnp.zeros(U.shape[1:]))
+
+
 class Tanks(eqx.Module):
     """Tanks drained at ``burn_rate + sfc * sum |T|`` of the thrusters they feed [kg/s]."""
 
@@ -110,10 +117,12 @@ class Tanks(eqx.Module):
 
     def starve(self, u: Float[Array, " n_u"], m: Float[Array, " n"]) -> Float[Array, " n_u"]:
         """Inputs with the thrust commands of dry tanks' thrusters set to zero."""
+        feeds = np.zeros((u.shape[0], len(self.feeds)), dtype=bool)  # input k fed by tank i
         for i, fed in enumerate(self.feeds):
             for t in fed:
-                u = u.at[t.input_index].set(jnp.where(m[i] > 0.0, u[t.input_index], 0.0))
-        return u
+                feeds[t.input_index, i] = True
+        starved = jnp.any(jnp.asarray(feeds) & (m <= 0.0)[None, :], axis=1)
+        return jnp.where(starved, 0.0, u)
 
 
 class MovingMasses(eqx.Module):
@@ -233,8 +242,8 @@ class VariableMass(eqx.Module):
         mass = model.mass + jnp.sum(dm) + jnp.sum(dm_p * self.payload_mass)
         first = model.mass * model.r_g + matvec(self.r_e.T, dm)
         first = first + matvec(self.payload_r.T, dm_p * self.payload_mass)
-        M_RB = model.M_RB + jnp.einsum("k,kij->ij", dm, self.U)
-        M_RB = M_RB + jnp.einsum("k,kij->ij", dm_p, self.U_payload)
+        M_RB = model.M_RB + weighted_sum(dm, self.U)
+        M_RB = M_RB + weighted_sum(dm_p, self.U_payload)
         omega = nu[3:]
         mdot_in = jnp.zeros(self.n_elements)
         mdot_out = jnp.zeros(self.n_elements)
@@ -259,9 +268,9 @@ class VariableMass(eqx.Module):
         # jet; inflow is ambient air, moving with the wind.
         v_in = jnp.broadcast_to(v_wind_b, (self.n_elements, 3))
         tau = {
-            "mass_rate": -matvec(jnp.einsum("k,kij->ij", mdot, self.U), nu),
+            "mass_rate": -matvec(weighted_sum(mdot, self.U), nu),
             "momentum_flux": _flux_wrench(mdot_in, self.r_e, v_in)
-            - matvec(jnp.einsum("k,kij->ij", mdot_out, self.U), nu)
+            - matvec(weighted_sum(mdot_out, self.U), nu)
             - _flux_wrench(mdot_out, self.r_e, v_exit),
         }
         rates = [mdot]

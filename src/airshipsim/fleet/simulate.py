@@ -365,7 +365,9 @@ def _check(states, us, models, t0, dt, save_every, limit, env):
     if not bad.any():
         return states, us, SimulationStatus(ok=True)
     k, i = (int(a[0]) for a in np.nonzero(bad))
-    carry = LoopState(states[max(k - 1, 0), i], None, None, k * save_every - 1, 0, states[k, i])
+    carry = LoopState(
+        states[max(k - 1, 0), i], None, None, k * save_every - 1, 0, states[k, i], None
+    )
     status = run_status(models[i], t0, dt, carry, limit, env, us[max(k - 1, 0), i])
     status = dataclasses.replace(status, message=f"vehicle {i}: {status.message}")
     warnings.warn(status.message, SimulationDivergedWarning, stacklevel=3)

@@ -35,6 +35,7 @@ import numpy as np
 
 from airshipsim.forces.contact_geometry import unit_or
 from airshipsim.forces.context import FlightState
+from airshipsim.frames import dot, rotate_rows
 
 if TYPE_CHECKING:
     import numpy.typing as npt
@@ -102,15 +103,15 @@ class GroundContacts(eqx.Module):
 
     def point_forces(self, s: FlightState) -> Float[Array, "S 3"]:
         """The force on each point, NED axes [N]."""
-        p_i = s.p_n + jnp.einsum("ij,sj->si", s.R_nb, self.r)
+        p_i = s.p_n + rotate_rows(s.R_nb, self.r)
         v_b = s.nu[:3] + jnp.cross(s.nu[3:], self.r)
-        v_i = jnp.einsum("ij,sj->si", s.R_nb, v_b)
+        v_i = rotate_rows(s.R_nb, v_b)
         d = self.ground_altitude + p_i[:, 2]
         f_n = jnp.where(d > 0.0, jnp.maximum(self.k * d + self.c * v_i[:, 2], 0.0), 0.0)
         x_ground = jnp.array([s.R_nb[0, 0], s.R_nb[1, 0], 0.0])
         e_r = unit_or(x_ground, jnp.array([1.0, 0.0, 0.0]))  # nose straight up: north
         e_s = jnp.array([-e_r[1], e_r[0], 0.0])  # n x e_r with n = (0, 0, -1)
-        v_r, v_s = v_i @ e_r, v_i @ e_s
+        v_r, v_s = dot(v_i, e_r), dot(v_i, e_s)
         slip = jnp.maximum(jnp.sqrt(v_r**2 + v_s**2), self.v_eps)
         f_t = -(f_n / slip)[:, None] * (
             (self.mu_roll * v_r)[:, None] * e_r + (self.mu_side * v_s)[:, None] * e_s
@@ -119,5 +120,5 @@ class GroundContacts(eqx.Module):
 
     def __call__(self, s: FlightState) -> Float[Array, " 6"]:
         """Body wrench about the origin [N, N m]."""
-        F_b = jnp.einsum("ji,sj->si", s.R_nb, self.point_forces(s))
+        F_b = rotate_rows(s.R_nb.T, self.point_forces(s))
         return jnp.concatenate([F_b.sum(axis=0), jnp.cross(self.r, F_b).sum(axis=0)])

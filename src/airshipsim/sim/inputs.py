@@ -167,6 +167,9 @@ class InitialState:
         return extra
 
 
+SHORT_SCHEDULE = 64  # rows up to which a schedule is searched by comparing with every time
+
+
 class InputSchedule(eqx.Module):
     """Inputs as a time table held constant between rows (zero-order hold).
 
@@ -204,5 +207,11 @@ class InputSchedule(eqx.Module):
         return self.values.shape[1]
 
     def __call__(self, t: ArrayLike) -> Float[Array, " n_u"]:
-        k = jnp.clip(jnp.searchsorted(self.times, t, side="right") - 1, 0, self.times.size - 1)
+        n = self.times.shape[0]
+        if n == 1:
+            return self.values[0]
+        # comparing with every time fuses into one kernel; a binary search is a loop, cheaper
+        # only for long tables
+        method = "compare_all" if n <= SHORT_SCHEDULE else "scan"
+        k = jnp.clip(jnp.searchsorted(self.times, t, side="right", method=method) - 1, 0, n - 1)
         return self.values[k]

@@ -72,7 +72,7 @@ if TYPE_CHECKING:
 
 __all__ = ["simulate", "integrate", "METHODS", "SimulationDivergedWarning"]
 
-METHODS = ("rk4", *ADAPTIVE_SOLVERS)  # the general methods; ``"euler"`` only reproduces codes
+METHODS = ("rk4", "ab2", *ADAPTIVE_SOLVERS)  # the general methods; ``"euler"`` only reproduces codes
 
 
 class SimulationDivergedWarning(RuntimeWarning):
@@ -257,8 +257,10 @@ def simulate(
     env : Environment, optional
         Atmosphere, gravity and wind; default US 1976, 9.80665 m/s^2, calm.
     method : str
-        ``"rk4"`` (fixed step), ``"euler"`` (forward Euler, only to reproduce codes that use
-        it) or ``"dopri5"`` / ``"adaptive"``, ``"dopri8"``, ``"tsit5"``.
+        ``"rk4"`` (fixed step), ``"ab2"`` (Adams-Bashforth 2, fixed step, one evaluation a
+        step: for small steps, ``core/integrators.py``), ``"euler"`` (forward Euler, only to
+        reproduce codes that use it) or ``"dopri5"`` / ``"adaptive"``, ``"dopri8"``,
+        ``"tsit5"``.
     rtol, atol : float
         Tolerances of the adaptive methods.
     save_every : int

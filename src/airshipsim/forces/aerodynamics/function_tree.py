@@ -235,7 +235,7 @@ class Operation(Node):
 
 def _interval(grid: jax.Array, x: jax.Array) -> tuple[jax.Array, jax.Array]:
     """Lower index and fraction in [0, 1] of ``x`` on an increasing grid (>= 2 points)."""
-    i = jnp.clip(jnp.searchsorted(grid, x, side="right") - 1, 0, grid.shape[0] - 2)
+    i = jnp.clip(jnp.searchsorted(grid, x, side="right", method="compare_all") - 1, 0, grid.shape[0] - 2)
     g0 = grid[i]
     return i, jnp.clip((x - g0) / (grid[i + 1] - g0), 0.0, 1.0)
 
