@@ -11,7 +11,9 @@ import airshipsim as asim
 from airshipsim.core.dynamics import derivatives
 from airshipsim.core.integrators import normalize_quaternion
 
-INIT = asim.InitialState(position_n=[0, 0, -100.0], euler=[0.05, 0.15, 0.3], velocity_b=[3.0, 0.2, 0])
+INIT = asim.InitialState(
+    position_n=[0, 0, -100.0], euler=[0.05, 0.15, 0.3], velocity_b=[3.0, 0.2, 0]
+)
 
 
 def _push(t, x, u):

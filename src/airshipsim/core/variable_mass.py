@@ -42,7 +42,7 @@ import numpy as np
 
 from airshipsim.core.pressure import PressureSystem
 from airshipsim.environment.atmosphere import G0
-from airshipsim.frames import force_wrench, matvec, transport_mass_matrix
+from airshipsim.frames import dot, force_wrench, matvec, transport_mass_matrix
 
 if TYPE_CHECKING:
     from typing import Protocol
@@ -235,11 +235,11 @@ class VariableMass(eqx.Module):
         xm = x[slice(*self.block)]
         m_e = xm[: self.n_elements]
         x_moving = xm[self.n_elements :]
-        released = u[jnp.asarray(self.payload_index, dtype=int)]
+        released = jnp.stack([u[i] for i in self.payload_index]) if self.payload_index else u[:0]
         attached = 1.0 - jnp.clip(released, 0.0, 1.0)
         dm = m_e - self.m0
         dm_p = attached - 1.0
-        mass = model.mass + jnp.sum(dm) + jnp.sum(dm_p * self.payload_mass)
+        mass = model.mass + dot(jnp.ones_like(dm), dm) + dot(dm_p, self.payload_mass)
         first = model.mass * model.r_g + matvec(self.r_e.T, dm)
         first = first + matvec(self.payload_r.T, dm_p * self.payload_mass)
         M_RB = model.M_RB + weighted_sum(dm, self.U)

@@ -125,7 +125,7 @@ class InitialState:
         if self.quaternion is not None:
             q = quat_normalize(jnp.asarray(self.quaternion, dtype=float))
         else:
-            q = euler_to_quat(*jnp.asarray(self.euler, dtype=float))
+            q = _euler_to_quat(*np.asarray(self.euler, dtype=float))
         rates = jnp.asarray(self.rates_b, dtype=float)
         if isinstance(earth, RoundEarth):
             if self.latitude_deg is None or self.longitude_deg is None:
@@ -145,9 +145,10 @@ class InitialState:
                     "InitialState: latitude_deg and longitude_deg need a round earth "
                     "(Environment(earth=asim.WGS84())); on the flat earth give position_n"
                 )
-            position = jnp.asarray(self.position_n, dtype=float)
+            position_n = np.array(self.position_n, dtype=float)
             if self.altitude is not None:
-                position = position.at[2].set(-float(self.altitude))
+                position_n[2] = -float(self.altitude)
+            position = jnp.asarray(position_n)
         return jnp.concatenate([position, q, jnp.asarray(self.velocity_b, dtype=float), rates])
 
     def extra_state(self, model: Model) -> np.ndarray:
@@ -166,6 +167,8 @@ class InitialState:
             extra[names.index(name)] = float(value)
         return extra
 
+
+_euler_to_quat = jax.jit(euler_to_quat)  # one dispatch instead of nine at each start
 
 SHORT_SCHEDULE = 64  # rows up to which a schedule is searched by comparing with every time
 

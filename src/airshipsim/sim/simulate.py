@@ -72,7 +72,11 @@ if TYPE_CHECKING:
 
 __all__ = ["simulate", "integrate", "METHODS", "SimulationDivergedWarning"]
 
-METHODS = ("rk4", "ab2", *ADAPTIVE_SOLVERS)  # the general methods; ``"euler"`` only reproduces codes
+METHODS = (
+    "rk4",
+    "ab2",
+    *ADAPTIVE_SOLVERS,
+)  # the general methods; ``"euler"`` only reproduces codes
 
 
 class SimulationDivergedWarning(RuntimeWarning):
