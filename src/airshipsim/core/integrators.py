@@ -337,9 +337,24 @@ def advance(
         return carry, (u, record)
 
     def one_save(carry, j):
-        steps = first_step + j * settings.save_every + jnp.arange(settings.save_every)
-        carry, (us, records) = lax.scan(one_step, carry, steps)
-        return carry, (carry.x, us[0], jax.tree.map(lambda r: r[0], records))
+        first = first_step + j * settings.save_every
+        if settings.save_every == 1:
+            carry, (u, record) = one_step(carry, first)
+            return carry, (carry.x, u, record)
+        # Only the block's first input and record are kept: carried, not stacked, so that the
+        # loop's buffers stay small (``_saves_per_pack``).
+        kept = jax.eval_shape(lambda: one_step(carry, first)[1])
+        kept = jax.tree.map(lambda a: jnp.zeros(a.shape, a.dtype), kept)
+
+        def step_keeping_first(state, i):
+            carry, kept = state
+            carry, out = one_step(carry, i)
+            kept = jax.tree.map(lambda new, old: jnp.where(i == first, new, old), out, kept)
+            return (carry, kept), None
+
+        steps = first + jnp.arange(settings.save_every)
+        (carry, (u, record)), _ = lax.scan(step_keeping_first, (carry, kept), steps)
+        return carry, (carry.x, u, record)
 
     def save_pack(carry, saves):
         return lax.scan(one_save, carry, saves)
