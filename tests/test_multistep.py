@@ -78,3 +78,22 @@ def test_divergence_status_names_the_state():
     assert not traj.status.ok and traj.status.failed_state == "r"
     assert np.all(np.isfinite(traj.states))
     assert any(issubclass(w.category, asim.SimulationDivergedWarning) for w in caught)
+
+
+def test_cli_simulates_with_ab2(tmp_path):
+    """``--method ab2`` from the command line gives the states of ``simulate(method="ab2")``
+    (the CSV's printed digits: 1e-9 relative; RK4's pitch differs from it by 6e-6 rad)."""
+    import pandas as pd
+    from typer.testing import CliRunner
+
+    from airshipsim.apps.cli import app
+
+    out = tmp_path / "run.csv"
+    args = ["simulate", "spheroid", "--duration", "1", "--dt", "0.01", "--method", "ab2"]
+    result = CliRunner().invoke(app, [*args, "--pitch-deg", "10", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    df = pd.read_csv(out)
+    initial = asim.InitialState(position_n=[0.0, 0.0, -100.0], euler=[0.0, np.deg2rad(10.0), 0.0])
+    traj = asim.simulate("spheroid", 1.0, 0.01, initial=initial, method="ab2")
+    np.testing.assert_allclose(df["theta [rad]"], traj["theta"], rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(df["altitude [m]"], traj["altitude"], rtol=1e-9)
