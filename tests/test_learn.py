@@ -94,6 +94,34 @@ def test_parameter_map_equals_a_rebuilt_model(flights):
         assert np.allclose(np.asarray(a)[0], np.asarray(b), rtol=1e-12, atol=1e-12)
 
 
+def test_a_tied_parameter_moves_its_mirror(flights):
+    """A symmetric arm (``Parameter.tied``: the left thruster's lateral position at -1 times
+    the right's): the map at a moved arm equals the model rebuilt with both arms moved
+    (1e-12), and the description it writes holds the mirrored pair exactly."""
+    spec = load_vehicle("rgblimp")
+    mirror = (("thrusters[0].position[1]", -1.0),)
+    pars = [Parameter("thrusters[1].position[1]", 0.05, 0.5, tied=mirror)]
+    pmap = ParameterMap(spec, flights, pars)
+    theta = pmap.theta0 + 0.04
+    moved_spec = pmap.spec_at(theta)
+    assert moved_spec.thrusters[1].position[1] == theta[0]
+    assert moved_spec.thrusters[0].position[1] == -theta[0]
+    base = jax.tree_util.tree_map(lambda a: a[None], build_model(flights[1].adapt(spec)))
+    moved = pmap.models(jnp.asarray(theta), base)
+    rebuilt = build_model(flights[1].adapt(moved_spec))
+    for a, b in zip(
+        jax.tree_util.tree_leaves(moved), jax.tree_util.tree_leaves(rebuilt), strict=True
+    ):
+        assert np.allclose(np.asarray(a)[0], np.asarray(b), rtol=1e-12, atol=1e-12)
+    untied = build_model(flights[1].adapt(set_path(spec, "thrusters[1].position[1]", theta[0])))
+    assert not all(
+        np.allclose(np.asarray(a), np.asarray(b))
+        for a, b in zip(
+            jax.tree_util.tree_leaves(rebuilt), jax.tree_util.tree_leaves(untied), strict=True
+        )
+    )
+
+
 def test_parameter_map_refuses_a_parameter_that_is_not_affine(flights):
     with pytest.raises(ValueError, match="masses\\[0\\].mass does not enter the model affinely"):
         ParameterMap(load_vehicle("rgblimp"), flights, [Parameter("masses[0].mass", 0.05, 0.2)])
@@ -262,6 +290,7 @@ def test_cli_fit_rgblimp_writes_the_vehicle_and_report(tmp_path):
         (["--out", "x", "--folds", "1"], "--folds 1: 0 (no cross-validation) or at least 2"),
         (["--out", "x", "--data", "no/such/folder"], "--data no/such/folder: no such folder"),
         (["--out", "x", "--method", "grid"], "--method, --as-coded/--library and --report"),
+        (["--out", "x", "--arms", "both"], "--arms both: choose none, pair, symmetric"),
     ],
 )
 def test_cli_fit_rgblimp_refuses_bad_arguments(args, message):
@@ -282,3 +311,5 @@ def test_cli_rgblimp_options_are_refused_for_other_targets():
 
     result = CliRunner().invoke(app, ["fit", "seed000-wall", "--model", "hybrid"])
     assert result.exit_code == 2 and "--model apply to 'fit rgblimp' only" in result.output
+    result = CliRunner().invoke(app, ["fit", "seed000-wall", "--arms", "symmetric"])
+    assert result.exit_code == 2 and "--arms apply to 'fit rgblimp' only" in result.output

@@ -27,7 +27,13 @@ from typing import TYPE_CHECKING, Any, Literal, overload
 import numpy as np
 from scipy.optimize import least_squares
 
-from airshipsim.analysis.output_error import STATE_CHANNELS, OutputError, get_path, set_path
+from airshipsim.analysis.output_error import (
+    STATE_CHANNELS,
+    OutputError,
+    get_path,
+    set_parameter,
+    set_path,
+)
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -44,6 +50,7 @@ __all__ = [
     "STATE_CHANNELS",
     "get_path",
     "set_path",
+    "set_parameter",
     "fit",
     "grid_search",
     "summarize",
@@ -52,12 +59,18 @@ __all__ = [
 
 @dataclass(frozen=True)
 class Parameter:
-    """A parameter to estimate: ``path`` in the vehicle spec, bounds, optional start."""
+    """A parameter to estimate: ``path`` in the vehicle spec, bounds, optional start.
+
+    ``tied`` sets further paths to a factor times the value, ``((path, factor), ...)``: one
+    parameter shared by symmetric parts (a thruster pair's arms, ``factor`` -1 for the mirror
+    one); the bounds and the start are those of ``path``.
+    """
 
     path: str
     lower: float = -np.inf
     upper: float = np.inf
     start: float | None = None
+    tied: tuple[tuple[str, float], ...] = ()
 
 
 @dataclass(frozen=True)

@@ -48,12 +48,15 @@ if TYPE_CHECKING:
         @property
         def path(self) -> str: ...
 
+        @property
+        def tied(self) -> tuple[tuple[str, float], ...]: ...
+
     # ``run(model, x0, schedule)``: the simulated channels (n_samples, n_channels)
     Run = Callable[[Model, jax.Array, InputSchedule | None], jax.Array]
 
     _T = TypeVar("_T")
 
-__all__ = ["STATE_CHANNELS", "OutputError", "get_path", "set_path"]
+__all__ = ["STATE_CHANNELS", "OutputError", "get_path", "set_path", "set_parameter"]
 
 _TOKEN = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)|\[(\d+)\]")
 STATE_CHANNELS = ("north", "east", "down", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r")
@@ -101,6 +104,15 @@ def set_path(obj: _T, path: str, value: Any) -> _T:
         return dataclasses.replace(o, **{t: new})
 
     return put(obj, tokens)
+
+
+def set_parameter(obj: _T, parameter: _Named, value: float) -> _T:
+    """A copy of the spec with ``parameter``'s path at ``value`` and each of its ``tied``
+    paths at its factor times ``value``."""
+    obj = set_path(obj, parameter.path, value)
+    for path, factor in parameter.tied:
+        obj = set_path(obj, path, factor * value)
+    return obj
 
 
 def saved_channels(
@@ -197,7 +209,7 @@ class OutputError:
             if self._root(par.path) == "scenario":
                 scenario = set_path(scenario, par.path, float(v))
             else:
-                spec = set_path(spec, par.path, float(v))
+                spec = set_parameter(spec, par, float(v))
                 key.append(float(v))
         if self._vehicles is None or self._vehicles[0] != key:
             specs = [spec if self.vehicle is None else self.vehicle(spec, r) for r in self.records]

@@ -23,7 +23,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from airshipsim.analysis.output_error import get_path, set_path
+from airshipsim.analysis.output_error import get_path, set_parameter
 from airshipsim.build.model import build_model
 from airshipsim.constants import SCALE_FLOOR
 
@@ -65,7 +65,7 @@ class ParameterMap:
         self.lower = np.array([p.lower for p in parameters], dtype=float)
         self.upper = np.array([p.upper for p in parameters], dtype=float)
         for p, value in zip(parameters, self.theta0, strict=True):
-            spec = set_path(spec, p.path, float(value))
+            spec = set_parameter(spec, p, float(value))
         self.spec = spec
         first = flights[0]
         others = [f for f in flights if f.configuration != first.configuration][:1]
@@ -92,7 +92,7 @@ class ParameterMap:
             far = 0.25 * span if np.isfinite(span) and span > 0 else 0.5 * scale_i
             moved = []
             for step in (far, -0.5 * far):
-                s = set_path(self.spec, par.path, float(self.theta0[i] + step))
+                s = set_parameter(self.spec, par, float(self.theta0[i] + step))
                 moved.append(_leaves(build_model(flight.adapt(s))))
             t_i = []
             for k, (a, b, c) in enumerate(zip(leaves0, moved[0], moved[1], strict=True)):
@@ -129,5 +129,5 @@ class ParameterMap:
         """The vehicle description with the parameters at ``theta``."""
         spec = self.spec
         for p, value in zip(self.parameters, np.asarray(theta), strict=True):
-            spec = set_path(spec, p.path, float(value))
+            spec = set_parameter(spec, p, float(value))
         return spec

@@ -93,7 +93,7 @@ def fit_rgblimp(
 
     Returns ``(FitResult, fitted spec)``.
     """
-    from airshipsim.analysis.estimation import Parameter, fit, set_path
+    from airshipsim.analysis.estimation import Parameter, fit, set_parameter
     from airshipsim.io.rgblimp import rgblimp_environment, rgblimp_vehicle
     from airshipsim.vehicle import load_vehicle
 
@@ -111,7 +111,7 @@ def fit_rgblimp(
         vehicle=lambda s, r: rgblimp_vehicle(rb[r.name], s),
     )  # fmt: skip
     for par, value in zip(pars, result.estimate, strict=True):
-        spec = set_path(spec, par.path, float(value))
+        spec = set_parameter(spec, par, float(value))
     return result, spec
 
 

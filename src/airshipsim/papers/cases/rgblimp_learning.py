@@ -9,8 +9,9 @@ Physics model (``fit_physics``): the authors' polynomial aerodynamics with every
 of the terms ``TERMS`` free (the published terms and each channel's terms up to second order
 in ``alpha`` and ``beta``), the three rate dampings, and the thrusters' lateral arms (``arms``,
 on by default: the yaw moment per newton of each propeller's thrust, the place where its
-slipstream over the wing and the hull shows), fitted by ``learn.fit_flights`` on 5-s and
-20-s segments.
+slipstream over the wing and the hull shows; ``arms="symmetric"`` fits one arm for both, so
+that equal thrusts make no yaw moment), fitted by ``learn.fit_flights`` on 5-s and 20-s
+segments.
 """
 
 from __future__ import annotations
@@ -35,6 +36,7 @@ __all__ = [
     "configuration",
     "rgblimp_flights",
     "extended_spec",
+    "ARMS",
     "physics_parameters",
     "fit_physics",
 ]
@@ -102,11 +104,19 @@ def extended_spec(spec: VehicleSpec, terms: Sequence[tuple[int, int]] = TERMS) -
     return dataclasses.replace(spec, aerodynamics=(new, *spec.aerodynamics[1:]))
 
 
-def physics_parameters(spec: VehicleSpec, arms: bool = False) -> list[Parameter]:
-    """Every coefficient of the first aerodynamics table, its damping and, with ``arms``, the
-    thrusters' lateral positions; bounds: coefficients +-500 (a beta^4 term of the published
-    model is 5.2 at |beta| < 0.3 rad), damping within [-0.5, 0] N m s
+ARMS = ("none", "pair", "symmetric")
+
+
+def physics_parameters(spec: VehicleSpec, arms: bool | str = False) -> list[Parameter]:
+    """Every coefficient of the first aerodynamics table, its damping and the thrusters'
+    lateral positions: ``arms`` ``"pair"`` (or True) each, ``"symmetric"`` one for both
+    (the left mirrored), ``"none"`` (or False) neither; bounds: coefficients +-500 (a beta^4
+    term of the published model is 5.2 at |beta| < 0.3 rad), damping within [-0.5, 0] N m s
     (a damping never feeds energy), arms within 0.05..0.5 m of the centre line."""
+    if isinstance(arms, bool):
+        arms = "pair" if arms else "none"
+    if arms not in ARMS:
+        raise ValueError(f"arms must be one of {ARMS}, got {arms!r}")
     aero = spec.aerodynamics[0]
     out = []
     for channel, terms in aero.coefficients.items():
@@ -114,9 +124,12 @@ def physics_parameters(spec: VehicleSpec, arms: bool = False) -> list[Parameter]
             out.append(Parameter(f"aerodynamics[0].coefficients.{channel}[{k}][0]", -500.0, 500.0))
     for k in range(3):
         out.append(Parameter(f"aerodynamics[0].damping[{k}]", -0.5, 0.0))
-    if arms:
+    if arms == "pair":
         out.append(Parameter("thrusters[0].position[1]", -0.5, -0.05))
         out.append(Parameter("thrusters[1].position[1]", 0.05, 0.5))
+    elif arms == "symmetric":
+        mirror = (("thrusters[0].position[1]", -1.0),)
+        out.append(Parameter("thrusters[1].position[1]", 0.05, 0.5, tied=mirror))
     return out
 
 
@@ -159,15 +172,15 @@ def fit_physics(
     flights: Sequence[Flight],
     spec: VehicleSpec | None = None,
     *,
-    arms: bool = True,
+    arms: bool | str = "pair",
     strength: float | None = PRIOR_STRENGTH,
     length: float | Sequence[float] = (5.0, 20.0),
     iterations: int = 20,
     progress: Callable[[str], None] | None = None,
 ) -> FlightFit:
-    """Fit ``physics_parameters`` of ``extended_spec(spec)`` (default the ``rgblimp`` preset)
-    on ``flights``, with the ridge prior of ``strength`` centred on the published values
-    (None: no prior)."""
+    """Fit ``physics_parameters(spec, arms)`` of ``extended_spec(spec)`` (default the
+    ``rgblimp`` preset) on ``flights``, with the ridge prior of ``strength`` centred on the
+    published values (None: no prior)."""
     from airshipsim.io.rgblimp import rgblimp_environment
     from airshipsim.vehicle import load_vehicle
 

@@ -76,12 +76,21 @@ def _predict(spec: VehicleSpec, flights: list[Flight], env: Environment) -> pd.D
     return predict_flights(spec, flights, env).set_index("flight")
 
 
+#: What the fitted vehicle's source says of the thrusters' arms, per ``arms``.
+ARM_TEXT = {
+    "pair": " and the thrusters' lateral arms (the yaw moment per newton of each propeller)",
+    "symmetric": " and one lateral arm for both thrusters (mirrored)",
+    "none": "",
+}
+
+
 def learn_rgblimp(
     model: str,
     out: Path | str,
     folder: Path | str = DATA_FOLDER,
     folds: int = 4,
     progress: Callable[[str], None] = print,
+    arms: str = "pair",
 ) -> dict[str, Any]:
     """Learn the RGBlimp (module docstring); returns the summary written to ``summary.json``.
 
@@ -98,6 +107,8 @@ def learn_rgblimp(
 
     if model not in MODELS:
         raise ValueError(f"model must be one of {MODELS}, got {model!r}")
+    if arms not in ARM_TEXT:
+        raise ValueError(f"arms must be one of {tuple(ARM_TEXT)}, got {arms!r}")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     env = rgblimp_environment()
@@ -115,7 +126,7 @@ def learn_rgblimp(
         for n, (train, test) in enumerate(configuration_folds(flights, folds)):
             progress(f"fold {n + 1}/{folds}: fitting on {len(train)} flights")
             subset = [flights[i] for i in train]
-            physics = fit_physics(subset, progress=progress).spec
+            physics = fit_physics(subset, arms=arms, progress=progress).spec
             specs = {"physics": physics}
             if model == "hybrid":
                 specs["hybrid"] = train_hybrid(
@@ -131,14 +142,14 @@ def learn_rgblimp(
     cross_validation_s = time.perf_counter() - start
     progress(f"fitting the physics on all {len(flights)} flights")
     start = time.perf_counter()
-    fit = fit_physics(flights, progress=progress)
+    fit = fit_physics(flights, arms=arms, progress=progress)
     source = {
         **dict(fit.spec.source or {}),
         "fitted": (
-            f"airshipsim fit rgblimp --model {model}: every coefficient of the polynomial terms "
-            "(the published ones and each channel's up to second order in alpha and beta), "
-            "the three rate dampings and the thrusters' lateral arms (the yaw moment per newton "
-            f"of each propeller), fitted by output error to the {len(flights)} flights of "
+            f"airshipsim fit rgblimp --model {model} --arms {arms}: every coefficient of the "
+            "polynomial terms (the published ones and each channel's up to second order in "
+            f"alpha and beta), the three rate dampings{ARM_TEXT[arms]}, fitted by output error "
+            f"to the {len(flights)} flights of "
             "data/reference/rgblimp (5-s and 20-s segments from measured states, Huber loss, "
             "a ridge prior on the published values; docs/rgblimp.md, 'Learning from the "
             "flights'); every other number is the published model's"
@@ -176,6 +187,7 @@ def learn_rgblimp(
     atomic_path(out / "estimates.csv", lambda p: estimates.to_csv(p, index=False))
     summary: dict[str, Any] = {
         "model": model,
+        "arms": arms,
         "folds": folds,
         "training_s": training_s,
         "cross_validation_s": cross_validation_s,
