@@ -36,7 +36,7 @@ from __future__ import annotations
 
 import abc
 import math
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping, Sequence
 
 import equinox as eqx
 import jax
@@ -242,7 +242,13 @@ def _interval(grid: jax.Array, x: jax.Array) -> tuple[jax.Array, jax.Array]:
     return i, jnp.clip((x - g0) / (grid[i + 1] - g0), 0.0, 1.0)
 
 
-ELEMENTWISE_TABLE_POINTS = 512  # tables up to this many values are evaluated elementwise
+#: A one-dimensional table of up to ``SHORT_TABLE`` breakpoints is evaluated by its weights
+#: (``_weights``), a longer one by a search of its interval: both are a few kernels, and the
+#: weights of a long table a long program to compile (the ZLT-NT's ten 20- and 39-point
+#: tables: its first RK4 run compiled in 30 s instead of 15 s, for 0.3 us an evaluation).
+SHORT_TABLE = 10
+#: A two-dimensional table of up to this many values is evaluated by weights, columns first.
+ELEMENTWISE_TABLE_POINTS = 512
 
 
 def _weights(grid: jax.Array, x: jax.Array) -> list[jax.Array]:
@@ -252,21 +258,27 @@ def _weights(grid: jax.Array, x: jax.Array) -> list[jax.Array]:
     ``w_k = t_{k-1} - t_k``, ``w_{n-1} = t_{n-2}``: inside interval ``k`` only ``w_k = 1 - t``
     and ``w_{k+1} = t`` are non-zero (the others exactly 0), below the grid ``w_0 = 1``, above
     it ``w_{n-1} = 1``, so ``sum_k w_k v_k`` is FGTable's lookup. Elementwise arithmetic: it
-    fuses with the rest of the function tree, where a search and a gather are kernels of their
-    own on CPU (JSBSim's ZLT-NT: 18 tables, 14 kernels fewer per evaluation).
+    fuses with the rest of the function tree, where a search is a loop and a gather or a sum
+    a kernel of its own on CPU (JSBSim's ZLT-NT, 18 tables: an evaluation in half the time).
     """
     inverse_width = 1.0 / (grid[1:] - grid[:-1])  # a constant of the model: no divide per call
     t = [jnp.clip((x - grid[k]) * inverse_width[k], 0.0, 1.0) for k in range(grid.shape[0] - 1)]
     return [1.0 - t[0], *(t[k - 1] - t[k] for k in range(1, len(t))), t[-1]]
 
 
+def _weighted(weights: list[jax.Array], values: jax.Array | Sequence[jax.Array]) -> jax.Array:
+    """``sum_k weights[k] values[k]``, written out."""
+    return sum(
+        (w * v for w, v in zip(weights[1:], values[1:], strict=True)), weights[0] * values[0]
+    )
+
+
 def _lookup_1d(grid: jax.Array, values: jax.Array, x: jax.Array) -> jax.Array:
     """FGTable::GetValue(key): clamped at both ends, ``v0 + t (v1 - v0)`` inside."""
     if grid.shape[0] == 1:
         return jnp.broadcast_to(values[0], jnp.shape(x))
-    if grid.shape[0] <= ELEMENTWISE_TABLE_POINTS:
-        w = _weights(grid, x)
-        return sum((w[k] * values[k] for k in range(1, len(w))), w[0] * values[0])
+    if grid.shape[0] <= SHORT_TABLE:
+        return _weighted(_weights(grid, x), values)
     i, t = _interval(grid, x)
     v0 = values[i]
     inside = v0 + t * (values[i + 1] - v0)
@@ -302,12 +314,12 @@ class Table(Node):
         assert column is not None
         n_r, n_c = (int(g.shape[0]) for g in self.grids)
         if n_r > 1 and n_c > 1 and n_r * n_c <= ELEMENTWISE_TABLE_POINTS:
-            w_r, w_c = _weights(self.grids[0], row), _weights(self.grids[1], column)
-            d = self.data
-            rows = [
-                sum((w_c[j] * d[i, j] for j in range(1, n_c)), w_c[0] * d[i, 0]) for i in range(n_r)
-            ]
-            return sum((w_r[i] * rows[i] for i in range(1, n_r)), w_r[0] * rows[0])
+            # the column interpolation as n_c vectors over the rows (a small program to
+            # compile: n_c + n_r terms, not n_r n_c), then the rows'
+            w_c = [jnp.asarray(w)[..., None] for w in _weights(self.grids[1], column)]
+            rows = _weighted(w_c, list(self.data.T))
+            w_r = _weights(self.grids[0], row)
+            return _weighted(w_r, [rows[..., i] for i in range(n_r)])
         i, tr = _interval(self.grids[0], row)
         j, tc = _interval(self.grids[1], column)
         d = self.data
