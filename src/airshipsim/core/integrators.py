@@ -306,7 +306,7 @@ def advance(
     multistep = settings.method == "ab2"
     step_fn = None if multistep else settings.step_function()
     limits = settings.divergence_limit * jnp.asarray(model.layout.divergence_scales)
-    adaptive = settings.method not in FIXED_STEP
+    adaptive = settings.method in ADAPTIVE_SOLVERS
 
     def one_step(carry: LoopState, i: jax.Array) -> tuple[LoopState, tuple[jax.Array, Any]]:
         x, c_state, u_held, fail_step, fail_index, fail_x, x_dot_prev = carry
