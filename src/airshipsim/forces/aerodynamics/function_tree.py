@@ -245,7 +245,7 @@ def _interval(grid: jax.Array, x: jax.Array) -> tuple[jax.Array, jax.Array]:
 #: A one-dimensional table of up to ``SHORT_TABLE`` breakpoints is evaluated by its weights
 #: (``_weights``), a longer one by a search of its interval: both are a few kernels, and the
 #: weights of a long table a long program to compile (the ZLT-NT's ten 20- and 39-point
-#: tables: its first RK4 run compiled in 30 s instead of 15 s, for 0.3 us an evaluation).
+#: tables: its first RK4 run compiled in about 30 s instead of 15 s, for 0.3 us an evaluation).
 SHORT_TABLE = 10
 #: A two-dimensional table of up to this many values is evaluated by weights, columns first.
 ELEMENTWISE_TABLE_POINTS = 512
@@ -259,7 +259,7 @@ def _weights(grid: jax.Array, x: jax.Array) -> list[jax.Array]:
     and ``w_{k+1} = t`` are non-zero (the others exactly 0), below the grid ``w_0 = 1``, above
     it ``w_{n-1} = 1``, so ``sum_k w_k v_k`` is FGTable's lookup. Elementwise arithmetic: it
     fuses with the rest of the function tree, where a search is a loop and a gather or a sum
-    a kernel of its own on CPU (JSBSim's ZLT-NT, 18 tables: an evaluation in half the time).
+    a kernel of its own on CPU (docs/jsbsim.md, "Speed on the same vehicle").
     """
     inverse_width = 1.0 / (grid[1:] - grid[:-1])  # a constant of the model: no divide per call
     t = [jnp.clip((x - grid[k]) * inverse_width[k], 0.0, 1.0) for k in range(grid.shape[0] - 1)]
