@@ -1,6 +1,5 @@
-"""Adams-Bashforth 2 (``method="ab2"``): its steps, its order, its divergence status."""
-
-import warnings
+"""Adams-Bashforth 2 (``method="ab2"``): its steps, its order, the command line (its
+divergence status: ``test_simulate.py``)."""
 
 import jax
 import jax.numpy as jnp
@@ -65,19 +64,6 @@ def test_second_order_against_rk4(pushed):
     ratios = np.array(errors[:-1]) / np.array(errors[1:])
     assert errors[-1] < 1e-3, errors  # measured 6.0e-4 m at 0.01 s
     np.testing.assert_allclose(ratios, 4.0, rtol=0.03)
-
-
-def test_divergence_status_names_the_state():
-    def runaway(t, x, u):
-        return jnp.array([0.0, 0.0, 0.0, 0.0, 0.0, 5000.0 * x[12] ** 3 + 100.0])
-
-    model = asim.build_model("spheroid", extra_forces=[asim.ExternalWrench(runaway)])
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        traj = asim.simulate(model, 60.0, 0.01, initial=INIT, method="ab2")
-    assert not traj.status.ok and traj.status.failed_state == "r"
-    assert np.all(np.isfinite(traj.states))
-    assert any(issubclass(w.category, asim.SimulationDivergedWarning) for w in caught)
 
 
 def test_cli_simulates_with_ab2(tmp_path):

@@ -173,14 +173,15 @@ def test_jit_and_vmap_through_integrate(spheroid_model):
 
 
 @pytest.mark.slow
-def test_divergence_stops_with_a_status_naming_time_and_state():
+@pytest.mark.parametrize("method", ["rk4", "ab2"])
+def test_divergence_stops_with_a_status_naming_time_and_state(method):
     def runaway(t, x, u):
         return jnp.array([0.0, 0.0, 0.0, 0.0, 0.0, 5000.0 * x[12] ** 3 + 100.0])
 
     model = asim.build_model("spheroid", extra_forces=[asim.ExternalWrench(runaway)])
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        traj = asim.simulate(model, 60.0, 0.01, initial=INIT)
+        traj = asim.simulate(model, 60.0, 0.01, initial=INIT, method=method)
     assert not traj.status.ok
     assert traj.status.failed_state == "r"
     assert "diverged" in traj.status.message and "'r'" in traj.status.message
@@ -192,7 +193,7 @@ def test_divergence_stops_with_a_status_naming_time_and_state():
     # Saving every 10th state locates the divergence to its block of 10 steps.
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        sparse = asim.simulate(model, 60.0, 0.01, initial=INIT, save_every=10)
+        sparse = asim.simulate(model, 60.0, 0.01, initial=INIT, save_every=10, method=method)
     t_exact, t_block = traj.status.failed_time, sparse.status.failed_time
     assert t_block - 10 * 0.01 < t_exact + 1e-9 <= t_block + 2e-9
     assert sparse.status.failed_state == "r" and np.all(np.isfinite(sparse.states))
@@ -204,7 +205,7 @@ def test_divergence_stops_with_a_status_naming_time_and_state():
     cubic_model = asim.build_model("spheroid", extra_forces=[asim.ExternalWrench(cubic)])
     calm = asim.InitialState(position_n=[0, 0, 0.0])
     spun = asim.InitialState(position_n=[0, 0, 0.0], rates_b=[0.0, 0.0, 0.5])
-    batch = asim.simulate_batch(cubic_model, 10.0, 0.01, initial=[calm, spun])
+    batch = asim.simulate_batch(cubic_model, 10.0, 0.01, initial=[calm, spun], method=method)
     assert batch.statuses[0].ok
     assert not batch.statuses[1].ok and batch.statuses[1].failed_state == "r"
     with pytest.raises(ValueError, match="same structure"):

@@ -230,8 +230,8 @@ def solve_mass_matrix(M: Float[Array, "6 6"], tau: Float[Array, " 6"]) -> Float[
 
     which needs ``A`` (the mass with the translational added mass) and ``S`` non-singular:
     true of every mass matrix, whose kinetic energy ``nu^T M nu / 2`` is positive. Elementwise
-    arithmetic only: a LAPACK LU factorization per evaluation (``jnp.linalg.solve``) cost
-    about 2 us of a CPU evaluation's 9.3 us on JSBSim's ZLT-NT (bench/jsbsim_rhs_parts.py).
+    arithmetic only: a LAPACK LU factorization per evaluation (``jnp.linalg.solve``) is two
+    kernels of its own on CPU (docs/jsbsim.md, "Speed on the same vehicle").
     """
     A, B, C, D = M[:3, :3], M[:3, 3:], M[3:, :3], M[3:, 3:]
     A_inv = inverse_3x3(A)
